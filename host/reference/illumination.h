@@ -1,0 +1,43 @@
+// The chapter's illumination equation (SPEC §2) in double precision, one
+// function per term. This is the reference the kernels are checked against; it
+// shares no code with them.
+#pragma once
+#include <glm/glm.hpp>
+#include "scene.h"
+
+namespace clshade::ref {
+
+// Unit vector L from P toward the light and the distance d (infinity for
+// directional). valid is false for a point/spot light exactly at P (d = 0).
+struct LightVector {
+  glm::dvec3 L{0};
+  double d = 0;
+  bool valid = false;
+};
+LightVector light_vector(const Light& light, const glm::dvec3& P);
+
+// fatt = min(1, 1/(c1 + c2 d + c3 d²)); 1 for directional or a zero denominator.
+double attenuation_factor(const Light& light, double d);
+// Warn: max(-L·L', 0)^p, 0 outside the cone or the flaps; 1 for non-spots.
+double spot_factor(const Light& light, const glm::dvec3& P, const glm::dvec3& L);
+// max(R·V, 0)^n (Phong) or max(N·H, 0)^n (Blinn), 0 where N·L ≤ 0 or |L+V| = 0.
+double specular_factor(SpecularModel model, const glm::dvec3& N, const glm::dvec3& L,
+                       const glm::dvec3& V, double n);
+// x^n with x^0 = 1 (also for x = 0).
+double power(double x, double n);
+
+// I = Ia·ka·Od + Σ spot·fatt·Ip ⊙ [kd·Od·max(N·L,0) + ks·Os·spec]  (no depth cue).
+glm::dvec3 illuminate(const Scene& scene, const Material& m, const glm::dvec3& P,
+                      const glm::dvec3& N, const glm::dvec3& V);
+
+// Gouraud's two interpolated quantities (SPEC §3): I = Od ⊙ D + Sp.
+struct GouraudTerms {
+  glm::dvec3 D{0}, Sp{0};
+};
+GouraudTerms gouraud_terms(const Scene& scene, const Material& m, const glm::dvec3& P,
+                           const glm::dvec3& N, const glm::dvec3& V);
+
+// I' = s·I + (1 - s)·Idc with s from depth_cue_factor (SPEC §2).
+glm::dvec3 apply_depth_cue(const DepthCue& dc, const glm::dvec3& I, double dist);
+
+}  // namespace clshade::ref
