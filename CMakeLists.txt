@@ -42,12 +42,13 @@ set(CLSHADE_KERNELS
   kernels/probes.cl
 )
 set(EMBEDDED_KERNELS_CPP ${CMAKE_BINARY_DIR}/embedded_kernels.cpp)
+string(REPLACE ";" "|" CLSHADE_KERNELS_ARG "${CLSHADE_KERNELS}")
 add_custom_command(
   OUTPUT ${EMBEDDED_KERNELS_CPP}
   COMMAND ${CMAKE_COMMAND} -DOUT=${EMBEDDED_KERNELS_CPP} -DSRC_DIR=${CMAKE_SOURCE_DIR}
-          "-DFILES=${CLSHADE_KERNELS}" -P ${CMAKE_SOURCE_DIR}/tools/embed_kernels.cmake
+          "-DFILES=${CLSHADE_KERNELS_ARG}" -P ${CMAKE_SOURCE_DIR}/tools/embed_kernels.cmake
   DEPENDS ${CLSHADE_KERNELS} tools/embed_kernels.cmake
-  COMMENT "Embedding OpenCL kernels")
+  COMMENT "Embedding OpenCL kernels" VERBATIM)
 
 # One library per stage, so each can be built and tested on its own.
 function(clshade_library name)

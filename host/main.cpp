@@ -1,1 +1,3 @@
-int main(){}
+#include "cli.h"
+
+int main(int argc, char** argv) { return clshade::run_cli(argc, argv); }

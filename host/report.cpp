@@ -1,1 +1,80 @@
-// (being written)
+#include "report.h"
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <unistd.h>
+
+#include "errors.h"
+
+namespace clshade {
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+std::vector<std::pair<std::string, double>> median_passes(const std::vector<Frame>& frames) {
+  std::vector<std::string> order;
+  std::map<std::string, std::vector<double>> times;
+  for (const auto& f : frames)
+    for (const auto& p : f.passes) {
+      if (!times.count(p.name)) order.push_back(p.name);
+      times[p.name].push_back(p.ms);
+    }
+  std::vector<std::pair<std::string, double>> out;
+  for (const auto& name : order) out.emplace_back(name, median(times[name]));
+  return out;
+}
+
+std::string report_json(const RenderReport& r) {
+  nlohmann::ordered_json j;
+  j["scene"] = r.scene;
+  j["output"] = r.output;
+  j["backend"] = r.backend;
+  j["device"] = r.device;
+  j["variant"] = r.variant;
+  j["width"] = r.width;
+  j["height"] = r.height;
+  j["triangles"] = r.triangles;
+  j["vertices"] = r.vertices;
+  j["load_ms"] = r.load_ms;
+  j["setup_ms"] = r.setup_ms;
+  j["build_ms"] = r.build_ms;
+  j["program_cache"] = r.program_cache;
+  j["first_frame_ms"] = r.first_frame_ms;
+  j["frame_ms"] = r.frame_ms;
+  j["repeats"] = r.repeats;
+  j["frame_times_ms"] = r.frame_times_ms;
+  nlohmann::ordered_json passes = nlohmann::ordered_json::object();
+  for (const auto& [name, ms] : r.passes) passes[name] = ms;
+  j["passes"] = passes;
+  return j.dump(2) + "\n";
+}
+
+void write_report(const std::string& path, const RenderReport& r) {
+  namespace fs = std::filesystem;
+  const fs::path target(path);
+  fs::path tmp = target.parent_path() / ("." + target.filename().string() + ".tmp-" + std::to_string(getpid()));
+  {
+    std::ofstream out(tmp);
+    out << report_json(r);
+    out.close();
+    if (!out) {
+      std::error_code ec;
+      fs::remove(tmp, ec);
+      throw RenderError("cannot write the report " + path);
+    }
+  }
+  std::error_code ec;
+  fs::rename(tmp, target, ec);
+  if (ec) {
+    fs::remove(tmp, ec);
+    throw RenderError("cannot write the report " + path + ": " + ec.message());
+  }
+}
+
+}  // namespace clshade

@@ -1,1 +1,129 @@
-// (being written)
+/* Data layouts shared by the host (C++) and the kernels (OpenCL C).
+ *
+ * Only layouts and constants live here; the math is written twice on purpose
+ * (kernels/*.cl in float, host/reference in double), so that comparing the two
+ * catches mistakes in either. Every struct uses 16-byte float4 members where
+ * OpenCL would use float3 (OpenCL's float3 occupies 16 bytes, glm::vec3 12);
+ * tests/test_kernels.cpp checks sizeof/offsetof on both sides.
+ */
+#ifndef CLSHADE_TYPES_H
+#define CLSHADE_TYPES_H
+
+#ifdef __OPENCL_VERSION__
+typedef float4 cls_float4;
+typedef uint cls_uint;
+typedef int cls_int;
+#define CLS_ALIGN16
+#else
+#include <cstdint>
+typedef struct { float x, y, z, w; } cls_float4;
+typedef uint32_t cls_uint;
+typedef int32_t cls_int;
+#define CLS_ALIGN16 alignas(16)
+#endif
+
+/* Light kinds (SPEC §2). */
+#define CLS_LIGHT_POINT 0
+#define CLS_LIGHT_DIRECTIONAL 1
+#define CLS_LIGHT_SPOT 2
+
+/* Light feature flags: a kernel specialised for a scene compiles in only the
+ * features each light uses. */
+#define CLS_LF_ATTENUATION 1u /* attenuation is not [1, 0, 0] */
+#define CLS_LF_CUTOFF 2u      /* spot cone */
+#define CLS_LF_FLAPS 4u       /* spot flaps */
+
+/* Shading models (SPEC §3) and object flags. */
+#define CLS_SHADE_FLAT 0
+#define CLS_SHADE_GOURAUD 1
+#define CLS_SHADE_PHONG 2
+#define CLS_OBJ_TWO_SIDED 1u     /* cull "none": back faces drawn and lit with -N */
+#define CLS_OBJ_SCREEN_INTERP 2u /* Gouraud "screen" interpolation */
+
+#define CLS_SPEC_PHONG 0
+#define CLS_SPEC_BLINN 1
+
+/* Output mapping and encoding (SPEC §2). */
+#define CLS_MAP_CLAMP 0
+#define CLS_MAP_SCALE_PIXEL 1
+#define CLS_MAP_SCALE_IMAGE 2
+#define CLS_ENC_LINEAR 0
+#define CLS_ENC_SRGB 1
+
+/* Triangle setup flags. */
+#define CLS_TRI_CLIPPED 1u  /* crosses near/far or the guard band: raster clips again */
+#define CLS_TRI_BACK 2u     /* back-facing (only kept for two-sided objects) */
+
+/* Rasterizer constants: 8 sub-pixel bits; the guard band keeps fixed-point
+ * coordinates within ±2^23 so 64-bit edge functions are exact. */
+#define CLS_SUBPIXEL_BITS 8
+#define CLS_SUBPIXEL_ONE 256
+#define CLS_GUARD_PIXELS 8192
+#define CLS_BACKGROUND_KEY 0xFFFFFFFFFFFFFFFFul
+
+typedef struct CLS_ALIGN16 {
+  cls_float4 position;    /* xyz: point and spot */
+  cls_float4 direction;   /* xyz unit: spot axis L', directional travel direction */
+  cls_float4 intensity;   /* rgb: Ip */
+  cls_float4 attenuation; /* c1, c2, c3 */
+  cls_float4 flap_lo;     /* xyz; an open axis holds -FLT_MAX */
+  cls_float4 flap_hi;     /* xyz; an open axis holds +FLT_MAX */
+  float exponent;         /* spot p */
+  float cos_cutoff;       /* cos δ; -2 when there is no cone */
+  cls_uint kind;
+  cls_uint flags;
+} ClsLight;
+
+typedef struct CLS_ALIGN16 {
+  cls_float4 Od; /* rgb */
+  cls_float4 Os; /* rgb */
+  float ka, kd, ks, n;
+  cls_uint specular; /* CLS_SPEC_* */
+  cls_uint pad0, pad1, pad2;
+} ClsMaterial;
+
+typedef struct CLS_ALIGN16 {
+  cls_uint material;
+  cls_uint shading; /* CLS_SHADE_* */
+  cls_uint flags;   /* CLS_OBJ_* */
+  cls_uint pad;
+} ClsObject;
+
+typedef struct CLS_ALIGN16 {
+  cls_uint v0, v1, v2; /* vertex indices */
+  cls_uint object;
+  cls_uint polygon;
+  cls_uint pad0, pad1, pad2;
+} ClsTriangle;
+
+/* Per-frame constants: camera, ambient, depth cue, background. */
+typedef struct CLS_ALIGN16 {
+  cls_float4 vp_row0, vp_row1, vp_row2, vp_row3; /* view-projection matrix rows */
+  cls_float4 eye;        /* xyz */
+  cls_float4 forward;    /* xyz unit: view direction (dist = (P - eye)·forward) */
+  cls_float4 ortho_view; /* xyz unit: V for an orthographic camera */
+  cls_float4 ray_origin; /* perspective: eye; orthographic: origin of pixel (0,0)'s ray */
+  cls_float4 ray_dir;    /* direction of pixel (0,0)'s ray (perspective: through its centre) */
+  cls_float4 ray_dx;     /* change per pixel column: of the direction (perspective) or origin (orthographic) */
+  cls_float4 ray_dy;     /* change per pixel row */
+  cls_float4 ambient;    /* rgb: Ia */
+  cls_float4 background; /* rgb */
+  cls_float4 cue;        /* df, db, sf, sb */
+  cls_float4 cue_color;  /* rgb: Idc */
+  cls_float4 guard;      /* gx, gy: guard band in clip space, |x| ≤ gx·w */
+  cls_int width, height;
+  cls_int tiles_x, tiles_y;
+  cls_uint num_lights;
+  float output_scale; /* scale_image: 1/max, else 1 */
+  cls_uint pad0, pad1;
+} ClsFrame;
+
+/* What setup leaves for the rasterizer, per input triangle. */
+typedef struct CLS_ALIGN16 {
+  cls_int x0, y0, x1, y1, x2, y2; /* fixed-point pixel coordinates, positive area */
+  cls_int bx0, by0, bx1, by1;     /* pixel bounding box, inclusive, inside the image */
+  float z0, dzdx, dzdy;           /* depth key plane: z(x, y) = z0 + dzdx·(x - x0) + dzdy·(y - y0), pixels */
+  cls_uint flags;                 /* CLS_TRI_* */
+} ClsSetup;
+
+#endif /* CLSHADE_TYPES_H */

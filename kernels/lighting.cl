@@ -1,1 +1,152 @@
-// (being written)
+/* The chapter's illumination equation (SPEC §2), one function per term, in
+ * float. The host twin is host/reference/illumination.cpp (double).
+ *
+ * Compile-time switches (set by host/opencl/specialisation.cpp):
+ *   POW_METHOD       how x^n is computed for specular and spot exponents
+ *   HAS_SPECULAR     some material has ks > 0
+ *   HAS_PHONG_SPEC / HAS_BLINN_SPEC   which specular models occur
+ *   ORTHOGRAPHIC     V is constant
+ *   SPECIALISED_LIGHTS  light kinds and flags are compile-time constants
+ */
+#ifndef POW_METHOD
+#define POW_METHOD 2
+#endif
+#define POW_BUILTIN 0 /* pow(): PoCL's is correct for all x, and slow */
+#define POW_POWR 1    /* powr(): x ≥ 0 only, which is all we need */
+#define POW_EXP2_LOG2 2 /* exp2(n·log2 x): a few ulp for x in (0, 1] */
+#define POW_NATIVE 3  /* native_powr(): full precision on PoCL 3.1 */
+
+/* x^n for x in [0, 1], n ≥ 0, with x^0 = 1 (also 0^0) as SPEC §2 says. */
+inline float power(float x, float n) {
+  if (n == 0.0f) return 1.0f;
+  if (!(x > 0.0f)) return 0.0f;
+#if POW_METHOD == POW_BUILTIN
+  return pow(x, n);
+#elif POW_METHOD == POW_POWR
+  return powr(x, n);
+#elif POW_METHOD == POW_NATIVE
+  return native_powr(x, n);
+#else
+  return exp2(n * log2(x));
+#endif
+}
+
+/* Light-source attenuation: fatt = min(1, 1/(c1 + c2·d + c3·d²)). */
+inline float attenuation(float4 c, float d) {
+  float den = c.x + d * (c.y + d * c.z);
+  return den > 0.0f ? fmin(1.0f, 1.0f / den) : 1.0f;
+}
+
+/* Warn's spotlight: (cos γ)^p = max(-L·L', 0)^p, cut by the cone and flaps. */
+inline float warn_spot(global const ClsLight* light, uint flags, float3 P, float3 L) {
+  float cos_gamma = -dot(L, light->direction.xyz);
+  if ((flags & CLS_LF_CUTOFF) && cos_gamma < light->cos_cutoff) return 0.0f;
+  if (flags & CLS_LF_FLAPS) {
+    if (any(isless(P, light->flap_lo.xyz)) || any(isgreater(P, light->flap_hi.xyz))) return 0.0f;
+  }
+  return power(fmax(cos_gamma, 0.0f), light->exponent);
+}
+
+/* Phong: (R·V)^n with R = 2N(N·L) - L. */
+inline float phong_specular(float3 N, float3 L, float3 V, float NoL, float n) {
+  float3 R = 2.0f * NoL * N - L;
+  return power(fmax(dot(R, V), 0.0f), n);
+}
+
+/* Blinn: (N·H)^n with H = (L+V)/|L+V|; 0 when L = -V. */
+inline float blinn_specular(float3 N, float3 L, float3 V, float n) {
+  float3 H = L + V;
+  float len2 = dot(H, H);
+  if (!(len2 > 0.0f)) return 0.0f;
+  return power(fmax(dot(N, H) * rsqrt(len2), 0.0f), n);
+}
+
+/* What one evaluation of the equation sums: I = Od ⊙ D + Os ⊙ S, with
+ * D = Ia·ka + Σ spot·fatt·Ip·kd·(N·L) and S = Σ spot·fatt·Ip·ks·spec. */
+typedef struct {
+  float3 D;
+  float3 S;
+} LightSum;
+
+inline LightSum light_sum_ambient(float3 Ia, float ka) {
+  LightSum s;
+  s.D = Ia * ka;
+  s.S = (float3)(0.0f);
+  return s;
+}
+
+/* One light's diffuse and specular contribution. kind and flags are
+ * compile-time constants in a specialised kernel, so the unused branches
+ * vanish. */
+inline void accumulate_light(LightSum* acc, global const ClsLight* light, uint kind, uint flags,
+                             float3 P, float3 N, float3 V, global const ClsMaterial* m) {
+  float3 L;
+  float weight = 1.0f;
+  if (kind == CLS_LIGHT_DIRECTIONAL) {
+    L = -light->direction.xyz;
+  } else {
+    float3 to_light = light->position.xyz - P;
+    float d2 = dot(to_light, to_light);
+    if (!(d2 > 0.0f)) return; /* the light is at the shaded point */
+    float d = sqrt(d2);
+    L = to_light / d;
+    if (flags & CLS_LF_ATTENUATION) weight = attenuation(light->attenuation, d);
+    if (kind == CLS_LIGHT_SPOT) weight *= warn_spot(light, flags, P, L);
+  }
+  float NoL = dot(N, L);
+  if (!(NoL > 0.0f) || weight == 0.0f) return; /* Lambert's max(N·L, 0); spec is 0 there too */
+  float3 Ip = light->intensity.xyz * weight;
+  acc->D += Ip * (m->kd * NoL);
+#if HAS_SPECULAR
+  float spec;
+#if HAS_PHONG_SPEC && HAS_BLINN_SPEC
+  spec = m->specular == CLS_SPEC_BLINN ? blinn_specular(N, L, V, m->n) : phong_specular(N, L, V, NoL, m->n);
+#elif HAS_BLINN_SPEC
+  spec = blinn_specular(N, L, V, m->n);
+#else
+  spec = phong_specular(N, L, V, NoL, m->n);
+#endif
+  acc->S += Ip * (m->ks * spec);
+#endif
+}
+
+/* The sum over the scene's lights. Specialised: one call per light with its
+ * kind and flags as constants (FOR_EACH_LIGHT and LIGHT_KIND_i / LIGHT_FLAGS_i
+ * come from the host). Generic: a loop reading them from the light records. */
+inline LightSum illuminate(global const ClsLight* lights, constant ClsFrame* frame, float3 P, float3 N,
+                           float3 V, global const ClsMaterial* m) {
+  LightSum acc = light_sum_ambient(frame->ambient.xyz, m->ka);
+#if SPECIALISED_LIGHTS
+#define CLS_ACCUMULATE(i) accumulate_light(&acc, &lights[i], LIGHT_KIND_##i, LIGHT_FLAGS_##i, P, N, V, m);
+  FOR_EACH_LIGHT(CLS_ACCUMULATE)
+#undef CLS_ACCUMULATE
+#else
+  for (uint i = 0; i < frame->num_lights; ++i) accumulate_light(&acc, &lights[i], lights[i].kind, lights[i].flags, P, N, V, m);
+#endif
+  return acc;
+}
+
+inline float3 surface_colour(LightSum s, global const ClsMaterial* m) {
+  return m->Od.xyz * s.D + m->Os.xyz * s.S;
+}
+
+/* Depth cueing: I' = s·I + (1 - s)·Idc, s from the front/back planes. */
+inline float depth_cue_factor(float4 cue, float dist) {
+  if (dist <= cue.x) return cue.z;
+  if (dist >= cue.y) return cue.w;
+  return cue.z + (dist - cue.x) * (cue.w - cue.z) / (cue.y - cue.x);
+}
+
+inline float3 apply_depth_cue(constant ClsFrame* frame, float3 I, float dist) {
+  float s = depth_cue_factor(frame->cue, dist);
+  return s * I + (1.0f - s) * frame->cue_color.xyz;
+}
+
+/* V at P: toward the eye, or the constant direction of an orthographic camera. */
+inline float3 view_vector(constant ClsFrame* frame, float3 P) {
+#if ORTHOGRAPHIC
+  return frame->ortho_view.xyz;
+#else
+  return normalize(frame->eye.xyz - P);
+#endif
+}

@@ -1,1 +1,20 @@
-// (being written)
+/* Polygon stage: constant (flat) shading, SPEC §3 — the equation once per
+ * original polygon, at its centroid with its Newell normal, V from the
+ * centroid. colour[2p] is the front side, colour[2p+1] the back (-N) side of
+ * two-sided objects. Host twin: the reference's flat path. */
+#if HAS_FLAT
+kernel void light_polygons(global const float4* centroids, global const float4* poly_normals,
+                           global const uint* polygon_object, global const ClsObject* objects,
+                           global const ClsMaterial* materials, global const ClsLight* lights,
+                           constant ClsFrame* frame, global float4* colour, uint count) {
+  uint p = get_global_id(0);
+  if (p >= count) return;
+  ClsObject obj = objects[polygon_object[p]];
+  if (obj.shading != CLS_SHADE_FLAT) return;
+  global const ClsMaterial* m = &materials[obj.material];
+  float3 P = centroids[p].xyz, N = poly_normals[p].xyz, V = view_vector(frame, P);
+  colour[2 * p] = (float4)(surface_colour(illuminate(lights, frame, P, N, V, m), m), 0.0f);
+  if (obj.flags & CLS_OBJ_TWO_SIDED)
+    colour[2 * p + 1] = (float4)(surface_colour(illuminate(lights, frame, P, -N, V, m), m), 0.0f);
+}
+#endif

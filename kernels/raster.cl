@@ -1,1 +1,112 @@
-// (being written)
+/* Rasterization into the visibility buffer (SPEC §1).
+ *
+ * Work: one work-item per (triangle, screen tile) pair; setup.cl counted the
+ * tiles of each triangle and the host turned the counts into offsets, so a
+ * work-item finds its triangle by binary search. Big triangles spread over
+ * many work-items, small ones take one: the work scales with triangles and
+ * with pixels.
+ *
+ * Coverage: exact 64-bit edge functions on 8-bit sub-pixel fixed point, with
+ * the top-left rule, so a pixel centre on a shared edge belongs to exactly one
+ * triangle. Visibility: each pixel holds a 64-bit key, depth in the high
+ * half and the triangle index in the low half, and keeps the smallest with
+ * atomic_min: the nearest surface wins, an exact tie goes to the lower
+ * triangle index (lower object, then lower face), and the result does not
+ * depend on the order in which work-items run — the same image every time, on
+ * any number of threads.
+ *
+ * Later stages read the same key: shadow-volume counters compare against its
+ * depth, transparency keeps per-pixel fragment lists beside it.
+ */
+#pragma OPENCL EXTENSION cl_khr_int64_extended_atomics : enable
+
+/* Depth bits that order like "nearer is smaller" as unsigned integers. */
+inline uint depth_key_bits(float z) {
+#if ORTHOGRAPHIC
+  return as_uint(fmax(z, 0.0f));
+#else
+  return 0xFFFFFFFFu - as_uint(fmax(z, 0.0f)); /* z = 1/w: larger is nearer */
+#endif
+}
+
+/* Top-left rule as a bias: a centre exactly on the edge a→b counts only for
+ * a left edge (dy < 0 with y down) or a top edge (dy == 0, dx > 0). */
+inline long edge_bias(int ax, int ay, int bx, int by) {
+  int dx = bx - ax, dy = by - ay;
+  return (dy < 0 || (dy == 0 && dx > 0)) ? 0 : 1;
+}
+
+/* Edge function of a→b at pixel centre (px, py), fixed point; > 0 inside. */
+inline long edge_at(int ax, int ay, int bx, int by, long px, long py) {
+  return (long)(bx - ax) * (py - ay) - (long)(by - ay) * (px - ax);
+}
+
+inline void raster_rect(const ClsSetup* s, int x0, int y0, int x1, int y1, uint tri, int width,
+                        global ulong* vis) {
+  const long one = CLS_SUBPIXEL_ONE, half = CLS_SUBPIXEL_ONE / 2;
+  long px0 = (long)x0 * one + half, py = (long)y0 * one + half;
+  long e0r = edge_at(s->x1, s->y1, s->x2, s->y2, px0, py) - edge_bias(s->x1, s->y1, s->x2, s->y2);
+  long e1r = edge_at(s->x2, s->y2, s->x0, s->y0, px0, py) - edge_bias(s->x2, s->y2, s->x0, s->y0);
+  long e2r = edge_at(s->x0, s->y0, s->x1, s->y1, px0, py) - edge_bias(s->x0, s->y0, s->x1, s->y1);
+  /* steps: +1 pixel in x changes E by -dy·one, +1 in y by +dx·one */
+  long e0x = -(long)(s->y2 - s->y1) * one, e0y = (long)(s->x2 - s->x1) * one;
+  long e1x = -(long)(s->y0 - s->y2) * one, e1y = (long)(s->x0 - s->x2) * one;
+  long e2x = -(long)(s->y1 - s->y0) * one, e2y = (long)(s->x1 - s->x0) * one;
+  const float inv_one = 1.0f / CLS_SUBPIXEL_ONE;
+  float vx = s->x0 * inv_one, vy = s->y0 * inv_one;
+  for (int j = y0; j <= y1; ++j) {
+    long e0 = e0r, e1 = e1r, e2 = e2r;
+    float zrow = s->z0 + s->dzdy * ((float)j + 0.5f - vy);
+    global ulong* row = vis + (size_t)j * width;
+    for (int i = x0; i <= x1; ++i) {
+      if ((e0 | e1 | e2) >= 0) { /* all three non-negative */
+        float z = zrow + s->dzdx * ((float)i + 0.5f - vx);
+        ulong key = ((ulong)depth_key_bits(z) << 32) | (ulong)tri;
+        if (key < row[i]) atom_min(&row[i], key);
+      }
+      e0 += e0x; e1 += e1x; e2 += e2x;
+    }
+    e0r += e0y; e1r += e1y; e2r += e2y;
+  }
+}
+
+kernel void raster_tiles(global const ClsSetup* setup, global const uint* offsets, uint num_triangles,
+                         uint num_pairs, global const float4* clip, global const ClsTriangle* triangles,
+                         constant ClsFrame* frame, global ulong* vis) {
+  uint g = get_global_id(0);
+  if (g >= num_pairs) return;
+  /* the triangle whose range of pairs holds g: largest t with offsets[t] ≤ g */
+  uint lo = 0, hi = num_triangles;
+  while (hi - lo > 1) {
+    uint mid = (lo + hi) >> 1;
+    if (offsets[mid] <= g) lo = mid; else hi = mid;
+  }
+  uint t = lo, k = g - offsets[t];
+  ClsSetup s = setup[t];
+  int tx0 = s.bx0 / TILE, ty0 = s.by0 / TILE, tw = s.bx1 / TILE - tx0 + 1;
+  int tx = tx0 + (int)(k % (uint)tw), ty = ty0 + (int)(k / (uint)tw);
+  int rx0 = max(s.bx0, tx * TILE), ry0 = max(s.by0, ty * TILE);
+  int rx1 = min(s.bx1, tx * TILE + TILE - 1), ry1 = min(s.by1, ty * TILE + TILE - 1);
+  int width = frame->width;
+  if (!(s.flags & CLS_TRI_CLIPPED)) {
+    raster_rect(&s, rx0, ry0, rx1, ry1, t, width, vis);
+    return;
+  }
+  /* rare: rebuild the clipped polygon exactly as setup did, draw its fan */
+  ClsTriangle tri = triangles[t];
+  float4 c0 = clip[tri.v0], c1 = clip[tri.v1], c2 = clip[tri.v2];
+  float2 guard = frame->guard.xy;
+  float4 poly[CLS_MAX_CLIP];
+  int n = clip_polygon(c0, c1, c2, outcode(c0, guard) | outcode(c1, guard) | outcode(c2, guard), guard, poly);
+  for (int f = 1; f + 1 < n; ++f) {
+    ClsSetup sub;
+    if (!setup_screen_triangle(frame, poly[0], poly[f], poly[f + 1], s.flags, &sub)) continue;
+    int ax0 = max(rx0, sub.bx0), ay0 = max(ry0, sub.by0), ax1 = min(rx1, sub.bx1), ay1 = min(ry1, sub.by1);
+    if (ax0 <= ax1 && ay0 <= ay1) raster_rect(&sub, ax0, ay0, ax1, ay1, t, width, vis);
+  }
+}
+
+kernel void clear_visibility(global ulong* vis, uint count) {
+  uint p = get_global_id(0);
+  if (p < count) vis[p] = CLS_BACKGROUND_KEY;
+}

@@ -1,1 +1,173 @@
-// (being written)
+/* Triangle setup: culling, near/far and guard-band clipping, snapping to
+ * fixed point, bounding boxes and the count of screen tiles each triangle
+ * touches (raster.cl turns counts into work). SPEC §1.
+ *
+ * Contract with raster.cl: setup[t].flags says whether t must be clipped
+ * again there (CLS_TRI_CLIPPED: rare, the polygon is rebuilt by the same
+ * code, so both see the same vertices); tile_count[t] is 0 for a triangle
+ * that draws nothing. Clipping computes each new vertex from the inside
+ * vertex toward the outside one, so an edge shared by two triangles is cut at
+ * bit-identical points whatever their winding: watertight through the clip.
+ */
+#ifndef TILE
+#define TILE 16
+#endif
+#define CLS_MAX_CLIP 9 /* 3 vertices + one per clip plane */
+
+/* Signed distances to the six clip planes; inside where ≥ 0. */
+inline float clip_distance(float4 c, int plane, float2 guard) {
+  switch (plane) {
+    case 0: return c.z + c.w;           /* near */
+    case 1: return c.w - c.z;           /* far */
+    case 2: return c.x + guard.x * c.w; /* guard band, left */
+    case 3: return guard.x * c.w - c.x;
+    case 4: return c.y + guard.y * c.w;
+    default: return guard.y * c.w - c.y;
+  }
+}
+
+inline uint outcode(float4 c, float2 guard) {
+  uint code = 0;
+  for (int p = 0; p < 6; ++p) code |= (clip_distance(c, p, guard) < 0.0f ? 1u : 0u) << p;
+  return code;
+}
+
+/* Sutherland–Hodgman against the planes in `planes` (a bit mask). Returns the
+ * vertex count of the clipped polygon in `out`. */
+inline int clip_polygon(float4 a, float4 b, float4 c, uint planes, float2 guard, float4* out) {
+  float4 buf[CLS_MAX_CLIP];
+  float4* src = out;
+  float4* dst = buf;
+  int n = 3;
+  src[0] = a; src[1] = b; src[2] = c;
+  for (int p = 0; p < 6; ++p) {
+    if (!(planes & (1u << p))) continue;
+    int m = 0;
+    for (int k = 0; k < n; ++k) {
+      float4 u = src[k], v = src[(k + 1) % n];
+      float du = clip_distance(u, p, guard), dv = clip_distance(v, p, guard);
+      if (du >= 0.0f) dst[m++] = u;
+      if ((du >= 0.0f) != (dv >= 0.0f)) {
+        /* from the inside vertex toward the outside one: canonical */
+        float4 in = du >= 0.0f ? u : v, ex = du >= 0.0f ? v : u;
+        float din = du >= 0.0f ? du : dv, dex = du >= 0.0f ? dv : du;
+        float t = din / (din - dex);
+        dst[m++] = in + t * (ex - in);
+      }
+    }
+    n = m;
+    float4* tmp = src; src = dst; dst = tmp;
+    if (n < 3) return 0;
+  }
+  if (src != out)
+    for (int k = 0; k < n; ++k) out[k] = src[k];
+  return n;
+}
+
+/* Screen position in fixed point: x right, y down, pixel (i, j) covers
+ * [i, i+1) × [j, j+1) and is sampled at its centre. */
+inline int2 snap(constant ClsFrame* frame, float4 c) {
+  float inv_w = 1.0f / c.w;
+  float x = (c.x * inv_w * 0.5f + 0.5f) * (float)frame->width;
+  float y = (0.5f - c.y * inv_w * 0.5f) * (float)frame->height;
+  return convert_int2_rte((float2)(x, y) * (float)CLS_SUBPIXEL_ONE);
+}
+
+/* The quantity compared for visibility, linear in screen space. */
+inline float depth_quantity(float4 c) {
+#if ORTHOGRAPHIC
+  return c.z / c.w * 0.5f + 0.5f; /* window depth: nearer is smaller */
+#else
+  return 1.0f / c.w; /* 1/w = 1/dist: nearer is larger; full float precision at every distance */
+#endif
+}
+
+/* Fills a setup record for one screen triangle; false when it covers no
+ * pixel centre's area (zero area after snapping, or off the image). */
+inline bool setup_screen_triangle(constant ClsFrame* frame, float4 c0, float4 c1, float4 c2, uint flags,
+                                  ClsSetup* s) {
+  int2 p0 = snap(frame, c0), p1 = snap(frame, c1), p2 = snap(frame, c2);
+  float z0 = depth_quantity(c0), z1 = depth_quantity(c1), z2 = depth_quantity(c2);
+  long area = (long)(p1.x - p0.x) * (long)(p2.y - p0.y) - (long)(p1.y - p0.y) * (long)(p2.x - p0.x);
+  if (area == 0) return false;
+  if (area < 0) { /* make the winding positive: coverage does not depend on it */
+    int2 tp = p1; p1 = p2; p2 = tp;
+    float tz = z1; z1 = z2; z2 = tz;
+    area = -area;
+  }
+  /* pixel box of the centres that can be inside: centre i+0.5 ≥ min x, so
+   * i ≥ ceil(min/256 - 0.5) */
+  int minx = min(p0.x, min(p1.x, p2.x)), maxx = max(p0.x, max(p1.x, p2.x));
+  int miny = min(p0.y, min(p1.y, p2.y)), maxy = max(p0.y, max(p1.y, p2.y));
+  const int half = CLS_SUBPIXEL_ONE / 2;
+  s->bx0 = max(0, (minx - half + CLS_SUBPIXEL_ONE - 1) >> CLS_SUBPIXEL_BITS);
+  s->by0 = max(0, (miny - half + CLS_SUBPIXEL_ONE - 1) >> CLS_SUBPIXEL_BITS);
+  s->bx1 = min(frame->width - 1, (maxx - half) >> CLS_SUBPIXEL_BITS);
+  s->by1 = min(frame->height - 1, (maxy - half) >> CLS_SUBPIXEL_BITS);
+  if (s->bx0 > s->bx1 || s->by0 > s->by1) return false;
+  s->x0 = p0.x; s->y0 = p0.y; s->x1 = p1.x; s->y1 = p1.y; s->x2 = p2.x; s->y2 = p2.y;
+  /* depth plane in pixel units about vertex 0 */
+  const float scale = 1.0f / CLS_SUBPIXEL_ONE;
+  float dx1 = (p1.x - p0.x) * scale, dy1 = (p1.y - p0.y) * scale;
+  float dx2 = (p2.x - p0.x) * scale, dy2 = (p2.y - p0.y) * scale;
+  float inv_det = 1.0f / ((float)area * scale * scale);
+  s->z0 = z0;
+  s->dzdx = ((z1 - z0) * dy2 - (z2 - z0) * dy1) * inv_det;
+  s->dzdy = ((z2 - z0) * dx1 - (z1 - z0) * dx2) * inv_det;
+  s->flags = flags;
+  return true;
+}
+
+inline int tiles_of(const ClsSetup* s) {
+  return ((s->bx1 / TILE) - (s->bx0 / TILE) + 1) * ((s->by1 / TILE) - (s->by0 / TILE) + 1);
+}
+
+/* Front-facing as the reference decides it: world-space winding seen from
+ * the eye (or along the orthographic view direction). */
+inline bool is_front_facing(constant ClsFrame* frame, float3 P0, float3 P1, float3 P2) {
+  float3 n = cross(P1 - P0, P2 - P0);
+#if ORTHOGRAPHIC
+  return dot(n, frame->ortho_view.xyz) > 0.0f;
+#else
+  return dot(n, frame->eye.xyz - P0) > 0.0f;
+#endif
+}
+
+kernel void setup_triangles(global const float4* clip, global const float4* positions,
+                            global const ClsTriangle* triangles, global const ClsObject* objects,
+                            constant ClsFrame* frame, global ClsSetup* setup, global uint* tile_count,
+                            uint count) {
+  uint t = get_global_id(0);
+  if (t >= count) return;
+  ClsTriangle tri = triangles[t];
+  tile_count[t] = 0;
+  uint flags = 0;
+  if (!is_front_facing(frame, positions[tri.v0].xyz, positions[tri.v1].xyz, positions[tri.v2].xyz)) {
+    if (!(objects[tri.object].flags & CLS_OBJ_TWO_SIDED)) return; /* back-face culling */
+    flags |= CLS_TRI_BACK;
+  }
+  float4 c0 = clip[tri.v0], c1 = clip[tri.v1], c2 = clip[tri.v2];
+  float2 guard = frame->guard.xy;
+  uint o0 = outcode(c0, guard), o1 = outcode(c1, guard), o2 = outcode(c2, guard);
+  if (o0 & o1 & o2) return; /* wholly outside one plane */
+  ClsSetup s;
+  if ((o0 | o1 | o2) == 0) {
+    if (!setup_screen_triangle(frame, c0, c1, c2, flags, &s)) return;
+    setup[t] = s;
+    tile_count[t] = tiles_of(&s);
+    return;
+  }
+  /* Crosses a plane: clip now for the bounding box; raster.cl clips again. */
+  float4 poly[CLS_MAX_CLIP];
+  int n = clip_polygon(c0, c1, c2, o0 | o1 | o2, guard, poly);
+  int bx0 = INT_MAX, by0 = INT_MAX, bx1 = -1, by1 = -1;
+  for (int k = 1; k + 1 < n; ++k) {
+    if (!setup_screen_triangle(frame, poly[0], poly[k], poly[k + 1], flags, &s)) continue;
+    bx0 = min(bx0, s.bx0); by0 = min(by0, s.by0); bx1 = max(bx1, s.bx1); by1 = max(by1, s.by1);
+  }
+  if (bx1 < 0) return;
+  s.bx0 = bx0; s.by0 = by0; s.bx1 = bx1; s.by1 = by1;
+  s.flags = flags | CLS_TRI_CLIPPED;
+  setup[t] = s;
+  tile_count[t] = tiles_of(&s);
+}

@@ -1,1 +1,39 @@
-// (being written)
+/* Vertex stage: each vertex to clip space, and Gouraud's per-vertex lighting
+ * (SPEC §3: D and Sp at the vertex, interpolated later by shade.cl).
+ * Host twin: the reference evaluates gouraud_terms at each vertex. */
+
+inline float4 to_clip(constant ClsFrame* frame, float3 p) {
+  float4 q = (float4)(p, 1.0f);
+  return (float4)(dot(frame->vp_row0, q), dot(frame->vp_row1, q), dot(frame->vp_row2, q), dot(frame->vp_row3, q));
+}
+
+kernel void transform_vertices(global const float4* positions, constant ClsFrame* frame, global float4* clip,
+                               uint count) {
+  uint v = get_global_id(0);
+  if (v >= count) return;
+  clip[v] = to_clip(frame, positions[v].xyz);
+}
+
+#if HAS_GOURAUD
+/* lit[4v..4v+3] = D, Sp for the front side, then for the back side (-N) of
+ * two-sided objects. Vertices of other objects are skipped. */
+kernel void light_vertices(global const float4* positions, global const float4* normals,
+                           global const uint* vertex_object, global const ClsObject* objects,
+                           global const ClsMaterial* materials, global const ClsLight* lights,
+                           constant ClsFrame* frame, global float4* lit, uint count) {
+  uint v = get_global_id(0);
+  if (v >= count) return;
+  ClsObject obj = objects[vertex_object[v]];
+  if (obj.shading != CLS_SHADE_GOURAUD) return;
+  global const ClsMaterial* m = &materials[obj.material];
+  float3 P = positions[v].xyz, N = normals[v].xyz, V = view_vector(frame, P);
+  LightSum front = illuminate(lights, frame, P, N, V, m);
+  lit[4 * v + 0] = (float4)(front.D, 0.0f);
+  lit[4 * v + 1] = (float4)(m->Os.xyz * front.S, 0.0f);
+  if (obj.flags & CLS_OBJ_TWO_SIDED) {
+    LightSum back = illuminate(lights, frame, P, -N, V, m);
+    lit[4 * v + 2] = (float4)(back.D, 0.0f);
+    lit[4 * v + 3] = (float4)(m->Os.xyz * back.S, 0.0f);
+  }
+}
+#endif

@@ -1,1 +1,404 @@
-// (being written)
+#include "opencl/opencl_renderer.h"
+
+#include <algorithm>
+#include <cfloat>
+#include <chrono>
+#include <cmath>
+#include <fmt/format.h>
+
+#include <glm/gtc/matrix_access.hpp>
+
+#include "camera.h"
+#include "errors.h"
+#include "kernels/clshade_types.h"
+#include "opencl/kernel_source.h"
+
+namespace clshade {
+
+using namespace cl_runtime;
+
+namespace {
+
+constexpr size_t kLocal = 64;  // fixed: PoCL compiles each kernel again for every new local size
+
+size_t round_up(size_t n, size_t m) { return n == 0 ? m : (n + m - 1) / m * m; }
+
+cls_float4 f4(const glm::dvec3& v, double w = 0) {
+  return cls_float4{float(v.x), float(v.y), float(v.z), float(w)};
+}
+cls_float4 f4(const glm::dvec4& v) { return cls_float4{float(v.x), float(v.y), float(v.z), float(v.w)}; }
+
+ClsLight make_light(const Light& l) {
+  ClsLight c{};
+  c.position = f4(l.position);
+  c.direction = f4(glm::normalize(l.direction));
+  c.intensity = f4(l.intensity);
+  c.attenuation = f4(l.attenuation);
+  c.flap_lo = cls_float4{-FLT_MAX, -FLT_MAX, -FLT_MAX, 0};
+  c.flap_hi = cls_float4{FLT_MAX, FLT_MAX, FLT_MAX, 0};
+  float* lo = &c.flap_lo.x;
+  float* hi = &c.flap_hi.x;
+  for (int a = 0; a < 3; ++a)
+    if (l.flaps.has[a]) {
+      lo[a] = float(l.flaps.lo[a]);
+      hi[a] = float(l.flaps.hi[a]);
+    }
+  c.exponent = float(l.type == LightType::Spot ? l.exponent : 0.0);
+  c.cos_cutoff = l.cutoff ? float(std::cos(glm::radians(*l.cutoff))) : -2.0f;
+  c.kind = l.type == LightType::Point ? CLS_LIGHT_POINT
+           : l.type == LightType::Directional ? CLS_LIGHT_DIRECTIONAL
+                                              : CLS_LIGHT_SPOT;
+  c.flags = light_flags(l);
+  return c;
+}
+
+ClsMaterial make_material(const Material& m) {
+  ClsMaterial c{};
+  c.Od = f4(m.Od);
+  c.Os = f4(m.Os);
+  c.ka = float(m.ka);
+  c.kd = float(m.kd);
+  c.ks = float(m.ks);
+  c.n = float(m.n);
+  c.specular = m.specular == SpecularModel::Blinn ? CLS_SPEC_BLINN : CLS_SPEC_PHONG;
+  return c;
+}
+
+ClsObject make_object(const Object& o) {
+  ClsObject c{};
+  c.material = uint32_t(o.material);
+  c.shading = o.shading == Shading::Flat ? CLS_SHADE_FLAT
+              : o.shading == Shading::Gouraud ? CLS_SHADE_GOURAUD
+                                              : CLS_SHADE_PHONG;
+  c.flags = (o.cull == Cull::None ? CLS_OBJ_TWO_SIDED : 0u) |
+            (o.interpolation == Interpolation::Screen ? CLS_OBJ_SCREEN_INTERP : 0u);
+  return c;
+}
+
+ClsFrame make_frame(const Scene& scene) {
+  const int W = scene.image.width, H = scene.image.height;
+  const CameraMatrices cm = camera_matrices(scene.camera, W, H);
+  ClsFrame f{};
+  const glm::dmat4& vp = cm.view_projection;
+  f.vp_row0 = f4(glm::row(vp, 0));
+  f.vp_row1 = f4(glm::row(vp, 1));
+  f.vp_row2 = f4(glm::row(vp, 2));
+  f.vp_row3 = f4(glm::row(vp, 3));
+  f.eye = f4(scene.camera.eye);
+  f.forward = f4(glm::normalize(scene.camera.target - scene.camera.eye));
+  f.ortho_view = f4(cm.ortho_view);
+  auto unproject = [&](glm::dvec2 ndc, double z) {
+    glm::dvec4 p = cm.inverse_view_projection * glm::dvec4(ndc, z, 1.0);
+    return glm::dvec3(p) / p.w;
+  };
+  const glm::dvec2 n00 = pixel_ndc(0, 0, W, H), n10 = pixel_ndc(1, 0, W, H), n01 = pixel_ndc(0, 1, W, H);
+  if (cm.orthographic) {
+    const glm::dvec3 o00 = unproject(n00, -1), o10 = unproject(n10, -1), o01 = unproject(n01, -1);
+    f.ray_origin = f4(o00);
+    f.ray_dir = f4(glm::normalize(scene.camera.target - scene.camera.eye));
+    f.ray_dx = f4(o10 - o00);
+    f.ray_dy = f4(o01 - o00);
+  } else {
+    // Points on the far plane are affine in NDC; scaled by 1/far to stay near unit length.
+    const double s = 1.0 / scene.camera.far;
+    const glm::dvec3 e = scene.camera.eye;
+    const glm::dvec3 d00 = (unproject(n00, 1) - e) * s, d10 = (unproject(n10, 1) - e) * s,
+                     d01 = (unproject(n01, 1) - e) * s;
+    f.ray_origin = f4(e);
+    f.ray_dir = f4(d00);
+    f.ray_dx = f4(d10 - d00);
+    f.ray_dy = f4(d01 - d00);
+  }
+  f.ambient = f4(scene.ambient);
+  f.background = f4(scene.image.background);
+  if (scene.depth_cue) {
+    const DepthCue& dc = *scene.depth_cue;
+    f.cue = cls_float4{float(dc.front), float(dc.back), float(dc.s_front), float(dc.s_back)};
+    f.cue_color = f4(dc.color);
+  } else {
+    f.cue = cls_float4{FLT_MAX, FLT_MAX, 1, 1};  // s = 1 everywhere (generic kernels)
+  }
+  f.guard = cls_float4{float(1.0 + 2.0 * CLS_GUARD_PIXELS / W), float(1.0 + 2.0 * CLS_GUARD_PIXELS / H), 0, 0};
+  f.width = W;
+  f.height = H;
+  f.num_lights = uint32_t(scene.lights.size());
+  f.output_scale = 1.0f;
+  return f;
+}
+
+template <class T>
+cl::Buffer upload(cl::Context& ctx, const std::vector<T>& v, cl_mem_flags flags = CL_MEM_READ_ONLY) {
+  // OpenCL refuses zero-sized buffers; keep one element.
+  std::vector<T> data = v.empty() ? std::vector<T>(1) : v;
+  return cl::Buffer(ctx, flags | CL_MEM_COPY_HOST_PTR, sizeof(T) * data.size(), data.data());
+}
+
+double event_ms(const cl::Event& e) {
+  cl_ulong a = e.getProfilingInfo<CL_PROFILING_COMMAND_START>();
+  cl_ulong b = e.getProfilingInfo<CL_PROFILING_COMMAND_END>();
+  return double(b - a) * 1e-6;
+}
+
+}  // namespace
+
+struct OpenCLRenderer::Impl {
+  Runtime& rt;
+  const Scene& scene;
+  KernelOptions options;
+  SceneFeatures features;
+  size_t num_vertices = 0, num_triangles = 0, num_polygons = 0, num_pixels = 0;
+  // geometry (uploaded once)
+  cl::Buffer positions, normals, triangles, objects, materials, lights, vertex_object, polygon_object,
+      centroids, poly_normals;
+  // per frame
+  cl::Buffer frame, clip, setup, tile_count, offsets, vis, vertex_lit, poly_colour, hdr, ldr, partial;
+  ClsFrame frame_host{};
+  struct Program {
+    bool ready = false;
+    cl::Program program;
+    cl::Kernel transform, light_vertices, light_polygons, clear, setup, raster, shade, image_max, map_encode;
+  };
+  Program programs[2];  // [FrameOutput]
+
+  Impl(Runtime& r, const Scene& s) : rt(r), scene(s) {}
+
+  Program& program_for(FrameOutput out, BuildInfo* info) {
+    Program& p = programs[int(out)];
+    if (p.ready) return p;
+    const bool ldr = out == FrameOutput::Rgba8 && scene.image.mapping != Mapping::ScaleImage;
+    const std::string src = assemble_program(program_defines(features, options, ldr), render_program_files());
+    p.program = get_program(rt, src, build_options(options), info);
+    p.transform = cl::Kernel(p.program, "transform_vertices");
+    if (features.gouraud || !options.specialise) p.light_vertices = cl::Kernel(p.program, "light_vertices");
+    if (features.flat || !options.specialise) p.light_polygons = cl::Kernel(p.program, "light_polygons");
+    p.clear = cl::Kernel(p.program, "clear_visibility");
+    p.setup = cl::Kernel(p.program, "setup_triangles");
+    p.raster = cl::Kernel(p.program, "raster_tiles");
+    p.shade = cl::Kernel(p.program, "shade_pixels");
+    p.image_max = cl::Kernel(p.program, "image_max");
+    p.map_encode = cl::Kernel(p.program, "map_encode");
+    p.ready = true;
+    return p;
+  }
+};
+
+OpenCLRenderer::OpenCLRenderer(Runtime& rt, const Scene& scene, const SceneGeometry& g,
+                               const KernelOptions& options)
+    : impl_(std::make_unique<Impl>(rt, scene)) {
+  Impl& m = *impl_;
+  m.options = options;
+  m.features = scene_features(scene);
+  m.num_vertices = g.vertices.size();
+  m.num_triangles = g.triangles.size();
+  m.num_polygons = g.polygons.size();
+  m.num_pixels = size_t(scene.image.width) * scene.image.height;
+  if (m.num_triangles >= 0xFFFFFFFFu) throw RenderError("too many triangles for 32-bit triangle ids");
+  try {
+    std::vector<cls_float4> pos(m.num_vertices), nrm(m.num_vertices), cen(m.num_polygons), pn(m.num_polygons);
+    std::vector<uint32_t> vobj(m.num_vertices), pobj(m.num_polygons);
+    for (size_t i = 0; i < m.num_vertices; ++i) {
+      pos[i] = f4(g.vertices[i].position, 1);
+      nrm[i] = f4(g.vertices[i].normal);
+    }
+    for (size_t o = 0; o < g.objects.size(); ++o) {
+      const ObjectRange& r = g.objects[o];
+      for (uint32_t k = 0; k < r.vertex_count; ++k) vobj[r.first_vertex + k] = uint32_t(o);
+    }
+    for (size_t p = 0; p < m.num_polygons; ++p) {
+      cen[p] = f4(g.polygons[p].centroid, 1);
+      pn[p] = f4(g.polygons[p].normal);
+      pobj[p] = g.polygons[p].object;
+    }
+    std::vector<ClsTriangle> tris(m.num_triangles);
+    for (size_t t = 0; t < m.num_triangles; ++t) {
+      const DrawTriangle& d = g.triangles[t];
+      tris[t] = ClsTriangle{d.v[0], d.v[1], d.v[2], d.object, d.polygon, 0, 0, 0};
+    }
+    std::vector<ClsObject> objs;
+    for (const auto& o : scene.objects) objs.push_back(make_object(o));
+    std::vector<ClsMaterial> mats;
+    for (const auto& mt : scene.materials) mats.push_back(make_material(mt));
+    std::vector<ClsLight> lts;
+    for (const auto& l : scene.lights) lts.push_back(make_light(l));
+    cl::Context& ctx = rt.context;
+    m.positions = upload(ctx, pos);
+    m.normals = upload(ctx, nrm);
+    m.triangles = upload(ctx, tris);
+    m.objects = upload(ctx, objs);
+    m.materials = upload(ctx, mats);
+    m.lights = upload(ctx, lts);
+    m.vertex_object = upload(ctx, vobj);
+    m.polygon_object = upload(ctx, pobj);
+    m.centroids = upload(ctx, cen);
+    m.poly_normals = upload(ctx, pn);
+    m.frame_host = make_frame(scene);
+    m.frame_host.tiles_x = (scene.image.width + options.tile - 1) / options.tile;
+    m.frame_host.tiles_y = (scene.image.height + options.tile - 1) / options.tile;
+    m.frame = cl::Buffer(ctx, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, sizeof(ClsFrame), &m.frame_host);
+    const size_t nv = std::max<size_t>(1, m.num_vertices), nt = std::max<size_t>(1, m.num_triangles);
+    m.clip = cl::Buffer(ctx, CL_MEM_READ_WRITE, sizeof(cls_float4) * nv);
+    m.setup = cl::Buffer(ctx, CL_MEM_READ_WRITE, sizeof(ClsSetup) * nt);
+    m.tile_count = cl::Buffer(ctx, CL_MEM_READ_WRITE | CL_MEM_ALLOC_HOST_PTR, sizeof(uint32_t) * nt);
+    m.offsets = cl::Buffer(ctx, CL_MEM_READ_WRITE | CL_MEM_ALLOC_HOST_PTR, sizeof(uint32_t) * (nt + 1));
+    m.vis = cl::Buffer(ctx, CL_MEM_READ_WRITE, sizeof(cl_ulong) * m.num_pixels);
+    const bool need_vlit = m.features.gouraud || !options.specialise;
+    const bool need_pcol = m.features.flat || !options.specialise;
+    m.vertex_lit = cl::Buffer(ctx, CL_MEM_READ_WRITE, sizeof(cls_float4) * 4 * (need_vlit ? nv : 1));
+    m.poly_colour = cl::Buffer(ctx, CL_MEM_READ_WRITE,
+                               sizeof(cls_float4) * 2 * (need_pcol ? std::max<size_t>(1, m.num_polygons) : 1));
+    m.partial = cl::Buffer(ctx, CL_MEM_READ_WRITE | CL_MEM_ALLOC_HOST_PTR, sizeof(float) * 256);
+  } catch (const cl::Error& e) {
+    throw RenderError("uploading the scene to the OpenCL device: " + describe(e));
+  }
+}
+
+OpenCLRenderer::~OpenCLRenderer() = default;
+
+void OpenCLRenderer::prepare(FrameOutput output) {
+  try {
+    impl_->program_for(output, &build_info_);
+  } catch (const cl::Error& e) {
+    throw RenderError("preparing OpenCL kernels: " + describe(e));
+  }
+}
+
+std::string OpenCLRenderer::variant() const { return variant_name(impl_->features, impl_->options); }
+size_t OpenCLRenderer::triangle_count() const { return impl_->num_triangles; }
+
+Frame OpenCLRenderer::render(FrameOutput output) {
+  Impl& m = *impl_;
+  Frame frame;
+  frame.width = m.scene.image.width;
+  frame.height = m.scene.image.height;
+  try {
+    auto& p = m.program_for(output, &build_info_);
+    cl::CommandQueue& q = m.rt.queue;
+    std::vector<std::pair<std::string, cl::Event>> events;
+    auto run = [&](const char* name, cl::Kernel& k, size_t n) {
+      cl::Event ev;
+      q.enqueueNDRangeKernel(k, cl::NullRange, cl::NDRange(round_up(n, kLocal)), cl::NDRange(kLocal), nullptr, &ev);
+      events.emplace_back(name, ev);
+    };
+    const uint32_t nv = uint32_t(m.num_vertices), nt = uint32_t(m.num_triangles), np = uint32_t(m.num_polygons);
+    const uint32_t npx = uint32_t(m.num_pixels);
+    const bool linear_out = output == FrameOutput::Linear;
+    const bool scale_image = m.scene.image.mapping == Mapping::ScaleImage;
+    const bool shade_to_hdr = linear_out || scale_image;
+    if (shade_to_hdr && !m.hdr()) m.hdr = cl::Buffer(m.rt.context, CL_MEM_READ_WRITE | CL_MEM_ALLOC_HOST_PTR,
+                                                     sizeof(cls_float4) * m.num_pixels);
+    if (!linear_out && !m.ldr()) m.ldr = cl::Buffer(m.rt.context, CL_MEM_READ_WRITE | CL_MEM_ALLOC_HOST_PTR,
+                                                    4 * m.num_pixels);
+
+    p.transform.setArg(0, m.positions); p.transform.setArg(1, m.frame); p.transform.setArg(2, m.clip);
+    p.transform.setArg(3, nv);
+    run("transform", p.transform, nv);
+    if (p.light_vertices()) {
+      cl::Kernel& k = p.light_vertices;
+      k.setArg(0, m.positions); k.setArg(1, m.normals); k.setArg(2, m.vertex_object); k.setArg(3, m.objects);
+      k.setArg(4, m.materials); k.setArg(5, m.lights); k.setArg(6, m.frame); k.setArg(7, m.vertex_lit);
+      k.setArg(8, nv);
+      run("light_vertices", k, nv);
+    }
+    if (p.light_polygons()) {
+      cl::Kernel& k = p.light_polygons;
+      k.setArg(0, m.centroids); k.setArg(1, m.poly_normals); k.setArg(2, m.polygon_object); k.setArg(3, m.objects);
+      k.setArg(4, m.materials); k.setArg(5, m.lights); k.setArg(6, m.frame); k.setArg(7, m.poly_colour);
+      k.setArg(8, np);
+      run("light_polygons", k, np);
+    }
+    p.clear.setArg(0, m.vis); p.clear.setArg(1, npx);
+    run("clear", p.clear, npx);
+    {
+      cl::Kernel& k = p.setup;
+      k.setArg(0, m.clip); k.setArg(1, m.positions); k.setArg(2, m.triangles); k.setArg(3, m.objects);
+      k.setArg(4, m.frame); k.setArg(5, m.setup); k.setArg(6, m.tile_count); k.setArg(7, nt);
+      run("setup", k, nt);
+    }
+    // Host: exclusive scan of the tile counts (tens of microseconds for 50k triangles).
+    auto scan_start = std::chrono::steady_clock::now();
+    uint32_t pairs = 0;
+    {
+      const size_t n = std::max<uint32_t>(1, nt);
+      auto* counts = static_cast<uint32_t*>(q.enqueueMapBuffer(m.tile_count, CL_TRUE, CL_MAP_READ, 0, 4 * n));
+      auto* offs = static_cast<uint32_t*>(q.enqueueMapBuffer(m.offsets, CL_TRUE, CL_MAP_WRITE_INVALIDATE_REGION, 0,
+                                                             4 * (n + 1)));
+      uint64_t sum = 0;
+      for (uint32_t t = 0; t < nt; ++t) {
+        offs[t] = uint32_t(sum);
+        sum += counts[t];
+      }
+      if (sum >= 0xFFFFFFFFull) throw RenderError("too many triangle-tile pairs in one frame");
+      offs[nt] = uint32_t(sum);
+      pairs = uint32_t(sum);
+      q.enqueueUnmapMemObject(m.tile_count, counts);
+      q.enqueueUnmapMemObject(m.offsets, offs);
+    }
+    const double scan_ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - scan_start).count();
+    if (pairs > 0) {
+      cl::Kernel& k = p.raster;
+      k.setArg(0, m.setup); k.setArg(1, m.offsets); k.setArg(2, nt); k.setArg(3, pairs); k.setArg(4, m.clip);
+      k.setArg(5, m.triangles); k.setArg(6, m.frame); k.setArg(7, m.vis);
+      run("raster", k, pairs);
+    }
+    {
+      cl::Kernel& k = p.shade;
+      k.setArg(0, m.vis); k.setArg(1, m.positions); k.setArg(2, m.normals); k.setArg(3, m.clip);
+      k.setArg(4, m.triangles); k.setArg(5, m.objects); k.setArg(6, m.materials); k.setArg(7, m.lights);
+      k.setArg(8, m.frame); k.setArg(9, m.poly_colour); k.setArg(10, m.poly_normals); k.setArg(11, m.vertex_lit);
+      k.setArg(12, m.setup); k.setArg(13, shade_to_hdr ? m.hdr : m.ldr);
+      run("shade", k, npx);
+    }
+    double reduce_ms = 0;
+    if (!linear_out && scale_image) {
+      // SPEC §2 scale_image: divide by the image's largest channel value when above 1.
+      const size_t groups = 64;
+      cl::Kernel& k = p.image_max;
+      k.setArg(0, m.hdr); k.setArg(1, npx); k.setArg(2, m.partial);
+      cl::Event ev;
+      q.enqueueNDRangeKernel(k, cl::NullRange, cl::NDRange(groups * kLocal), cl::NDRange(kLocal), nullptr, &ev);
+      events.emplace_back("image_max", ev);
+      auto t0 = std::chrono::steady_clock::now();
+      auto* part = static_cast<float*>(q.enqueueMapBuffer(m.partial, CL_TRUE, CL_MAP_READ, 0, sizeof(float) * groups));
+      float peak = 0;
+      for (size_t g = 0; g < groups; ++g) peak = std::max(peak, part[g]);
+      q.enqueueUnmapMemObject(m.partial, part);
+      m.frame_host.output_scale = peak > 1.0f ? 1.0f / peak : 1.0f;
+      q.enqueueWriteBuffer(m.frame, CL_TRUE, 0, sizeof(ClsFrame), &m.frame_host);
+      reduce_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      cl::Kernel& me = p.map_encode;
+      me.setArg(0, m.hdr); me.setArg(1, m.frame); me.setArg(2, m.ldr); me.setArg(3, npx);
+      run("map_encode", me, npx);
+    }
+    // Read back.
+    auto rb0 = std::chrono::steady_clock::now();
+    if (linear_out) {
+      frame.linear = Image(frame.width, frame.height);
+      auto* src = static_cast<const cls_float4*>(
+          q.enqueueMapBuffer(m.hdr, CL_TRUE, CL_MAP_READ, 0, sizeof(cls_float4) * m.num_pixels));
+      for (size_t i = 0; i < m.num_pixels; ++i) {
+        frame.linear.rgb[3 * i] = src[i].x;
+        frame.linear.rgb[3 * i + 1] = src[i].y;
+        frame.linear.rgb[3 * i + 2] = src[i].z;
+      }
+      q.enqueueUnmapMemObject(m.hdr, const_cast<cls_float4*>(src));
+    } else {
+      frame.rgba8.resize(4 * m.num_pixels);
+      q.enqueueReadBuffer(m.ldr, CL_TRUE, 0, 4 * m.num_pixels, frame.rgba8.data());
+    }
+    q.finish();
+    const double readback_ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - rb0).count();
+    for (auto& [name, ev] : events) {
+      frame.passes.push_back({name, event_ms(ev)});
+      if (name == std::string("setup")) frame.passes.push_back({"tile_offsets", scan_ms});
+      if (name == std::string("image_max")) frame.passes.push_back({"image_max_host", reduce_ms});
+    }
+    frame.passes.push_back({"readback", readback_ms});
+  } catch (const cl::Error& e) {
+    throw RenderError("OpenCL render failed: " + describe(e));
+  }
+  return frame;
+}
+
+}  // namespace clshade

@@ -1,1 +1,149 @@
-// (being written)
+#include "opencl/program_cache.h"
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fmt/format.h>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <sstream>
+#include <unistd.h>
+
+#include "errors.h"
+
+namespace fs = std::filesystem;
+
+namespace clshade::cl_runtime {
+
+namespace {
+
+// FNV-1a, twice with different bases, for a 128-bit digest. Collisions are
+// also guarded against by storing the full key text beside each binary.
+std::string digest(const std::string& s) {
+  uint64_t a = 1469598103934665603ull, b = 0x9e3779b97f4a7c15ull;
+  for (unsigned char c : s) {
+    a = (a ^ c) * 1099511628211ull;
+    b = (b ^ c) * 0x100000001b3ull + 0x7f4a7c15ull;
+  }
+  return fmt::format("{:016x}{:016x}", a, b);
+}
+
+std::mutex g_mutex;
+std::map<std::string, cl::Program>& memory_cache() {
+  static std::map<std::string, cl::Program> cache;
+  return cache;
+}
+
+std::string build_log(const cl::Program& program, const cl::Device& device) {
+  try {
+    return program.getBuildInfo<CL_PROGRAM_BUILD_LOG>(device);
+  } catch (const cl::Error&) {
+    return "(no build log)";
+  }
+}
+
+bool read_file(const fs::path& p, std::string* out) {
+  std::ifstream in(p, std::ios::binary);
+  if (!in) return false;
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  *out = ss.str();
+  return bool(in) || in.eof();
+}
+
+void write_file_atomic(const fs::path& p, const std::string& data) {
+  fs::path tmp = p;
+  tmp += fmt::format(".tmp-{}", getpid());
+  {
+    std::ofstream out(tmp, std::ios::binary);
+    out.write(data.data(), std::streamsize(data.size()));
+    if (!out) {
+      std::error_code ec;
+      fs::remove(tmp, ec);
+      return;  // a cache that cannot be written is only slower
+    }
+  }
+  std::error_code ec;
+  fs::rename(tmp, p, ec);
+  if (ec) fs::remove(tmp, ec);
+}
+
+}  // namespace
+
+std::string cache_directory() {
+  if (const char* d = std::getenv("CLSHADE_CACHE_DIR")) return std::string(d) == "off" ? "" : d;
+  if (const char* x = std::getenv("XDG_CACHE_HOME"); x && *x) return std::string(x) + "/clshade";
+  if (const char* h = std::getenv("HOME"); h && *h) return std::string(h) + "/.cache/clshade";
+  return "";
+}
+
+cl::Program get_program(Runtime& rt, const std::string& source, const std::string& options, BuildInfo* info) {
+  auto t0 = std::chrono::steady_clock::now();
+  const std::string key_text = rt.device_description() + "\n" + rt.platform.getInfo<CL_PLATFORM_VERSION>() +
+                               "\n" + options + "\n" + source;
+  const std::string key = digest(key_text);
+  BuildInfo local;
+  BuildInfo& bi = info ? *info : local;
+  bi = BuildInfo{};
+  bi.key = key;
+  auto finish = [&](cl::Program p) {
+    bi.build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    return p;
+  };
+  {
+    std::lock_guard<std::mutex> lock(g_mutex);
+    auto it = memory_cache().find(key);
+    if (it != memory_cache().end()) {
+      bi.from_memory = true;
+      return finish(it->second);
+    }
+  }
+  const std::string dir = cache_directory();
+  const fs::path bin_path = dir.empty() ? fs::path() : fs::path(dir) / (key + ".bin");
+  const fs::path key_path = dir.empty() ? fs::path() : fs::path(dir) / (key + ".key");
+  cl::Program program;
+  bool built = false;
+  if (!dir.empty()) {
+    std::string stored_key, binary;
+    if (read_file(key_path, &stored_key) && stored_key == key_text && read_file(bin_path, &binary) &&
+        !binary.empty()) {
+      try {
+        cl::Program::Binaries bins{std::vector<unsigned char>(binary.begin(), binary.end())};
+        program = cl::Program(rt.context, {rt.device}, bins);
+        program.build({rt.device}, options.c_str());
+        built = true;
+        bi.from_disk = true;
+      } catch (const cl::Error&) {
+        built = false;  // stale or foreign binary: rebuild from source
+      }
+    }
+  }
+  if (!built) {
+    program = cl::Program(rt.context, source);
+    try {
+      program.build({rt.device}, options.c_str());
+    } catch (const cl::Error& e) {
+      throw RenderError(fmt::format("OpenCL program build failed ({}) with options \"{}\":\n{}", describe(e),
+                                    options, build_log(program, rt.device)));
+    }
+    if (!dir.empty()) {
+      try {
+        auto binaries = program.getInfo<CL_PROGRAM_BINARIES>();
+        if (!binaries.empty() && !binaries[0].empty()) {
+          std::error_code ec;
+          fs::create_directories(dir, ec);
+          write_file_atomic(bin_path, std::string(binaries[0].begin(), binaries[0].end()));
+          write_file_atomic(key_path, key_text);
+        }
+      } catch (const cl::Error&) {
+        // no binary to cache: only slower next time
+      }
+    }
+  }
+  std::lock_guard<std::mutex> lock(g_mutex);
+  memory_cache()[key] = program;
+  return finish(program);
+}
+
+}  // namespace clshade::cl_runtime

@@ -1,1 +1,126 @@
-// (being written)
+#include "opencl/specialisation.h"
+
+#include <fmt/format.h>
+
+#include "kernels/clshade_types.h"
+
+namespace clshade::cl_runtime {
+
+unsigned light_flags(const Light& l) {
+  unsigned f = 0;
+  if (l.type != LightType::Directional && l.attenuates()) f |= CLS_LF_ATTENUATION;
+  if (l.type == LightType::Spot && l.cutoff) f |= CLS_LF_CUTOFF;
+  if (l.type == LightType::Spot && l.flaps.any()) f |= CLS_LF_FLAPS;
+  return f;
+}
+
+static unsigned light_kind(LightType t) {
+  switch (t) {
+    case LightType::Point: return CLS_LIGHT_POINT;
+    case LightType::Directional: return CLS_LIGHT_DIRECTIONAL;
+    default: return CLS_LIGHT_SPOT;
+  }
+}
+
+SceneFeatures scene_features(const Scene& scene) {
+  SceneFeatures f;
+  for (const auto& o : scene.objects) {
+    const Material& m = scene.materials.at(o.material);
+    f.flat |= o.shading == Shading::Flat;
+    f.gouraud |= o.shading == Shading::Gouraud;
+    f.phong |= o.shading == Shading::Phong;
+    f.screen_interpolation |= o.shading == Shading::Gouraud && o.interpolation == Interpolation::Screen;
+    if (m.ks > 0) {
+      f.specular = true;
+      f.phong_specular |= m.specular == SpecularModel::Phong;
+      f.blinn_specular |= m.specular == SpecularModel::Blinn;
+    }
+  }
+  f.depth_cue = scene.depth_cue.has_value();
+  f.orthographic = scene.camera.projection == Projection::Orthographic;
+  f.mapping = scene.image.mapping;
+  f.encoding = scene.image.encoding;
+  for (const auto& l : scene.lights) {
+    f.light_kinds.push_back(light_kind(l.type));
+    f.light_flags.push_back(light_flags(l));
+  }
+  return f;
+}
+
+std::string program_defines(const SceneFeatures& f, const KernelOptions& o, bool shade_output_ldr) {
+  const bool s = o.specialise;
+  auto flag = [](const char* name, bool on) { return fmt::format("#define {} {}\n", name, on ? 1 : 0); };
+  std::string d;
+  d += flag("SPECIALISED_LIGHTS", s);
+  d += flag("HAS_FLAT", !s || f.flat);
+  d += flag("HAS_GOURAUD", !s || f.gouraud);
+  d += flag("HAS_PHONG", !s || f.phong);
+  d += flag("HAS_SCREEN_INTERP", !s || f.screen_interpolation);
+  d += flag("HAS_SPECULAR", !s || f.specular);
+  d += flag("HAS_PHONG_SPEC", !s || f.phong_specular);
+  d += flag("HAS_BLINN_SPEC", !s || f.blinn_specular);
+  d += flag("DEPTH_CUE", !s || f.depth_cue);
+  d += flag("ORTHOGRAPHIC", f.orthographic);
+  d += flag("SHADE_OUTPUT_LDR", shade_output_ldr);
+  d += fmt::format("#define MAPPING {}\n#define ENCODING {}\n", int(f.mapping), int(f.encoding));
+  d += fmt::format("#define POW_METHOD {}\n#define TILE {}\n", int(o.pow_method), o.tile);
+  if (s) {
+    std::string each;
+    for (size_t i = 0; i < f.light_kinds.size(); ++i) {
+      d += fmt::format("#define LIGHT_KIND_{0} {1}u\n#define LIGHT_FLAGS_{0} {2}u\n", i, f.light_kinds[i],
+                       f.light_flags[i]);
+      each += fmt::format(" X({})", i);
+    }
+    d += "#define FOR_EACH_LIGHT(X)" + each + "\n";
+  }
+  return d;
+}
+
+std::string build_options(const KernelOptions& o) {
+  std::string opts = "-cl-std=CL1.2";
+  if (o.fast_relaxed_math) opts += " -cl-fast-relaxed-math";
+  return opts;
+}
+
+const char* pow_method_name(PowMethod m) {
+  switch (m) {
+    case PowMethod::Builtin: return "pow";
+    case PowMethod::Powr: return "powr";
+    case PowMethod::Native: return "native_powr";
+    default: return "exp2_log2";
+  }
+}
+
+bool parse_pow_method(const std::string& name, PowMethod* out) {
+  for (PowMethod m : {PowMethod::Builtin, PowMethod::Powr, PowMethod::Exp2Log2, PowMethod::Native})
+    if (name == pow_method_name(m)) {
+      *out = m;
+      return true;
+    }
+  return false;
+}
+
+std::string variant_name(const SceneFeatures& f, const KernelOptions& o) {
+  std::string models;
+  if (!o.specialise) models = "all";
+  else {
+    if (f.flat) models += "flat+";
+    if (f.gouraud) models += f.screen_interpolation ? "gouraud(screen)+" : "gouraud+";
+    if (f.phong) models += "phong+";
+    if (!models.empty()) models.pop_back();
+  }
+  std::string lights;
+  for (size_t i = 0; i < f.light_kinds.size(); ++i) {
+    static const char* k[] = {"P", "D", "S"};
+    lights += k[f.light_kinds[i]];
+    if (f.light_flags[i] & CLS_LF_ATTENUATION) lights += "a";
+    if (f.light_flags[i] & CLS_LF_CUTOFF) lights += "c";
+    if (f.light_flags[i] & CLS_LF_FLAPS) lights += "f";
+  }
+  return fmt::format("{}:{}:lights={}:pow={}{}{}:tile={}", o.specialise ? "specialised" : "generic", models,
+                     o.specialise ? lights : std::to_string(f.light_kinds.size()), pow_method_name(o.pow_method),
+                     o.specialise && f.depth_cue ? ":depthcue" : "", o.fast_relaxed_math ? ":fastmath" : "",
+                     o.tile);
+}
+
+}  // namespace clshade::cl_runtime

@@ -18,6 +18,10 @@ LightVector light_vector(const Light& light, const glm::dvec3& P);
 
 // fatt = min(1, 1/(c1 + c2 d + c3 d²)); 1 for directional or a zero denominator.
 double attenuation_factor(const Light& light, double d);
+// Warn's cone and flaps: false where the angle between -L and L' exceeds the
+// cutoff δ (cos γ < cos δ; exactly δ is inside) or P lies outside a given flap
+// range (bounds inclusive); true for non-spots. The steps of the spot factor.
+bool spot_admits(const Light& light, const glm::dvec3& P, const glm::dvec3& L);
 // Warn: max(-L·L', 0)^p, 0 outside the cone or the flaps; 1 for non-spots.
 double spot_factor(const Light& light, const glm::dvec3& P, const glm::dvec3& L);
 // max(R·V, 0)^n (Phong) or max(N·H, 0)^n (Blinn), 0 where N·L ≤ 0 or |L+V| = 0.

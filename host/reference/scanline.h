@@ -17,8 +17,17 @@ struct Fragment {
   bool clipped;                   // the triangle was cut by the near or far plane
 };
 
+// How Fragment::depth (SPEC §1's dist = -z_view) is read from clip space.
+// Perspective (glm::perspective): dist = w. Orthographic (glm::ortho): w = 1
+// and z_ndc is affine in z_view, so dist = near + (z_ndc + 1)/2·(far - near).
+struct DepthConvention {
+  bool orthographic = false;
+  double near = 0, far = 1;  // orthographic only
+};
+
 // clip: the three vertices in clip space (OpenGL). Culling is the caller's.
 void scan_triangle(const glm::dvec4 clip[3], int width, int height,
-                   const std::function<void(const Fragment&)>& emit);
+                   const std::function<void(const Fragment&)>& emit,
+                   const DepthConvention& depth = {});
 
 }  // namespace clshade::ref

@@ -1,0 +1,21 @@
+// Assembles OpenCL program sources from the kernel files embedded in the
+// binary (tools/embed_kernels.cmake). Includes are inlined here, with #line
+// markers so build logs name the right file and line: PoCL compiles from a
+// temporary file, where -I paths are unreliable, and the cache key is then
+// exactly the bytes that get built.
+#pragma once
+#include <string>
+#include <vector>
+
+namespace clshade::cl_runtime {
+
+// The text of one embedded file; throws RenderError if unknown.
+const std::string& kernel_file(const std::string& name);
+
+// defines + clshade_types.h + each file in order, each opened by a #line marker.
+std::string assemble_program(const std::string& defines, const std::vector<std::string>& files);
+
+// The files of the render program, in dependency order.
+const std::vector<std::string>& render_program_files();
+
+}  // namespace clshade::cl_runtime

@@ -1,0 +1,44 @@
+// Compile-time specialisation: what a scene uses becomes #defines, so its
+// kernels contain only those features ("skip what a scene doesn't need").
+// The generic variant compiles every feature and reads light kinds at run
+// time; it exists to measure what specialisation saves and as a fallback.
+#pragma once
+#include <string>
+#include <vector>
+#include "scene.h"
+
+namespace clshade::cl_runtime {
+
+enum class PowMethod { Builtin = 0, Powr = 1, Exp2Log2 = 2, Native = 3 };
+
+struct KernelOptions {
+  bool specialise = true;
+  PowMethod pow_method = PowMethod::Exp2Log2;
+  bool fast_relaxed_math = false;  // -cl-fast-relaxed-math
+  int tile = 16;                   // raster tile side in pixels
+};
+
+struct SceneFeatures {
+  bool flat = false, gouraud = false, phong = false, screen_interpolation = false;
+  bool specular = false, phong_specular = false, blinn_specular = false;
+  bool depth_cue = false, orthographic = false;
+  Mapping mapping = Mapping::Clamp;
+  Encoding encoding = Encoding::Linear;
+  std::vector<unsigned> light_kinds, light_flags;  // CLS_LIGHT_*, CLS_LF_*
+};
+
+SceneFeatures scene_features(const Scene& scene);
+unsigned light_flags(const Light& light);
+
+// The #define block of a render program. shade_output_ldr: the shade kernel
+// maps and encodes to 8 bits itself (no scale_image).
+std::string program_defines(const SceneFeatures& f, const KernelOptions& o, bool shade_output_ldr);
+// Build options (-cl-std, fast math).
+std::string build_options(const KernelOptions& o);
+// A short human-readable name of the variant, for reports.
+std::string variant_name(const SceneFeatures& f, const KernelOptions& o);
+
+const char* pow_method_name(PowMethod m);
+bool parse_pow_method(const std::string& name, PowMethod* out);
+
+}  // namespace clshade::cl_runtime
