@@ -75,7 +75,7 @@ clshade_library(clshade_reference host/reference/illumination.cpp host/reference
 target_link_libraries(clshade_reference PUBLIC clshade_mesh clshade_image)
 
 clshade_library(clshade_opencl host/opencl/runtime.cpp host/opencl/program_cache.cpp
-  host/opencl/kernel_source.cpp host/opencl/specialisation.cpp host/opencl/opencl_renderer.cpp
+  host/opencl/kernel_source.cpp host/opencl/specialisation.cpp host/opencl/device_records.cpp host/opencl/opencl_renderer.cpp
   ${EMBEDDED_KERNELS_CPP})
 target_link_libraries(clshade_opencl PUBLIC clshade_mesh clshade_image OpenCL::OpenCL)
 target_compile_definitions(clshade_opencl PUBLIC

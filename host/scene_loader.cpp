@@ -155,9 +155,12 @@ class TreeBuilder {
     key_ = k;
     return true;
   }
-  bool parse_error(std::size_t position, const std::string&, const nlohmann::detail::exception& ex) {
-    // position counts the characters read, the offending one included.
-    return fail(line_column(text_, position == 0 ? 0 : position - 1), syntax_problem(ex));
+  bool parse_error(std::size_t position, const std::string& token, const nlohmann::detail::exception& ex) {
+    // position counts the characters read, the offending one included; a
+    // number that overflows is reported where it starts.
+    std::size_t at = position == 0 ? 0 : position - 1;
+    if (ex.id == 406 && token.size() <= position) at = position - token.size();
+    return fail(line_column(text_, at), syntax_problem(ex));
   }
 
   json& root() { return root_; }

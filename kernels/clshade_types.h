@@ -1,7 +1,7 @@
 /* Data layouts shared by the host (C++) and the kernels (OpenCL C).
  *
  * Only layouts and constants live here; the math is written twice on purpose
- * (kernels/*.cl in float, host/reference in double), so that comparing the two
+ * (the kernels in float, host/reference in double), so that comparing the two
  * catches mistakes in either. Every struct uses 16-byte float4 members where
  * OpenCL would use float3 (OpenCL's float3 occupies 16 bytes, glm::vec3 12);
  * tests/test_kernels.cpp checks sizeof/offsetof on both sides.
@@ -13,7 +13,7 @@
 typedef float4 cls_float4;
 typedef uint cls_uint;
 typedef int cls_int;
-#define CLS_ALIGN16
+#define CLS_ALIGN16 __attribute__((aligned(16)))
 #else
 #include <cstdint>
 typedef struct { float x, y, z, w; } cls_float4;

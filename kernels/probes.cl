@@ -47,9 +47,9 @@ kernel void probe_layout(global uint* out) {
   out[3] = sizeof(ClsTriangle);
   out[4] = sizeof(ClsFrame);
   out[5] = sizeof(ClsSetup);
-  out[6] = offsetof(ClsLight, exponent);
-  out[7] = offsetof(ClsFrame, width);
-  out[8] = offsetof(ClsFrame, output_scale);
-  out[9] = offsetof(ClsMaterial, specular);
-  out[10] = offsetof(ClsSetup, z0);
+  out[6] = __builtin_offsetof(ClsLight, exponent);
+  out[7] = __builtin_offsetof(ClsFrame, width);
+  out[8] = __builtin_offsetof(ClsFrame, output_scale);
+  out[9] = __builtin_offsetof(ClsMaterial, specular);
+  out[10] = __builtin_offsetof(ClsSetup, z0);
 }

@@ -43,8 +43,8 @@ inline long edge_at(int ax, int ay, int bx, int by, long px, long py) {
 
 inline void raster_rect(const ClsSetup* s, int x0, int y0, int x1, int y1, uint tri, int width,
                         global ulong* vis) {
-  const long one = CLS_SUBPIXEL_ONE, half = CLS_SUBPIXEL_ONE / 2;
-  long px0 = (long)x0 * one + half, py = (long)y0 * one + half;
+  const long one = CLS_SUBPIXEL_ONE, half_px = CLS_SUBPIXEL_ONE / 2;
+  long px0 = (long)x0 * one + half_px, py = (long)y0 * one + half_px;
   long e0r = edge_at(s->x1, s->y1, s->x2, s->y2, px0, py) - edge_bias(s->x1, s->y1, s->x2, s->y2);
   long e1r = edge_at(s->x2, s->y2, s->x0, s->y0, px0, py) - edge_bias(s->x2, s->y2, s->x0, s->y0);
   long e2r = edge_at(s->x0, s->y0, s->x1, s->y1, px0, py) - edge_bias(s->x0, s->y0, s->x1, s->y1);

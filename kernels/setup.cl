@@ -99,11 +99,11 @@ inline bool setup_screen_triangle(constant ClsFrame* frame, float4 c0, float4 c1
    * i ≥ ceil(min/256 - 0.5) */
   int minx = min(p0.x, min(p1.x, p2.x)), maxx = max(p0.x, max(p1.x, p2.x));
   int miny = min(p0.y, min(p1.y, p2.y)), maxy = max(p0.y, max(p1.y, p2.y));
-  const int half = CLS_SUBPIXEL_ONE / 2;
-  s->bx0 = max(0, (minx - half + CLS_SUBPIXEL_ONE - 1) >> CLS_SUBPIXEL_BITS);
-  s->by0 = max(0, (miny - half + CLS_SUBPIXEL_ONE - 1) >> CLS_SUBPIXEL_BITS);
-  s->bx1 = min(frame->width - 1, (maxx - half) >> CLS_SUBPIXEL_BITS);
-  s->by1 = min(frame->height - 1, (maxy - half) >> CLS_SUBPIXEL_BITS);
+  const int half_px = CLS_SUBPIXEL_ONE / 2;
+  s->bx0 = max(0, (minx - half_px + CLS_SUBPIXEL_ONE - 1) >> CLS_SUBPIXEL_BITS);
+  s->by0 = max(0, (miny - half_px + CLS_SUBPIXEL_ONE - 1) >> CLS_SUBPIXEL_BITS);
+  s->bx1 = min(frame->width - 1, (maxx - half_px) >> CLS_SUBPIXEL_BITS);
+  s->by1 = min(frame->height - 1, (maxy - half_px) >> CLS_SUBPIXEL_BITS);
   if (s->bx0 > s->bx1 || s->by0 > s->by1) return false;
   s->x0 = p0.x; s->y0 = p0.y; s->x1 = p1.x; s->y1 = p1.y; s->x2 = p2.x; s->y2 = p2.y;
   /* depth plane in pixel units about vertex 0 */

@@ -6,11 +6,10 @@
 #include <cmath>
 #include <fmt/format.h>
 
-#include <glm/gtc/matrix_access.hpp>
-
 #include "camera.h"
 #include "errors.h"
 #include "kernels/clshade_types.h"
+#include "opencl/device_records.h"
 #include "opencl/kernel_source.h"
 
 namespace clshade {
@@ -22,109 +21,6 @@ namespace {
 constexpr size_t kLocal = 64;  // fixed: PoCL compiles each kernel again for every new local size
 
 size_t round_up(size_t n, size_t m) { return n == 0 ? m : (n + m - 1) / m * m; }
-
-cls_float4 f4(const glm::dvec3& v, double w = 0) {
-  return cls_float4{float(v.x), float(v.y), float(v.z), float(w)};
-}
-cls_float4 f4(const glm::dvec4& v) { return cls_float4{float(v.x), float(v.y), float(v.z), float(v.w)}; }
-
-ClsLight make_light(const Light& l) {
-  ClsLight c{};
-  c.position = f4(l.position);
-  c.direction = f4(glm::normalize(l.direction));
-  c.intensity = f4(l.intensity);
-  c.attenuation = f4(l.attenuation);
-  c.flap_lo = cls_float4{-FLT_MAX, -FLT_MAX, -FLT_MAX, 0};
-  c.flap_hi = cls_float4{FLT_MAX, FLT_MAX, FLT_MAX, 0};
-  float* lo = &c.flap_lo.x;
-  float* hi = &c.flap_hi.x;
-  for (int a = 0; a < 3; ++a)
-    if (l.flaps.has[a]) {
-      lo[a] = float(l.flaps.lo[a]);
-      hi[a] = float(l.flaps.hi[a]);
-    }
-  c.exponent = float(l.type == LightType::Spot ? l.exponent : 0.0);
-  c.cos_cutoff = l.cutoff ? float(std::cos(glm::radians(*l.cutoff))) : -2.0f;
-  c.kind = l.type == LightType::Point ? CLS_LIGHT_POINT
-           : l.type == LightType::Directional ? CLS_LIGHT_DIRECTIONAL
-                                              : CLS_LIGHT_SPOT;
-  c.flags = light_flags(l);
-  return c;
-}
-
-ClsMaterial make_material(const Material& m) {
-  ClsMaterial c{};
-  c.Od = f4(m.Od);
-  c.Os = f4(m.Os);
-  c.ka = float(m.ka);
-  c.kd = float(m.kd);
-  c.ks = float(m.ks);
-  c.n = float(m.n);
-  c.specular = m.specular == SpecularModel::Blinn ? CLS_SPEC_BLINN : CLS_SPEC_PHONG;
-  return c;
-}
-
-ClsObject make_object(const Object& o) {
-  ClsObject c{};
-  c.material = uint32_t(o.material);
-  c.shading = o.shading == Shading::Flat ? CLS_SHADE_FLAT
-              : o.shading == Shading::Gouraud ? CLS_SHADE_GOURAUD
-                                              : CLS_SHADE_PHONG;
-  c.flags = (o.cull == Cull::None ? CLS_OBJ_TWO_SIDED : 0u) |
-            (o.interpolation == Interpolation::Screen ? CLS_OBJ_SCREEN_INTERP : 0u);
-  return c;
-}
-
-ClsFrame make_frame(const Scene& scene) {
-  const int W = scene.image.width, H = scene.image.height;
-  const CameraMatrices cm = camera_matrices(scene.camera, W, H);
-  ClsFrame f{};
-  const glm::dmat4& vp = cm.view_projection;
-  f.vp_row0 = f4(glm::row(vp, 0));
-  f.vp_row1 = f4(glm::row(vp, 1));
-  f.vp_row2 = f4(glm::row(vp, 2));
-  f.vp_row3 = f4(glm::row(vp, 3));
-  f.eye = f4(scene.camera.eye);
-  f.forward = f4(glm::normalize(scene.camera.target - scene.camera.eye));
-  f.ortho_view = f4(cm.ortho_view);
-  auto unproject = [&](glm::dvec2 ndc, double z) {
-    glm::dvec4 p = cm.inverse_view_projection * glm::dvec4(ndc, z, 1.0);
-    return glm::dvec3(p) / p.w;
-  };
-  const glm::dvec2 n00 = pixel_ndc(0, 0, W, H), n10 = pixel_ndc(1, 0, W, H), n01 = pixel_ndc(0, 1, W, H);
-  if (cm.orthographic) {
-    const glm::dvec3 o00 = unproject(n00, -1), o10 = unproject(n10, -1), o01 = unproject(n01, -1);
-    f.ray_origin = f4(o00);
-    f.ray_dir = f4(glm::normalize(scene.camera.target - scene.camera.eye));
-    f.ray_dx = f4(o10 - o00);
-    f.ray_dy = f4(o01 - o00);
-  } else {
-    // Points on the far plane are affine in NDC; scaled by 1/far to stay near unit length.
-    const double s = 1.0 / scene.camera.far;
-    const glm::dvec3 e = scene.camera.eye;
-    const glm::dvec3 d00 = (unproject(n00, 1) - e) * s, d10 = (unproject(n10, 1) - e) * s,
-                     d01 = (unproject(n01, 1) - e) * s;
-    f.ray_origin = f4(e);
-    f.ray_dir = f4(d00);
-    f.ray_dx = f4(d10 - d00);
-    f.ray_dy = f4(d01 - d00);
-  }
-  f.ambient = f4(scene.ambient);
-  f.background = f4(scene.image.background);
-  if (scene.depth_cue) {
-    const DepthCue& dc = *scene.depth_cue;
-    f.cue = cls_float4{float(dc.front), float(dc.back), float(dc.s_front), float(dc.s_back)};
-    f.cue_color = f4(dc.color);
-  } else {
-    f.cue = cls_float4{FLT_MAX, FLT_MAX, 1, 1};  // s = 1 everywhere (generic kernels)
-  }
-  f.guard = cls_float4{float(1.0 + 2.0 * CLS_GUARD_PIXELS / W), float(1.0 + 2.0 * CLS_GUARD_PIXELS / H), 0, 0};
-  f.width = W;
-  f.height = H;
-  f.num_lights = uint32_t(scene.lights.size());
-  f.output_scale = 1.0f;
-  return f;
-}
 
 template <class T>
 cl::Buffer upload(cl::Context& ctx, const std::vector<T>& v, cl_mem_flags flags = CL_MEM_READ_ONLY) {
@@ -231,9 +127,7 @@ OpenCLRenderer::OpenCLRenderer(Runtime& rt, const Scene& scene, const SceneGeome
     m.polygon_object = upload(ctx, pobj);
     m.centroids = upload(ctx, cen);
     m.poly_normals = upload(ctx, pn);
-    m.frame_host = make_frame(scene);
-    m.frame_host.tiles_x = (scene.image.width + options.tile - 1) / options.tile;
-    m.frame_host.tiles_y = (scene.image.height + options.tile - 1) / options.tile;
+    m.frame_host = make_frame(scene, options.tile);
     m.frame = cl::Buffer(ctx, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, sizeof(ClsFrame), &m.frame_host);
     const size_t nv = std::max<size_t>(1, m.num_vertices), nt = std::max<size_t>(1, m.num_triangles);
     m.clip = cl::Buffer(ctx, CL_MEM_READ_WRITE, sizeof(cls_float4) * nv);
