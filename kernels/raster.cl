@@ -18,7 +18,11 @@
  * Later stages read the same key: shadow-volume counters compare against its
  * depth, transparency keeps per-pixel fragment lists beside it.
  */
+#pragma OPENCL EXTENSION cl_khr_int64_base_atomics : enable
 #pragma OPENCL EXTENSION cl_khr_int64_extended_atomics : enable
+#ifndef RASTER_COVERAGE_COUNT
+#define RASTER_COVERAGE_COUNT 0
+#endif
 
 /* Depth bits that order like "nearer is smaller" as unsigned integers. */
 inline uint depth_key_bits(float z) {
@@ -61,8 +65,12 @@ inline void raster_rect(const ClsSetup* s, int x0, int y0, int x1, int y1, uint 
     for (int i = x0; i <= x1; ++i) {
       if ((e0 | e1 | e2) >= 0) { /* all three non-negative */
         float z = zrow + s->dzdx * ((float)i + 0.5f - vx);
+#if RASTER_COVERAGE_COUNT
+        atom_inc(&row[i]); /* tests: how many triangles cover each centre */
+#else
         ulong key = ((ulong)depth_key_bits(z) << 32) | (ulong)tri;
         if (key < row[i]) atom_min(&row[i], key);
+#endif
       }
       e0 += e0x; e1 += e1x; e2 += e2x;
     }
@@ -108,5 +116,9 @@ kernel void raster_tiles(global const ClsSetup* setup, global const uint* offset
 
 kernel void clear_visibility(global ulong* vis, uint count) {
   uint p = get_global_id(0);
+#if RASTER_COVERAGE_COUNT
+  if (p < count) vis[p] = 0;
+#else
   if (p < count) vis[p] = CLS_BACKGROUND_KEY;
+#endif
 }

@@ -159,6 +159,16 @@ void OpenCLRenderer::prepare(FrameOutput output) {
 std::string OpenCLRenderer::variant() const { return variant_name(impl_->features, impl_->options); }
 size_t OpenCLRenderer::triangle_count() const { return impl_->num_triangles; }
 
+std::vector<uint64_t> OpenCLRenderer::visibility() {
+  std::vector<uint64_t> v(impl_->num_pixels);
+  try {
+    impl_->rt.queue.enqueueReadBuffer(impl_->vis, CL_TRUE, 0, sizeof(uint64_t) * v.size(), v.data());
+  } catch (const cl::Error& e) {
+    throw RenderError("reading the visibility buffer: " + describe(e));
+  }
+  return v;
+}
+
 Frame OpenCLRenderer::render(FrameOutput output) {
   Impl& m = *impl_;
   Frame frame;

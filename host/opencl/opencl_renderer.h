@@ -38,6 +38,10 @@ class OpenCLRenderer {
   void prepare(FrameOutput output);
   const cl_runtime::BuildInfo& build_info() const { return build_info_; }
   std::string variant() const;
+  // The visibility buffer of the last frame: per pixel (depth bits << 32 |
+  // triangle), CLS_BACKGROUND_KEY where nothing was drawn (or, with
+  // KernelOptions::coverage_count, how many triangles covered the centre).
+  std::vector<uint64_t> visibility();
   size_t triangle_count() const;
 
  private:

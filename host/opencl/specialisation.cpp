@@ -64,6 +64,7 @@ std::string program_defines(const SceneFeatures& f, const KernelOptions& o, bool
   d += flag("SHADE_OUTPUT_LDR", shade_output_ldr);
   d += fmt::format("#define MAPPING {}\n#define ENCODING {}\n", int(f.mapping), int(f.encoding));
   d += fmt::format("#define POW_METHOD {}\n#define TILE {}\n", int(o.pow_method), o.tile);
+  if (o.coverage_count) d += "#define RASTER_COVERAGE_COUNT 1\n";
   if (s) {
     std::string each;
     for (size_t i = 0; i < f.light_kinds.size(); ++i) {

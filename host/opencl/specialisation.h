@@ -16,6 +16,7 @@ struct KernelOptions {
   PowMethod pow_method = PowMethod::Exp2Log2;
   bool fast_relaxed_math = false;  // -cl-fast-relaxed-math
   int tile = 16;                   // raster tile side in pixels
+  bool coverage_count = false;     // tests only: the visibility buffer counts coverage instead
 };
 
 struct SceneFeatures {

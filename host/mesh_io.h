@@ -1,0 +1,62 @@
+// Mesh files → OpenMesh (SPEC §9 "Meshes": OBJ, OFF, PLY, STL).
+//
+// OBJ, PLY and STL are read by OpenMesh's own readers, through
+// MeshImporter (mesh_importer.h) instead of read_mesh's plain ImporterT so
+// that every face the reader hands over is accounted for. OpenMesh 9.0's
+// readers accept broken files quietly (a NaN coordinate or a truncated PLY
+// gives a smaller mesh and "success"; a PLY header without end_header makes
+// the reader loop forever), so each file is first checked by mesh_scan.h,
+// which names the place of any problem, and OpenMesh's result is then
+// compared with the scan's counts.
+//
+// OFF is read by our own strict reader (mesh_off.h) feeding the same importer:
+// OpenMesh 9.0's OFF reader returns an empty or garbage mesh and success for
+// valid files (a comment line after the header, counts on the OFF line) and
+// repeats the last face for a file with too few faces.
+//
+// Faces and vertices are numbered from 0 in error places, lines from 1.
+#pragma once
+#include <string>
+#include <vector>
+#include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
+#include "geometry.h"
+
+namespace clshade {
+
+// Double precision throughout (the host reference is double). Texture
+// coordinates and file normals live per vertex (OFF, PLY) or per halfedge, that
+// is per face corner (OBJ, primitives): the corner of face(h) at to_vertex(h).
+struct MeshTraits : public OpenMesh::DefaultTraits {
+  using Point = OpenMesh::Vec3d;
+  using Normal = OpenMesh::Vec3d;
+  using TexCoord2D = OpenMesh::Vec2d;
+  VertexAttributes(OpenMesh::Attributes::Status | OpenMesh::Attributes::Normal |
+                   OpenMesh::Attributes::TexCoord2D);
+  HalfedgeAttributes(OpenMesh::Attributes::PrevHalfedge | OpenMesh::Attributes::Normal |
+                     OpenMesh::Attributes::TexCoord2D);
+  EdgeAttributes(OpenMesh::Attributes::Status);
+  FaceAttributes(OpenMesh::Attributes::Status | OpenMesh::Attributes::Normal);
+};
+using PolyMesh = OpenMesh::PolyMesh_ArrayKernelT<MeshTraits>;
+
+// Where a mesh's file normals or texture coordinates are stored.
+enum class AttributeSource { None, PerVertex, PerCorner };
+
+struct LoadedMesh {
+  PolyMesh mesh;
+  AttributeSource normals = AttributeSource::None;  // normals given by the file
+  AttributeSource uv = AttributeSource::None;
+  // PerCorner only, indexed by face: did the file give every corner a value?
+  // (OBJ lets each face choose.)
+  std::vector<char> face_has_normals, face_has_uv;
+  MeshLoadReport report;
+};
+
+// Reads a mesh file; the format comes from the extension (case-insensitive).
+// Throws InputError(path, place, problem) for a missing or unreadable file,
+// an unknown extension, malformed content, NaN/Inf coordinates, indices out
+// of range, an OpenMesh failure, a mesh with no faces, or faces lost by
+// OpenMesh for reasons the file does not show.
+LoadedMesh load_mesh_file(const std::string& path);
+
+}  // namespace clshade
