@@ -29,7 +29,7 @@ struct CommonOptions {
   std::string scene_path;  // empty: the built-in default scene
   int width = 0, height = 0;
   std::string device;
-  std::string pow_method = "exp2_log2";
+  std::string pow_method = "poly";
   bool generic = false, fast_math = false;
   int tile = 16;
 };
@@ -39,8 +39,8 @@ void add_common(CLI::App* cmd, CommonOptions& o) {
   cmd->add_option("--width", o.width, "Override the image width")->check(CLI::Range(1, 16384));
   cmd->add_option("--height", o.height, "Override the image height")->check(CLI::Range(1, 16384));
   cmd->add_option("--device", o.device, "OpenCL device: \"platform substring[:device substring]\" (env CLSHADE_DEVICE)");
-  cmd->add_option("--pow", o.pow_method, "How x^n is computed in kernels: pow, powr, exp2_log2, native_powr")
-      ->check(CLI::IsMember({"pow", "powr", "exp2_log2", "native_powr"}));
+  cmd->add_option("--pow", o.pow_method, "How x^n is computed in kernels: poly (default), exp2_log2, pow, powr, native_powr")
+      ->check(CLI::IsMember({"poly", "pow", "powr", "exp2_log2", "native_powr"}));
   cmd->add_flag("--generic", o.generic, "Use the all-features kernel instead of the scene-specialised one");
   cmd->add_flag("--fast-math", o.fast_math, "Build kernels with -cl-fast-relaxed-math");
   cmd->add_option("--tile", o.tile, "Raster tile side in pixels")->check(CLI::IsMember({8, 16, 32, 64}));

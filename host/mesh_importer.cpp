@@ -68,6 +68,7 @@ MeshImporter::VH MeshImporter::copy_vertex(VH v) {
   const PolyMesh::Normal n = mesh_.normal(v);
   const PolyMesh::TexCoord2D t = mesh_.texcoord2D(v);
   const VH copy = mesh_.add_vertex(p);
+  ++vertex_copies;
   mesh_.set_normal(copy, n);
   mesh_.set_texcoord2D(copy, t);
   mesh_.status(copy).set_fixed_nonmanifold(true);

@@ -48,6 +48,7 @@ class MeshImporter : public OpenMesh::IO::ImporterT<PolyMesh> {
     int index;
   };
   size_t faces_seen = 0, faces_dropped = 0, faces_split = 0;
+  size_t vertex_copies = 0;  // vertices added by splitting
   std::optional<BadIndex> first_bad_index;
   std::vector<char> face_has_normals, face_has_uv;  // by face index
 

@@ -14,6 +14,9 @@ typedef float4 cls_float4;
 typedef uint cls_uint;
 typedef int cls_int;
 #define CLS_ALIGN16 __attribute__((aligned(16)))
+/* PoCL 3.1 does not inline plain `inline` helpers, and a call inside the
+ * work-item loop keeps it from being vectorised: force it. */
+#define CLS_INLINE inline __attribute__((always_inline))
 #else
 #include <cstdint>
 typedef struct { float x, y, z, w; } cls_float4;

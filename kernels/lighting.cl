@@ -9,15 +9,43 @@
  *   SPECIALISED_LIGHTS  light kinds and flags are compile-time constants
  */
 #ifndef POW_METHOD
-#define POW_METHOD 2
+#define POW_METHOD 4
 #endif
 #define POW_BUILTIN 0 /* pow(): PoCL's is correct for all x, and slow */
 #define POW_POWR 1    /* powr(): x ≥ 0 only, which is all we need */
 #define POW_EXP2_LOG2 2 /* exp2(n·log2 x): a few ulp for x in (0, 1] */
 #define POW_NATIVE 3  /* native_powr(): full precision on PoCL 3.1 */
+#define POW_POLY 4    /* our own log2/exp2 polynomials: inlined, no library calls */
+
+/* log2 x for a normal x > 0: x = 2^e·m with m in [√½, √2), then
+ * log2 m = (2/ln 2)·atanh(t), t = (m-1)/(m+1), |t| ≤ 0.172, four odd terms:
+ * truncation below 4e-8. */
+CLS_INLINE float poly_log2(float x) {
+  int bits = as_int(x);
+  int e = ((bits >> 23) & 0xff) - 127;
+  float m = as_float((bits & 0x007fffff) | 0x3f800000); /* [1, 2) */
+  if (m > 1.41421356f) {
+    m *= 0.5f;
+    e += 1;
+  }
+  float t = (m - 1.0f) / (m + 1.0f), t2 = t * t;
+  float series = t * (1.0f + t2 * (1.0f / 3.0f + t2 * (1.0f / 5.0f + t2 * (1.0f / 7.0f))));
+  return (float)e + 2.88539008f * series; /* 2/ln 2 */
+}
+
+/* 2^y for y ≤ 0 (all that x^n with x ≤ 1 needs; also fine up to 127):
+ * y = i + f with f in [-½, ½], 2^f by its Taylor series to degree 7
+ * (truncation below 3e-9), 2^i put into the exponent bits. */
+CLS_INLINE float poly_exp2(float y) {
+  if (y < -126.0f) return 0.0f;
+  float i = rint(y), f = (y - i) * 0.693147181f; /* f·ln 2 */
+  float p = 1.0f + f * (1.0f + f * (0.5f + f * (1.0f / 6.0f + f * (1.0f / 24.0f + f * (1.0f / 120.0f +
+            f * (1.0f / 720.0f + f * (1.0f / 5040.0f)))))));
+  return p * as_float(((int)i + 127) << 23);
+}
 
 /* x^n for x in [0, 1], n ≥ 0, with x^0 = 1 (also 0^0) as SPEC §2 says. */
-inline float power(float x, float n) {
+CLS_INLINE float power(float x, float n) {
   if (n == 0.0f) return 1.0f;
   if (!(x > 0.0f)) return 0.0f;
 #if POW_METHOD == POW_BUILTIN
@@ -26,19 +54,21 @@ inline float power(float x, float n) {
   return powr(x, n);
 #elif POW_METHOD == POW_NATIVE
   return native_powr(x, n);
+#elif POW_METHOD == POW_POLY
+  return poly_exp2(n * poly_log2(x));
 #else
   return exp2(n * log2(x));
 #endif
 }
 
 /* Light-source attenuation: fatt = min(1, 1/(c1 + c2·d + c3·d²)). */
-inline float attenuation(float4 c, float d) {
+CLS_INLINE float attenuation(float4 c, float d) {
   float den = c.x + d * (c.y + d * c.z);
   return den > 0.0f ? fmin(1.0f, 1.0f / den) : 1.0f;
 }
 
 /* Warn's spotlight: (cos γ)^p = max(-L·L', 0)^p, cut by the cone and flaps. */
-inline float warn_spot(global const ClsLight* light, uint flags, float3 P, float3 L) {
+CLS_INLINE float warn_spot(global const ClsLight* light, uint flags, float3 P, float3 L) {
   float cos_gamma = -dot(L, light->direction.xyz);
   if ((flags & CLS_LF_CUTOFF) && cos_gamma < light->cos_cutoff) return 0.0f;
   if (flags & CLS_LF_FLAPS) {
@@ -48,13 +78,13 @@ inline float warn_spot(global const ClsLight* light, uint flags, float3 P, float
 }
 
 /* Phong: (R·V)^n with R = 2N(N·L) - L. */
-inline float phong_specular(float3 N, float3 L, float3 V, float NoL, float n) {
+CLS_INLINE float phong_specular(float3 N, float3 L, float3 V, float NoL, float n) {
   float3 R = 2.0f * NoL * N - L;
   return power(fmax(dot(R, V), 0.0f), n);
 }
 
 /* Blinn: (N·H)^n with H = (L+V)/|L+V|; 0 when L = -V. */
-inline float blinn_specular(float3 N, float3 L, float3 V, float n) {
+CLS_INLINE float blinn_specular(float3 N, float3 L, float3 V, float n) {
   float3 H = L + V;
   float len2 = dot(H, H);
   if (!(len2 > 0.0f)) return 0.0f;
@@ -68,7 +98,7 @@ typedef struct {
   float3 S;
 } LightSum;
 
-inline LightSum light_sum_ambient(float3 Ia, float ka) {
+CLS_INLINE LightSum light_sum_ambient(float3 Ia, float ka) {
   LightSum s;
   s.D = Ia * ka;
   s.S = (float3)(0.0f);
@@ -78,7 +108,7 @@ inline LightSum light_sum_ambient(float3 Ia, float ka) {
 /* One light's diffuse and specular contribution. kind and flags are
  * compile-time constants in a specialised kernel, so the unused branches
  * vanish. */
-inline void accumulate_light(LightSum* acc, global const ClsLight* light, uint kind, uint flags,
+CLS_INLINE void accumulate_light(LightSum* acc, global const ClsLight* light, uint kind, uint flags,
                              float3 P, float3 N, float3 V, global const ClsMaterial* m) {
   float3 L;
   float weight = 1.0f;
@@ -113,7 +143,7 @@ inline void accumulate_light(LightSum* acc, global const ClsLight* light, uint k
 /* The sum over the scene's lights. Specialised: one call per light with its
  * kind and flags as constants (FOR_EACH_LIGHT and LIGHT_KIND_i / LIGHT_FLAGS_i
  * come from the host). Generic: a loop reading them from the light records. */
-inline LightSum illuminate(global const ClsLight* lights, constant ClsFrame* frame, float3 P, float3 N,
+CLS_INLINE LightSum illuminate(global const ClsLight* lights, constant ClsFrame* frame, float3 P, float3 N,
                            float3 V, global const ClsMaterial* m) {
   LightSum acc = light_sum_ambient(frame->ambient.xyz, m->ka);
 #if SPECIALISED_LIGHTS
@@ -126,24 +156,24 @@ inline LightSum illuminate(global const ClsLight* lights, constant ClsFrame* fra
   return acc;
 }
 
-inline float3 surface_colour(LightSum s, global const ClsMaterial* m) {
+CLS_INLINE float3 surface_colour(LightSum s, global const ClsMaterial* m) {
   return m->Od.xyz * s.D + m->Os.xyz * s.S;
 }
 
 /* Depth cueing: I' = s·I + (1 - s)·Idc, s from the front/back planes. */
-inline float depth_cue_factor(float4 cue, float dist) {
+CLS_INLINE float depth_cue_factor(float4 cue, float dist) {
   if (dist <= cue.x) return cue.z;
   if (dist >= cue.y) return cue.w;
   return cue.z + (dist - cue.x) * (cue.w - cue.z) / (cue.y - cue.x);
 }
 
-inline float3 apply_depth_cue(constant ClsFrame* frame, float3 I, float dist) {
+CLS_INLINE float3 apply_depth_cue(constant ClsFrame* frame, float3 I, float dist) {
   float s = depth_cue_factor(frame->cue, dist);
   return s * I + (1.0f - s) * frame->cue_color.xyz;
 }
 
 /* V at P: toward the eye, or the constant direction of an orthographic camera. */
-inline float3 view_vector(constant ClsFrame* frame, float3 P) {
+CLS_INLINE float3 view_vector(constant ClsFrame* frame, float3 P) {
 #if ORTHOGRAPHIC
   return frame->ortho_view.xyz;
 #else

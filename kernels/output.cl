@@ -2,13 +2,13 @@
  * the largest channel value (background included) with a two-level max
  * reduction, then maps and encodes every pixel (shade.cl's map_encode_pixel).
  * Host twin: host/image.cpp apply_mapping + encode_8bit. */
-inline float srgb_encode(float v) {
+CLS_INLINE float srgb_encode(float v) {
   return v <= 0.0031308f ? 12.92f * v : 1.055f * exp2(log2(v) * (1.0f / 2.4f)) - 0.055f;
 }
 
 /* SPEC §2 output mapping per pixel (clamp or scale_pixel; scale_image comes
  * with frame->output_scale), then the encoding and round(255·v). */
-inline uchar4 map_encode_pixel(constant ClsFrame* frame, float3 I) {
+CLS_INLINE uchar4 map_encode_pixel(constant ClsFrame* frame, float3 I) {
 #if MAPPING == CLS_MAP_SCALE_PIXEL
   float peak = fmax(I.x, fmax(I.y, I.z));
   if (peak > 1.0f) I = I / peak;

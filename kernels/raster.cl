@@ -25,7 +25,7 @@
 #endif
 
 /* Depth bits that order like "nearer is smaller" as unsigned integers. */
-inline uint depth_key_bits(float z) {
+CLS_INLINE uint depth_key_bits(float z) {
 #if ORTHOGRAPHIC
   return as_uint(fmax(z, 0.0f));
 #else
@@ -35,17 +35,17 @@ inline uint depth_key_bits(float z) {
 
 /* Top-left rule as a bias: a centre exactly on the edge a→b counts only for
  * a left edge (dy < 0 with y down) or a top edge (dy == 0, dx > 0). */
-inline long edge_bias(int ax, int ay, int bx, int by) {
+CLS_INLINE long edge_bias(int ax, int ay, int bx, int by) {
   int dx = bx - ax, dy = by - ay;
   return (dy < 0 || (dy == 0 && dx > 0)) ? 0 : 1;
 }
 
 /* Edge function of a→b at pixel centre (px, py), fixed point; > 0 inside. */
-inline long edge_at(int ax, int ay, int bx, int by, long px, long py) {
+CLS_INLINE long edge_at(int ax, int ay, int bx, int by, long px, long py) {
   return (long)(bx - ax) * (py - ay) - (long)(by - ay) * (px - ax);
 }
 
-inline void raster_rect(const ClsSetup* s, int x0, int y0, int x1, int y1, uint tri, int width,
+CLS_INLINE void raster_rect(const ClsSetup* s, int x0, int y0, int x1, int y1, uint tri, int width,
                         global ulong* vis) {
   const long one = CLS_SUBPIXEL_ONE, half_px = CLS_SUBPIXEL_ONE / 2;
   long px0 = (long)x0 * one + half_px, py = (long)y0 * one + half_px;

@@ -15,7 +15,7 @@
 #define CLS_MAX_CLIP 9 /* 3 vertices + one per clip plane */
 
 /* Signed distances to the six clip planes; inside where ≥ 0. */
-inline float clip_distance(float4 c, int plane, float2 guard) {
+CLS_INLINE float clip_distance(float4 c, int plane, float2 guard) {
   switch (plane) {
     case 0: return c.z + c.w;           /* near */
     case 1: return c.w - c.z;           /* far */
@@ -26,7 +26,7 @@ inline float clip_distance(float4 c, int plane, float2 guard) {
   }
 }
 
-inline uint outcode(float4 c, float2 guard) {
+CLS_INLINE uint outcode(float4 c, float2 guard) {
   uint code = 0;
   for (int p = 0; p < 6; ++p) code |= (clip_distance(c, p, guard) < 0.0f ? 1u : 0u) << p;
   return code;
@@ -34,7 +34,7 @@ inline uint outcode(float4 c, float2 guard) {
 
 /* Sutherland–Hodgman against the planes in `planes` (a bit mask). Returns the
  * vertex count of the clipped polygon in `out`. */
-inline int clip_polygon(float4 a, float4 b, float4 c, uint planes, float2 guard, float4* out) {
+CLS_INLINE int clip_polygon(float4 a, float4 b, float4 c, uint planes, float2 guard, float4* out) {
   float4 buf[CLS_MAX_CLIP];
   float4* src = out;
   float4* dst = buf;
@@ -66,7 +66,7 @@ inline int clip_polygon(float4 a, float4 b, float4 c, uint planes, float2 guard,
 
 /* Screen position in fixed point: x right, y down, pixel (i, j) covers
  * [i, i+1) × [j, j+1) and is sampled at its centre. */
-inline int2 snap(constant ClsFrame* frame, float4 c) {
+CLS_INLINE int2 snap(constant ClsFrame* frame, float4 c) {
   float inv_w = 1.0f / c.w;
   float x = (c.x * inv_w * 0.5f + 0.5f) * (float)frame->width;
   float y = (0.5f - c.y * inv_w * 0.5f) * (float)frame->height;
@@ -74,7 +74,7 @@ inline int2 snap(constant ClsFrame* frame, float4 c) {
 }
 
 /* The quantity compared for visibility, linear in screen space. */
-inline float depth_quantity(float4 c) {
+CLS_INLINE float depth_quantity(float4 c) {
 #if ORTHOGRAPHIC
   return c.z / c.w * 0.5f + 0.5f; /* window depth: nearer is smaller */
 #else
@@ -84,7 +84,7 @@ inline float depth_quantity(float4 c) {
 
 /* Fills a setup record for one screen triangle; false when it covers no
  * pixel centre's area (zero area after snapping, or off the image). */
-inline bool setup_screen_triangle(constant ClsFrame* frame, float4 c0, float4 c1, float4 c2, uint flags,
+CLS_INLINE bool setup_screen_triangle(constant ClsFrame* frame, float4 c0, float4 c1, float4 c2, uint flags,
                                   ClsSetup* s) {
   int2 p0 = snap(frame, c0), p1 = snap(frame, c1), p2 = snap(frame, c2);
   float z0 = depth_quantity(c0), z1 = depth_quantity(c1), z2 = depth_quantity(c2);
@@ -118,13 +118,13 @@ inline bool setup_screen_triangle(constant ClsFrame* frame, float4 c0, float4 c1
   return true;
 }
 
-inline int tiles_of(const ClsSetup* s) {
+CLS_INLINE int tiles_of(const ClsSetup* s) {
   return ((s->bx1 / TILE) - (s->bx0 / TILE) + 1) * ((s->by1 / TILE) - (s->by0 / TILE) + 1);
 }
 
 /* Front-facing as the reference decides it: world-space winding seen from
  * the eye (or along the orthographic view direction). */
-inline bool is_front_facing(constant ClsFrame* frame, float3 P0, float3 P1, float3 P2) {
+CLS_INLINE bool is_front_facing(constant ClsFrame* frame, float3 P0, float3 P1, float3 P2) {
   float3 n = cross(P1 - P0, P2 - P0);
 #if ORTHOGRAPHIC
   return dot(n, frame->ortho_view.xyz) > 0.0f;

@@ -16,7 +16,7 @@
 
 /* Barycentrics (b0, b1, b2) of the point where the ray o + t·d meets the
  * plane of P0 P1 P2 (Möller–Trumbore without the inside test). */
-inline float3 ray_barycentrics(float3 o, float3 d, float3 P0, float3 P1, float3 P2) {
+CLS_INLINE float3 ray_barycentrics(float3 o, float3 d, float3 P0, float3 P1, float3 P2) {
   float3 e1 = P1 - P0, e2 = P2 - P0;
   float3 pv = cross(d, e2);
   float det = dot(e1, pv);
@@ -32,7 +32,7 @@ inline float3 ray_barycentrics(float3 o, float3 d, float3 P0, float3 P1, float3 
 #if HAS_SCREEN_INTERP
 /* Affine barycentrics of the pixel centre in screen space: the chapter's
  * scan-line interpolation (Ia, Ib, Ip), distorted under perspective. */
-inline float3 screen_barycentrics(constant ClsFrame* frame, float4 c0, float4 c1, float4 c2, float2 px) {
+CLS_INLINE float3 screen_barycentrics(constant ClsFrame* frame, float4 c0, float4 c1, float4 c2, float2 px) {
   float2 s0 = (float2)((c0.x / c0.w * 0.5f + 0.5f) * frame->width, (0.5f - c0.y / c0.w * 0.5f) * frame->height);
   float2 s1 = (float2)((c1.x / c1.w * 0.5f + 0.5f) * frame->width, (0.5f - c1.y / c1.w * 0.5f) * frame->height);
   float2 s2 = (float2)((c2.x / c2.w * 0.5f + 0.5f) * frame->width, (0.5f - c2.y / c2.w * 0.5f) * frame->height);
@@ -44,10 +44,10 @@ inline float3 screen_barycentrics(constant ClsFrame* frame, float4 c0, float4 c1
   return (float3)(1.0f - b1 - b2, b1, b2);
 }
 
-inline bool crosses_depth_range(float4 c) { return c.z < -c.w || c.z > c.w; }
+CLS_INLINE bool crosses_depth_range(float4 c) { return c.z < -c.w || c.z > c.w; }
 #endif
 
-inline float3 shade_visible(uint t, int i, int j, global const float4* positions, global const float4* normals,
+CLS_INLINE float3 shade_visible(uint t, int i, int j, global const float4* positions, global const float4* normals,
                             global const float4* clip, global const ClsTriangle* triangles,
                             global const ClsObject* objects, global const ClsMaterial* materials,
                             global const ClsLight* lights, constant ClsFrame* frame,

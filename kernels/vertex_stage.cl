@@ -2,7 +2,7 @@
  * (SPEC §3: D and Sp at the vertex, interpolated later by shade.cl).
  * Host twin: the reference evaluates gouraud_terms at each vertex. */
 
-inline float4 to_clip(constant ClsFrame* frame, float3 p) {
+CLS_INLINE float4 to_clip(constant ClsFrame* frame, float3 p) {
   float4 q = (float4)(p, 1.0f);
   return (float4)(dot(frame->vp_row0, q), dot(frame->vp_row1, q), dot(frame->vp_row2, q), dot(frame->vp_row3, q));
 }

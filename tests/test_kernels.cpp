@@ -278,7 +278,8 @@ TEST_P(PowerTwin, MatchesDoublePrecision) {
 
 INSTANTIATE_TEST_SUITE_P(Methods, PowerTwin,
                          ::testing::Values(cl_runtime::PowMethod::Builtin, cl_runtime::PowMethod::Powr,
-                                           cl_runtime::PowMethod::Exp2Log2, cl_runtime::PowMethod::Native),
+                                           cl_runtime::PowMethod::Exp2Log2, cl_runtime::PowMethod::Native,
+                                           cl_runtime::PowMethod::Poly),
                          [](const auto& info) { return std::string(cl_runtime::pow_method_name(info.param)); });
 
 // Depth cueing, including df = db (a step) and points exactly on the planes.

@@ -88,12 +88,13 @@ const char* pow_method_name(PowMethod m) {
     case PowMethod::Builtin: return "pow";
     case PowMethod::Powr: return "powr";
     case PowMethod::Native: return "native_powr";
+    case PowMethod::Poly: return "poly";
     default: return "exp2_log2";
   }
 }
 
 bool parse_pow_method(const std::string& name, PowMethod* out) {
-  for (PowMethod m : {PowMethod::Builtin, PowMethod::Powr, PowMethod::Exp2Log2, PowMethod::Native})
+  for (PowMethod m : {PowMethod::Builtin, PowMethod::Powr, PowMethod::Exp2Log2, PowMethod::Native, PowMethod::Poly})
     if (name == pow_method_name(m)) {
       *out = m;
       return true;

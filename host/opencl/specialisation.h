@@ -9,11 +9,11 @@
 
 namespace clshade::cl_runtime {
 
-enum class PowMethod { Builtin = 0, Powr = 1, Exp2Log2 = 2, Native = 3 };
+enum class PowMethod { Builtin = 0, Powr = 1, Exp2Log2 = 2, Native = 3, Poly = 4 };
 
 struct KernelOptions {
   bool specialise = true;
-  PowMethod pow_method = PowMethod::Exp2Log2;
+  PowMethod pow_method = PowMethod::Poly;  // fastest on PoCL; error in tests/test_kernels.cpp
   bool fast_relaxed_math = false;  // -cl-fast-relaxed-math
   int tile = 16;                   // raster tile side in pixels
   bool coverage_count = false;     // tests only: the visibility buffer counts coverage instead

@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# Installs what clshade needs from Debian 12's packages, if anything is missing.
+# Runs apt-get as root (or through sudo).
+set -euo pipefail
+packages=(
+  cmake g++ make pkg-config
+  pocl-opencl-icd ocl-icd-opencl-dev opencl-c-headers opencl-clhpp-headers
+  libglm-dev libopenimageio-dev libopenmesh-dev nlohmann-json3-dev libcli11-dev libfmt-dev
+  libgtest-dev
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+[ ${#missing[@]} -eq 0 ] && exit 0
+echo "installing: ${missing[*]}"
+as_root=()
+[ "$(id -u)" -eq 0 ] || as_root=(sudo)
+export DEBIAN_FRONTEND=noninteractive
+"${as_root[@]}" apt-get update -q
+"${as_root[@]}" apt-get install -y -q --no-install-recommends "${missing[@]}"
