@@ -61,7 +61,8 @@ clshade_library(clshade_scene host/errors.cpp host/scene.cpp host/scene_loader.c
 target_link_libraries(clshade_scene PUBLIC glm::glm nlohmann_json::nlohmann_json fmt::fmt)
 target_compile_definitions(clshade_scene PUBLIC GLM_FORCE_XYZW_ONLY)
 
-clshade_library(clshade_mesh host/mesh_io.cpp host/primitives.cpp host/vertex_normals.cpp
+clshade_library(clshade_mesh host/mesh_io.cpp host/mesh_importer.cpp host/mesh_off.cpp
+  host/mesh_scan.cpp host/mesh_scan_ply.cpp host/primitives.cpp host/vertex_normals.cpp
   host/triangulate.cpp host/geometry.cpp)
 target_link_libraries(clshade_mesh PUBLIC clshade_scene OpenMeshCore OpenMeshTools)
 # OpenMesh's headers need M_PI and friends.
@@ -81,7 +82,7 @@ target_link_libraries(clshade_opencl PUBLIC clshade_mesh clshade_image OpenCL::O
 target_compile_definitions(clshade_opencl PUBLIC
   CL_HPP_TARGET_OPENCL_VERSION=120 CL_HPP_MINIMUM_OPENCL_VERSION=120 CL_HPP_ENABLE_EXCEPTIONS)
 
-clshade_library(clshade_app host/report.cpp host/cli.cpp)
+clshade_library(clshade_app host/report.cpp host/check.cpp host/cli.cpp)
 target_link_libraries(clshade_app PUBLIC clshade_reference clshade_opencl CLI11::CLI11)
 
 add_executable(clshade host/main.cpp)

@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 #include <optional>
 
+#include "check.h"
 #include "compare.h"
 #include "errors.h"
 #include "geometry.h"
@@ -145,46 +146,28 @@ void print_stats(const char* label, const ErrorStats& s) {
 int cmd_check(const CommonOptions& o, int tolerance, double max_share, const std::string& images_dir) {
   Scene scene = load(o);
   SceneGeometry geometry = build_scene_geometry(scene);
-  ReferenceFrame ref = render_reference(scene, geometry);
   cl_runtime::Runtime rt = cl_runtime::open_runtime(o.device);
-  OpenCLRenderer renderer(rt, scene, geometry, kernel_options(o));
-  Frame kernel = renderer.render(FrameOutput::Linear);
-  DiscontinuityInputs in;
-  in.width = scene.image.width;
-  in.height = scene.image.height;
-  in.triangle = &ref.triangle;
-  in.region = &ref.region;
-  for (const auto& t : geometry.triangles) {
-    in.triangle_object.push_back(t.object);
-    in.triangle_polygon.push_back(t.polygon);
-  }
-  for (const auto& obj : scene.objects) in.object_flat.push_back(obj.shading == Shading::Flat);
-  std::vector<uint8_t> mask = discontinuity_mask(in);
-  Comparison c = compare_images(kernel.linear, ref.frame.linear, scene.image, mask);
-  // The largest 8-bit difference away from discontinuities decides the tolerance.
-  std::vector<uint8_t> k8 = encode_8bit(apply_mapping(kernel.linear, scene.image.mapping), scene.image.encoding);
-  std::vector<uint8_t> r8 = encode_8bit(apply_mapping(ref.frame.linear, scene.image.mapping), scene.image.encoding);
-  int worst_smooth = 0;
-  for (size_t i = 0; i < k8.size(); ++i)
-    if (!mask[i / 3]) worst_smooth = std::max(worst_smooth, std::abs(int(k8[i]) - int(r8[i])));
-  std::printf("check %s: %dx%d, %zu triangles, kernels %s\n",
+  CheckResult r = check_scene(rt, scene, geometry, kernel_options(o));
+  std::printf("check %s: %dx%d, %zu triangles, kernels %s (%.1f ms) vs reference (%.1f ms)\n",
               o.scene_path.empty() ? "(default scene)" : o.scene_path.c_str(), scene.image.width,
-              scene.image.height, geometry.triangles.size(), renderer.variant().c_str());
-  print_stats("all pixels", c.all);
-  print_stats("away from discontinuities", c.smooth);
-  const bool ok = worst_smooth <= tolerance && c.all.share_8bit_off < max_share;
+              scene.image.height, geometry.triangles.size(), r.variant.c_str(), r.kernel_ms, r.reference_ms);
+  print_stats("all pixels", r.comparison.all);
+  print_stats("away from discontinuities", r.comparison.smooth);
+  const bool ok = r.passes(tolerance, max_share);
   std::printf("  largest 8-bit difference away from discontinuities: %d (tolerance %d); share off by >1 overall "
               "%.4f%% (limit %.4f%%): %s\n",
-              worst_smooth, tolerance, 100.0 * c.all.share_8bit_off, 100.0 * max_share, ok ? "PASS" : "FAIL");
+              r.worst_smooth_8bit, tolerance, 100.0 * r.comparison.all.share_8bit_off, 100.0 * max_share,
+              ok ? "PASS" : "FAIL");
   if (!images_dir.empty()) {
-    write_image(images_dir + "/kernel.png", kernel.linear, scene.image);
-    write_image(images_dir + "/reference.png", ref.frame.linear, scene.image);
+    write_image(images_dir + "/kernel.png", r.kernel.linear, scene.image);
+    write_image(images_dir + "/reference.png", r.reference.frame.linear, scene.image);
+    const auto k8 = encode_8bit(apply_mapping(r.kernel.linear, scene.image.mapping), scene.image.encoding);
+    const auto r8 = encode_8bit(apply_mapping(r.reference.frame.linear, scene.image.mapping), scene.image.encoding);
     Image diff(scene.image.width, scene.image.height);
     for (size_t i = 0; i < k8.size(); ++i) diff.rgb[i] = std::min(1.0f, std::abs(int(k8[i]) - int(r8[i])) / 4.0f);
-    for (size_t p = 0; p < mask.size(); ++p)
-      if (mask[p] && diff.rgb[3 * p] == 0) diff.rgb[3 * p + 2] = 0.15f;  // discontinuities in dim blue
-    ImageSettings plain;
-    write_image(images_dir + "/difference.png", diff, plain);
+    for (size_t p = 0; p < r.mask.size(); ++p)
+      if (r.mask[p] && diff.rgb[3 * p] == 0) diff.rgb[3 * p + 2] = 0.15f;  // discontinuities in dim blue
+    write_image(images_dir + "/difference.png", diff, ImageSettings{});
   }
   return ok ? 0 : 1;
 }

@@ -1,6 +1,7 @@
 // Two facts about a planar polygon that normals, triangulation and geometry
 // must agree on: its Newell vector (SPEC §4's face normal) and whether it has
-// zero area (SPEC §4: such a face contributes nothing and is not drawn).
+// zero area (SPEC §4: such a face contributes nothing and is not drawn); and
+// the one way they normalise.
 #pragma once
 #include <algorithm>
 #include <cmath>
@@ -38,6 +39,16 @@ inline bool is_zero_area(const std::vector<glm::dvec3>& ring, const glm::dvec3& 
   }
   const double twice_area = glm::length(newell);
   return !(twice_area > 1e-12 * longest2);  // also true for NaN and for a point
+}
+
+// v scaled to unit length the way OpenMesh does it (times 1/|v|), or
+// `fallback` when v is zero or too small to normalise without overflow: no
+// NaN ever comes out.
+inline glm::dvec3 normalised_or(const glm::dvec3& v, const glm::dvec3& fallback) {
+  const double len = glm::length(v);
+  if (!(len > 0)) return fallback;
+  const glm::dvec3 u = v * (1.0 / len);
+  return std::isfinite(u.x) && std::isfinite(u.y) && std::isfinite(u.z) ? u : fallback;
 }
 
 }  // namespace clshade

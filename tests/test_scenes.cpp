@@ -1,1 +1,59 @@
+// Whole frames, kernels against the reference, for every shipped scene (and
+// the built-in default): the acceptance rule of `clshade check` — away from
+// discontinuities no 8-bit value differs by more than 1, and fewer than 0.1 %
+// of all values do. Covers flat, Gouraud (perspective and screen), Phong,
+// every light kind, depth cueing and every mapping mode, as the scenes do.
 #include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "check.h"
+#include "kernel_harness.h"
+#include "scene_loader.h"
+
+using namespace clshade;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::vector<std::string> shipped_scenes() {
+  std::vector<std::string> out = {"(default)"};
+  for (const auto& e : fs::directory_iterator(CLSHADE_SOURCE_DIR "/scenes"))
+    if (e.path().extension() == ".json") out.push_back(e.path().filename().string());
+  std::sort(out.begin() + 1, out.end());
+  return out;
+}
+
+void expect_scene_passes(const std::string& name, const cl_runtime::KernelOptions& options) {
+  Scene scene = name == "(default)" ? default_scene() : load_scene_file(CLSHADE_SOURCE_DIR "/scenes/" + name);
+  SceneGeometry geometry = build_scene_geometry(scene);
+  CheckResult r = check_scene(testing::runtime(), scene, geometry, options);
+  const auto& a = r.comparison.all;
+  const auto& s = r.comparison.smooth;
+  std::printf("[scene %s, %s] all: max %.3g RMSE %.3g, %zu values off by >1 (%.4f%%); smooth: max %.3g, worst 8-bit "
+              "difference %d (tolerance 1)\n",
+              name.c_str(), r.variant.c_str(), a.max_abs, a.rmse, a.count_8bit_off, 100 * a.share_8bit_off,
+              s.max_abs, r.worst_smooth_8bit);
+  EXPECT_LE(r.worst_smooth_8bit, 1) << name;
+  EXPECT_LT(a.share_8bit_off, 0.001) << name;
+  EXPECT_GT(s.values, a.values / 2) << name << ": most pixels should be away from discontinuities";
+}
+
+class ShippedScene : public ::testing::TestWithParam<std::string> {};
+
+}  // namespace
+
+TEST_P(ShippedScene, KernelsMatchReference) { expect_scene_passes(GetParam(), {}); }
+
+TEST_P(ShippedScene, GenericKernelsMatchReference) {
+  cl_runtime::KernelOptions o;
+  o.specialise = false;
+  expect_scene_passes(GetParam(), o);
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenes, ShippedScene, ::testing::ValuesIn(shipped_scenes()), [](const auto& info) {
+  std::string n = info.param == "(default)" ? "default_builtin" : info.param.substr(0, info.param.size() - 5);
+  for (auto& c : n)
+    if (!isalnum(static_cast<unsigned char>(c))) c = '_';
+  return n;
+});
