@@ -92,7 +92,7 @@ bool MeshImporter::separate_repeats(VHandles& used) {
 OpenMesh::HalfedgeHandle MeshImporter::corner(FH f, VH v) const {
   for (OpenMesh::HalfedgeHandle h : mesh_.fh_range(f))
     if (mesh_.to_vertex_handle(h) == v) return h;
-  return {};
+  return OpenMesh::HalfedgeHandle();
 }
 
 void MeshImporter::flag(std::vector<char>& flags, FH f, bool value) {
