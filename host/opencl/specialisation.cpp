@@ -1,5 +1,6 @@
 #include "opencl/specialisation.h"
 
+#include <cstdlib>
 #include <fmt/format.h>
 
 #include "kernels/clshade_types.h"
@@ -80,6 +81,8 @@ std::string program_defines(const SceneFeatures& f, const KernelOptions& o, bool
 std::string build_options(const KernelOptions& o) {
   std::string opts = "-cl-std=CL1.2";
   if (o.fast_relaxed_math) opts += " -cl-fast-relaxed-math";
+  // For investigating kernels (e.g. "-g" makes vectoriser remarks name lines).
+  if (const char* extra = std::getenv("CLSHADE_CL_OPTIONS")) opts += std::string(" ") + extra;
   return opts;
 }
 
