@@ -9,6 +9,9 @@
  * cueing follows at the visible point's distance, then the output mapping
  * when the frame goes straight to 8 bits.
  *
+ * The pixel's visibility key is reset to background once read (unless
+ * SHADE_CLEARS_VISIBILITY is 0), so frames after the first need no clear pass.
+ *
  * Switches: HAS_FLAT, HAS_GOURAUD, HAS_PHONG, HAS_SCREEN_INTERP, DEPTH_CUE,
  * SHADE_OUTPUT_LDR (write mapped, encoded RGBA8; else linear float4), MAPPING,
  * ENCODING.
@@ -109,7 +112,7 @@ CLS_INLINE float3 shade_visible(uint t, int i, int j, global const float4* posit
   return I;
 }
 
-kernel void shade_pixels(global const ulong* vis, global const float4* positions, global const float4* normals,
+kernel void shade_pixels(global ulong* vis, global const float4* positions, global const float4* normals,
                          global const float4* clip, global const ClsTriangle* triangles,
                          global const ClsObject* objects, global const ClsMaterial* materials,
                          global const ClsLight* lights, constant ClsFrame* frame,
@@ -125,6 +128,9 @@ kernel void shade_pixels(global const ulong* vis, global const float4* positions
   int width = frame->width;
   if (p >= (uint)(width * frame->height)) return;
   ulong key = vis[p];
+#if SHADE_CLEARS_VISIBILITY
+  vis[p] = CLS_BACKGROUND_KEY; /* ready for the next frame: no separate clear pass */
+#endif
   float3 I;
   if (key == CLS_BACKGROUND_KEY) {
     I = frame->background.xyz;

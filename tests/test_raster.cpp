@@ -296,7 +296,9 @@ TEST(Raster, VisibilityMatchesReferenceAndIsDeterministic) {
   for (auto p : b.polygons) a.polygons.push_back(p);
   a.objects[0].vertex_count = uint32_t(a.vertices.size());
   a.objects[0].triangle_count = a.objects[0].polygon_count = uint32_t(a.triangles.size());
-  OpenCLRenderer r(runtime(), s, a);
+  cl_runtime::KernelOptions keep;
+  keep.keep_visibility = true;
+  OpenCLRenderer r(runtime(), s, a, keep);
   Frame f1 = r.render(FrameOutput::Linear);
   auto vis = r.visibility();
   Frame f2 = r.render(FrameOutput::Linear);

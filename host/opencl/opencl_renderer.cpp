@@ -49,6 +49,7 @@ struct OpenCLRenderer::Impl {
   // per frame
   cl::Buffer frame, clip, setup, tile_count, offsets, vis, vertex_lit, poly_colour, hdr, ldr, partial;
   ClsFrame frame_host{};
+  bool vis_clear = false;  // the visibility buffer holds background everywhere
   struct Program {
     bool ready = false;
     cl::Program program;
@@ -160,6 +161,8 @@ std::string OpenCLRenderer::variant() const { return variant_name(impl_->feature
 size_t OpenCLRenderer::triangle_count() const { return impl_->num_triangles; }
 
 std::vector<uint64_t> OpenCLRenderer::visibility() {
+  if (!(impl_->options.keep_visibility || impl_->options.coverage_count))
+    throw RenderError("visibility() needs KernelOptions::keep_visibility: shade clears the buffer");
   std::vector<uint64_t> v(impl_->num_pixels);
   try {
     impl_->rt.queue.enqueueReadBuffer(impl_->vis, CL_TRUE, 0, sizeof(uint64_t) * v.size(), v.data());
@@ -210,8 +213,11 @@ Frame OpenCLRenderer::render(FrameOutput output) {
       k.setArg(8, np);
       run("light_polygons", k, np);
     }
-    p.clear.setArg(0, m.vis); p.clear.setArg(1, npx);
-    run("clear", p.clear, npx);
+    if (!m.vis_clear) {  // the first frame; later ones find it cleared by shade
+      p.clear.setArg(0, m.vis); p.clear.setArg(1, npx);
+      run("clear", p.clear, npx);
+    }
+    m.vis_clear = false;
     {
       cl::Kernel& k = p.setup;
       k.setArg(0, m.clip); k.setArg(1, m.positions); k.setArg(2, m.triangles); k.setArg(3, m.objects);
@@ -252,6 +258,7 @@ Frame OpenCLRenderer::render(FrameOutput output) {
       k.setArg(8, m.frame); k.setArg(9, m.poly_colour); k.setArg(10, m.poly_normals); k.setArg(11, m.vertex_lit);
       k.setArg(12, m.setup); k.setArg(13, shade_to_hdr ? m.hdr : m.ldr);
       run("shade", k, npx);
+      m.vis_clear = !(m.options.keep_visibility || m.options.coverage_count);
     }
     double reduce_ms = 0;
     if (!linear_out && scale_image) {

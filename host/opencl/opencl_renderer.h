@@ -41,6 +41,7 @@ class OpenCLRenderer {
   // The visibility buffer of the last frame: per pixel (depth bits << 32 |
   // triangle), CLS_BACKGROUND_KEY where nothing was drawn (or, with
   // KernelOptions::coverage_count, how many triangles covered the centre).
+  // Needs KernelOptions::keep_visibility (or coverage_count).
   std::vector<uint64_t> visibility();
   size_t triangle_count() const;
 

@@ -66,6 +66,7 @@ std::string program_defines(const SceneFeatures& f, const KernelOptions& o, bool
   d += fmt::format("#define MAPPING {}\n#define ENCODING {}\n", int(f.mapping), int(f.encoding));
   d += fmt::format("#define POW_METHOD {}\n#define TILE {}\n", int(o.pow_method), o.tile);
   if (o.coverage_count) d += "#define RASTER_COVERAGE_COUNT 1\n";
+  d += flag("SHADE_CLEARS_VISIBILITY", !(o.keep_visibility || o.coverage_count));
   if (s) {
     std::string each;
     for (size_t i = 0; i < f.light_kinds.size(); ++i) {

@@ -17,6 +17,7 @@ struct KernelOptions {
   bool fast_relaxed_math = false;  // -cl-fast-relaxed-math
   int tile = 16;                   // raster tile side in pixels
   bool coverage_count = false;     // tests only: the visibility buffer counts coverage instead
+  bool keep_visibility = false;    // tests only: shade leaves the visibility buffer for visibility()
 };
 
 struct SceneFeatures {
