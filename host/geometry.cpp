@@ -4,7 +4,6 @@
 #include "geometry.h"
 
 #include <cstring>
-#include <filesystem>
 #include <map>
 #include <stdexcept>
 #include <unordered_map>
@@ -116,13 +115,10 @@ class LocalBuilder {
   LocalGeometry out_;
 };
 
-std::string resolve(const Scene& scene, const std::string& path) {
-  if (scene.base_dir.empty() || std::filesystem::path(path).is_absolute()) return path;
-  return (std::filesystem::path(scene.base_dir) / path).string();
-}
-
-std::string source_key(const Scene& scene, const MeshSource& source) {
-  if (const auto* file = std::get_if<MeshFile>(&source)) return "file:" + resolve(scene, file->path);
+// MeshFile::path is already resolved against the scene's folder (by the
+// scene loader); it is used as it is.
+std::string source_key(const MeshSource& source) {
+  if (const auto* file = std::get_if<MeshFile>(&source)) return "file:" + file->path;
   return "primitive:" + primitive_name(std::get<Primitive>(source));
 }
 
@@ -132,7 +128,7 @@ std::string options_key(const NormalOptions& o) {
 
 LoadedMesh load(const Scene& scene, size_t object) {
   const MeshSource& source = scene.objects[object].mesh;
-  if (const auto* file = std::get_if<MeshFile>(&source)) return load_mesh_file(resolve(scene, file->path));
+  if (const auto* file = std::get_if<MeshFile>(&source)) return load_mesh_file(file->path);
   try {
     return make_primitive(std::get<Primitive>(source));
   } catch (const std::invalid_argument& e) {
@@ -202,7 +198,7 @@ SceneGeometry build_scene_geometry(const Scene& scene) {
   std::map<std::string, LocalGeometry> locals;     // by source and normal options
   for (size_t i = 0; i < scene.objects.size(); ++i) {
     const Object& object = scene.objects[i];
-    const std::string source = source_key(scene, object.mesh);
+    const std::string source = source_key(object.mesh);
     const std::string key = source + "|" + options_key(object.normals);
     auto local = locals.find(key);
     if (local == locals.end()) {

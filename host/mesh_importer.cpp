@@ -125,7 +125,15 @@ void MeshImporter::set_normal(VH v, const OpenMesh::Vec3d& n) {
 }
 
 void MeshImporter::add_face_texcoords(FH f, VH first, const std::vector<OpenMesh::Vec2f>& uv) {
-  if (!f.is_valid() || f != last_face_ || last_in_.empty()) return;
+  // OpenMesh's OBJ reader calls this twice per face, for 2D and for 3D
+  // coordinates, one of them empty. A face whose repeated vertices the reader
+  // removed has more coordinates than corners, and which go where is lost:
+  // that face gets none.
+  if (!f.is_valid() || f != last_face_ || uv.empty()) return;
+  if (uv.size() != last_in_.size()) {
+    flag(face_has_uv, f, false);
+    return;
+  }
   // uv[j] belongs to the reader's corner (start + j), start being `first`'s place.
   size_t start = 0;
   while (start < last_in_.size() && last_in_[start] != first) ++start;
@@ -133,10 +141,9 @@ void MeshImporter::add_face_texcoords(FH f, VH first, const std::vector<OpenMesh
   const size_t n = last_in_.size();
   for (size_t k = 0; k < last_kept_.size(); ++k) {
     const size_t j = (last_kept_[k] + n - start) % n;
-    if (j < uv.size())
-      mesh_.set_texcoord2D(corner(f, last_used_[k]), PolyMesh::TexCoord2D(uv[j][0], uv[j][1]));
+    mesh_.set_texcoord2D(corner(f, last_used_[k]), PolyMesh::TexCoord2D(uv[j][0], uv[j][1]));
   }
-  flag(face_has_uv, f, uv.size() >= n);
+  flag(face_has_uv, f, true);
 }
 
 void MeshImporter::add_face_texcoords(FH f, VH first, const std::vector<OpenMesh::Vec3f>& uv) {

@@ -5,7 +5,10 @@
 #include <map>
 #include <optional>
 #include <vector>
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"  // as in mesh_io.h
 #include <OpenMesh/Core/IO/importer/ImporterT.hh>
+#pragma GCC diagnostic pop
 #include "mesh_io.h"
 
 namespace clshade {

@@ -14,11 +14,24 @@
 // valid files (a comment line after the header, counts on the OFF line) and
 // repeats the last face for a file with too few faces.
 //
+// Faces: a repeat of the previous corner's vertex is removed; a face with
+// fewer than 3 distinct vertices is dropped (MeshLoadReport::faces_dropped);
+// a face OpenMesh refuses (complex edge or vertex) or one using a vertex
+// twice is kept on copies of its vertices (faces_split). One limit: OpenMesh's
+// OBJ reader itself removes every repeated vertex of a face before we see
+// it, so such an OBJ face keeps its other corners in order and loses its
+// texture coordinates.
+//
 // Faces and vertices are numbered from 0 in error places, lines from 1.
 #pragma once
 #include <string>
 #include <vector>
+// OpenMesh's VectorT has a default constructor that leaves its values unset
+// on purpose; GCC then warns inside OpenMesh's property containers.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
+#pragma GCC diagnostic pop
 #include "geometry.h"
 
 namespace clshade {

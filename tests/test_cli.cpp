@@ -18,14 +18,14 @@ namespace {
 const std::string kBinary = CLSHADE_BINARY_DIR "/clshade";
 const std::string kSource = CLSHADE_SOURCE_DIR;
 
-struct Run {
+struct RunResult {
   int code = -1;
   std::string output;  // stdout and stderr
 };
 
-Run run(const std::string& args, const std::string& env = "") {
+RunResult run(const std::string& args, const std::string& env = "") {
   const std::string cmd = env + " " + kBinary + " " + args + " 2>&1";
-  Run r;
+  RunResult r;
   FILE* p = popen(cmd.c_str(), "r");
   if (!p) return r;
   std::array<char, 4096> buf;
@@ -78,7 +78,7 @@ TEST(Cli, HelpAndUsage) {
 
 TEST(Cli, RendersDefaultSceneWithReport) {
   const fs::path out = temp_dir() / "default.png", rep = temp_dir() / "default.json";
-  Run r = run("render -o " + out.string() + " --repeat 3 --report " + rep.string());
+  RunResult r = run("render -o " + out.string() + " --repeat 3 --report " + rep.string());
   ASSERT_EQ(r.code, 0) << r.output;
   ASSERT_TRUE(fs::exists(out));
   EXPECT_GT(fs::file_size(out), 1000u);
@@ -97,14 +97,14 @@ TEST(Cli, HostBackendAndFloatOutput) {
   const std::string scene = write_file("good.json", kGoodScene);
   for (const char* ext : {".exr", ".tif", ".jpg"}) {
     const fs::path out = temp_dir() / (std::string("host") + ext);
-    Run r = run("render " + scene + " --backend host -o " + out.string());
+    RunResult r = run("render " + scene + " --backend host -o " + out.string());
     EXPECT_EQ(r.code, 0) << r.output;
     EXPECT_TRUE(fs::exists(out)) << ext;
   }
 }
 
 TEST(Cli, CheckPassesOnAGoodScene) {
-  Run r = run("check " + write_file("good.json", kGoodScene));
+  RunResult r = run("check " + write_file("good.json", kGoodScene));
   EXPECT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("PASS"), std::string::npos) << r.output;
 }
@@ -141,15 +141,15 @@ TEST(Cli, BadInputIsReportedAndLeavesNoOutput) {
     const std::string scene = write_file(c.name, c.text);
     const fs::path out = temp_dir() / (c.name + ".png");
     fs::remove(out);
-    Run r = run("render " + scene + " -o " + out.string());
+    RunResult r = run("render " + scene + " -o " + out.string());
     EXPECT_EQ(r.code, 2) << c.name << ": " << r.output;
     EXPECT_NE(r.output.find(c.expect), std::string::npos) << c.name << ": " << r.output;
     EXPECT_FALSE(fs::exists(out)) << c.name;
   }
-  Run missing = run("render /no/such/scene.json -o " + (temp_dir() / "x.png").string());
+  RunResult missing = run("render /no/such/scene.json -o " + (temp_dir() / "x.png").string());
   EXPECT_EQ(missing.code, 2);
   EXPECT_NE(missing.output.find("/no/such/scene.json"), std::string::npos) << missing.output;
-  Run ext = run("render " + write_file("good.json", kGoodScene) + " -o " + (temp_dir() / "x.bmpx").string());
+  RunResult ext = run("render " + write_file("good.json", kGoodScene) + " -o " + (temp_dir() / "x.bmpx").string());
   EXPECT_EQ(ext.code, 2) << ext.output;
 }
 
@@ -161,7 +161,7 @@ TEST(Cli, SameImageAcrossRunsAndThreadCounts) {
   int k = 0;
   for (const char* env : {"POCL_MAX_PTHREAD_COUNT=1", "POCL_MAX_PTHREAD_COUNT=2", "", ""}) {
     const fs::path out = temp_dir() / ("det" + std::to_string(k++) + ".png");
-    Run r = run("render " + scene + " -o " + out.string(), env);
+    RunResult r = run("render " + scene + " -o " + out.string(), env);
     ASSERT_EQ(r.code, 0) << r.output;
     const std::string bytes = read_bytes(out);
     if (first.empty()) first = bytes;

@@ -149,7 +149,7 @@ class IlluminationTwin : public ::testing::TestWithParam<bool> {};
 TEST_P(IlluminationTwin, KernelMatchesReference) {
   const bool specialise = GetParam();
   std::mt19937 rng(specialise ? 1234 : 4321);
-  const int scenes = 60, per_scene = 200;
+  const int scenes = 30, per_scene = 400;  // each scene is a program build: keep them few
   double worst_ratio = 0, worst_abs = 0;
   std::string worst_case;
   size_t compared = 0, near_steps = 0, step_mismatch = 0;

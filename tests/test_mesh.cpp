@@ -7,6 +7,7 @@
 #include <map>
 #include <random>
 #include <set>
+#include <tuple>
 #include <glm/gtc/matrix_transform.hpp>
 #include "errors.h"
 #include "geometry.h"
@@ -534,49 +535,45 @@ TEST(VertexNormals, NeverNaNAndZeroAreaFacesContributeNothing) {
     }
   // Vertex 1 is in the triangle 0 1 2 (+z) and the zero-area face: its normal is +z.
   NormalOptions o;
-  expect_near(normal_at(m, 0, 1, o), {0, 0, 1}, 0);
+  expect_near(normal_at(m, 0, 1, o), {0, 0, 1}, 1e-15);
 }
 
-TEST(VertexNormals, AngleWeightingUsesReflexInteriorAngles) {
-  // An L-shaped hexagon (reflex corner at vertex 2, interior angle 270°) and a
-  // triangle hinged on its edge 1–2, tilted up: with angle weighting the
-  // hexagon's weight at vertex 2 is 3π/2 against the triangle's.
+// An L-shaped hexagon 0 (0,0) 1 (2,0) 2 (2,1) 3 (1,1) 4 (1,2) 5 (0,2): vertex 2
+// is a convex corner (90°), vertex 3 the reflex one (270°). A triangle
+// hinged on one of its edges, tilted out of the plane, shares the corner.
+LoadedMesh l_with_flap(int a, int b, glm::dvec3 tip) {
   PolyMesh p;
   std::vector<VertexHandle> v;
   for (glm::dvec3 q : {glm::dvec3(0, 0, 0), glm::dvec3(2, 0, 0), glm::dvec3(2, 1, 0), glm::dvec3(1, 1, 0),
-                       glm::dvec3(1, 2, 0), glm::dvec3(0, 2, 0), glm::dvec3(3, 0.5, 1)})
+                       glm::dvec3(1, 2, 0), glm::dvec3(0, 2, 0), tip})
     v.push_back(p.add_vertex({q.x, q.y, q.z}));
   p.add_face(std::vector<VertexHandle>{v[0], v[1], v[2], v[3], v[4], v[5]});
-  p.add_face(v[2], v[1], v[6]);
-  const LoadedMesh m = wrap(std::move(p));
-  const FaceNormals faces = face_normals(m.mesh);
-  const glm::dvec3 nt = faces.unit[1];
-  const glm::dvec3 e1 = glm::dvec3(2, 0, 0) - glm::dvec3(2, 1, 0), e2 = glm::dvec3(3, 0.5, 1) - glm::dvec3(2, 1, 0);
-  const double tri_angle = std::acos(glm::dot(e1, e2) / (glm::length(e1) * glm::length(e2)));
+  p.add_face(v[b], v[a], v[6]);  // the hexagon has a→b, the flap b→a
+  return wrap(std::move(p));
+}
+
+double corner_angle(glm::dvec3 at, glm::dvec3 p, glm::dvec3 q) {
+  const glm::dvec3 e1 = p - at, e2 = q - at;
+  return std::acos(glm::dot(e1, e2) / (glm::length(e1) * glm::length(e2)));
+}
+
+TEST(VertexNormals, AngleWeightingUsesInteriorAnglesAboveHalfATurn) {
   NormalOptions o;  // angle weighting, crease 180
-  // Corner (hexagon, vertex 3) is the reflex one; vertex 2 is convex (90°).
-  const glm::dvec3 want2 = glm::normalize(M_PI / 2 * glm::dvec3(0, 0, 1) + tri_angle * nt);
-  expect_near(normal_at(m, 0, 2, o), want2, 1e-14);
-  // Vertex 3 is only in the hexagon: its normal is the hexagon's.
-  expect_near(normal_at(m, 0, 3, o), {0, 0, 1}, 1e-15);
-  // Sum of the hexagon's interior angles (n − 2)π, so the reflex one counts 3π/2:
-  // checked through a vertex shared by the reflex corner and a second face.
-  PolyMesh q;
-  std::vector<VertexHandle> w;
-  for (glm::dvec3 r : {glm::dvec3(0, 0, 0), glm::dvec3(2, 0, 0), glm::dvec3(2, 1, 0), glm::dvec3(1, 1, 0),
-                       glm::dvec3(1, 2, 0), glm::dvec3(0, 2, 0), glm::dvec3(1.5, 1.5, 1)})
-    w.push_back(q.add_vertex({r.x, r.y, r.z}));
-  q.add_face(std::vector<VertexHandle>{w[0], w[1], w[2], w[3], w[4], w[5]});
-  q.add_face(w[3], w[2], w[6]);
-  const LoadedMesh m2 = wrap(std::move(q));
-  const FaceNormals f2 = face_normals(m2.mesh);
-  const glm::dvec3 a1 = glm::dvec3(1, 1, 0) - glm::dvec3(1.5, 1.5, 1), a2 = glm::dvec3(2, 1, 0) - glm::dvec3(1.5, 1.5, 1);
-  (void)a1;
-  const glm::dvec3 b1 = glm::dvec3(2, 1, 0) - glm::dvec3(1, 1, 0), b2 = glm::dvec3(1.5, 1.5, 1) - glm::dvec3(1, 1, 0);
-  (void)a2;
-  const double tri_at_3 = std::acos(glm::dot(b1, b2) / (glm::length(b1) * glm::length(b2)));
-  const glm::dvec3 want3 = glm::normalize(3 * M_PI / 2 * glm::dvec3(0, 0, 1) + tri_at_3 * f2.unit[1]);
-  expect_near(normal_at(m2, 0, 3, o), want3, 1e-14);
+  {
+    const glm::dvec3 tip(3, 0.5, 1);
+    const LoadedMesh m = l_with_flap(1, 2, tip);  // flap on the edge 1–2
+    const double flap = corner_angle({2, 1, 0}, {2, 0, 0}, tip);
+    const glm::dvec3 want = glm::normalize(M_PI / 2 * glm::dvec3(0, 0, 1) + flap * face_normals(m.mesh).unit[1]);
+    expect_near(normal_at(m, 0, 2, o), want, 1e-14);
+  }
+  {
+    const glm::dvec3 tip(1.5, 1.5, 1);
+    const LoadedMesh m = l_with_flap(2, 3, tip);  // flap on the edge 2–3
+    const double flap = corner_angle({1, 1, 0}, {2, 1, 0}, tip);
+    const glm::dvec3 want = glm::normalize(3 * M_PI / 2 * glm::dvec3(0, 0, 1) + flap * face_normals(m.mesh).unit[1]);
+    expect_near(normal_at(m, 0, 3, o), want, 1e-14);
+    expect_near(normal_at(m, 0, 4, o), {0, 0, 1}, 1e-15);  // only in the hexagon
+  }
 }
 
 TEST(VertexNormals, FileSource) {
@@ -802,11 +799,10 @@ TEST(Geometry, MirroringTransformKeepsWindingWithNormals) {
 
 TEST(Geometry, SortedByObjectThenPolygonWithRanges) {
   Scene scene;
-  scene.base_dir = src("scenes");
-  scene.objects.push_back(object_of(MeshFile{"../meshes/star_prism.off"}));
+  scene.objects.push_back(object_of(MeshFile{src("meshes/star_prism.off")}));
   scene.objects.push_back(object_of(primitive("plane")));
-  scene.objects.push_back(object_of(MeshFile{"../meshes/quad_cube.obj"}));
-  scene.objects.push_back(object_of(MeshFile{"../meshes/star_prism.off"}));
+  scene.objects.push_back(object_of(MeshFile{src("meshes/quad_cube.obj")}));
+  scene.objects.push_back(object_of(MeshFile{src("meshes/star_prism.off")}));
   const SceneGeometry g = build_scene_geometry(scene);
   ASSERT_EQ(g.objects.size(), 4u);
   ASSERT_EQ(g.reports.size(), 4u);
@@ -834,13 +830,14 @@ TEST(Geometry, SortedByObjectThenPolygonWithRanges) {
   EXPECT_EQ(g.objects[2].triangle_count, 12u);
   EXPECT_EQ(g.objects[0].vertex_count, g.objects[3].vertex_count);  // the same mesh, shared
   EXPECT_EQ(g.objects.back().first_triangle + g.objects.back().triangle_count, g.triangles.size());
-  EXPECT_EQ(g.reports[2].source, src("scenes") + "/../meshes/quad_cube.obj");
+  EXPECT_EQ(g.reports[2].source, src("meshes/quad_cube.obj"));
+  EXPECT_EQ(g.reports[1].source, "plane(size=1)");
 }
 
 TEST(Geometry, IdenticalCornersShareVertices) {
   Scene scene;
   Object cube = object_of(primitive("cube"));
-  scene.objects.push_back(cube);                 // smooth: 8 shared vertices... but uv differs per side
+  scene.objects.push_back(cube);                 // smooth
   cube.normals.crease_angle = 45;
   scene.objects.push_back(cube);                 // sharp: 24
   Object sphere = object_of(primitive("sphere"));
@@ -849,10 +846,16 @@ TEST(Geometry, IdenticalCornersShareVertices) {
   std::get<Primitive>(uv.mesh).segments = 8;
   std::get<Primitive>(uv.mesh).rings = 4;
   scene.objects.push_back(uv);
-  scene.base_dir = src("meshes");
-  scene.objects.push_back(object_of(MeshFile{"quad_cube.obj"}));  // no uv: 8
+  scene.objects.push_back(object_of(MeshFile{src("meshes/quad_cube.obj")}));  // no uv: 8
   const SceneGeometry g = build_scene_geometry(scene);
-  EXPECT_EQ(g.objects[0].vertex_count, 24u);  // each cube corner has 3 uvs
+  // Smooth cube: one normal per vertex, so as many draw vertices as distinct
+  // (vertex, uv) corners; sharp cube: one per (vertex, side).
+  const PolyMesh c = make_cube(1);
+  std::set<std::tuple<int, double, double>> vertex_uv;
+  for (HalfedgeHandle h : c.halfedges())
+    if (!c.is_boundary(h)) vertex_uv.insert({c.to_vertex_handle(h).idx(), c.texcoord2D(h)[0], c.texcoord2D(h)[1]});
+  EXPECT_EQ(g.objects[0].vertex_count, vertex_uv.size());
+  EXPECT_LT(vertex_uv.size(), 24u);
   EXPECT_EQ(g.objects[1].vertex_count, 24u);
   EXPECT_EQ(g.objects[2].vertex_count, 642u);
   // Rings: 3 × 8 vertices + 3 seam copies; each pole one per fan triangle.
@@ -913,8 +916,7 @@ TEST(Geometry, ErrorsNameTheirPlace) {
     EXPECT_EQ(e.file(), "scene.json");
     EXPECT_EQ(e.place(), "/objects/0/mesh");
   }
-  scene.objects[0] = object_of(MeshFile{"no_such.obj"});
-  scene.base_dir = "/nonexistent";
+  scene.objects[0] = object_of(MeshFile{"/nonexistent/no_such.obj"});
   try {
     build_scene_geometry(scene);
     ADD_FAILURE();

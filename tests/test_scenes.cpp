@@ -27,7 +27,7 @@ std::vector<std::string> shipped_scenes() {
 void expect_scene_passes(const std::string& name, const cl_runtime::KernelOptions& options) {
   Scene scene = name == "(default)" ? default_scene() : load_scene_file(CLSHADE_SOURCE_DIR "/scenes/" + name);
   SceneGeometry geometry = build_scene_geometry(scene);
-  CheckResult r = check_scene(testing::runtime(), scene, geometry, options);
+  CheckResult r = check_scene(clshade::testing::runtime(), scene, geometry, options);
   const auto& a = r.comparison.all;
   const auto& s = r.comparison.smooth;
   std::printf("[scene %s, %s] all: max %.3g RMSE %.3g, %zu values off by >1 (%.4f%%); smooth: max %.3g, worst 8-bit "
