@@ -88,6 +88,8 @@ int cmd_render(const CommonOptions& o, const std::string& out_path, const std::s
   rep.triangles = geometry.triangles.size();
   rep.vertices = geometry.vertices.size();
   rep.repeats = repeat;
+  rep.meshes = geometry.reports;
+  for (const auto& note : mesh_notes(geometry.reports)) std::fprintf(stderr, "clshade: note: %s\n", note.c_str());
   std::vector<Frame> frames;
   const bool float_out = is_float_format(out_path);  // also validates the extension
   if (backend == "host") {

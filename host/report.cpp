@@ -6,6 +6,8 @@
 #include <nlohmann/json.hpp>
 #include <unistd.h>
 
+#include <fmt/format.h>
+
 #include "errors.h"
 
 namespace clshade {
@@ -30,6 +32,18 @@ std::vector<std::pair<std::string, double>> median_passes(const std::vector<Fram
   return out;
 }
 
+std::vector<std::string> mesh_notes(const std::vector<MeshLoadReport>& meshes) {
+  std::vector<std::string> notes;
+  for (const auto& m : meshes) {
+    if (!m.faces_split && !m.faces_dropped && !m.zero_area_faces) continue;
+    notes.push_back(fmt::format("{}: {} of {} faces kept; {} non-manifold faces kept on split vertices, {} dropped "
+                                "(fewer than 3 distinct vertices), {} of zero area (not drawn)",
+                                m.source, m.faces_kept, m.file_faces, m.faces_split, m.faces_dropped,
+                                m.zero_area_faces));
+  }
+  return notes;
+}
+
 std::string report_json(const RenderReport& r) {
   nlohmann::ordered_json j;
   j["scene"] = r.scene;
@@ -52,6 +66,12 @@ std::string report_json(const RenderReport& r) {
   nlohmann::ordered_json passes = nlohmann::ordered_json::object();
   for (const auto& [name, ms] : r.passes) passes[name] = ms;
   j["passes"] = passes;
+  nlohmann::ordered_json meshes = nlohmann::ordered_json::array();
+  for (const auto& m : r.meshes)
+    meshes.push_back({{"source", m.source}, {"file_vertices", m.file_vertices}, {"file_faces", m.file_faces},
+                      {"faces_kept", m.faces_kept}, {"faces_split", m.faces_split},
+                      {"faces_dropped", m.faces_dropped}, {"zero_area_faces", m.zero_area_faces}});
+  j["meshes"] = meshes;
   return j.dump(2) + "\n";
 }
 

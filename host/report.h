@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "frame.h"
+#include "geometry.h"
 
 namespace clshade {
 
@@ -22,7 +23,12 @@ struct RenderReport {
   int repeats = 0;
   std::vector<double> frame_times_ms;
   std::vector<std::pair<std::string, double>> passes;  // per-pass median over the warm repeats
+  std::vector<MeshLoadReport> meshes;                  // what loading did to each object's mesh
 };
+
+// One line per mesh whose loading changed something (split non-manifold
+// faces, dropped or zero-area faces); empty when nothing was changed.
+std::vector<std::string> mesh_notes(const std::vector<MeshLoadReport>& meshes);
 
 double median(std::vector<double> v);
 // Per-pass medians over frames (passes matched by name, in first-seen order).

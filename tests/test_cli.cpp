@@ -168,3 +168,22 @@ TEST(Cli, SameImageAcrossRunsAndThreadCounts) {
     EXPECT_EQ(bytes, first) << env;
   }
 }
+
+// Faces OpenMesh refuses are kept on split vertices, and degenerate ones
+// dropped — never silently: the render says so and its report counts them.
+TEST(Cli, ChangedMeshFacesAreReported) {
+  const std::string scene = write_file("nonmanifold.json", R"({
+    "camera": {"eye": [0, 0, 5], "target": [0, 0, 0]},
+    "lights": [{"type": "directional", "direction": [0, 0, -1]}],
+    "objects": [{"mesh": ")" + kSource + R"(/tests/data/nonmanifold_edge.off"},
+                {"mesh": ")" + kSource + R"(/tests/data/degenerate.off"}]})");
+  const fs::path rep = temp_dir() / "nonmanifold_report.json";
+  RunResult r = run("render " + scene + " -o " + (temp_dir() / "nm.png").string() + " --report " + rep.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("1 non-manifold faces kept on split vertices"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("1 dropped"), std::string::npos) << r.output;
+  auto j = nlohmann::json::parse(read_bytes(rep));
+  ASSERT_EQ(j["meshes"].size(), 2u);
+  EXPECT_EQ(j["meshes"][0]["faces_split"], 1);
+  EXPECT_EQ(j["meshes"][1]["faces_dropped"], 1);
+}
