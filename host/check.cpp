@@ -28,6 +28,7 @@ CheckResult check_scene(cl_runtime::Runtime& rt, const Scene& scene, const Scene
   for (const auto& t : geometry.triangles) {
     in.triangle_object.push_back(t.object);
     in.triangle_polygon.push_back(t.polygon);
+    in.triangle_vertices.push_back(t.v);
   }
   for (const auto& obj : scene.objects) in.object_flat.push_back(obj.shading == Shading::Flat);
   r.mask = discontinuity_mask(in);

@@ -71,6 +71,19 @@ struct Accumulator {
 
 }  // namespace
 
+// Two visible triangles of one object meet continuously on screen only when
+// they share a vertex (index: a crease splits vertices, and shading does jump
+// there); otherwise one occludes the other — a silhouette inside the object.
+static bool surface_continues(const DiscontinuityInputs& in, int32_t a, int32_t b) {
+  if (a == b || a < 0 || b < 0 || in.triangle_vertices.empty()) return true;
+  const auto& va = in.triangle_vertices[size_t(a)];
+  const auto& vb = in.triangle_vertices[size_t(b)];
+  for (uint32_t x : va)
+    for (uint32_t y : vb)
+      if (x == y) return true;
+  return false;
+}
+
 std::vector<uint8_t> discontinuity_mask(const DiscontinuityInputs& in) {
   const size_t pixels = size_t(in.width) * in.height;
   if (!in.triangle || in.triangle->size() != pixels || (in.region && in.region->size() != pixels))
@@ -86,7 +99,9 @@ std::vector<uint8_t> discontinuity_mask(const DiscontinuityInputs& in) {
         for (int di = -1; di <= 1; ++di) {
           const int ni = i + di, nj = j + dj;
           if (ni < 0 || nj < 0 || ni >= in.width || nj >= in.height) continue;
-          if (classes[size_t(nj) * in.width + ni] != here) mask[size_t(j) * in.width + i] = 1;
+          const size_t q = size_t(nj) * in.width + ni;
+          if (classes[q] != here || !surface_continues(in, (*in.triangle)[size_t(j) * in.width + i], (*in.triangle)[q]))
+            mask[size_t(j) * in.width + i] = 1;
         }
     }
   return mask;

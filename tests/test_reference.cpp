@@ -1319,3 +1319,26 @@ TEST(Compare, DiscontinuityMask) {
   EXPECT_EQ(m[2 * W + 0], 1);
   EXPECT_EQ(m[0 * W + 0], 0);
 }
+
+// One object occluding itself: neighbouring pixels on triangles that share no
+// vertex are an inner silhouette and marked; triangles sharing a vertex are
+// one continuous surface and not.
+TEST(Compare, InnerSilhouetteOfOneObject) {
+  const int W = 6, H = 1;
+  std::vector<int32_t> tri = {0, 0, 0, 1, 1, 1};
+  std::vector<uint32_t> region(W * H, 0);
+  DiscontinuityInputs in;
+  in.width = W;
+  in.height = H;
+  in.triangle = &tri;
+  in.region = &region;
+  in.triangle_object = {0, 0};
+  in.triangle_polygon = {0, 1};
+  in.object_flat = {false};
+  in.triangle_vertices = {{0, 1, 2}, {3, 4, 5}};  // disjoint: one occludes the other
+  std::vector<uint8_t> m = discontinuity_mask(in);
+  EXPECT_EQ(m, (std::vector<uint8_t>{0, 0, 1, 1, 0, 0}));
+  in.triangle_vertices = {{0, 1, 2}, {2, 1, 5}};  // sharing an edge: smooth
+  m = discontinuity_mask(in);
+  EXPECT_EQ(m, (std::vector<uint8_t>(6, 0)));
+}
