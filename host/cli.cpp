@@ -140,8 +140,8 @@ int cmd_render(const CommonOptions& o, const std::string& out_path, const std::s
 }
 
 void print_stats(const char* label, const ErrorStats& s) {
-  std::printf("  %-26s values %10zu  max abs %.3g  RMSE %.3g  PSNR %s dB  8-bit off by >1: %zu (%.4f%%)\n", label,
-              s.values, s.max_abs, s.rmse, std::isinf(s.psnr) ? "inf" : fmt::format("{:.1f}", s.psnr).c_str(),
+  std::printf("  %-26s values %10zu  max abs %.4g  RMSE %.4g  PSNR %s dB  8-bit off by >1: %zu (%.4f%%)\n", label,
+              s.values, s.max_abs, s.rmse, std::isinf(s.psnr) ? "inf" : fmt::format("{:.2f}", s.psnr).c_str(),
               s.count_8bit_off, 100.0 * s.share_8bit_off);
 }
 

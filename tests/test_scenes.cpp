@@ -57,3 +57,18 @@ INSTANTIATE_TEST_SUITE_P(Scenes, ShippedScene, ::testing::ValuesIn(shipped_scene
     if (!isalnum(static_cast<unsigned char>(c))) c = '_';
   return n;
 });
+
+// A real mesh: CGAL's armadillo (52k triangles), when tools/bench_armadillo.sh
+// has extracted it from Debian's libcgal-demo; at a quarter of its pixels.
+TEST(RealMesh, ArmadilloMatchesReference) {
+  if (!fs::exists(CLSHADE_SOURCE_DIR "/build/data/armadillo.off"))
+    GTEST_SKIP() << "build/data/armadillo.off not extracted (tools/bench_armadillo.sh does it)";
+  Scene scene = load_scene_file(CLSHADE_SOURCE_DIR "/tools/bench/armadillo.json");
+  scene.image.width = 960;
+  scene.image.height = 540;
+  SceneGeometry geometry = build_scene_geometry(scene);
+  CheckResult r = check_scene(clshade::testing::runtime(), scene, geometry);
+  std::printf("[armadillo 960x540] worst 8-bit difference away from discontinuities %d, %.4f%% of values off by >1\n",
+              r.worst_smooth_8bit, 100 * r.comparison.all.share_8bit_off);
+  EXPECT_TRUE(r.passes(1, 0.001));
+}

@@ -26,6 +26,14 @@ build/clshade render "$scene" -o "$out/armadillo.png" --report "$out/cold.json" 
 build/clshade render "$scene" -o "$out/armadillo.png" --report "$out/warm_cache.json" -q
 build/clshade render "$scene" -o "$out/armadillo.png" --report "$out/warm.json" --repeat 31 -q
 build/clshade check "$scene" > "$out/check.txt" || true
+# Variants side by side in one run (the machine is shared and noisy).
+: > "$out/variants.txt"
+for v in "--pow poly" "--pow exp2_log2" "--pow pow" "--pow powr" "--pow native_powr" "--generic" "--fast-math"; do
+  name=$(echo "$v" | tr -d ' -')
+  build/clshade render "$scene" -o "$out/v.png" --report "$out/variant_$name.json" --repeat 16 -q $v
+  build/clshade check "$scene" $v > "$out/variant_$name.check" || true
+  echo "$v|$out/variant_$name.json|$out/variant_$name.check" >> "$out/variants.txt"
+done
 rm -rf "$caches"
 python3 - "$out" <<'PY'
 import json, sys, platform, subprocess
@@ -42,6 +50,20 @@ lines = [f"# armadillo benchmark", "",
          "| pass | median ms |", "|---|---|"]
 lines += [f"| {k} | {v:.2f} |" for k, v in warm["passes"].items()]
 lines += ["", "Error against the double-precision reference (`clshade check`):", "", "```", open(f"{out}/check.txt").read().rstrip(), "```"]
+import re
+def stats(path):
+    t = open(path).read()
+    m = re.search(r"all pixels .*?max abs (\S+)\s+RMSE (\S+)\s+PSNR (\S+) dB\s+8-bit off by >1: (\d+)", t)
+    s = re.search(r"away from discontinuities .*?max abs (\S+)\s+RMSE (\S+)", t)
+    return m.groups() + s.groups()
+lines += ["", "Variants (median warm frame of 15, and error against the reference):", "",
+          "| variant | frame ms | shade ms | RMSE all | PSNR dB | 8-bit off >1 | max abs (smooth) | RMSE (smooth) |",
+          "|---|---|---|---|---|---|---|---|"]
+for row in open(f"{out}/variants.txt").read().split("\n"):
+    if not row: continue
+    v, rep, chk = row.split("|")
+    r = json.load(open(rep)); mx, rmse, psnr, off, smx, srmse = stats(chk)
+    lines.append(f"| `{v}` | {r['frame_ms']:.2f} | {r['passes'].get('shade', 0):.2f} | {rmse} | {psnr} | {off} | {smx} | {srmse} |")
 open(f"{out}/armadillo.md", "w").write("\n".join(lines) + "\n")
 print("\n".join(lines))
 PY
