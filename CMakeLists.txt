@@ -82,7 +82,7 @@ target_link_libraries(clshade_opencl PUBLIC clshade_mesh clshade_image OpenCL::O
 target_compile_definitions(clshade_opencl PUBLIC
   CL_HPP_TARGET_OPENCL_VERSION=120 CL_HPP_MINIMUM_OPENCL_VERSION=120 CL_HPP_ENABLE_EXCEPTIONS)
 
-clshade_library(clshade_app host/report.cpp host/check.cpp host/cli.cpp)
+clshade_library(clshade_app host/report.cpp host/check.cpp host/cli.cpp host/mesh_tool_cli.cpp host/batch_cli.cpp)
 target_link_libraries(clshade_app PUBLIC clshade_reference clshade_opencl CLI11::CLI11)
 
 add_executable(clshade host/main.cpp)

@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "check.h"
+#include "cli_command.h"
 #include "compare.h"
 #include "errors.h"
 #include "geometry.h"
@@ -205,6 +206,9 @@ int run_cli(int argc, char** argv) {
       ->check(CLI::Range(0.0, 1.0));
   check->add_option("--images", images_dir, "Folder to write kernel.png, reference.png and difference.png into");
 
+  CliCommand mesh = add_mesh_command(app);
+  CliCommand batch = add_batch_command(app);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -213,6 +217,8 @@ int run_cli(int argc, char** argv) {
   }
   try {
     if (*render) return cmd_render(render_opts, out_path, backend, report_path, repeat, quiet);
+    if (*mesh.app) return mesh.run();
+    if (*batch.app) return batch.run();
     return cmd_check(check_opts, tolerance, max_share, images_dir);
   } catch (const InputError& e) {
     std::fprintf(stderr, "clshade: error: %s\n", e.what());
