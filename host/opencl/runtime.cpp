@@ -1,5 +1,6 @@
 #include "opencl/runtime.h"
 
+#include <cctype>
 #include <cstdlib>
 #include <fmt/format.h>
 #include <vector>
@@ -13,9 +14,49 @@ std::string Runtime::device_description() const {
                      device.getInfo<CL_DRIVER_VERSION>());
 }
 
-static bool contains(const std::string& hay, const std::string& needle) {
+// Case-insensitive substring test ("pocl" finds "PoCL").
+static bool contains(std::string hay, std::string needle) {
+  for (auto* s : {&hay, &needle})
+    for (auto& c : *s) c = char(std::tolower(static_cast<unsigned char>(c)));
   return needle.empty() || hay.find(needle) != std::string::npos;
 }
+
+namespace {
+
+struct Candidate {
+  cl::Platform platform;
+  cl::Device device;
+  std::string platform_name, device_name;
+  bool pocl_cpu = false;
+};
+
+// Every device of every platform; platforms that fail to answer are skipped.
+std::vector<Candidate> list_devices() {
+  std::vector<cl::Platform> platforms;
+  try {
+    cl::Platform::get(&platforms);
+  } catch (const cl::Error&) {
+    return {};
+  }
+  std::vector<Candidate> out;
+  for (auto& p : platforms) {
+    std::vector<cl::Device> devices;
+    try {
+      p.getDevices(CL_DEVICE_TYPE_ALL, &devices);
+    } catch (const cl::Error&) {
+      continue;
+    }
+    // the version names the implementation too ("OpenCL 3.0 PoCL 3.1+debian ...")
+    const std::string pname = p.getInfo<CL_PLATFORM_NAME>() + " (" + p.getInfo<CL_PLATFORM_VERSION>() + ")";
+    for (auto& d : devices)
+      out.push_back({p, d, pname, d.getInfo<CL_DEVICE_NAME>(),
+                     pname.find("Portable Computing Language") != std::string::npos &&
+                         (d.getInfo<CL_DEVICE_TYPE>() & CL_DEVICE_TYPE_CPU) != 0});
+  }
+  return out;
+}
+
+}  // namespace
 
 Runtime open_runtime(const std::string& selector_in) {
   std::string selector = selector_in;
@@ -26,59 +67,27 @@ Runtime open_runtime(const std::string& selector_in) {
     want_platform = selector.substr(0, colon);
     want_device = selector.substr(colon + 1);
   }
-  std::vector<cl::Platform> platforms;
-  try {
-    cl::Platform::get(&platforms);
-  } catch (const cl::Error&) {
-    platforms.clear();
-  }
-  std::string listing;
-  Runtime rt;
-  bool found = false;
-  for (auto& p : platforms) {
-    std::vector<cl::Device> devices;
-    try {
-      p.getDevices(CL_DEVICE_TYPE_ALL, &devices);
-    } catch (const cl::Error&) {
-      continue;
-    }
-    const std::string pname = p.getInfo<CL_PLATFORM_NAME>();
-    for (auto& d : devices) {
-      const std::string dname = d.getInfo<CL_DEVICE_NAME>();
-      listing += fmt::format("\n  {}:{}", pname, dname);
-      if (found) continue;
-      bool match = selector.empty() ? (pname.find("Portable Computing Language") != std::string::npos &&
-                                       (d.getInfo<CL_DEVICE_TYPE>() & CL_DEVICE_TYPE_CPU))
-                                    : (contains(pname, want_platform) && contains(dname, want_device));
-      if (match) {
-        rt.platform = p;
-        rt.device = d;
-        found = true;
-      }
+  const std::vector<Candidate> all = list_devices();
+  if (all.empty())
+    throw RenderError("no OpenCL device found: is an ICD such as pocl-opencl-icd installed? (apt-get install pocl-opencl-icd)");
+  const Candidate* chosen = nullptr;
+  for (const auto& c : all) {
+    const bool match = selector.empty() ? c.pocl_cpu
+                                        : contains(c.platform_name, want_platform) && contains(c.device_name, want_device);
+    if (match) {
+      chosen = &c;
+      break;
     }
   }
-  if (!found && selector.empty() && !platforms.empty()) {
-    // No PoCL: take the first device of any platform.
-    for (auto& p : platforms) {
-      std::vector<cl::Device> devices;
-      try {
-        p.getDevices(CL_DEVICE_TYPE_ALL, &devices);
-      } catch (const cl::Error&) {
-        continue;
-      }
-      if (!devices.empty()) {
-        rt.platform = p;
-        rt.device = devices[0];
-        found = true;
-        break;
-      }
-    }
-  }
-  if (!found) {
-    if (listing.empty())
-      throw RenderError("no OpenCL device found: is an ICD such as pocl-opencl-icd installed? (apt-get install pocl-opencl-icd)");
+  if (!chosen && selector.empty()) chosen = &all.front();  // no PoCL: the first device there is
+  if (!chosen) {
+    std::string listing;
+    for (const auto& c : all) listing += fmt::format("\n  {}:{}", c.platform_name, c.device_name);
     throw RenderError(fmt::format("no OpenCL device matches \"{}\"; devices are:{}", selector, listing));
   }
+  Runtime rt;
+  rt.platform = chosen->platform;
+  rt.device = chosen->device;
   try {
     rt.context = cl::Context(rt.device);
     rt.queue = cl::CommandQueue(rt.context, rt.device, CL_QUEUE_PROFILING_ENABLE);

@@ -1,6 +1,8 @@
 // The OpenCL runtime: which platform and device, one context and one
 // profiling queue. PoCL's CPU device is the default; CLSHADE_DEVICE or
-// --device picks another ("platform substring[:device substring]").
+// --device picks another ("platform substring[:device substring]",
+// case-insensitive; the platform name and version are searched, so "pocl"
+// finds PoCL).
 #pragma once
 #include <CL/opencl.hpp>
 #include <string>
