@@ -281,7 +281,8 @@ Frame OpenCLRenderer::render(FrameOutput output) {
       me.setArg(0, m.hdr); me.setArg(1, m.frame); me.setArg(2, m.ldr); me.setArg(3, npx);
       run("map_encode", me, npx);
     }
-    // Read back.
+    // Read back (after the kernels are done, so the time is the copy alone).
+    q.finish();
     auto rb0 = std::chrono::steady_clock::now();
     if (linear_out) {
       frame.linear = Image(frame.width, frame.height);
@@ -294,8 +295,10 @@ Frame OpenCLRenderer::render(FrameOutput output) {
       }
       q.enqueueUnmapMemObject(m.hdr, const_cast<cls_float4*>(src));
     } else {
-      frame.rgba8.resize(4 * m.num_pixels);
-      q.enqueueReadBuffer(m.ldr, CL_TRUE, 0, 4 * m.num_pixels, frame.rgba8.data());
+      // Mapping a host-allocated buffer is free on a CPU device; one copy out.
+      auto* src = static_cast<const uint8_t*>(q.enqueueMapBuffer(m.ldr, CL_TRUE, CL_MAP_READ, 0, 4 * m.num_pixels));
+      frame.rgba8.assign(src, src + 4 * m.num_pixels);
+      q.enqueueUnmapMemObject(m.ldr, const_cast<uint8_t*>(src));
     }
     q.finish();
     const double readback_ms =
