@@ -187,3 +187,28 @@ TEST(Cli, ChangedMeshFacesAreReported) {
   EXPECT_EQ(j["meshes"][0]["faces_split"], 1);
   EXPECT_EQ(j["meshes"][1]["faces_dropped"], 1);
 }
+
+// `check` fails (exit 1) beyond its tolerance: the default scene has values
+// 1 level apart away from discontinuities, so a tolerance of 0 fails.
+TEST(Cli, CheckFailsBeyondTolerance) {
+  RunResult r = run("check --tolerance 0");
+  EXPECT_EQ(r.code, 1) << r.output;
+  EXPECT_NE(r.output.find("FAIL"), std::string::npos) << r.output;
+}
+
+// A second process finds the program in the disk cache instead of building.
+TEST(Cli, WarmRunUsesTheProgramCache) {
+  const fs::path cache = temp_dir() / "program_cache";
+  fs::remove_all(cache);
+  const std::string env = "CLSHADE_CACHE_DIR=" + cache.string();
+  const std::string scene = write_file("cache.json", kGoodScene);
+  std::string kinds[2];
+  for (int k = 0; k < 2; ++k) {
+    const fs::path rep = temp_dir() / ("cache" + std::to_string(k) + ".json");
+    RunResult r = run("render " + scene + " -o " + (temp_dir() / "cache.png").string() + " --report " + rep.string(), env);
+    ASSERT_EQ(r.code, 0) << r.output;
+    kinds[k] = nlohmann::json::parse(read_bytes(rep))["program_cache"];
+  }
+  EXPECT_EQ(kinds[0], "built");
+  EXPECT_EQ(kinds[1], "disk");
+}

@@ -10,6 +10,7 @@
 #include <glm/glm.hpp>
 #include <random>
 
+#include "errors.h"
 #include "image.h"
 #include "kernel_harness.h"
 #include "kernels/clshade_types.h"
@@ -410,4 +411,31 @@ TEST(BarycentricTwin, RayPlaneIntersection) {
     worst = std::max(worst, err);
   }
   std::printf("[barycentrics] %zu rays, largest error %.3g (tolerance 1e-4)\n", m, worst);
+}
+
+// A program that does not compile: the error names the call and carries the
+// build log, with the file and line the #line markers give.
+TEST(ProgramCache, BuildFailureShowsTheLog) {
+  const std::string src = "#line 1 \"broken.cl\"\nkernel void k(global float* x) { x[0] = undefined_name; }\n";
+  try {
+    cl_runtime::get_program(runtime(), src, "-cl-std=CL1.2");
+    FAIL() << "the broken program built";
+  } catch (const RenderError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("CL_BUILD_PROGRAM_FAILURE"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("broken.cl:1:"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("undefined_name"), std::string::npos) << msg;
+  }
+}
+
+TEST(ProgramCache, SecondRequestComesFromMemory) {
+  const std::string src = "kernel void k(global float* x) { x[0] = 1.0f; }\n";
+  cl_runtime::BuildInfo a, b;
+  cl_runtime::get_program(runtime(), src, "-cl-std=CL1.2", &a);
+  cl_runtime::get_program(runtime(), src, "-cl-std=CL1.2", &b);
+  EXPECT_TRUE(b.from_memory);
+  EXPECT_EQ(a.key, b.key);
+  cl_runtime::get_program(runtime(), src, "-cl-std=CL1.2 -cl-fast-relaxed-math", &b);
+  EXPECT_FALSE(b.from_memory);  // other options, another program
+  EXPECT_NE(a.key, b.key);
 }
