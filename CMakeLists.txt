@@ -38,6 +38,7 @@ set(CLSHADE_KERNELS
   kernels/setup.cl
   kernels/raster.cl
   kernels/shade.cl
+  kernels/shade_x8.cl
   kernels/output.cl
   kernels/probes.cl
 )

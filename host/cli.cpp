@@ -32,7 +32,7 @@ struct CommonOptions {
   int width = 0, height = 0;
   std::string device;
   std::string pow_method = "poly";
-  bool generic = false, fast_math = false;
+  bool generic = false, fast_math = false, no_simd = false;
   int tile = 16;
 };
 
@@ -45,6 +45,7 @@ void add_common(CLI::App* cmd, CommonOptions& o) {
       ->check(CLI::IsMember({"poly", "pow", "powr", "exp2_log2", "native_powr"}));
   cmd->add_flag("--generic", o.generic, "Use the all-features kernel instead of the scene-specialised one");
   cmd->add_flag("--fast-math", o.fast_math, "Build kernels with -cl-fast-relaxed-math");
+  cmd->add_flag("--no-simd", o.no_simd, "Shade one pixel per work-item even where 8-wide SIMD applies");
   cmd->add_option("--tile", o.tile, "Raster tile side in pixels")->check(CLI::IsMember({8, 16, 32, 64}));
 }
 
@@ -60,6 +61,7 @@ cl_runtime::KernelOptions kernel_options(const CommonOptions& o) {
   k.specialise = !o.generic;
   cl_runtime::parse_pow_method(o.pow_method, &k.pow_method);
   k.fast_relaxed_math = o.fast_math;
+  k.simd = !o.no_simd;
   k.tile = o.tile;
   return k;
 }

@@ -53,3 +53,44 @@ kernel void probe_layout(global uint* out) {
   out[9] = __builtin_offsetof(ClsMaterial, specular);
   out[10] = __builtin_offsetof(ClsSetup, z0);
 }
+
+#if SHADE_SIMD
+/* The 8-wide twins (kernels/shade_x8.cl): samples 8g … 8g+7 per work-item;
+ * count is a multiple of 8. */
+CLS_INLINE rvec3 probe_load8(global const float4* a, uint base) {
+  uint8 idx = (uint8)(base) + (uint8)(0, 1, 2, 3, 4, 5, 6, 7);
+  return gather3(a, idx);
+}
+
+kernel void probe_illuminate_x8(global const float4* P, global const float4* N, global const float4* V,
+                                global const uint* material, global const ClsMaterial* materials,
+                                global const ClsLight* lights, constant ClsFrame* frame, global float4* D,
+                                global float4* S, uint count) {
+  uint base = 8 * get_global_id(0);
+  if (base >= count) return;
+  uint8 mat = vload8(0, material + base);
+  global const ClsMaterial* mm[8] = {materials + mat.s0, materials + mat.s1, materials + mat.s2, materials + mat.s3,
+                                     materials + mat.s4, materials + mat.s5, materials + mat.s6, materials + mat.s7};
+  MatX8 m;
+  m.ka = PER_LANE(real, KA); m.kd = PER_LANE(real, KD); m.ks = PER_LANE(real, KS); m.n = PER_LANE(real, NE);
+  m.blinn = PER_LANE(int8, BLINN);
+  LightSumX8 s = illuminate_x8(lights, frame, probe_load8(P, base), probe_load8(N, base), probe_load8(V, base), &m);
+  float dx[8], dy[8], dz[8], sx[8], sy[8], sz[8];
+  vstore8(s.D.x, 0, dx); vstore8(s.D.y, 0, dy); vstore8(s.D.z, 0, dz);
+  vstore8(s.S.x, 0, sx); vstore8(s.S.y, 0, sy); vstore8(s.S.z, 0, sz);
+  for (int k = 0; k < 8; ++k) {
+    D[base + k] = (float4)(dx[k], dy[k], dz[k], 0.0f);
+    S[base + k] = (float4)(sx[k], sy[k], sz[k], 0.0f);
+  }
+}
+
+kernel void probe_power_x8(global const float* x, global const float* n, global float* out, uint count) {
+  uint base = 8 * get_global_id(0);
+  if (base < count) vstore8(power_x8(vload8(0, x + base), vload8(0, n + base)), 0, out + base);
+}
+
+kernel void probe_map_encode_x8(global const float4* I, constant ClsFrame* frame, global uint* out, uint count) {
+  uint base = 8 * get_global_id(0);
+  if (base < count) vstore8(map_encode_x8(frame, probe_load8(I, base)), 0, out + base);
+}
+#endif

@@ -21,8 +21,15 @@ inline cl_runtime::Runtime& runtime() {
   return rt;
 }
 
-inline cl::Program probe_program(const Scene& scene, const cl_runtime::KernelOptions& options = {},
+// A scene without objects gets one Phong object, so the 8-wide kernels
+// (Phong-only scenes) are compiled too.
+inline cl::Program probe_program(const Scene& in, const cl_runtime::KernelOptions& options = {},
                                  const std::string& extra_defines = "") {
+  Scene scene = in;
+  if (scene.objects.empty()) {
+    scene.materials.push_back(Material{});
+    scene.objects.push_back(Object{});
+  }
   auto files = cl_runtime::render_program_files();
   files.push_back("probes.cl");
   const std::string src = cl_runtime::assemble_program(

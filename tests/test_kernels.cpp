@@ -144,11 +144,15 @@ TEST(KernelLayout, SharedStructsMatchTheHost) {
 }
 
 // The whole equation (every light kind, attenuation, cones, flaps, Phong and
-// Blinn, n from 0 to 10^4) at random points, specialised and generic kernels.
-class IlluminationTwin : public ::testing::TestWithParam<bool> {};
+// Blinn, n from 0 to 10^4) at random points: specialised and generic kernels,
+// one pixel per work-item (lighting.cl) and eight (shade_x8.cl).
+struct TwinVariant {
+  bool specialise, simd;
+};
+class IlluminationTwin : public ::testing::TestWithParam<TwinVariant> {};
 
 TEST_P(IlluminationTwin, KernelMatchesReference) {
-  const bool specialise = GetParam();
+  const bool specialise = GetParam().specialise, simd = GetParam().simd;
   std::mt19937 rng(specialise ? 1234 : 4321);
   const int scenes = 30, per_scene = 400;  // each scene is a program build: keep them few
   double worst_ratio = 0, worst_abs = 0;
@@ -195,14 +199,14 @@ TEST_P(IlluminationTwin, KernelMatchesReference) {
     std::vector<ClsLight> lts;
     for (auto& l : scene.lights) lts.push_back(cl_runtime::make_light(l));
     ClsFrame frame = cl_runtime::make_frame(scene, 16);
-    cl::Kernel k(prog, "probe_illuminate");
+    cl::Kernel k(prog, simd ? "probe_illuminate_x8" : "probe_illuminate");
     cl::Buffer bP = buffer_of(s.P), bN = buffer_of(s.N), bV = buffer_of(s.V), bm = buffer_of(s.material),
                bmats = buffer_of(mats), blights = buffer_of(lts);
     cl::Buffer bframe(runtime().context, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, sizeof frame, &frame);
     cl::Buffer bD = output_buffer<cls_float4>(per_scene), bS = output_buffer<cls_float4>(per_scene);
     k.setArg(0, bP); k.setArg(1, bN); k.setArg(2, bV); k.setArg(3, bm); k.setArg(4, bmats); k.setArg(5, blights);
     k.setArg(6, bframe); k.setArg(7, bD); k.setArg(8, bS); k.setArg(9, uint32_t(per_scene));
-    run_1d(k, per_scene);
+    run_1d(k, simd ? per_scene / 8 : per_scene);
     auto D = read_back<cls_float4>(bD, per_scene), S = read_back<cls_float4>(bS, per_scene);
     for (int i = 0; i < per_scene; ++i) {
       const Material& m = scene.materials[s.material[i]];
@@ -230,22 +234,28 @@ TEST_P(IlluminationTwin, KernelMatchesReference) {
       worst_abs = std::max(worst_abs, err);
     }
   }
-  std::printf("[illumination %s] %zu samples compared, %zu within 1e-4 of a step (%zu differ there); largest error "
+  std::printf("[illumination %s%s] %zu samples compared, %zu within 1e-4 of a step (%zu differ there); largest error "
               "%.3g, worst error/tolerance %.3f at %s\n",
-              specialise ? "specialised" : "generic", compared, near_steps, step_mismatch, worst_abs, worst_ratio,
+              specialise ? "specialised" : "generic", simd ? " x8" : "", compared, near_steps, step_mismatch, worst_abs, worst_ratio,
               worst_case.c_str());
   EXPECT_GT(compared, size_t(scenes * per_scene * 8 / 10));
 }
 
-INSTANTIATE_TEST_SUITE_P(Variants, IlluminationTwin, ::testing::Values(true, false),
-                         [](const auto& info) { return info.param ? "Specialised" : "Generic"; });
+INSTANTIATE_TEST_SUITE_P(Variants, IlluminationTwin,
+                         ::testing::Values(TwinVariant{true, false}, TwinVariant{false, false}, TwinVariant{true, true},
+                                           TwinVariant{false, true}),
+                         [](const auto& info) {
+                           return std::string(info.param.specialise ? "Specialised" : "Generic") +
+                                  (info.param.simd ? "X8" : "");
+                         });
 
 // x^n for each way of computing it: relative error against double pow.
-class PowerTwin : public ::testing::TestWithParam<cl_runtime::PowMethod> {};
+class PowerTwin : public ::testing::TestWithParam<std::tuple<cl_runtime::PowMethod, bool>> {};
 
 TEST_P(PowerTwin, MatchesDoublePrecision) {
   cl_runtime::KernelOptions opts;
-  opts.pow_method = GetParam();
+  opts.pow_method = std::get<0>(GetParam());
+  const bool simd = std::get<1>(GetParam());
   cl::Program prog = probe_program(Scene{}, opts);
   std::mt19937 rng(99);
   const size_t n = 20000;
@@ -254,10 +264,10 @@ TEST_P(PowerTwin, MatchesDoublePrecision) {
     x[i] = float(i % 50 == 0 ? 0.0 : i % 51 == 0 ? 1.0 : std::pow(10.0, uniform(rng, -4, 0)));
     e[i] = float(i % 7 == 0 ? 0.0 : i % 11 == 0 ? 1e4 : std::pow(10.0, uniform(rng, -1, 4)));
   }
-  cl::Kernel k(prog, "probe_power");
+  cl::Kernel k(prog, simd ? "probe_power_x8" : "probe_power");
   cl::Buffer bx = buffer_of(x), be = buffer_of(e), out = output_buffer<float>(n);
   k.setArg(0, bx); k.setArg(1, be); k.setArg(2, out); k.setArg(3, uint32_t(n));
-  run_1d(k, n);
+  run_1d(k, simd ? n / 8 : n);
   auto got = read_back<float>(out, n);
   double worst = 0;
   size_t worst_i = 0;
@@ -273,15 +283,20 @@ TEST_P(PowerTwin, MatchesDoublePrecision) {
       worst_i = i;
     }
   }
-  std::printf("[power %s] worst error/tolerance %.3f at x=%g n=%g\n", cl_runtime::pow_method_name(GetParam()), worst,
+  std::printf("[power %s%s] worst error/tolerance %.3f at x=%g n=%g\n", cl_runtime::pow_method_name(opts.pow_method),
+              simd ? " x8" : "", worst,
               x[worst_i], e[worst_i]);
 }
 
 INSTANTIATE_TEST_SUITE_P(Methods, PowerTwin,
-                         ::testing::Values(cl_runtime::PowMethod::Builtin, cl_runtime::PowMethod::Powr,
-                                           cl_runtime::PowMethod::Exp2Log2, cl_runtime::PowMethod::Native,
-                                           cl_runtime::PowMethod::Poly),
-                         [](const auto& info) { return std::string(cl_runtime::pow_method_name(info.param)); });
+                         ::testing::Combine(::testing::Values(cl_runtime::PowMethod::Builtin, cl_runtime::PowMethod::Powr,
+                                                              cl_runtime::PowMethod::Exp2Log2,
+                                                              cl_runtime::PowMethod::Native, cl_runtime::PowMethod::Poly),
+                                            ::testing::Bool()),
+                         [](const auto& info) {
+                           return std::string(cl_runtime::pow_method_name(std::get<0>(info.param))) +
+                                  (std::get<1>(info.param) ? "_x8" : "");
+                         });
 
 // Depth cueing, including df = db (a step) and points exactly on the planes.
 TEST(DepthCueTwin, MatchesReference) {
@@ -324,10 +339,10 @@ TEST(DepthCueTwin, MatchesReference) {
 }
 
 // Output mapping and 8-bit encoding: the kernel's against host/image.cpp.
-class MapEncodeTwin : public ::testing::TestWithParam<std::tuple<Mapping, Encoding>> {};
+class MapEncodeTwin : public ::testing::TestWithParam<std::tuple<Mapping, Encoding, bool>> {};
 
 TEST_P(MapEncodeTwin, MatchesHost) {
-  auto [mapping, encoding] = GetParam();
+  auto [mapping, encoding, simd] = GetParam();
   Scene scene;
   scene.image.mapping = mapping;
   scene.image.encoding = encoding;
@@ -347,10 +362,10 @@ TEST_P(MapEncodeTwin, MatchesHost) {
     frame.output_scale = peak > 1 ? 1 / peak : 1;
   }
   cl::Buffer bframe(runtime().context, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, sizeof frame, &frame);
-  cl::Kernel k(prog, "probe_map_encode");
+  cl::Kernel k(prog, simd ? "probe_map_encode_x8" : "probe_map_encode");
   cl::Buffer bI = buffer_of(I), out = output_buffer<cl_uchar4>(w * h);
   k.setArg(0, bI); k.setArg(1, bframe); k.setArg(2, out); k.setArg(3, uint32_t(w * h));
-  run_1d(k, w * h);
+  run_1d(k, simd ? w * h / 8 : w * h);
   auto got = read_back<cl_uchar4>(out, w * h);
   auto ref = encode_8bit(apply_mapping(img, mapping), encoding);
   int worst = 0;
@@ -361,15 +376,15 @@ TEST_P(MapEncodeTwin, MatchesHost) {
       worst = std::max(worst, d);
       differ += d != 0;
     }
-  std::printf("[map/encode %d/%d] largest 8-bit difference %d, %zu of %d values differ (tolerance: 1, under 1%%)\n",
-              int(mapping), int(encoding), worst, differ, 3 * w * h);
+  std::printf("[map/encode %d/%d%s] largest 8-bit difference %d, %zu of %d values differ (tolerance: 1, under 1%%)\n",
+              int(mapping), int(encoding), simd ? " x8" : "", worst, differ, 3 * w * h);
   EXPECT_LE(worst, 1);
   EXPECT_LT(differ, size_t(3 * w * h / 100));
 }
 
 INSTANTIATE_TEST_SUITE_P(Modes, MapEncodeTwin,
                          ::testing::Combine(::testing::Values(Mapping::Clamp, Mapping::ScalePixel, Mapping::ScaleImage),
-                                            ::testing::Values(Encoding::Linear, Encoding::SRGB)));
+                                            ::testing::Values(Encoding::Linear, Encoding::SRGB), ::testing::Bool()));
 
 // The shade kernel's ray/plane barycentrics against a double computation.
 TEST(BarycentricTwin, RayPlaneIntersection) {

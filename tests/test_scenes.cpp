@@ -45,6 +45,13 @@ class ShippedScene : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(ShippedScene, KernelsMatchReference) { expect_scene_passes(GetParam(), {}); }
 
+// One pixel per work-item where the 8-wide kernel would serve (Phong scenes).
+TEST_P(ShippedScene, ScalarShadingMatchesReference) {
+  cl_runtime::KernelOptions o;
+  o.simd = false;
+  expect_scene_passes(GetParam(), o);
+}
+
 TEST_P(ShippedScene, GenericKernelsMatchReference) {
   cl_runtime::KernelOptions o;
   o.specialise = false;

@@ -52,6 +52,7 @@ struct OpenCLRenderer::Impl {
   bool vis_clear = false;  // the visibility buffer holds background everywhere
   struct Program {
     bool ready = false;
+    bool simd = false;  // shade is shade_pixels_x8: 8 pixels per work-item
     cl::Program program;
     cl::Kernel transform, light_vertices, light_polygons, clear, setup, raster, shade, image_max, map_encode;
   };
@@ -71,7 +72,8 @@ struct OpenCLRenderer::Impl {
     p.clear = cl::Kernel(p.program, "clear_visibility");
     p.setup = cl::Kernel(p.program, "setup_triangles");
     p.raster = cl::Kernel(p.program, "raster_tiles");
-    p.shade = cl::Kernel(p.program, "shade_pixels");
+    p.simd = uses_simd_shading(features, options);
+    p.shade = cl::Kernel(p.program, p.simd ? "shade_pixels_x8" : "shade_pixels");
     p.image_max = cl::Kernel(p.program, "image_max");
     p.map_encode = cl::Kernel(p.program, "map_encode");
     p.ready = true;
@@ -253,11 +255,19 @@ Frame OpenCLRenderer::render(FrameOutput output) {
     }
     {
       cl::Kernel& k = p.shade;
-      k.setArg(0, m.vis); k.setArg(1, m.positions); k.setArg(2, m.normals); k.setArg(3, m.clip);
-      k.setArg(4, m.triangles); k.setArg(5, m.objects); k.setArg(6, m.materials); k.setArg(7, m.lights);
-      k.setArg(8, m.frame); k.setArg(9, m.poly_colour); k.setArg(10, m.poly_normals); k.setArg(11, m.vertex_lit);
-      k.setArg(12, m.setup); k.setArg(13, shade_to_hdr ? m.hdr : m.ldr);
-      run("shade", k, npx);
+      if (p.simd) {
+        k.setArg(0, m.vis); k.setArg(1, m.positions); k.setArg(2, m.normals); k.setArg(3, m.triangles);
+        k.setArg(4, m.objects); k.setArg(5, m.materials); k.setArg(6, m.lights); k.setArg(7, m.frame);
+        k.setArg(8, m.poly_normals); k.setArg(9, m.setup); k.setArg(10, shade_to_hdr ? m.hdr : m.ldr);
+        const int W = m.scene.image.width, H = m.scene.image.height;
+        run("shade", k, size_t((W + 7) / 8) * H);
+      } else {
+        k.setArg(0, m.vis); k.setArg(1, m.positions); k.setArg(2, m.normals); k.setArg(3, m.clip);
+        k.setArg(4, m.triangles); k.setArg(5, m.objects); k.setArg(6, m.materials); k.setArg(7, m.lights);
+        k.setArg(8, m.frame); k.setArg(9, m.poly_colour); k.setArg(10, m.poly_normals); k.setArg(11, m.vertex_lit);
+        k.setArg(12, m.setup); k.setArg(13, shade_to_hdr ? m.hdr : m.ldr);
+        run("shade", k, npx);
+      }
       m.vis_clear = !(m.options.keep_visibility || m.options.coverage_count);
     }
     double reduce_ms = 0;

@@ -48,6 +48,10 @@ SceneFeatures scene_features(const Scene& scene) {
   return f;
 }
 
+bool uses_simd_shading(const SceneFeatures& f, const KernelOptions& o) {
+  return o.simd && f.phong && !f.flat && !f.gouraud;
+}
+
 std::string program_defines(const SceneFeatures& f, const KernelOptions& o, bool shade_output_ldr) {
   const bool s = o.specialise;
   auto flag = [](const char* name, bool on) { return fmt::format("#define {} {}\n", name, on ? 1 : 0); };
@@ -63,6 +67,7 @@ std::string program_defines(const SceneFeatures& f, const KernelOptions& o, bool
   d += flag("DEPTH_CUE", !s || f.depth_cue);
   d += flag("ORTHOGRAPHIC", f.orthographic);
   d += flag("SHADE_OUTPUT_LDR", shade_output_ldr);
+  d += flag("SHADE_SIMD", uses_simd_shading(f, o));
   d += fmt::format("#define MAPPING {}\n#define ENCODING {}\n", int(f.mapping), int(f.encoding));
   d += fmt::format("#define POW_METHOD {}\n#define TILE {}\n", int(o.pow_method), o.tile);
   if (o.coverage_count) d += "#define RASTER_COVERAGE_COUNT 1\n";
@@ -123,6 +128,7 @@ std::string variant_name(const SceneFeatures& f, const KernelOptions& o) {
     if (f.light_flags[i] & CLS_LF_CUTOFF) lights += "c";
     if (f.light_flags[i] & CLS_LF_FLAPS) lights += "f";
   }
+  if (uses_simd_shading(f, o)) models += "(x8)";
   return fmt::format("{}:{}:lights={}:pow={}{}{}:tile={}", o.specialise ? "specialised" : "generic", models,
                      o.specialise ? lights : std::to_string(f.light_kinds.size()), pow_method_name(o.pow_method),
                      o.specialise && f.depth_cue ? ":depthcue" : "", o.fast_relaxed_math ? ":fastmath" : "",

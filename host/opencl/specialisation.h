@@ -18,6 +18,7 @@ struct KernelOptions {
   int tile = 16;                   // raster tile side in pixels
   bool coverage_count = false;     // tests only: the visibility buffer counts coverage instead
   bool keep_visibility = false;    // tests only: shade leaves the visibility buffer for visibility()
+  bool simd = true;                // Phong-only scenes shade 8 pixels per work-item (kernels/shade_x8.cl)
 };
 
 struct SceneFeatures {
@@ -37,6 +38,8 @@ unsigned light_flags(const Light& light);
 std::string program_defines(const SceneFeatures& f, const KernelOptions& o, bool shade_output_ldr);
 // Build options (-cl-std, fast math).
 std::string build_options(const KernelOptions& o);
+// Whether the 8-wide shading kernel serves this scene (all objects Phong).
+bool uses_simd_shading(const SceneFeatures& f, const KernelOptions& o);
 // A short human-readable name of the variant, for reports.
 std::string variant_name(const SceneFeatures& f, const KernelOptions& o);
 
