@@ -29,6 +29,13 @@ cl::Buffer upload(cl::Context& ctx, const std::vector<T>& v, cl_mem_flags flags 
   return cl::Buffer(ctx, flags | CL_MEM_COPY_HOST_PTR, sizeof(T) * data.size(), data.data());
 }
 
+// k.setArg(0, a0); k.setArg(1, a1); ...
+template <class... Args>
+void set_args(cl::Kernel& k, const Args&... args) {
+  cl_uint i = 0;
+  (k.setArg(i++, args), ...);
+}
+
 double event_ms(const cl::Event& e) {
   cl_ulong a = e.getProfilingInfo<CL_PROFILING_COMMAND_START>();
   cl_ulong b = e.getProfilingInfo<CL_PROFILING_COMMAND_END>();
@@ -198,34 +205,25 @@ Frame OpenCLRenderer::render(FrameOutput output) {
     if (!linear_out && !m.ldr()) m.ldr = cl::Buffer(m.rt.context, CL_MEM_READ_WRITE | CL_MEM_ALLOC_HOST_PTR,
                                                     4 * m.num_pixels);
 
-    p.transform.setArg(0, m.positions); p.transform.setArg(1, m.frame); p.transform.setArg(2, m.clip);
-    p.transform.setArg(3, nv);
+    set_args(p.transform, m.positions, m.frame, m.clip, nv);
     run("transform", p.transform, nv);
-    if (p.light_vertices()) {
-      cl::Kernel& k = p.light_vertices;
-      k.setArg(0, m.positions); k.setArg(1, m.normals); k.setArg(2, m.vertex_object); k.setArg(3, m.objects);
-      k.setArg(4, m.materials); k.setArg(5, m.lights); k.setArg(6, m.frame); k.setArg(7, m.vertex_lit);
-      k.setArg(8, nv);
-      run("light_vertices", k, nv);
+    if (p.light_vertices()) {  // Gouraud objects present
+      set_args(p.light_vertices, m.positions, m.normals, m.vertex_object, m.objects, m.materials, m.lights, m.frame,
+               m.vertex_lit, nv);
+      run("light_vertices", p.light_vertices, nv);
     }
-    if (p.light_polygons()) {
-      cl::Kernel& k = p.light_polygons;
-      k.setArg(0, m.centroids); k.setArg(1, m.poly_normals); k.setArg(2, m.polygon_object); k.setArg(3, m.objects);
-      k.setArg(4, m.materials); k.setArg(5, m.lights); k.setArg(6, m.frame); k.setArg(7, m.poly_colour);
-      k.setArg(8, np);
-      run("light_polygons", k, np);
+    if (p.light_polygons()) {  // flat objects present
+      set_args(p.light_polygons, m.centroids, m.poly_normals, m.polygon_object, m.objects, m.materials, m.lights,
+               m.frame, m.poly_colour, np);
+      run("light_polygons", p.light_polygons, np);
     }
     if (!m.vis_clear) {  // the first frame; later ones find it cleared by shade
-      p.clear.setArg(0, m.vis); p.clear.setArg(1, npx);
+      set_args(p.clear, m.vis, npx);
       run("clear", p.clear, npx);
     }
     m.vis_clear = false;
-    {
-      cl::Kernel& k = p.setup;
-      k.setArg(0, m.clip); k.setArg(1, m.positions); k.setArg(2, m.triangles); k.setArg(3, m.objects);
-      k.setArg(4, m.frame); k.setArg(5, m.setup); k.setArg(6, m.tile_count); k.setArg(7, nt);
-      run("setup", k, nt);
-    }
+    set_args(p.setup, m.clip, m.positions, m.triangles, m.objects, m.frame, m.setup, m.tile_count, nt);
+    run("setup", p.setup, nt);
     // Host: exclusive scan of the tile counts (tens of microseconds for 50k triangles).
     auto scan_start = std::chrono::steady_clock::now();
     uint32_t pairs = 0;
@@ -248,36 +246,27 @@ Frame OpenCLRenderer::render(FrameOutput output) {
     const double scan_ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - scan_start).count();
     if (pairs > 0) {
-      cl::Kernel& k = p.raster;
-      k.setArg(0, m.setup); k.setArg(1, m.offsets); k.setArg(2, nt); k.setArg(3, pairs); k.setArg(4, m.clip);
-      k.setArg(5, m.triangles); k.setArg(6, m.frame); k.setArg(7, m.vis);
-      run("raster", k, pairs);
+      set_args(p.raster, m.setup, m.offsets, nt, pairs, m.clip, m.triangles, m.frame, m.vis);
+      run("raster", p.raster, pairs);
     }
-    {
-      cl::Kernel& k = p.shade;
-      if (p.simd) {
-        k.setArg(0, m.vis); k.setArg(1, m.positions); k.setArg(2, m.normals); k.setArg(3, m.triangles);
-        k.setArg(4, m.objects); k.setArg(5, m.materials); k.setArg(6, m.lights); k.setArg(7, m.frame);
-        k.setArg(8, m.poly_normals); k.setArg(9, m.setup); k.setArg(10, shade_to_hdr ? m.hdr : m.ldr);
-        const int W = m.scene.image.width, H = m.scene.image.height;
-        run("shade", k, size_t((W + 7) / 8) * H);
-      } else {
-        k.setArg(0, m.vis); k.setArg(1, m.positions); k.setArg(2, m.normals); k.setArg(3, m.clip);
-        k.setArg(4, m.triangles); k.setArg(5, m.objects); k.setArg(6, m.materials); k.setArg(7, m.lights);
-        k.setArg(8, m.frame); k.setArg(9, m.poly_colour); k.setArg(10, m.poly_normals); k.setArg(11, m.vertex_lit);
-        k.setArg(12, m.setup); k.setArg(13, shade_to_hdr ? m.hdr : m.ldr);
-        run("shade", k, npx);
-      }
-      m.vis_clear = !(m.options.keep_visibility || m.options.coverage_count);
+    const cl::Buffer& shade_out = shade_to_hdr ? m.hdr : m.ldr;
+    if (p.simd) {  // 8 pixels of a row per work-item
+      set_args(p.shade, m.vis, m.positions, m.normals, m.triangles, m.objects, m.materials, m.lights, m.frame,
+               m.poly_normals, m.setup, shade_out);
+      run("shade", p.shade, size_t((m.scene.image.width + 7) / 8) * m.scene.image.height);
+    } else {
+      set_args(p.shade, m.vis, m.positions, m.normals, m.clip, m.triangles, m.objects, m.materials, m.lights, m.frame,
+               m.poly_colour, m.poly_normals, m.vertex_lit, m.setup, shade_out);
+      run("shade", p.shade, npx);
     }
+    m.vis_clear = !(m.options.keep_visibility || m.options.coverage_count);
     double reduce_ms = 0;
     if (!linear_out && scale_image) {
       // SPEC §2 scale_image: divide by the image's largest channel value when above 1.
       const size_t groups = 64;
-      cl::Kernel& k = p.image_max;
-      k.setArg(0, m.hdr); k.setArg(1, npx); k.setArg(2, m.partial);
+      set_args(p.image_max, m.hdr, npx, m.partial);
       cl::Event ev;
-      q.enqueueNDRangeKernel(k, cl::NullRange, cl::NDRange(groups * kLocal), cl::NDRange(kLocal), nullptr, &ev);
+      q.enqueueNDRangeKernel(p.image_max, cl::NullRange, cl::NDRange(groups * kLocal), cl::NDRange(kLocal), nullptr, &ev);
       events.emplace_back("image_max", ev);
       auto t0 = std::chrono::steady_clock::now();
       auto* part = static_cast<float*>(q.enqueueMapBuffer(m.partial, CL_TRUE, CL_MAP_READ, 0, sizeof(float) * groups));
@@ -287,9 +276,8 @@ Frame OpenCLRenderer::render(FrameOutput output) {
       m.frame_host.output_scale = peak > 1.0f ? 1.0f / peak : 1.0f;
       q.enqueueWriteBuffer(m.frame, CL_TRUE, 0, sizeof(ClsFrame), &m.frame_host);
       reduce_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-      cl::Kernel& me = p.map_encode;
-      me.setArg(0, m.hdr); me.setArg(1, m.frame); me.setArg(2, m.ldr); me.setArg(3, npx);
-      run("map_encode", me, npx);
+      set_args(p.map_encode, m.hdr, m.frame, m.ldr, npx);
+      run("map_encode", p.map_encode, npx);
     }
     // Read back (after the kernels are done, so the time is the copy alone).
     q.finish();
