@@ -8,6 +8,7 @@
 #include <filesystem>
 
 #include "check.h"
+#include "opencl/opencl_renderer.h"
 #include "kernel_harness.h"
 #include "scene_loader.h"
 
@@ -56,6 +57,29 @@ TEST_P(ShippedScene, GenericKernelsMatchReference) {
   cl_runtime::KernelOptions o;
   o.specialise = false;
   expect_scene_passes(GetParam(), o);
+}
+
+// The 8-bit path (mapping and encoding on the device, fused into shade or,
+// for scale_image, after a max reduction) against the host's mapping and
+// encoding of the same kernels' linear frame.
+TEST_P(ShippedScene, EightBitOutputMatchesHostMapping) {
+  const std::string name = GetParam();
+  Scene scene = name == "(default)" ? default_scene() : load_scene_file(CLSHADE_SOURCE_DIR "/scenes/" + name);
+  SceneGeometry geometry = build_scene_geometry(scene);
+  OpenCLRenderer r(clshade::testing::runtime(), scene, geometry);
+  Frame linear = r.render(FrameOutput::Linear), ldr = r.render(FrameOutput::Rgba8);
+  const std::vector<uint8_t> host = encode_8bit(apply_mapping(linear.linear, scene.image.mapping), scene.image.encoding);
+  ASSERT_EQ(ldr.rgba8.size(), host.size() / 3 * 4);
+  int worst = 0;
+  size_t differ = 0;
+  for (size_t p = 0; p < host.size() / 3; ++p)
+    for (int c = 0; c < 3; ++c) {
+      const int d = std::abs(int(ldr.rgba8[4 * p + c]) - int(host[3 * p + c]));
+      worst = std::max(worst, d);
+      differ += d != 0;
+    }
+  EXPECT_LE(worst, 1) << name;
+  EXPECT_LT(differ, host.size() / 100) << name;
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenes, ShippedScene, ::testing::ValuesIn(shipped_scenes()), [](const auto& info) {
