@@ -83,8 +83,11 @@ target_link_libraries(clshade_opencl PUBLIC clshade_mesh clshade_image OpenCL::O
 target_compile_definitions(clshade_opencl PUBLIC
   CL_HPP_TARGET_OPENCL_VERSION=120 CL_HPP_MINIMUM_OPENCL_VERSION=120 CL_HPP_ENABLE_EXCEPTIONS)
 
-clshade_library(clshade_app host/report.cpp host/check.cpp host/cli.cpp host/mesh_tool_cli.cpp host/batch_cli.cpp)
+clshade_library(clshade_app host/report.cpp host/check.cpp host/cli.cpp host/mesh_tool_cli.cpp host/batch_cli.cpp
+  host/vertex_layout.cpp host/mesh_shading.cpp host/mesh_writer.cpp host/mesh_tool.cpp)
 target_link_libraries(clshade_app PUBLIC clshade_reference clshade_opencl CLI11::CLI11)
+# clshade batch (README "Batch renders").
+target_sources(clshade_app PRIVATE host/strict_json.cpp host/batch_manifest.cpp host/batch_plan.cpp host/batch_shard.cpp host/geometry_cache.cpp host/batch_outputs.cpp host/batch_runner.cpp host/batch_progress.cpp host/batch_summary.cpp host/contact_sheet.cpp)
 
 add_executable(clshade host/main.cpp)
 target_link_libraries(clshade PRIVATE clshade_app)

@@ -7,6 +7,7 @@ packages=(
   pocl-opencl-icd ocl-icd-opencl-dev opencl-c-headers opencl-clhpp-headers
   libglm-dev libopenimageio-dev libopenmesh-dev nlohmann-json3-dev libcli11-dev libfmt-dev
   libgtest-dev
+  fonts-dejavu-core  # the contact sheets' labels (clshade batch)
 )
 missing=()
 for p in "${packages[@]}"; do

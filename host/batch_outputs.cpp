@@ -1,0 +1,71 @@
+#include "batch_outputs.h"
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+
+#include "errors.h"
+#include "image_io.h"
+
+namespace clshade {
+
+namespace fs = std::filesystem;
+
+bool output_complete(const std::string& path, bool verify) {
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) return false;
+  if (!verify) return true;
+  try {
+    read_image(path);
+    return true;
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
+std::size_t remove_stale_temporaries(const std::vector<std::string>& outputs) {
+  // One scan per folder: a folder may hold thousands of outputs.
+  std::map<fs::path, std::set<std::string>> by_folder;
+  for (const auto& o : outputs) {
+    const fs::path p(o);
+    by_folder[p.parent_path().empty() ? fs::path(".") : p.parent_path()].insert(p.filename().string());
+  }
+  std::size_t removed = 0;
+  for (const auto& [folder, names] : by_folder) {
+    std::error_code ec;
+    for (fs::directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec)) {
+      const std::string f = it->path().filename().string();
+      const auto tmp = f.rfind(".tmp-");
+      if (f.size() < 2 || f[0] != '.' || tmp == std::string::npos || !names.count(f.substr(1, tmp - 1))) continue;
+      std::error_code rm;
+      if (fs::remove(it->path(), rm)) ++removed;
+    }
+  }
+  return removed;
+}
+
+void write_text_atomically(const std::string& path, const std::string& text) {
+  const fs::path target(path);
+  const fs::path tmp = target.parent_path() / ("." + target.filename().string() + ".tmp-" + std::to_string(getpid()));
+  std::error_code ec;
+  {
+    std::ofstream out(tmp, std::ios::binary);
+    out << text;
+    out.close();
+    if (!out) {
+      fs::remove(tmp, ec);
+      throw RenderError("cannot write " + path);
+    }
+  }
+  fs::rename(tmp, target, ec);
+  if (ec) {
+    const std::string why = ec.message();
+    fs::remove(tmp, ec);
+    throw RenderError("cannot write " + path + ": " + why);
+  }
+}
+
+}  // namespace clshade
