@@ -28,7 +28,7 @@ build/clshade render "$scene" -o "$out/armadillo.png" --report "$out/warm.json" 
 build/clshade check "$scene" > "$out/check.txt" || true
 # Variants side by side in one run (the machine is shared and noisy).
 : > "$out/variants.txt"
-for v in "--pow poly" "--pow exp2_log2" "--pow pow" "--pow powr" "--pow native_powr" "--generic" "--fast-math"; do
+for v in "--pow poly" "--pow exp2_log2" "--pow pow" "--pow powr" "--pow native_powr" "--generic" "--fast-math" "--no-simd" "--no-simd --pow exp2_log2"; do
   name=$(echo "$v" | tr -d ' -')
   build/clshade render "$scene" -o "$out/v.png" --report "$out/variant_$name.json" --repeat 16 -q $v
   build/clshade check "$scene" $v > "$out/variant_$name.check" || true
