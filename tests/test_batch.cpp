@@ -21,6 +21,7 @@
 #include <fmt/format.h>
 
 #include "batch_manifest.h"
+#include "cli_harness.h"
 #include "batch_plan.h"
 #include "batch_shard.h"
 #include "contact_sheet.h"
@@ -59,30 +60,10 @@ fs::path write_file(const fs::path& p, const std::string& text) {
   return p;
 }
 
-std::string read_bytes(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using clshade::testing::read_bytes;
+using clshade::testing::RunResult;
 
-struct RunResult {
-  int code = -1;
-  std::string output;  // stdout and stderr
-};
-
-RunResult run(const std::string& args, const std::string& env = "") {
-  const std::string cmd = env + " " + kBinary + " " + args + " 2>&1";
-  RunResult r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf;
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.output.append(buf.data(), n);
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+RunResult run(const std::string& args, const std::string& env = "") { return clshade::testing::run_clshade(args, env); }
 
 nlohmann::json read_json(const fs::path& p) { return nlohmann::json::parse(read_bytes(p)); }
 

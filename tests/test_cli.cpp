@@ -11,30 +11,18 @@
 #include <sstream>
 #include <sys/wait.h>
 
+#include "cli_harness.h"
+
 namespace fs = std::filesystem;
 
 namespace {
 
-const std::string kBinary = CLSHADE_BINARY_DIR "/clshade";
 const std::string kSource = CLSHADE_SOURCE_DIR;
 
-struct RunResult {
-  int code = -1;
-  std::string output;  // stdout and stderr
-};
+using clshade::testing::read_bytes;
+using clshade::testing::RunResult;
 
-RunResult run(const std::string& args, const std::string& env = "") {
-  const std::string cmd = env + " " + kBinary + " " + args + " 2>&1";
-  RunResult r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf;
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.output.append(buf.data(), n);
-  int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+RunResult run(const std::string& args, const std::string& env = "") { return clshade::testing::run_clshade(args, env); }
 
 fs::path temp_dir() {
   fs::path d = fs::temp_directory_path() / ("clshade_cli_" + std::to_string(getpid()));
@@ -48,12 +36,6 @@ std::string write_file(const std::string& name, const std::string& text) {
   return p.string();
 }
 
-std::string read_bytes(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 const char* kGoodScene = R"({
   "format": "clshade-scene/1",

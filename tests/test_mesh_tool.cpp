@@ -17,6 +17,8 @@
 #include <fmt/format.h>
 #include <OpenMesh/Core/IO/MeshIO.hh>
 
+#include "cli_harness.h"
+#include "kernel_harness.h"
 #include "errors.h"
 #include "mesh_io.h"
 #include "mesh_shading.h"
@@ -32,13 +34,9 @@ using namespace clshade;
 namespace {
 
 const std::string kSource = CLSHADE_SOURCE_DIR;
-const std::string kBinary = CLSHADE_BINARY_DIR "/clshade";
 constexpr double kTolerance = 1.0 / 255;
 
-cl_runtime::Runtime& runtime() {
-  static cl_runtime::Runtime rt = cl_runtime::open_runtime();
-  return rt;
-}
+using clshade::testing::runtime;
 
 fs::path temp_dir() {
   fs::path d = fs::temp_directory_path() / ("clshade_mesh_tool_" + std::to_string(getpid()));
@@ -477,23 +475,9 @@ TEST(MeshWriter, UnknownExtensionIsInputErrorAndNothingIsLeft) {
 
 namespace {
 
-struct RunResult {
-  int code = -1;
-  std::string output;  // stdout and stderr
-};
+using clshade::testing::RunResult;
 
-RunResult run(const std::string& args) {
-  const std::string cmd = kBinary + " " + args + " 2>&1";
-  RunResult r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf;
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.output.append(buf.data(), n);
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+RunResult run(const std::string& args) { return clshade::testing::run_clshade(args); }
 
 std::string src(const std::string& rel) { return kSource + "/" + rel; }
 
