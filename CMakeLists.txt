@@ -58,7 +58,7 @@ function(clshade_library name)
   target_compile_options(${name} PRIVATE -Wall -Wextra)
 endfunction()
 
-clshade_library(clshade_scene host/errors.cpp host/scene.cpp host/scene_loader.cpp host/camera.cpp)
+clshade_library(clshade_scene host/errors.cpp host/scene.cpp host/scene_loader.cpp host/strict_json.cpp host/camera.cpp)
 target_link_libraries(clshade_scene PUBLIC glm::glm nlohmann_json::nlohmann_json fmt::fmt)
 target_compile_definitions(clshade_scene PUBLIC GLM_FORCE_XYZW_ONLY)
 
@@ -87,7 +87,7 @@ clshade_library(clshade_app host/report.cpp host/check.cpp host/cli.cpp host/mes
   host/vertex_layout.cpp host/mesh_shading.cpp host/mesh_writer.cpp host/mesh_tool.cpp)
 target_link_libraries(clshade_app PUBLIC clshade_reference clshade_opencl CLI11::CLI11)
 # clshade batch (README "Batch renders").
-target_sources(clshade_app PRIVATE host/strict_json.cpp host/batch_manifest.cpp host/batch_plan.cpp host/batch_shard.cpp host/geometry_cache.cpp host/batch_outputs.cpp host/batch_runner.cpp host/batch_progress.cpp host/batch_summary.cpp host/contact_sheet.cpp)
+target_sources(clshade_app PRIVATE host/batch_manifest.cpp host/batch_plan.cpp host/batch_shard.cpp host/geometry_cache.cpp host/batch_outputs.cpp host/batch_runner.cpp host/batch_progress.cpp host/batch_summary.cpp host/contact_sheet.cpp)
 
 add_executable(clshade host/main.cpp)
 target_link_libraries(clshade PRIVATE clshade_app)

@@ -3,6 +3,7 @@
 // function through Node, which knows its JSON path so that every error can
 // name the place. Nothing is defaulted silently: an unknown key is an error.
 #include "scene_loader.h"
+#include "strict_json.h"
 
 #include <algorithm>
 #include <cctype>
@@ -30,21 +31,8 @@ using json = nlohmann::json;
 namespace fs = std::filesystem;
 
 // ---------------------------------------------------------------------------
-// JSON paths (RFC 6901 pointers, so a material named "a/b" stays unambiguous)
-
-std::string child_path(const std::string& path, const std::string& key) {
-  std::string out = path + "/";
-  for (char c : key) {
-    if (c == '~') out += "~0";
-    else if (c == '/') out += "~1";
-    else out += c;
-  }
-  return out;
-}
-
-std::string child_path(const std::string& path, std::size_t index) {
-  return path + "/" + std::to_string(index);
-}
+// JSON paths are RFC 6901 pointers (json_child in strict_json.h), so a
+// material named "a/b" stays unambiguous.
 
 // The root's pointer is "", which reads like "no place"; say so in words.
 std::string shown(const std::string& path) { return path.empty() ? "top level" : path; }
@@ -151,7 +139,7 @@ class TreeBuilder {
   bool end_array() { return close(); }
   bool key(json::string_t& k) {
     if (stack_.back()->contains(k))
-      return fail(child_path(paths_.back(), k), fmt::format("duplicate key \"{}\"", k));
+      return fail(json_child(paths_.back(), k), fmt::format("duplicate key \"{}\"", k));
     key_ = k;
     return true;
   }
@@ -170,7 +158,7 @@ class TreeBuilder {
   std::string next_path() const {
     if (stack_.empty()) return "";
     const json& top = *stack_.back();
-    return top.is_array() ? child_path(paths_.back(), top.size()) : child_path(paths_.back(), key_);
+    return top.is_array() ? json_child(paths_.back(), top.size()) : json_child(paths_.back(), key_);
   }
   // Stores v where the parser is (root, next array element, or under key_).
   json* insert(json v, std::string* path) {
@@ -253,30 +241,30 @@ class Node {
     expect_object();
     for (const auto& item : v_->items()) {
       if (std::find(allowed.begin(), allowed.end(), item.key()) == allowed.end())
-        Node(*file_, item.value(), child_path(path_, item.key())).fail(unknown_word("key", item.key(), allowed));
+        Node(*file_, item.value(), json_child(path_, item.key())).fail(unknown_word("key", item.key(), allowed));
     }
   }
   bool has(const std::string& key) const { return v_->contains(key); }
   std::optional<Node> get(const std::string& key) const {
     auto it = v_->find(key);
     if (it == v_->end()) return std::nullopt;
-    return Node(*file_, *it, child_path(path_, key));
+    return Node(*file_, *it, json_child(path_, key));
   }
   Node at(const std::string& key) const {
     if (auto n = get(key)) return *n;
-    throw InputError(*file_, child_path(path_, key), fmt::format("missing required key \"{}\"", key));
+    throw InputError(*file_, json_child(path_, key), fmt::format("missing required key \"{}\"", key));
   }
   std::vector<Node> elements() const {
     expect_array();
     std::vector<Node> out;
-    for (std::size_t i = 0; i < v_->size(); ++i) out.emplace_back(*file_, (*v_)[i], child_path(path_, i));
+    for (std::size_t i = 0; i < v_->size(); ++i) out.emplace_back(*file_, (*v_)[i], json_child(path_, i));
     return out;
   }
   std::vector<std::pair<std::string, Node>> members() const {
     expect_object();
     std::vector<std::pair<std::string, Node>> out;
     for (const auto& item : v_->items())
-      out.emplace_back(item.key(), Node(*file_, item.value(), child_path(path_, item.key())));
+      out.emplace_back(item.key(), Node(*file_, item.value(), json_child(path_, item.key())));
     return out;
   }
 
