@@ -1,10 +1,14 @@
 #include "opencl/device_records.h"
 
+#include <algorithm>
 #include <cfloat>
 #include <cmath>
 #include <glm/gtc/matrix_access.hpp>
 
+#include <fmt/format.h>
+
 #include "camera.h"
+#include "errors.h"
 #include "opencl/specialisation.h"
 
 namespace clshade::cl_runtime {
@@ -112,6 +116,30 @@ ClsFrame make_frame(const Scene& scene, int tile) {
   f.tiles_x = (W + tile - 1) / tile;
   f.tiles_y = (H + tile - 1) / tile;
   return f;
+}
+
+void check_float_range(const Scene& scene, const SceneGeometry& g) {
+  const std::string file = scene.path.empty() ? "<scene>" : scene.path;
+  auto check = [&](const glm::dvec3& v, const std::string& place, const char* what) {
+    const double m = std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z)});
+    if (m > kFloatCoordinateLimit)
+      throw InputError(file, place,
+                       fmt::format("{} ({:.3g}) is beyond ±{:.0e}: the single-precision kernels cannot square it "
+                                   "(scale the scene down, or render with --backend host)",
+                                   what, m, kFloatCoordinateLimit));
+  };
+  check(scene.camera.eye, "/camera/eye", "the eye's coordinate");
+  check(scene.camera.target, "/camera/target", "the target's coordinate");
+  check(glm::dvec3(scene.camera.far), "/camera/far", "the far distance");
+  for (size_t i = 0; i < scene.lights.size(); ++i)
+    if (scene.lights[i].type != LightType::Directional)
+      check(scene.lights[i].position, fmt::format("/lights/{}/position", i), "the light's coordinate");
+  for (size_t o = 0; o < g.objects.size(); ++o) {
+    const ObjectRange& r = g.objects[o];
+    for (uint32_t k = 0; k < r.vertex_count; ++k)
+      check(g.vertices[r.first_vertex + k].position, fmt::format("/objects/{}", o),
+            "a vertex coordinate after the transform");
+  }
 }
 
 }  // namespace clshade::cl_runtime

@@ -4,6 +4,7 @@
 #include <glm/glm.hpp>
 
 #include "kernels/clshade_types.h"
+#include "geometry.h"
 #include "scene.h"
 
 namespace clshade::cl_runtime {
@@ -13,6 +14,13 @@ cls_float4 f4(const glm::dvec4& v);
 ClsLight make_light(const Light& l);
 ClsMaterial make_material(const Material& m);
 ClsObject make_object(const Object& o);
+// The kernels compute in float, whose squares overflow beyond ~1.8e19:
+// world coordinates (vertices, eye, target, lights) and the far distance
+// must stay within ±1e18. Throws InputError naming the place otherwise
+// (the double-precision host backend has no such limit).
+constexpr double kFloatCoordinateLimit = 1e18;
+void check_float_range(const Scene& scene, const SceneGeometry& geometry);
+
 // Camera, pixel rays, ambient, depth cue, background and guard band.
 ClsFrame make_frame(const Scene& scene, int tile);
 

@@ -99,6 +99,7 @@ OpenCLRenderer::OpenCLRenderer(Runtime& rt, const Scene& scene, const SceneGeome
   m.num_polygons = g.polygons.size();
   m.num_pixels = size_t(scene.image.width) * scene.image.height;
   if (m.num_triangles >= 0xFFFFFFFFu) throw RenderError("too many triangles for 32-bit triangle ids");
+  check_float_range(scene, g);
   try {
     std::vector<cls_float4> pos(m.num_vertices), nrm(m.num_vertices), cen(m.num_polygons), pn(m.num_polygons);
     std::vector<uint32_t> vobj(m.num_vertices), pobj(m.num_polygons);
