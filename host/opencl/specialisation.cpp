@@ -48,6 +48,10 @@ SceneFeatures scene_features(const Scene& scene) {
   return f;
 }
 
+bool unrolls_lights(const SceneFeatures& f, const KernelOptions& o) {
+  return o.specialise && f.light_kinds.size() <= kMaxUnrolledLights;
+}
+
 bool uses_simd_shading(const SceneFeatures& f, const KernelOptions& o) {
   return o.simd && f.phong && !f.flat && !f.gouraud;
 }
@@ -56,7 +60,7 @@ std::string program_defines(const SceneFeatures& f, const KernelOptions& o, bool
   const bool s = o.specialise;
   auto flag = [](const char* name, bool on) { return fmt::format("#define {} {}\n", name, on ? 1 : 0); };
   std::string d;
-  d += flag("SPECIALISED_LIGHTS", s);
+  d += flag("SPECIALISED_LIGHTS", unrolls_lights(f, o));
   d += flag("HAS_FLAT", !s || f.flat);
   d += flag("HAS_GOURAUD", !s || f.gouraud);
   d += flag("HAS_PHONG", !s || f.phong);
@@ -72,7 +76,7 @@ std::string program_defines(const SceneFeatures& f, const KernelOptions& o, bool
   d += fmt::format("#define POW_METHOD {}\n#define TILE {}\n", int(o.pow_method), o.tile);
   if (o.coverage_count) d += "#define RASTER_COVERAGE_COUNT 1\n";
   d += flag("SHADE_CLEARS_VISIBILITY", !(o.keep_visibility || o.coverage_count));
-  if (s) {
+  if (unrolls_lights(f, o)) {
     std::string each;
     for (size_t i = 0; i < f.light_kinds.size(); ++i) {
       d += fmt::format("#define LIGHT_KIND_{0} {1}u\n#define LIGHT_FLAGS_{0} {2}u\n", i, f.light_kinds[i],
@@ -130,7 +134,8 @@ std::string variant_name(const SceneFeatures& f, const KernelOptions& o) {
   }
   if (uses_simd_shading(f, o)) models += "(x8)";
   return fmt::format("{}:{}:lights={}:pow={}{}{}:tile={}", o.specialise ? "specialised" : "generic", models,
-                     o.specialise ? lights : std::to_string(f.light_kinds.size()), pow_method_name(o.pow_method),
+                     unrolls_lights(f, o) ? lights : std::to_string(f.light_kinds.size()) + "(loop)",
+                     pow_method_name(o.pow_method),
                      o.specialise && f.depth_cue ? ":depthcue" : "", o.fast_relaxed_math ? ":fastmath" : "",
                      o.tile);
 }

@@ -38,6 +38,12 @@ unsigned light_flags(const Light& light);
 std::string program_defines(const SceneFeatures& f, const KernelOptions& o, bool shade_output_ldr);
 // Build options (-cl-std, fast math).
 std::string build_options(const KernelOptions& o);
+// Lights are unrolled, each with its kind and features as constants, up to
+// this many; beyond, one loop reads them at run time (still specialised in
+// everything else): PoCL needs ~40 s to build 128 unrolled lights.
+constexpr size_t kMaxUnrolledLights = 16;
+bool unrolls_lights(const SceneFeatures& f, const KernelOptions& o);
+
 // Whether the 8-wide shading kernel serves this scene (all objects Phong).
 bool uses_simd_shading(const SceneFeatures& f, const KernelOptions& o);
 // A short human-readable name of the variant, for reports.
