@@ -15,6 +15,27 @@ if(CLSHADE_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# libFuzzer targets for the scene and mesh loaders (tools/fuzz/, README
+# "Fuzzing and sanitizers"); clang only. Everything in this configuration is
+# built with ASan and UBSan (UB is fatal) and libFuzzer's coverage, so the
+# libraries the targets link are instrumented too. Run: tools/fuzz/run.sh.
+option(CLSHADE_FUZZ "Build the libFuzzer targets (clang; implies ASan/UBSan everywhere)" OFF)
+if(CLSHADE_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "CLSHADE_FUZZ needs clang (e.g. -DCMAKE_CXX_COMPILER=clang++-14)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer -g -Wno-unknown-warning-option)
+  add_link_options(-fsanitize=address,undefined)
+  foreach(target fuzz_scene_loader fuzz_mesh_loader)
+    add_executable(${target} tools/fuzz/${target}.cpp)
+    target_link_options(${target} PRIVATE -fsanitize=fuzzer)
+    set_target_properties(${target} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+  endforeach()
+  target_link_libraries(fuzz_scene_loader PRIVATE clshade_scene)
+  target_link_libraries(fuzz_mesh_loader PRIVATE clshade_mesh)
+endif()
+
 set(CL_HPP_TARGET_OPENCL_VERSION 120)
 find_package(OpenCL REQUIRED)
 find_package(glm REQUIRED)

@@ -1,9 +1,12 @@
 // OBJ and STL checks (PLY's are in mesh_scan_ply.cpp).
 #include "mesh_scan.h"
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <set>
 #include <fmt/format.h>
 #include "errors.h"
@@ -41,6 +44,10 @@ void check_obj_numbers(const std::string& path, const TextLine& line, size_t min
       throw InputError(path, place, fmt::format("{} is not a number", quoted(line.tokens[i])));
     if (!std::isfinite(x))
       throw InputError(path, place, fmt::format("{} is not a finite number", quoted(line.tokens[i])));
+    // OpenMesh 9.0 reads OBJ numbers as float and drops a vertex whose value
+    // overflows, shifting every later index (found by fuzzing).
+    if (std::fabs(x) > double(std::numeric_limits<float>::max()))
+      throw InputError(path, place, fmt::format("{} is outside the single-precision range", quoted(line.tokens[i])));
   }
 }
 
@@ -208,6 +215,13 @@ FileInventory scan_obj(const std::string& path, const std::string& text) {
       check_obj_numbers(path, line, 3, 3);
       ++c.vn;
     } else if (kw == "f") {
+      // OpenMesh 9.0 reads a comment after a face's corners as one more
+      // corner and writes through an invalid vertex handle (found by fuzzing).
+      const size_t end = size_t(line.tokens.back().data() + line.tokens.back().size() - text.data());
+      const size_t eol = std::min(text.find('\n', end), text.size());
+      if (text.find('#', end) < eol)
+        throw InputError(path, fmt::format("line {}", line.number),
+                         "a comment after a face's vertices is not supported (put it on its own line)");
       ++inv.faces;
       if (check_obj_face(path, line, c) < 3) ++inv.degenerate_faces;
     } else if (!ignored_obj_statement(kw)) {

@@ -1,6 +1,7 @@
 // PLY check: the header parsed by us, then every element's data walked, in
 // ASCII or binary, so that a truncated or inconsistent file is named precisely
 // instead of half-read by OpenMesh.
+#include <algorithm>
 #include <cstdint>
 #include <cstring>
 #include <map>
@@ -83,7 +84,7 @@ class HeaderParser {
     size_t end = b_.find('\n', pos_);
     if (end == std::string::npos) end = b_.size();
     std::string line = b_.substr(pos_, end - pos_);
-    pos_ = end + 1;
+    pos_ = std::min(end + 1, b_.size());  // a last line without '\n' (found by fuzzing)
     if (!line.empty() && line.back() == '\r') line.pop_back();
     return line;
   }
@@ -96,6 +97,9 @@ class HeaderParser {
     else if (w[1] == "binary_little_endian") h_.format = PlyFormat::BinaryLittle;
     else if (w[1] == "binary_big_endian") h_.format = PlyFormat::BinaryBig;
     else fail(fmt::format("unknown format {}", quoted(w[1])));
+    // PLY has one version. OpenMesh 9.0 reads it as a number and, when that
+    // fails, loops forever looking for end_header (found by fuzzing).
+    if (w[2] != "1.0") fail(fmt::format("unsupported PLY version {} (expected 1.0)", quoted(w[2])));
   }
   void element(const std::vector<std::string_view>& w) {
     long count = 0;

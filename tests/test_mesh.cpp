@@ -304,7 +304,13 @@ TEST(MeshIo, EveryBadFileNamesFileAndPlace) {
       {"tests/data/bad_ascii.stl", "line 6", "vertex"},
       {"tests/data/bad_header.off", "header", "OFX"},
       {"tests/data/bad_syntax.obj", "line 4", "'x'"},
+      // Fuzzer finding: OpenMesh's PLY reader loops forever on a bad version.
+      {"tests/data/bad_version.ply", "header, line 2", "version"},
       {"tests/data/empty.off", "", "empty"},
+      // Fuzzer finding: OpenMesh's OBJ reader misreads a comment after a face.
+      {"tests/data/face_trailing_comment.obj", "line 8", "comment after a face"},
+      // Fuzzer finding: OpenMesh drops an OBJ vertex beyond float range (then writes out of bounds).
+      {"tests/data/float_overflow.obj", "line 2", "single-precision"},
       {"tests/data/index_out_of_range.obj", "line 5", "out of range"},
       {"tests/data/index_out_of_range.off", "face 1", "out of range"},
       {"tests/data/index_out_of_range.ply", "face 3", "out of range"},
@@ -313,6 +319,8 @@ TEST(MeshIo, EveryBadFileNamesFileAndPlace) {
       {"tests/data/nan.off", "vertex 1", "not a finite number"},
       {"tests/data/nan.stl", "triangle 0", "not finite"},
       {"tests/data/no_end_header.ply", "header", "end_header"},
+      // Fuzzer finding: end_header as the last line without a newline threw std::out_of_range.
+      {"tests/data/no_newline_after_end_header.ply", "vertex 0", "ends early"},
       {"tests/data/only_comments.obj", "", "no faces"},
       {"tests/data/trailing_data.ply", "", "after the last element"},
       {"tests/data/truncated.ply", "face 2", "ends early"},
