@@ -173,15 +173,6 @@ struct VertexLighter {
   }
 };
 
-// V at P (SPEC §2): toward the eye, or the orthographic camera's constant
-// direction; the normal where P is the eye itself.
-glm::dvec3 view_vector(const CameraMatrices& m, const glm::dvec3& P, const glm::dvec3& fallback) {
-  if (m.orthographic) return m.ortho_view;
-  const glm::dvec3 toward = m.eye - P;
-  const double length = glm::length(toward);
-  return length > 0 ? toward / length : fallback;
-}
-
 // The vertices as a one-row image, for image.cpp's mapping and encoding.
 // scale_image needs the peak over all vertices, not one chunk's: it is
 // applied here and the chunk is then only clamped, which is the same
@@ -240,7 +231,7 @@ std::vector<glm::vec3> shade_vertices_reference(const ShadingSetup& setup, const
   std::vector<glm::vec3> out(layout.size());
   for (size_t v = 0; v < layout.size(); ++v) {
     const glm::dvec3 P = position(mesh, layout, v), N = layout.normals[v];
-    glm::dvec3 I = ref::illuminate(scene, setup.material, P, N, view_vector(cm, P, N));
+    glm::dvec3 I = ref::illuminate(scene, setup.material, P, N, ref::view_vector(cm, P, N));
     if (scene.depth_cue) I = ref::apply_depth_cue(*scene.depth_cue, I, glm::dot(P - cm.eye, forward));
     out[v] = glm::vec3(I);
   }

@@ -146,6 +146,13 @@ glm::dvec3 illuminate(const Scene& scene, const Material& m, const glm::dvec3& P
   return m.Od * t.D + t.Sp;
 }
 
+glm::dvec3 view_vector(const CameraMatrices& m, const glm::dvec3& P, const glm::dvec3& fallback) {
+  if (m.orthographic) return m.ortho_view;
+  const glm::dvec3 toward = m.eye - P;
+  const double length = glm::length(toward);
+  return length > 0 ? toward / length : fallback;
+}
+
 glm::dvec3 apply_depth_cue(const DepthCue& dc, const glm::dvec3& I, double dist) {
   // The chapter's atmospheric attenuation I′ = s·I + (1 − s)·Idc.
   const double s = depth_cue_factor(dc, dist);

@@ -3,6 +3,7 @@
 // shares no code with them.
 #pragma once
 #include <glm/glm.hpp>
+#include "camera.h"
 #include "scene.h"
 
 namespace clshade::ref {
@@ -40,6 +41,10 @@ struct GouraudTerms {
 };
 GouraudTerms gouraud_terms(const Scene& scene, const Material& m, const glm::dvec3& P,
                            const glm::dvec3& N, const glm::dvec3& V);
+
+// V, the unit vector from P toward the observer (SPEC §2); constant under
+// orthographic projection. `fallback` (usually N) guards a point at the eye.
+glm::dvec3 view_vector(const CameraMatrices& m, const glm::dvec3& P, const glm::dvec3& fallback);
 
 // I' = s·I + (1 - s)·Idc with s from depth_cue_factor (SPEC §2).
 glm::dvec3 apply_depth_cue(const DepthCue& dc, const glm::dvec3& I, double dist);

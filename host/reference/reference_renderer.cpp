@@ -39,15 +39,6 @@ bool front_facing(const CameraMatrices& m, const glm::dvec3 P[3]) {
   return glm::dot(n, toward_eye) > 0;
 }
 
-// V, the unit vector from P toward the observer (SPEC §2); constant under
-// orthographic projection. `fallback` guards a point at the eye itself.
-glm::dvec3 view_vector(const CameraMatrices& m, const glm::dvec3& P, const glm::dvec3& fallback) {
-  if (m.orthographic) return m.ortho_view;
-  const glm::dvec3 toward = m.eye - P;
-  const double length = glm::length(toward);
-  return length > 0 ? toward / length : fallback;
-}
-
 // The per-triangle facts both passes need.
 struct TriangleSetup {
   glm::dvec4 clip[3];
@@ -119,7 +110,7 @@ class Shader {
     if (!cached) {
       const DrawPolygon& poly = g_.polygons[tri.polygon];
       const glm::dvec3 N = side * poly.normal;
-      const glm::dvec3 V = view_vector(m_, poly.centroid, N);
+      const glm::dvec3 V = ref::view_vector(m_, poly.centroid, N);
       cached = Shaded{ref::illuminate(scene_, material, poly.centroid, N, V),
                       spot_region(scene_, poly.centroid)};
     }
@@ -146,7 +137,7 @@ class Shader {
     if (!cached) {
       const DrawVertex& dv = g_.vertices[v];
       const glm::dvec3 N = side * dv.normal;
-      cached = ref::gouraud_terms(scene_, material, dv.position, N, view_vector(m_, dv.position, N));
+      cached = ref::gouraud_terms(scene_, material, dv.position, N, ref::view_vector(m_, dv.position, N));
     }
     return *cached;
   }
@@ -164,7 +155,7 @@ class Shader {
     }
     const double length = glm::length(N);
     N = side * (length > 0 ? N / length : g_.polygons[tri.polygon].normal);
-    return {ref::illuminate(scene_, material, P, N, view_vector(m_, P, N)), spot_region(scene_, P)};
+    return {ref::illuminate(scene_, material, P, N, ref::view_vector(m_, P, N)), spot_region(scene_, P)};
   }
 
   const Scene& scene_;
