@@ -93,7 +93,7 @@ target_compile_definitions(clshade_mesh PUBLIC _USE_MATH_DEFINES)
 clshade_library(clshade_image host/image.cpp host/image_io.cpp host/compare.cpp)
 target_link_libraries(clshade_image PUBLIC clshade_scene PkgConfig::OIIO)
 
-clshade_library(clshade_reference host/reference/illumination.cpp host/reference/scanline.cpp
+clshade_library(clshade_reference host/reference/illumination.cpp host/reference/scanline.cpp host/reference/reference_comparison.cpp
   host/reference/reference_renderer.cpp)
 target_link_libraries(clshade_reference PUBLIC clshade_mesh clshade_image)
 

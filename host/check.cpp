@@ -20,23 +20,10 @@ CheckResult check_scene(cl_runtime::Runtime& rt, const Scene& scene, const Scene
   r.kernel = renderer.render(FrameOutput::Linear);
   r.kernel_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
   r.variant = renderer.variant();
-  DiscontinuityInputs in;
-  in.width = scene.image.width;
-  in.height = scene.image.height;
-  in.triangle = &r.reference.triangle;
-  in.region = &r.reference.region;
-  for (const auto& t : geometry.triangles) {
-    in.triangle_object.push_back(t.object);
-    in.triangle_polygon.push_back(t.polygon);
-    in.triangle_vertices.push_back(t.v);
-  }
-  for (const auto& obj : scene.objects) in.object_flat.push_back(obj.shading == Shading::Flat);
-  r.mask = discontinuity_mask(in);
-  r.comparison = compare_images(r.kernel.linear, r.reference.frame.linear, scene.image, r.mask);
-  const auto k8 = encode_8bit(apply_mapping(r.kernel.linear, scene.image.mapping), scene.image.encoding);
-  const auto r8 = encode_8bit(apply_mapping(r.reference.frame.linear, scene.image.mapping), scene.image.encoding);
-  for (size_t i = 0; i < k8.size(); ++i)
-    if (!r.mask[i / 3]) r.worst_smooth_8bit = std::max(r.worst_smooth_8bit, std::abs(int(k8[i]) - int(r8[i])));
+  ReferenceComparison c = compare_with_reference(scene, geometry, r.reference, r.kernel.linear);
+  r.comparison = c.comparison;
+  r.worst_smooth_8bit = c.worst_smooth_8bit;
+  r.mask = std::move(c.mask);
   return r;
 }
 

@@ -8,7 +8,7 @@
 #include "geometry.h"
 #include "opencl/runtime.h"
 #include "opencl/specialisation.h"
-#include "reference/reference_renderer.h"
+#include "reference/reference_comparison.h"
 #include "scene.h"
 
 namespace clshade {

@@ -1,0 +1,25 @@
+// An image against the reference frame of the same scene: the metrics of
+// `clshade check` over all pixels and away from the reference's
+// discontinuities. Shared by check, bench and the llvmpipe peer.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "compare.h"
+#include "geometry.h"
+#include "reference/reference_renderer.h"
+#include "scene.h"
+
+namespace clshade {
+
+struct ReferenceComparison {
+  Comparison comparison;
+  int worst_smooth_8bit = 0;       // largest 8-bit difference away from discontinuities
+  std::vector<uint8_t> mask;       // 1 = at a discontinuity
+};
+
+// `linear`: unmapped linear RGB, as a backend hands it back.
+ReferenceComparison compare_with_reference(const Scene& scene, const SceneGeometry& geometry,
+                                           const ReferenceFrame& reference, const Image& linear);
+
+}  // namespace clshade
