@@ -118,3 +118,7 @@ if(CLSHADE_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+# The llvmpipe peer (tools/peer/, README "The llvmpipe peer"): built where
+# EGL and libOpenGL are found, else skipped with a status message.
+add_subdirectory(tools/peer)

@@ -1,0 +1,248 @@
+#include "gl_renderer.h"
+
+#include <algorithm>
+#include <chrono>
+#include <fmt/format.h>
+
+#include "errors.h"
+
+namespace clshade::peer {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+GlRenderbuffer make_renderbuffer(GLenum format, int w, int h) {
+  GLuint id = 0;
+  glCreateRenderbuffers(1, &id);
+  glNamedRenderbufferStorage(id, format, w, h);
+  return GlRenderbuffer(id);
+}
+
+GlFramebuffer make_framebuffer(const std::vector<std::pair<GLenum, GLuint>>& colour_renderbuffers,
+                               GLuint colour_texture, GLuint depth, const char* what) {
+  GLuint id = 0;
+  glCreateFramebuffers(1, &id);
+  GlFramebuffer fb(id);
+  std::vector<GLenum> draw_buffers;
+  if (colour_texture) {
+    glNamedFramebufferTexture(id, GL_COLOR_ATTACHMENT0, colour_texture, 0);
+    draw_buffers.push_back(GL_COLOR_ATTACHMENT0);
+  }
+  for (const auto& [attachment, rb] : colour_renderbuffers) {
+    glNamedFramebufferRenderbuffer(id, attachment, GL_RENDERBUFFER, rb);
+    draw_buffers.push_back(attachment);
+  }
+  glNamedFramebufferRenderbuffer(id, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth);
+  glNamedFramebufferDrawBuffers(id, GLsizei(draw_buffers.size()), draw_buffers.data());
+  glNamedFramebufferReadBuffer(id, GL_COLOR_ATTACHMENT0);
+  const GLenum status = glCheckNamedFramebufferStatus(id, GL_FRAMEBUFFER);
+  if (status != GL_FRAMEBUFFER_COMPLETE)
+    throw RenderError(fmt::format("the {} framebuffer is incomplete (0x{:04x})", what, unsigned(status)));
+  return fb;
+}
+
+// The SPEC §2 mapping and encoding of one colour on the host, as the 8-bit
+// clear value (the background is mapped like any pixel).
+std::array<float, 4> mapped_background(const Scene& scene) {
+  Image one(1, 1);
+  for (int c = 0; c < 3; ++c) one.rgb[c] = float(scene.image.background[c]);
+  const std::vector<uint8_t> b = encode_8bit(apply_mapping(one, scene.image.mapping), scene.image.encoding);
+  return {b[0] / 255.0f, b[1] / 255.0f, b[2] / 255.0f, 1.0f};
+}
+
+void add_pass(std::vector<PassTime>* passes, const char* name, Clock::time_point& t) {
+  if (!passes) return;
+  glFinish();
+  const auto now = Clock::now();
+  passes->push_back({name, std::chrono::duration<double, std::milli>(now - t).count()});
+  t = now;
+}
+
+}  // namespace
+
+GlRenderer::GlRenderer(const Scene& scene, const SceneGeometry& geometry)
+    : scene_(scene),
+      gl_scene_(scene, geometry),
+      width_(scene.image.width),
+      height_(scene.image.height),
+      scale_image_(scene.image.mapping == Mapping::ScaleImage) {
+  GLint max_size = 0, max_viewport[2] = {0, 0};
+  glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &max_size);
+  glGetIntegerv(GL_MAX_VIEWPORT_DIMS, max_viewport);
+  const int limit = std::min({max_size, max_viewport[0], max_viewport[1]});
+  if (width_ > limit || height_ > limit)
+    throw RenderError(fmt::format("{}x{} exceeds this OpenGL's largest render target ({} pixels a side)", width_,
+                                  height_, limit));
+  for (int c = 0; c < 3; ++c) background_linear_[c] = float(scene.image.background[c]);
+  background_ldr_ = mapped_background(scene);
+
+  depth_ = make_renderbuffer(GL_DEPTH_COMPONENT32F, width_, height_);
+  colour8_ = make_renderbuffer(GL_RGBA8, width_, height_);
+  ldr_target_ = make_framebuffer({{GL_COLOR_ATTACHMENT0, colour8_.get()}}, 0, depth_.get(), "8-bit");
+  GLuint vao = 0;
+  glCreateVertexArrays(1, &vao);
+  empty_vao_ = GlVertexArray(vao);
+
+  // The frame's programs: 8-bit output, or linear + the scale_image passes.
+  for (const Draw& d : gl_scene_.draws()) program_for(variant_of(scene, scene.objects[d.object], !scale_image_));
+  if (scale_image_) {
+    make_linear_target();
+    image_max_ = build_program(image_max_program(scene), "image_max.comp");
+    map_encode_ = build_program(map_encode_program(scene), "map_encode.frag");
+    GLuint id = 0;
+    glCreateBuffers(1, &id);
+    peak_ = GlBuffer(id);
+    glNamedBufferStorage(id, sizeof(uint32_t), nullptr, GL_DYNAMIC_STORAGE_BIT);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 2, id);
+  }
+
+  glViewport(0, 0, width_, height_);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);  // SPEC §1: nearer wins; an exact tie keeps the earlier (lower) object and face
+  glFrontFace(GL_CW);    // clip y is negated (gl_scene.cpp)
+  glCullFace(GL_BACK);
+  glPixelStorei(GL_PACK_ALIGNMENT, 4);
+  check_gl("setting up the render targets and programs");
+}
+
+GlRenderer::Program GlRenderer::make_program(const std::vector<StageSource>& stages, const std::string& what) {
+  Program p{build_program(stages, what), 0, 0, 0, 0, 0, 0, 0, 0};
+  const GLuint id = p.program.get();
+  p.Od = glGetUniformLocation(id, "u_Od");
+  p.Os = glGetUniformLocation(id, "u_Os");
+  p.ka = glGetUniformLocation(id, "u_ka");
+  p.kd = glGetUniformLocation(id, "u_kd");
+  p.ks = glGetUniformLocation(id, "u_ks");
+  p.n = glGetUniformLocation(id, "u_n");
+  p.two_sided = glGetUniformLocation(id, "u_two_sided");
+  p.first_triangle = glGetUniformLocation(id, "u_first_triangle");
+  return p;
+}
+
+GlRenderer::Program& GlRenderer::program_for(const SurfaceVariant& v) {
+  auto it = programs_.find(v);
+  if (it != programs_.end()) return it->second;
+  const char* shading[] = {"flat", "gouraud", "phong"};
+  const char* specular[] = {"no specular", "phong specular", "blinn specular"};
+  const std::string what = fmt::format("surface program ({}, {}{}, {})", shading[int(v.shading)],
+                                       specular[int(v.specular)], v.screen ? ", screen interpolation" : "",
+                                       v.ldr ? "8-bit" : "linear");
+  return programs_.emplace(v, make_program(peer::surface_program(scene_, v), what)).first->second;
+}
+
+void GlRenderer::make_linear_target() {
+  if (linear_target_.get()) return;
+  GLuint id = 0;
+  glCreateTextures(GL_TEXTURE_2D, 1, &id);
+  linear_ = GlTexture(id);
+  glTextureStorage2D(id, 1, GL_RGBA32F, width_, height_);
+  glTextureParameteri(id, GL_TEXTURE_MIN_FILTER, GL_NEAREST);  // one level: complete without mipmaps
+  glTextureParameteri(id, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  linear_target_ = make_framebuffer({}, id, depth_.get(), "linear");
+}
+
+void GlRenderer::draw_surfaces(bool ldr, Program* only) {
+  for (const Draw& d : gl_scene_.draws()) {
+    Program& p = only ? *only : program_for(variant_of(scene_, scene_.objects[d.object], ldr));
+    glUseProgram(p.program.get());
+    glUniform3fv(p.Od, 1, d.Od.data());
+    glUniform3fv(p.Os, 1, d.Os.data());
+    glUniform1f(p.ka, d.ka);
+    glUniform1f(p.kd, d.kd);
+    glUniform1f(p.ks, d.ks);
+    glUniform1f(p.n, d.n);
+    glUniform1i(p.two_sided, d.cull ? 0 : 1);
+    glUniform1i(p.first_triangle, GLint(d.first_triangle));
+    gl_scene_.draw(d);
+  }
+}
+
+void GlRenderer::read_rgba8(GLuint framebuffer, std::vector<uint8_t>& rgba) {
+  rgba.resize(size_t(width_) * height_ * 4);
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, framebuffer);
+  glReadPixels(0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, rgba.data());
+}
+
+void GlRenderer::frame(std::vector<uint8_t>& rgba, std::vector<PassTime>* passes) {
+  auto t = Clock::now();
+  gl_scene_.upload_uniforms();
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, scale_image_ ? linear_target_.get() : ldr_target_.get());
+  const std::array<float, 4>& bg = scale_image_ ? background_linear_ : background_ldr_;
+  glClearColor(bg[0], bg[1], bg[2], bg[3]);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  add_pass(passes, "clear", t);
+  draw_surfaces(!scale_image_);
+  add_pass(passes, "draw", t);
+  if (scale_image_) {
+    const uint32_t zero = 0;
+    glClearNamedBufferData(peak_.get(), GL_R32UI, GL_RED_INTEGER, GL_UNSIGNED_INT, &zero);
+    glUseProgram(image_max_.get());
+    glBindTextureUnit(0, linear_.get());
+    glDispatchCompute(GLuint((width_ + 63) / 64), GLuint((height_ + 63) / 64), 1);
+    glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
+    add_pass(passes, "image_max", t);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, ldr_target_.get());
+    glDisable(GL_DEPTH_TEST);
+    glDisable(GL_CULL_FACE);
+    glUseProgram(map_encode_.get());
+    glBindVertexArray(empty_vao_.get());
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+    glEnable(GL_DEPTH_TEST);
+    add_pass(passes, "map_encode", t);
+  }
+  read_rgba8(ldr_target_.get(), rgba);
+  glFinish();
+  add_pass(passes, "readback", t);
+  check_gl("rendering a frame");
+}
+
+Image GlRenderer::linear_frame() {
+  make_linear_target();
+  gl_scene_.upload_uniforms();
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, linear_target_.get());
+  glClearColor(background_linear_[0], background_linear_[1], background_linear_[2], 1.0f);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  draw_surfaces(false);
+  std::vector<float> rgba(size_t(width_) * height_ * 4);
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, linear_target_.get());
+  glReadPixels(0, 0, width_, height_, GL_RGBA, GL_FLOAT, rgba.data());
+  check_gl("rendering the linear frame");
+  Image image(width_, height_);
+  for (size_t p = 0; p < size_t(width_) * height_; ++p)
+    for (int c = 0; c < 3; ++c) image.rgb[3 * p + c] = rgba[4 * p + c];
+  return image;
+}
+
+void GlRenderer::visibility(std::vector<int32_t>& triangle, std::vector<glm::vec3>& position) {
+  Program ids = make_program(surface_id_program(scene_), "surface_id.frag");
+  GlRenderbuffer id_rb = make_renderbuffer(GL_R32UI, width_, height_);
+  GlRenderbuffer position_rb = make_renderbuffer(GL_RGBA32F, width_, height_);
+  GlFramebuffer fb = make_framebuffer(
+      {{GL_COLOR_ATTACHMENT0, id_rb.get()}, {GL_COLOR_ATTACHMENT1, position_rb.get()}}, 0, depth_.get(), "visibility");
+  gl_scene_.upload_uniforms();
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, fb.get());
+  const GLuint none[4] = {0xffffffffu, 0, 0, 0};
+  const GLfloat zero[4] = {0, 0, 0, 0};
+  glClearBufferuiv(GL_COLOR, 0, none);
+  glClearBufferfv(GL_COLOR, 1, zero);
+  glClear(GL_DEPTH_BUFFER_BIT);
+  draw_surfaces(false, &ids);
+  const size_t pixels = size_t(width_) * height_;
+  std::vector<uint32_t> id(pixels);
+  std::vector<float> xyzw(pixels * 4);
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, fb.get());
+  glReadBuffer(GL_COLOR_ATTACHMENT0);
+  glReadPixels(0, 0, width_, height_, GL_RED_INTEGER, GL_UNSIGNED_INT, id.data());
+  glReadBuffer(GL_COLOR_ATTACHMENT1);
+  glReadPixels(0, 0, width_, height_, GL_RGBA, GL_FLOAT, xyzw.data());
+  check_gl("rendering the visibility pass");
+  triangle.resize(pixels);
+  position.resize(pixels);
+  for (size_t p = 0; p < pixels; ++p) {
+    triangle[p] = id[p] == 0xffffffffu ? -1 : int32_t(id[p]);
+    position[p] = glm::vec3(xyzw[4 * p], xyzw[4 * p + 1], xyzw[4 * p + 2]);
+  }
+}
+
+}  // namespace clshade::peer

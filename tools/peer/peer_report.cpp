@@ -1,0 +1,124 @@
+#include "peer_report.h"
+
+#include <cmath>
+#include <filesystem>
+#include <fmt/format.h>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <unistd.h>
+
+#include "errors.h"
+
+namespace clshade::peer {
+
+namespace {
+
+using json = nlohmann::ordered_json;
+
+json number_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }  // PSNR is ∞ for equal images
+
+json stats_json(const ErrorStats& s) {
+  return {{"max_abs", s.max_abs}, {"rmse", s.rmse}, {"psnr", number_or_null(s.psnr)},
+          {"share_8bit_off", s.share_8bit_off}, {"count_8bit_off", s.count_8bit_off}, {"values", s.values}};
+}
+
+json threads_json(const std::optional<std::string>& t) {
+  if (!t) return nullptr;
+  char* end = nullptr;
+  const long n = std::strtol(t->c_str(), &end, 10);
+  if (!t->empty() && *end == '\0') return n;
+  return *t;
+}
+
+std::string stats_line(const ErrorStats& s) {
+  return fmt::format("max abs {:.4g}, RMSE {:.4g}, PSNR {}, 8-bit off by >1: {} ({:.4f}%)", s.max_abs, s.rmse,
+                     std::isfinite(s.psnr) ? fmt::format("{:.2f} dB", s.psnr) : "inf", s.count_8bit_off,
+                     100.0 * s.share_8bit_off);
+}
+
+}  // namespace
+
+std::string report_json(const PeerReport& r) {
+  json j;
+  j["peer"] = "llvmpipe";
+  j["scene"] = r.scene;
+  j["renderer"] = r.renderer;
+  j["gl_version"] = r.gl_version;
+  j["glsl_version"] = r.glsl_version;
+  j["threads"] = threads_json(r.threads);
+  j["width"] = r.width;
+  j["height"] = r.height;
+  j["triangles"] = r.triangles;
+  j["vertices"] = r.vertices;
+  j["load_ms"] = r.load_ms;
+  j["setup_ms"] = r.setup_ms;
+  j["first_frame_ms"] = r.first_frame_ms;
+  j["frame_ms"] = r.frame_ms;
+  j["repeats"] = r.frame_times_ms.size();
+  j["frame_times_ms"] = r.frame_times_ms;
+  json passes = json::object();
+  for (const auto& p : r.passes) passes[p.name] = p.ms;
+  j["passes"] = passes;
+  if (r.error) {
+    j["error"] = {{"all", stats_json(r.error->comparison.all)},
+                  {"smooth", stats_json(r.error->comparison.smooth)},
+                  {"worst_smooth_8bit", r.error->worst_smooth_8bit}};
+  } else {
+    j["error"] = nullptr;
+  }
+  j["reference"] = r.error ? json(r.reference) : json(nullptr);
+  j["reference_ms"] = r.reference_ms ? json(*r.reference_ms) : json(nullptr);
+  if (r.frame_vs_linear_worst)
+    j["frame_vs_linear_8bit"] = {{"worst", *r.frame_vs_linear_worst}, {"count_off", *r.frame_vs_linear_count}};
+  else
+    j["frame_vs_linear_8bit"] = nullptr;
+  return j.dump(2) + "\n";
+}
+
+std::string summary(const PeerReport& r) {
+  std::string s = fmt::format("llvmpipe peer: {} ({}x{}, {} triangles) on {}, OpenGL {}, LP_NUM_THREADS={}\n",
+                              r.scene, r.width, r.height, r.triangles, r.renderer, r.gl_version,
+                              r.threads ? *r.threads : "(unset)");
+  std::string passes;
+  for (const auto& p : r.passes) passes += fmt::format(" {}={:.2f}", p.name, p.ms);
+  s += fmt::format("  set-up {:.1f} ms, first frame {:.1f} ms (set-up included), frame {:.2f} ms (median of {}); "
+                   "diagnostics frame:{}\n",
+                   r.setup_ms, r.first_frame_ms, r.frame_ms,
+                   r.frame_times_ms.size() > 1 ? r.frame_times_ms.size() - 1 : 1, passes);
+  if (r.error) {
+    s += fmt::format("  error against the reference ({}{}):\n", r.reference,
+                     r.reference_ms ? fmt::format(", {:.0f} ms", *r.reference_ms) : "");
+    s += "    all pixels:                " + stats_line(r.error->comparison.all) + "\n";
+    s += "    away from discontinuities: " + stats_line(r.error->comparison.smooth) + "\n";
+    s += fmt::format("    largest 8-bit difference away from discontinuities: {}\n", r.error->worst_smooth_8bit);
+  }
+  if (r.frame_vs_linear_worst)
+    s += fmt::format("  frame's 8-bit image vs host mapping of its linear frame: largest difference {}, {} values "
+                     "differ\n",
+                     *r.frame_vs_linear_worst, *r.frame_vs_linear_count);
+  return s;
+}
+
+void write_text_atomically(const std::string& path, const std::string& text) {
+  namespace fs = std::filesystem;
+  const fs::path target(path);
+  const fs::path tmp = target.parent_path() / ("." + target.filename().string() + ".tmp-" + std::to_string(getpid()));
+  {
+    std::ofstream out(tmp, std::ios::binary);
+    out << text;
+    out.close();
+    if (!out) {
+      std::error_code ignored;
+      fs::remove(tmp, ignored);
+      throw RenderError("cannot write " + path);
+    }
+  }
+  std::error_code ec;
+  fs::rename(tmp, target, ec);
+  if (ec) {
+    fs::remove(tmp, ec);
+    throw RenderError("cannot write " + path + ": " + ec.message());
+  }
+}
+
+}  // namespace clshade::peer

@@ -1,0 +1,39 @@
+// What the peer measured: the --report JSON (read by `clshade bench`; the
+// field names are its interface) and the short summary on stdout.
+#pragma once
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "frame.h"
+#include "reference/reference_comparison.h"
+
+namespace clshade::peer {
+
+struct PeerReport {
+  std::string scene;                        // path, or "(built-in default scene)"
+  std::string renderer, gl_version, glsl_version;
+  std::optional<std::string> threads;       // LP_NUM_THREADS as set, or none
+  int width = 0, height = 0;
+  size_t triangles = 0, vertices = 0;
+  double load_ms = 0;                       // scene file, meshes, normals
+  double setup_ms = 0;                      // EGL context, uploads, shader builds, render targets
+  double first_frame_ms = 0;                // set-up + frame 1 (like clshade render's report)
+  double frame_ms = 0;                      // median of frames 2..N (frame 1 when N = 1)
+  std::vector<double> frame_times_ms;       // every frame, frame 1 first
+  std::vector<PassTime> passes;             // the diagnostics frame (glFinish after each pass)
+  std::optional<ReferenceComparison> error; // none with --no-check
+  std::string reference;                    // "rendered" or the --reference file
+  std::optional<double> reference_ms;       // rendering the reference (none when read or skipped)
+  // The timed frame's 8-bit image against the host's mapping and encoding of
+  // the peer's own linear frame: the GL mapping passes, checked.
+  std::optional<int> frame_vs_linear_worst;
+  std::optional<size_t> frame_vs_linear_count;
+};
+
+std::string report_json(const PeerReport& r);
+std::string summary(const PeerReport& r);
+// Written to a temporary beside the target, renamed when complete.
+void write_text_atomically(const std::string& path, const std::string& text);
+
+}  // namespace clshade::peer

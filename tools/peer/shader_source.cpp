@@ -1,0 +1,116 @@
+#include "shader_source.h"
+
+#include <fmt/format.h>
+#include <map>
+#include <string>
+
+#include "errors.h"
+
+namespace clshade::embedded {
+const std::map<std::string, std::string>& kernel_files();  // tools/embed_kernels.cmake: here the GLSL files
+}
+
+namespace clshade::peer {
+
+namespace {
+
+const std::string& shader_file(const std::string& name) {
+  const auto& files = embedded::kernel_files();
+  auto it = files.find(name);
+  if (it == files.end()) throw RenderError("no embedded shader file " + name);
+  return it->second;
+}
+
+int light_kind(LightType t) {
+  switch (t) {
+    case LightType::Point: return 0;
+    case LightType::Directional: return 1;
+    default: return 2;
+  }
+}
+
+// Same features as the kernels' light_flags (host/opencl/specialisation.cpp).
+int light_flags(const Light& l) {
+  int f = 0;
+  if (l.type != LightType::Directional && l.attenuates()) f |= 1;
+  if (l.type == LightType::Spot && l.cutoff) f |= 2;
+  if (l.type == LightType::Spot && l.flaps.any()) f |= 4;
+  return f;
+}
+
+std::string scene_defines(const Scene& scene) {
+  const size_t n = scene.lights.size();
+  std::string d = fmt::format("#define NUM_LIGHTS {}\n#define LIGHT_ARRAY_SIZE {}\n", n, std::max<size_t>(n, 1));
+  if (n <= kMaxUnrolledLights) {
+    std::string each;
+    for (size_t i = 0; i < n; ++i)
+      each += fmt::format(" X({}, {}, {})", i, light_kind(scene.lights[i].type), light_flags(scene.lights[i]));
+    d += "#define SPECIALISED_LIGHTS 1\n#define FOR_EACH_LIGHT(X)" + each + "\n";
+  } else {
+    d += "#define SPECIALISED_LIGHTS 0\n";
+  }
+  d += fmt::format("#define ORTHOGRAPHIC {}\n", scene.camera.projection == Projection::Orthographic ? 1 : 0);
+  d += fmt::format("#define DEPTH_CUE {}\n", scene.depth_cue ? 1 : 0);
+  d += fmt::format("#define MAPPING {}\n", int(scene.image.mapping));
+  d += fmt::format("#define ENCODING {}\n", scene.image.encoding == Encoding::SRGB ? 1 : 0);
+  return d;
+}
+
+// Piece 0 is the preamble; piece k ≥ 1 is a file, opened with "#line 1 k"
+// so compiler logs read "k:line".
+StageSource stage(GLenum kind, const std::string& defines, const std::vector<std::string>& files) {
+  StageSource s{kind, {"#version 450 core\n" + defines}, {"(preamble)"}};
+  for (const auto& f : files) {
+    s.pieces.push_back(fmt::format("#line 1 {}\n", s.pieces.size()) + shader_file(f));
+    s.names.push_back(f);
+  }
+  return s;
+}
+
+std::string variant_defines(const SurfaceVariant& v) {
+  return fmt::format("#define SHADING {}\n#define SPECULAR {}\n#define SCREEN_INTERP {}\n#define OUTPUT_LDR {}\n",
+                     int(v.shading), int(v.specular), v.screen ? 1 : 0, v.ldr ? 1 : 0);
+}
+
+}  // namespace
+
+SurfaceVariant variant_of(const Scene& scene, const Object& object, bool ldr) {
+  const Material& m = scene.materials[object.material];
+  SurfaceVariant v;
+  v.shading = object.shading;
+  v.specular = m.ks == 0 ? SpecularTerm::None
+               : m.specular == SpecularModel::Blinn ? SpecularTerm::Blinn : SpecularTerm::Phong;
+  v.screen = object.shading == Shading::Gouraud && object.interpolation == Interpolation::Screen;
+  v.ldr = ldr;
+  return v;
+}
+
+std::vector<StageSource> surface_program(const Scene& scene, const SurfaceVariant& v) {
+  static_assert(int(Shading::Flat) == 0 && int(Shading::Gouraud) == 1 && int(Shading::Phong) == 2,
+                "SHADE_* in frame.glsl");
+  const std::string d = scene_defines(scene) + variant_defines(v);
+  std::vector<StageSource> stages{stage(GL_VERTEX_SHADER, d, {"frame.glsl", "lighting.glsl", "surface.vert"})};
+  if (v.screen) stages.push_back(stage(GL_GEOMETRY_SHADER, d, {"surface.geom"}));
+  stages.push_back(stage(GL_FRAGMENT_SHADER, d, {"frame.glsl", "lighting.glsl", "output.glsl", "surface.frag"}));
+  return stages;
+}
+
+std::vector<StageSource> surface_id_program(const Scene& scene) {
+  SurfaceVariant v;  // Phong's vertex stage passes the world position on
+  v.ldr = false;
+  const std::string d = scene_defines(scene) + variant_defines(v);
+  return {stage(GL_VERTEX_SHADER, d, {"frame.glsl", "lighting.glsl", "surface.vert"}),
+          stage(GL_FRAGMENT_SHADER, d, {"frame.glsl", "surface_id.frag"})};
+}
+
+std::vector<StageSource> map_encode_program(const Scene& scene) {
+  const std::string d = scene_defines(scene);
+  return {stage(GL_VERTEX_SHADER, d, {"fullscreen.vert"}),
+          stage(GL_FRAGMENT_SHADER, d, {"frame.glsl", "output.glsl", "map_encode.frag"})};
+}
+
+std::vector<StageSource> image_max_program(const Scene& scene) {
+  return {stage(GL_COMPUTE_SHADER, scene_defines(scene), {"image_max.comp"})};
+}
+
+}  // namespace clshade::peer

@@ -1,0 +1,38 @@
+// The GLSL of the peer's programs: the embedded files of tools/peer/shaders
+// after a preamble of #defines that specialise them for the scene, as
+// host/opencl/specialisation.cpp does for the kernels (light kinds and
+// features as constants, projection, depth cue, mapping, encoding) and per
+// surface program (shading model, specular model, interpolation, output).
+#pragma once
+#include <tuple>
+#include <vector>
+
+#include "gl_program.h"
+#include "scene.h"
+
+namespace clshade::peer {
+
+enum class SpecularTerm { None, Phong, Blinn };
+
+// What distinguishes the surface programs of one scene.
+struct SurfaceVariant {
+  Shading shading = Shading::Phong;
+  SpecularTerm specular = SpecularTerm::None;
+  bool screen = false;  // Gouraud with "interpolation": "screen"
+  bool ldr = true;      // mapped, encoded 8-bit values; else linear
+  bool operator<(const SurfaceVariant& o) const {
+    return std::tie(shading, specular, screen, ldr) < std::tie(o.shading, o.specular, o.screen, o.ldr);
+  }
+};
+
+SurfaceVariant variant_of(const Scene& scene, const Object& object, bool ldr);
+
+// More lights than this are looped over at run time (as the kernels do).
+constexpr size_t kMaxUnrolledLights = 16;
+
+std::vector<StageSource> surface_program(const Scene& scene, const SurfaceVariant& v);
+std::vector<StageSource> surface_id_program(const Scene& scene);
+std::vector<StageSource> map_encode_program(const Scene& scene);
+std::vector<StageSource> image_max_program(const Scene& scene);
+
+}  // namespace clshade::peer

@@ -1,0 +1,57 @@
+/* Fragment stage of every surface (SPEC §2, §3), as kernels/shade.cl shades
+ * a visible pixel: flat takes its polygon's colour, Gouraud interpolates D
+ * and Sp (perspective-correct, or in screen space), Phong interpolates
+ * position and normal, renormalises (zero length: the polygon's normal,
+ * SPEC §4) and evaluates the equation. Back faces of two-sided objects
+ * (gl_FrontFacing false) use the -N side. Then depth cueing at the visible
+ * point's distance, and, for 8-bit frames, the output mapping and encoding
+ * (scale_image frames write linear values and map in map_encode.frag). */
+in vec3 f_position;
+#if SHADING == SHADE_PHONG
+in vec3 f_normal;
+#elif SHADING == SHADE_GOURAUD
+in vec3 f_D0, f_S0, f_D1, f_S1;
+#if SCREEN_INTERP
+noperspective in vec3 f_sD0, f_sS0, f_sD1, f_sS1;
+flat in int f_crosses;
+#endif
+#else
+flat in vec3 f_I0, f_I1;
+#endif
+
+/* Per global triangle: its polygon's normal (Phong's fallback). */
+layout(std430, binding = 3) readonly buffer TriangleNormals { vec4 triangle_normal[]; };
+
+layout(location = 0) out vec4 o_colour;
+
+void main() {
+  vec3 P = f_position;
+  bool back = !gl_FrontFacing;
+  vec3 I;
+#if SHADING == SHADE_FLAT
+  I = back ? f_I1 : f_I0;
+#elif SHADING == SHADE_GOURAUD
+  vec3 D = back ? f_D1 : f_D0, Sp = back ? f_S1 : f_S0;
+#if SCREEN_INTERP
+  if (f_crosses == 0) {
+    D = back ? f_sD1 : f_sD0;
+    Sp = back ? f_sS1 : f_sS0;
+  }
+#endif
+  I = u_Od * D + Sp;
+#else
+  vec3 n = f_normal;
+  float len2 = dot(n, n);
+  vec3 N = len2 > 0.0 ? n * inversesqrt(len2) : triangle_normal[u_first_triangle + gl_PrimitiveID].xyz;
+  if (back) N = -N;
+  I = surface_colour(illuminate(P, N, view_vector(P)));
+#endif
+#if DEPTH_CUE
+  I = apply_depth_cue(I, dot(P - eye.xyz, forward.xyz));
+#endif
+#if OUTPUT_LDR
+  o_colour = map_encode(I, 1.0);
+#else
+  o_colour = vec4(I, 1.0);
+#endif
+}
