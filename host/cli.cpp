@@ -34,6 +34,9 @@ struct CommonOptions {
   std::string pow_method = "poly";
   bool generic = false, fast_math = false, no_simd = false;
   int tile = 16;
+  bool no_light_cull = false, no_skip_background = false;
+  float light_threshold = 0;
+  std::string accumulate = "float";
 };
 
 void add_common(CLI::App* cmd, CommonOptions& o) {
@@ -41,12 +44,22 @@ void add_common(CLI::App* cmd, CommonOptions& o) {
   cmd->add_option("--width", o.width, "Override the image width")->check(CLI::Range(1, 16384));
   cmd->add_option("--height", o.height, "Override the image height")->check(CLI::Range(1, 16384));
   cmd->add_option("--device", o.device, "OpenCL device: \"platform substring[:device substring]\" (env CLSHADE_DEVICE)");
-  cmd->add_option("--pow", o.pow_method, "How x^n is computed in kernels: poly (default), exp2_log2, pow, powr, native_powr")
-      ->check(CLI::IsMember({"poly", "pow", "powr", "exp2_log2", "native_powr"}));
+  cmd->add_option("--pow", o.pow_method,
+                  "How x^n is computed in kernels: poly (default), squaring, exp2_log2, pow, powr, native_powr")
+      ->check(CLI::IsMember({"poly", "squaring", "pow", "powr", "exp2_log2", "native_powr"}));
   cmd->add_flag("--generic", o.generic, "Use the all-features kernel instead of the scene-specialised one");
   cmd->add_flag("--fast-math", o.fast_math, "Build kernels with -cl-fast-relaxed-math");
   cmd->add_flag("--no-simd", o.no_simd, "Shade one pixel per work-item even where 8-wide SIMD applies");
   cmd->add_option("--tile", o.tile, "Raster tile side in pixels")->check(CLI::IsMember({8, 16, 32, 64}));
+  cmd->add_flag("--no-light-cull", o.no_light_cull,
+                "Evaluate every light fully before its zero tests (measurement; same image)");
+  cmd->add_option("--light-threshold", o.light_threshold,
+                  "Skip a light where its contribution's bound is below E, in [0, 1) (approximate; 0 = exact)")
+      ->check(CLI::Range(0.0f, std::nextafter(1.0f, 0.0f)));
+  cmd->add_flag("--no-skip-background", o.no_skip_background,
+                "Shade 8-pixel groups that show only background too (measurement; same image)");
+  cmd->add_option("--accumulate", o.accumulate, "Precision of the sums over lights: float (default) or double")
+      ->check(CLI::IsMember({"float", "double"}));
 }
 
 Scene load(const CommonOptions& o) {
@@ -63,6 +76,10 @@ cl_runtime::KernelOptions kernel_options(const CommonOptions& o) {
   k.fast_relaxed_math = o.fast_math;
   k.simd = !o.no_simd;
   k.tile = o.tile;
+  k.light_cull = !o.no_light_cull;
+  k.light_threshold = o.light_threshold;
+  k.skip_background = !o.no_skip_background;
+  k.double_accumulation = o.accumulate == "double";
   return k;
 }
 

@@ -7,6 +7,11 @@
  *   HAS_PHONG_SPEC / HAS_BLINN_SPEC   which specular models occur
  *   ORTHOGRAPHIC     V is constant
  *   SPECIALISED_LIGHTS  light kinds and flags are compile-time constants
+ *   LIGHT_CULL       cheap tests first: a light that cannot reach the point
+ *                    skips the spot and specular powers (same results)
+ *   HAS_LIGHT_THRESHOLD / LIGHT_THRESHOLD   skip a light whose contribution's
+ *                    bound is below LIGHT_THRESHOLD (approximate)
+ *   DOUBLE_ACCUMULATION  D and S summed in double (needs cl_khr_fp64)
  */
 #ifndef POW_METHOD
 #define POW_METHOD 4
@@ -16,6 +21,16 @@
 #define POW_EXP2_LOG2 2 /* exp2(n·log2 x): a few ulp for x in (0, 1] */
 #define POW_NATIVE 3  /* native_powr(): full precision on PoCL 3.1 */
 #define POW_POLY 4    /* our own log2/exp2 polynomials: inlined, no library calls */
+#define POW_SQUARING 5 /* integer n < 2^16 by binary exponentiation, else POW_POLY */
+#ifndef LIGHT_CULL
+#define LIGHT_CULL 1
+#endif
+#ifndef HAS_LIGHT_THRESHOLD
+#define HAS_LIGHT_THRESHOLD 0
+#endif
+#ifndef DOUBLE_ACCUMULATION
+#define DOUBLE_ACCUMULATION 0
+#endif
 
 /* log2 x for a normal x > 0: x = 2^e·m with m in [√½, √2), then
  * log2 m = (2/ln 2)·atanh(t), t = (m-1)/(m+1), |t| ≤ 0.172, four odd terms:
@@ -44,11 +59,30 @@ CLS_INLINE float poly_exp2(float y) {
   return p * as_float(((int)i + 127) << 23);
 }
 
+/* Largest exponent POW_SQUARING takes by squaring: 16 bits, 16 steps. */
+#define CLS_SQUARING_LIMIT 65536.0f
+
 /* x^n for x in [0, 1], n ≥ 0, with x^0 = 1 (also 0^0) as SPEC §2 says. */
 CLS_INLINE float power(float x, float n) {
   if (n == 0.0f) return 1.0f;
   if (!(x > 0.0f)) return 0.0f;
-#if POW_METHOD == POW_BUILTIN
+#if POW_METHOD == POW_SQUARING
+  if (n < CLS_SQUARING_LIMIT && n == rint(n)) {
+    /* binary exponentiation over the bits of n, lowest first: about
+     * log2 n squarings; relative error about n·2^-24 (each squaring doubles
+     * the relative error of what it squares) */
+    uint e = (uint)n;
+    float r = 1.0f, b = x;
+    for (;;) {
+      if (e & 1u) r *= b;
+      e >>= 1;
+      if (e == 0u) break;
+      b *= b;
+    }
+    return r;
+  }
+  return poly_exp2(n * poly_log2(x));
+#elif POW_METHOD == POW_BUILTIN
   return pow(x, n);
 #elif POW_METHOD == POW_POWR
   return powr(x, n);
@@ -77,6 +111,34 @@ CLS_INLINE float warn_spot(global const ClsLight* light, uint flags, float3 P, f
   return power(fmax(cos_gamma, 0.0f), light->exponent);
 }
 
+/* The spot's cheap tests, before its power (LIGHT_CULL): 0 outside the cone
+ * or the flaps, and behind the reflector when p > 0 (0^p = 0). */
+CLS_INLINE bool spot_reaches(global const ClsLight* light, uint flags, float3 P, float cos_gamma) {
+  if ((flags & CLS_LF_CUTOFF) && cos_gamma < light->cos_cutoff) return false;
+  if (flags & CLS_LF_FLAPS) {
+    if (any(isless(P, light->flap_lo.xyz)) || any(isgreater(P, light->flap_hi.xyz))) return false;
+  }
+  return light->exponent == 0.0f || cos_gamma > 0.0f;
+}
+
+#if HAS_LIGHT_THRESHOLD
+/* The approximate skip: with N·L ≤ 1 and spec ≤ 1, a light adds at most
+ * bound·max(Ip)·(kd·max(Od) + ks·max(Os)) to any channel of I, where bound
+ * is fatt times the spot factor or a bound of it. material_bound is the
+ * last factor (material_threshold_bound). */
+CLS_INLINE bool above_threshold(float bound, global const ClsLight* light, float material_bound) {
+  float4 Ip = light->intensity;
+  return bound * (fmax(fmax(Ip.x, Ip.y), Ip.z) * material_bound) >= LIGHT_THRESHOLD;
+}
+/* A bound of the spot factor max(cos γ, 0)^p before its power: cos γ for p ≥ 1, else 1. */
+CLS_INLINE float spot_bound(global const ClsLight* light, float cos_gamma) {
+  return light->exponent >= 1.0f ? fmax(cos_gamma, 0.0f) : 1.0f;
+}
+CLS_INLINE float material_threshold_bound(global const ClsMaterial* m) {
+  return m->kd * fmax(fmax(m->Od.x, m->Od.y), m->Od.z) + m->ks * fmax(fmax(m->Os.x, m->Os.y), m->Os.z);
+}
+#endif
+
 /* Phong: (R·V)^n with R = 2N(N·L) - L. */
 CLS_INLINE float phong_specular(float3 N, float3 L, float3 V, float NoL, float n) {
   float3 R = 2.0f * NoL * N - L;
@@ -98,18 +160,98 @@ typedef struct {
   float3 S;
 } LightSum;
 
-CLS_INLINE LightSum light_sum_ambient(float3 Ia, float ka) {
-  LightSum s;
-  s.D = Ia * ka;
-  s.S = (float3)(0.0f);
+/* The running sums: float, or double with DOUBLE_ACCUMULATION (each term is
+ * a float product Ip·(k·x) of two floats, exact in double, then one double
+ * rounding per addition). */
+#if DOUBLE_ACCUMULATION
+typedef struct {
+  double3 D, S;
+} LightAcc;
+#define CLS_ACC_ADD(sum, Ip, k) (sum) += convert_double3(Ip) * (double)(k)
+#define CLS_ACC_AMBIENT(Ia, ka) (convert_double3(Ia) * (double)(ka))
+#define CLS_ACC_ZERO ((double3)(0.0))
+#define CLS_ACC_RESULT(sum) convert_float3(sum)
+#else
+typedef LightSum LightAcc;
+#define CLS_ACC_ADD(sum, Ip, k) (sum) += (Ip) * (k)
+#define CLS_ACC_AMBIENT(Ia, ka) ((Ia) * (ka))
+#define CLS_ACC_ZERO ((float3)(0.0f))
+#define CLS_ACC_RESULT(sum) (sum)
+#endif
+
+CLS_INLINE LightAcc light_sum_ambient(float3 Ia, float ka) {
+  LightAcc s;
+  s.D = CLS_ACC_AMBIENT(Ia, ka);
+  s.S = CLS_ACC_ZERO;
   return s;
+}
+
+/* The specular term of one light and the additions, once the light's
+ * weight spot·fatt is known and N·L > 0. */
+CLS_INLINE void add_light(LightAcc* acc, global const ClsLight* light, float weight, float3 N, float3 L, float3 V,
+                          float NoL, global const ClsMaterial* m) {
+  float3 Ip = light->intensity.xyz * weight;
+  CLS_ACC_ADD(acc->D, Ip, m->kd * NoL);
+#if HAS_SPECULAR
+  float spec;
+#if HAS_PHONG_SPEC && HAS_BLINN_SPEC
+  spec = m->specular == CLS_SPEC_BLINN ? blinn_specular(N, L, V, m->n) : phong_specular(N, L, V, NoL, m->n);
+#elif HAS_BLINN_SPEC
+  spec = blinn_specular(N, L, V, m->n);
+#else
+  spec = phong_specular(N, L, V, NoL, m->n);
+#endif
+  CLS_ACC_ADD(acc->S, Ip, m->ks * spec);
+#endif
 }
 
 /* One light's diffuse and specular contribution. kind and flags are
  * compile-time constants in a specialised kernel, so the unused branches
- * vanish. */
-CLS_INLINE void accumulate_light(LightSum* acc, global const ClsLight* light, uint kind, uint flags,
-                             float3 P, float3 N, float3 V, global const ClsMaterial* m) {
+ * vanish. material_bound: material_threshold_bound(m) (used only with
+ * HAS_LIGHT_THRESHOLD). */
+#if LIGHT_CULL
+/* The cheap tests that can make the contribution zero come first — d = 0,
+ * N·L ≤ 0, the cone, the flaps, behind a spot with p > 0 —, then
+ * attenuation, the spot power, the specular power. Every value is computed
+ * by the same expression as in the order below, so the results are the
+ * same bit for bit (tests/test_scenes.cpp). */
+CLS_INLINE void accumulate_light(LightAcc* acc, global const ClsLight* light, uint kind, uint flags,
+                                 float3 P, float3 N, float3 V, global const ClsMaterial* m, float material_bound) {
+  float3 L;
+  float weight = 1.0f, d = 0.0f, cos_gamma = 0.0f;
+  if (kind == CLS_LIGHT_DIRECTIONAL) {
+    L = -light->direction.xyz;
+  } else {
+    float3 to_light = light->position.xyz - P;
+    float d2 = dot(to_light, to_light);
+    if (!(d2 > 0.0f)) return; /* the light is at the shaded point */
+    d = sqrt(d2);
+    L = to_light / d;
+  }
+  float NoL = dot(N, L);
+  if (!(NoL > 0.0f)) return; /* Lambert's max(N·L, 0); spec is 0 there too */
+  if (kind == CLS_LIGHT_SPOT) {
+    cos_gamma = -dot(L, light->direction.xyz);
+    if (!spot_reaches(light, flags, P, cos_gamma)) return;
+  }
+  if (kind != CLS_LIGHT_DIRECTIONAL && (flags & CLS_LF_ATTENUATION)) weight = attenuation(light->attenuation, d);
+  if (kind == CLS_LIGHT_SPOT) {
+#if HAS_LIGHT_THRESHOLD
+    if (!above_threshold(weight * spot_bound(light, cos_gamma), light, material_bound)) return;
+#endif
+    weight *= power(fmax(cos_gamma, 0.0f), light->exponent);
+  }
+  if (weight == 0.0f) return;
+#if HAS_LIGHT_THRESHOLD
+  if (!above_threshold(weight, light, material_bound)) return;
+#endif
+  add_light(acc, light, weight, N, L, V, NoL, m);
+}
+#else
+/* The order before LIGHT_CULL (kept to measure what it saves): attenuation
+ * and the spot factor first, N·L after. */
+CLS_INLINE void accumulate_light(LightAcc* acc, global const ClsLight* light, uint kind, uint flags,
+                                 float3 P, float3 N, float3 V, global const ClsMaterial* m, float material_bound) {
   float3 L;
   float weight = 1.0f;
   if (kind == CLS_LIGHT_DIRECTIONAL) {
@@ -121,39 +263,45 @@ CLS_INLINE void accumulate_light(LightSum* acc, global const ClsLight* light, ui
     float d = sqrt(d2);
     L = to_light / d;
     if (flags & CLS_LF_ATTENUATION) weight = attenuation(light->attenuation, d);
-    if (kind == CLS_LIGHT_SPOT) weight *= warn_spot(light, flags, P, L);
+    if (kind == CLS_LIGHT_SPOT) {
+#if HAS_LIGHT_THRESHOLD
+      if (!above_threshold(weight * spot_bound(light, -dot(L, light->direction.xyz)), light, material_bound)) return;
+#endif
+      weight *= warn_spot(light, flags, P, L);
+    }
   }
   float NoL = dot(N, L);
   if (!(NoL > 0.0f) || weight == 0.0f) return; /* Lambert's max(N·L, 0); spec is 0 there too */
-  float3 Ip = light->intensity.xyz * weight;
-  acc->D += Ip * (m->kd * NoL);
-#if HAS_SPECULAR
-  float spec;
-#if HAS_PHONG_SPEC && HAS_BLINN_SPEC
-  spec = m->specular == CLS_SPEC_BLINN ? blinn_specular(N, L, V, m->n) : phong_specular(N, L, V, NoL, m->n);
-#elif HAS_BLINN_SPEC
-  spec = blinn_specular(N, L, V, m->n);
-#else
-  spec = phong_specular(N, L, V, NoL, m->n);
+#if HAS_LIGHT_THRESHOLD
+  if (!above_threshold(weight, light, material_bound)) return;
 #endif
-  acc->S += Ip * (m->ks * spec);
-#endif
+  add_light(acc, light, weight, N, L, V, NoL, m);
 }
+#endif
 
 /* The sum over the scene's lights. Specialised: one call per light with its
  * kind and flags as constants (FOR_EACH_LIGHT and LIGHT_KIND_i / LIGHT_FLAGS_i
  * come from the host). Generic: a loop reading them from the light records. */
 CLS_INLINE LightSum illuminate(global const ClsLight* lights, constant ClsFrame* frame, float3 P, float3 N,
                            float3 V, global const ClsMaterial* m) {
-  LightSum acc = light_sum_ambient(frame->ambient.xyz, m->ka);
+  LightAcc acc = light_sum_ambient(frame->ambient.xyz, m->ka);
+#if HAS_LIGHT_THRESHOLD
+  const float mb = material_threshold_bound(m);
+#else
+  const float mb = 0.0f;
+#endif
 #if SPECIALISED_LIGHTS
-#define CLS_ACCUMULATE(i) accumulate_light(&acc, &lights[i], LIGHT_KIND_##i, LIGHT_FLAGS_##i, P, N, V, m);
+#define CLS_ACCUMULATE(i) accumulate_light(&acc, &lights[i], LIGHT_KIND_##i, LIGHT_FLAGS_##i, P, N, V, m, mb);
   FOR_EACH_LIGHT(CLS_ACCUMULATE)
 #undef CLS_ACCUMULATE
 #else
-  for (uint i = 0; i < frame->num_lights; ++i) accumulate_light(&acc, &lights[i], lights[i].kind, lights[i].flags, P, N, V, m);
+  for (uint i = 0; i < frame->num_lights; ++i)
+    accumulate_light(&acc, &lights[i], lights[i].kind, lights[i].flags, P, N, V, m, mb);
 #endif
-  return acc;
+  LightSum s;
+  s.D = CLS_ACC_RESULT(acc.D);
+  s.S = CLS_ACC_RESULT(acc.S);
+  return s;
 }
 
 CLS_INLINE float3 surface_colour(LightSum s, global const ClsMaterial* m) {

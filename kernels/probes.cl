@@ -74,6 +74,8 @@ kernel void probe_illuminate_x8(global const float4* P, global const float4* N, 
   MatX8 m;
   m.ka = PER_LANE(real, KA); m.kd = PER_LANE(real, KD); m.ks = PER_LANE(real, KS); m.n = PER_LANE(real, NE);
   m.blinn = PER_LANE(int8, BLINN);
+  m.Od = gather3((global const float4*)materials + 0, mat * (uint)(sizeof(ClsMaterial) / sizeof(float4)));
+  m.Os = gather3((global const float4*)materials + 1, mat * (uint)(sizeof(ClsMaterial) / sizeof(float4)));
   LightSumX8 s = illuminate_x8(lights, frame, probe_load8(P, base), probe_load8(N, base), probe_load8(V, base), &m);
   float dx[8], dy[8], dz[8], sx[8], sy[8], sz[8];
   vstore8(s.D.x, 0, dx); vstore8(s.D.y, 0, dy); vstore8(s.D.z, 0, dz);

@@ -67,6 +67,20 @@ CLS_INLINE real poly_exp2_x8(real y) {
 CLS_INLINE real power_x8(real x, real n) {
 #if POW_METHOD == POW_POLY
   real r = poly_exp2_x8(n * poly_log2_x8(fmax(x, FLT_MIN)));
+#elif POW_METHOD == POW_SQUARING
+  /* lighting.cl's power: lanes with an integer n < 2^16 by binary
+   * exponentiation (the loop runs over the bits of the largest), the
+   * others by the polynomials */
+  lanes squared = (n < CLS_SQUARING_LIMIT) & (n == rint(n));
+  uint8 e = convert_uint8(select((real)(0.0f), n, squared));
+  real r = (real)(1.0f), b = x;
+  for (;;) {
+    r = select(r, r * b, as_int8(e & 1u) != 0);
+    e >>= 1;
+    if (!any(e != 0u)) break;
+    b *= b;
+  }
+  if (!all(squared)) r = select(poly_exp2_x8(n * poly_log2_x8(fmax(x, FLT_MIN))), r, squared);
 #elif POW_METHOD == POW_BUILTIN
   real r = pow(x, n);
 #elif POW_METHOD == POW_POWR
@@ -86,14 +100,88 @@ typedef struct {
   lanes blinn;
 } MatX8;
 
+/* The sums one evaluation returns (float) ... */
 typedef struct {
   rvec3 D, S;
 } LightSumX8;
 
-CLS_INLINE void accumulate_light_x8(LightSumX8* acc, global const ClsLight* light, uint kind, uint flags, rvec3 P,
-                                    rvec3 N, rvec3 V, const MatX8* m) {
+/* ... and the running sums: float, or double8 with DOUBLE_ACCUMULATION
+ * (lighting.cl's LightAcc on eight lanes). */
+#if DOUBLE_ACCUMULATION
+typedef struct {
+  double8 x, y, z;
+} avec3;
+CLS_INLINE avec3 a3_mad(avec3 a, rvec3 b, real s) {
+  double8 k = convert_double8(s);
+  avec3 r;
+  r.x = a.x + convert_double8(b.x) * k;
+  r.y = a.y + convert_double8(b.y) * k;
+  r.z = a.z + convert_double8(b.z) * k;
+  return r;
+}
+CLS_INLINE avec3 a3_ambient(float4 Ia, real ka) {
+  double8 k = convert_double8(ka);
+  avec3 r;
+  r.x = (double)Ia.x * k;
+  r.y = (double)Ia.y * k;
+  r.z = (double)Ia.z * k;
+  return r;
+}
+CLS_INLINE avec3 a3_zero(void) {
+  avec3 r;
+  r.x = r.y = r.z = (double8)(0.0);
+  return r;
+}
+CLS_INLINE rvec3 a3_result(avec3 a) { return r3(convert_float8(a.x), convert_float8(a.y), convert_float8(a.z)); }
+#else
+typedef rvec3 avec3;
+#define a3_mad r3_mad
+#define a3_ambient(Ia, ka) r3_scale(r3_splat(Ia), (ka))
+#define a3_zero() r3((real)(0.0f), (real)(0.0f), (real)(0.0f))
+#define a3_result(a) (a)
+#endif
+
+typedef struct {
+  avec3 D, S;
+} LightAccX8;
+
+/* lighting.cl's spot_reaches on eight lanes */
+CLS_INLINE lanes spot_reaches_x8(global const ClsLight* light, uint flags, rvec3 P, real cos_gamma) {
+  lanes inside = (lanes)(-1);
+  if (flags & CLS_LF_CUTOFF) inside = cos_gamma >= light->cos_cutoff;
+  if (flags & CLS_LF_FLAPS) {
+    float4 lo = light->flap_lo, hi = light->flap_hi;
+    inside &= (P.x >= lo.x) & (P.x <= hi.x) & (P.y >= lo.y) & (P.y <= hi.y) & (P.z >= lo.z) & (P.z <= hi.z);
+  }
+  if (light->exponent > 0.0f) inside &= cos_gamma > 0.0f;
+  return inside;
+}
+
+#if HAS_LIGHT_THRESHOLD
+/* lighting.cl's above_threshold, spot_bound, material_threshold_bound on eight lanes */
+CLS_INLINE lanes above_threshold_x8(real bound, global const ClsLight* light, real material_bound) {
+  float4 Ip = light->intensity;
+  return bound * (fmax(fmax(Ip.x, Ip.y), Ip.z) * material_bound) >= LIGHT_THRESHOLD;
+}
+CLS_INLINE real spot_bound_x8(global const ClsLight* light, real cos_gamma) {
+  return light->exponent >= 1.0f ? fmax(cos_gamma, 0.0f) : (real)(1.0f);
+}
+CLS_INLINE real material_threshold_bound_x8(const MatX8* m) {
+  return m->kd * fmax(fmax(m->Od.x, m->Od.y), m->Od.z) + m->ks * fmax(fmax(m->Os.x, m->Os.y), m->Os.z);
+}
+#endif
+
+/* One light on eight lanes: lighting.cl's accumulate_light with selects
+ * where it returns early. With LIGHT_CULL the cheap tests that can make a
+ * lane's contribution zero (d = 0, N·L ≤ 0, cone, flaps, behind a spot with
+ * p > 0, and the threshold) come first, and when no lane passes the rest
+ * (spot power, specular power, sums) is skipped; lanes that pass compute
+ * every value by the same expressions as without, so the results are the
+ * same bit for bit (a lane that does not pass adds exactly +0 there). */
+CLS_INLINE void accumulate_light_x8(LightAccX8* acc, global const ClsLight* light, uint kind, uint flags, rvec3 P,
+                                    rvec3 N, rvec3 V, const MatX8* m, real material_bound) {
   rvec3 L;
-  real weight = (real)(1.0f);
+  real weight = (real)(1.0f), d = (real)(0.0f), cos_gamma = (real)(0.0f);
   lanes reaches = (lanes)(-1);
   if (kind == CLS_LIGHT_DIRECTIONAL) {
     L = r3_neg(r3_splat(light->direction));
@@ -103,28 +191,49 @@ CLS_INLINE void accumulate_light_x8(LightSumX8* acc, global const ClsLight* ligh
     reaches = d2 > 0.0f; /* a light at the shaded point contributes nothing */
     real inv_d = 1.0f / sqrt(select((real)(1.0f), d2, reaches));
     L = r3_scale(to_light, inv_d);
+    d = d2 * inv_d;
+  }
+  real NoL = r3_dot(N, L);
+  if (kind == CLS_LIGHT_SPOT) cos_gamma = -r3_dot(L, r3_splat(light->direction));
+  reaches &= NoL > 0.0f; /* Lambert's max(N·L, 0); spec is 0 there too */
+#if LIGHT_CULL
+  if (kind == CLS_LIGHT_SPOT) reaches &= spot_reaches_x8(light, flags, P, cos_gamma);
+  if (!any(reaches)) return;
+#endif
+  if (kind != CLS_LIGHT_DIRECTIONAL) {
     if (flags & CLS_LF_ATTENUATION) {
       /* fatt = min(1, 1/(c1 + c2·d + c3·d²)); 1/0 = ∞ gives 1 */
-      real d = d2 * inv_d;
       float4 c = light->attenuation;
       weight = fmin(1.0f, 1.0f / (c.x + d * (c.y + d * c.z)));
     }
     if (kind == CLS_LIGHT_SPOT) { /* Warn: max(-L·L', 0)^p, cut by cone and flaps */
-      real cos_gamma = -r3_dot(L, r3_splat(light->direction));
+#if HAS_LIGHT_THRESHOLD
+      reaches &= above_threshold_x8(weight * spot_bound_x8(light, cos_gamma), light, material_bound);
+#if LIGHT_CULL
+      if (!any(reaches)) return;
+#endif
+#endif
       real s = power_x8(fmax(cos_gamma, 0.0f), (real)(light->exponent));
+#if !LIGHT_CULL
       if (flags & CLS_LF_CUTOFF) s = select(s, (real)(0.0f), cos_gamma < light->cos_cutoff);
       if (flags & CLS_LF_FLAPS) {
         float4 lo = light->flap_lo, hi = light->flap_hi;
         lanes inside = (P.x >= lo.x) & (P.x <= hi.x) & (P.y >= lo.y) & (P.y <= hi.y) & (P.z >= lo.z) & (P.z <= hi.z);
         s = select((real)(0.0f), s, inside);
       }
+#endif
       weight *= s;
     }
   }
-  real NoL = r3_dot(N, L);
-  real w = select((real)(0.0f), weight, reaches & (NoL > 0.0f)); /* Lambert's max(N·L, 0) */
+#if HAS_LIGHT_THRESHOLD
+  reaches &= above_threshold_x8(weight, light, material_bound);
+#if LIGHT_CULL
+  if (!any(reaches)) return;
+#endif
+#endif
+  real w = select((real)(0.0f), weight, reaches);
   rvec3 Ip = r3_scale(r3_splat(light->intensity), w);
-  acc->D = r3_mad(acc->D, Ip, m->kd * NoL);
+  acc->D = a3_mad(acc->D, Ip, m->kd * NoL);
 #if HAS_SPECULAR
   real spec;
 #if HAS_PHONG_SPEC
@@ -145,24 +254,32 @@ CLS_INLINE void accumulate_light_x8(LightSumX8* acc, global const ClsLight* ligh
   spec = blinn;
 #endif
 #endif
-  acc->S = r3_mad(acc->S, Ip, m->ks * spec);
+  acc->S = a3_mad(acc->S, Ip, m->ks * spec);
 #endif
 }
 
 CLS_INLINE LightSumX8 illuminate_x8(global const ClsLight* lights, constant ClsFrame* frame, rvec3 P, rvec3 N,
                                     rvec3 V, const MatX8* m) {
-  LightSumX8 acc;
-  acc.D = r3_scale(r3_splat(frame->ambient), m->ka);
-  acc.S = r3((real)(0.0f), (real)(0.0f), (real)(0.0f));
+  LightAccX8 acc;
+  acc.D = a3_ambient(frame->ambient, m->ka);
+  acc.S = a3_zero();
+#if HAS_LIGHT_THRESHOLD
+  const real mb = material_threshold_bound_x8(m);
+#else
+  const real mb = (real)(0.0f);
+#endif
 #if SPECIALISED_LIGHTS
-#define CLS_ACCUMULATE_X8(i) accumulate_light_x8(&acc, &lights[i], LIGHT_KIND_##i, LIGHT_FLAGS_##i, P, N, V, m);
+#define CLS_ACCUMULATE_X8(i) accumulate_light_x8(&acc, &lights[i], LIGHT_KIND_##i, LIGHT_FLAGS_##i, P, N, V, m, mb);
   FOR_EACH_LIGHT(CLS_ACCUMULATE_X8)
 #undef CLS_ACCUMULATE_X8
 #else
   for (uint i = 0; i < frame->num_lights; ++i)
-    accumulate_light_x8(&acc, &lights[i], lights[i].kind, lights[i].flags, P, N, V, m);
+    accumulate_light_x8(&acc, &lights[i], lights[i].kind, lights[i].flags, P, N, V, m, mb);
 #endif
-  return acc;
+  LightSumX8 s;
+  s.D = a3_result(acc.D);
+  s.S = a3_result(acc.S);
+  return s;
 }
 
 /* output.cl's map_encode_pixel on eight lanes: mapping, encoding, round
@@ -239,6 +356,7 @@ kernel void shade_pixels_x8(global ulong* vis, global const float4* positions, g
 #endif
   }
   float4 bg = frame->background;
+#if SKIP_BACKGROUND
   if (!any) { /* all background: the common case at the image's edges */
     for (int k = 0; k < n; ++k) {
 #if SHADE_OUTPUT_LDR
@@ -249,6 +367,9 @@ kernel void shade_pixels_x8(global ulong* vis, global const float4* positions, g
     }
     return;
   }
+#else
+  (void)any; /* measurement variant: such groups are shaded and discarded */
+#endif
   /* gather each lane's triangle, vertices, material (vectors built in registers) */
 #define BG_LANE(k) background[k]
 #define TRI(k) (triangles + tri[k])

@@ -6,6 +6,7 @@
 #include <cfloat>
 #include <cmath>
 #include <cstddef>
+#include <cstring>
 #include <fmt/format.h>
 #include <glm/glm.hpp>
 #include <random>
@@ -120,6 +121,76 @@ struct Samples {
   std::vector<uint32_t> material;
 };
 
+// A random scene for the illumination probes: ambient, 1 to 6 random lights,
+// 4 random materials (one object each), and per_scene random samples, with a
+// light at the shaded point every 17th and L = -V every 23rd.
+struct ProbeCase {
+  Scene scene;
+  Samples s;
+  std::vector<glm::dvec3> Pd, Nd, Vd;
+};
+
+ProbeCase random_probe_case(std::mt19937& rng, int per_scene) {
+  ProbeCase c;
+  Scene& scene = c.scene;
+  scene.ambient = glm::dvec3(uniform(rng, 0, 1), uniform(rng, 0, 1), uniform(rng, 0, 1));
+  const int nl = 1 + int(rng() % 6);
+  for (int i = 0; i < nl; ++i) scene.lights.push_back(random_light(rng));
+  for (int i = 0; i < 4; ++i) scene.materials.push_back(random_material(rng));
+  Object obj;
+  for (int i = 0; i < 4; ++i) {
+    obj.material = i;
+    scene.objects.push_back(obj);
+  }
+  for (int k = 0; k < per_scene; ++k) {
+    glm::dvec3 P(uniform(rng, -1.5, 1.5), uniform(rng, -1.5, 1.5), uniform(rng, -1.5, 1.5));
+    if (k % 17 == 0 && !scene.lights.empty() && scene.lights[0].type != LightType::Directional)
+      P = scene.lights[0].position;  // a light at the shaded point contributes nothing
+    glm::dvec3 N = random_unit(rng);
+    glm::dvec3 V = random_unit(rng);
+    if (k % 23 == 0 && !scene.lights.empty() && scene.lights[0].type == LightType::Directional)
+      V = scene.lights[0].direction;  // L = -V: Blinn's H is undefined there
+    // round to float first so both sides see the same inputs
+    P = to_float(P);
+    N = to_float(N);
+    V = to_float(V);
+    c.Pd.push_back(P);
+    c.Nd.push_back(N);
+    c.Vd.push_back(V);
+    c.s.P.push_back(f4(P, 1));
+    c.s.N.push_back(f4(N));
+    c.s.V.push_back(f4(V));
+    c.s.material.push_back(uint32_t(rng() % 4));
+  }
+  return c;
+}
+
+// D and S from probe_illuminate (simd: probe_illuminate_x8) of prog.
+std::pair<std::vector<cls_float4>, std::vector<cls_float4>> run_illuminate(cl::Program& prog, const ProbeCase& c,
+                                                                          bool simd) {
+  const size_t count = c.s.P.size();
+  std::vector<ClsMaterial> mats;
+  for (auto& m : c.scene.materials) mats.push_back(cl_runtime::make_material(m));
+  std::vector<ClsLight> lts;
+  for (auto& l : c.scene.lights) lts.push_back(cl_runtime::make_light(l));
+  ClsFrame frame = cl_runtime::make_frame(c.scene, 16);
+  cl::Kernel k(prog, simd ? "probe_illuminate_x8" : "probe_illuminate");
+  cl::Buffer bP = buffer_of(c.s.P), bN = buffer_of(c.s.N), bV = buffer_of(c.s.V), bm = buffer_of(c.s.material),
+             bmats = buffer_of(mats), blights = buffer_of(lts);
+  cl::Buffer bframe(runtime().context, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, sizeof frame, &frame);
+  cl::Buffer bD = output_buffer<cls_float4>(count), bS = output_buffer<cls_float4>(count);
+  k.setArg(0, bP); k.setArg(1, bN); k.setArg(2, bV); k.setArg(3, bm); k.setArg(4, bmats); k.setArg(5, blights);
+  k.setArg(6, bframe); k.setArg(7, bD); k.setArg(8, bS); k.setArg(9, uint32_t(count));
+  run_1d(k, simd ? count / 8 : count);
+  return {read_back<cls_float4>(bD, count), read_back<cls_float4>(bS, count)};
+}
+
+// I = Od ⊙ D + Os ⊙ S of sample i, in double from the kernel's float sums.
+glm::dvec3 colour_of(const ProbeCase& c, const std::vector<cls_float4>& D, const std::vector<cls_float4>& S, size_t i) {
+  const Material& m = c.scene.materials[c.s.material[i]];
+  return m.Od * glm::dvec3(D[i].x, D[i].y, D[i].z) + m.Os * glm::dvec3(S[i].x, S[i].y, S[i].z);
+}
+
 }  // namespace
 
 TEST(KernelLayout, SharedStructsMatchTheHost) {
@@ -159,61 +230,19 @@ TEST_P(IlluminationTwin, KernelMatchesReference) {
   std::string worst_case;
   size_t compared = 0, near_steps = 0, step_mismatch = 0;
   for (int sc = 0; sc < scenes; ++sc) {
-    Scene scene;
-    scene.ambient = glm::dvec3(uniform(rng, 0, 1), uniform(rng, 0, 1), uniform(rng, 0, 1));
-    const int nl = 1 + int(rng() % 6);
-    for (int i = 0; i < nl; ++i) scene.lights.push_back(random_light(rng));
-    for (int i = 0; i < 4; ++i) scene.materials.push_back(random_material(rng));
-    Object obj;
-    for (int i = 0; i < 4; ++i) {
-      obj.material = i;
-      scene.objects.push_back(obj);
-    }
+    const ProbeCase c = random_probe_case(rng, per_scene);
+    const Scene& scene = c.scene;
     cl_runtime::KernelOptions opts;
     opts.specialise = specialise;
     cl::Program prog = probe_program(scene, opts);
-    Samples s;
-    std::vector<glm::dvec3> Pd, Nd, Vd;
-    for (int k = 0; k < per_scene; ++k) {
-      glm::dvec3 P(uniform(rng, -1.5, 1.5), uniform(rng, -1.5, 1.5), uniform(rng, -1.5, 1.5));
-      if (k % 17 == 0 && !scene.lights.empty() && scene.lights[0].type != LightType::Directional)
-        P = scene.lights[0].position;  // a light at the shaded point contributes nothing
-      glm::dvec3 N = random_unit(rng);
-      glm::dvec3 V = random_unit(rng);
-      if (k % 23 == 0 && !scene.lights.empty() && scene.lights[0].type == LightType::Directional)
-        V = scene.lights[0].direction;  // L = -V: Blinn's H is undefined there
-      // round to float first so both sides see the same inputs
-      P = to_float(P);
-      N = to_float(N);
-      V = to_float(V);
-      Pd.push_back(P);
-      Nd.push_back(N);
-      Vd.push_back(V);
-      s.P.push_back(f4(P, 1));
-      s.N.push_back(f4(N));
-      s.V.push_back(f4(V));
-      s.material.push_back(uint32_t(rng() % 4));
-    }
-    std::vector<ClsMaterial> mats;
-    for (auto& m : scene.materials) mats.push_back(cl_runtime::make_material(m));
-    std::vector<ClsLight> lts;
-    for (auto& l : scene.lights) lts.push_back(cl_runtime::make_light(l));
-    ClsFrame frame = cl_runtime::make_frame(scene, 16);
-    cl::Kernel k(prog, simd ? "probe_illuminate_x8" : "probe_illuminate");
-    cl::Buffer bP = buffer_of(s.P), bN = buffer_of(s.N), bV = buffer_of(s.V), bm = buffer_of(s.material),
-               bmats = buffer_of(mats), blights = buffer_of(lts);
-    cl::Buffer bframe(runtime().context, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, sizeof frame, &frame);
-    cl::Buffer bD = output_buffer<cls_float4>(per_scene), bS = output_buffer<cls_float4>(per_scene);
-    k.setArg(0, bP); k.setArg(1, bN); k.setArg(2, bV); k.setArg(3, bm); k.setArg(4, bmats); k.setArg(5, blights);
-    k.setArg(6, bframe); k.setArg(7, bD); k.setArg(8, bS); k.setArg(9, uint32_t(per_scene));
-    run_1d(k, simd ? per_scene / 8 : per_scene);
-    auto D = read_back<cls_float4>(bD, per_scene), S = read_back<cls_float4>(bS, per_scene);
+    auto [D, S] = run_illuminate(prog, c, simd);
+    const auto &Pd = c.Pd, &Nd = c.Nd, &Vd = c.Vd;
     for (int i = 0; i < per_scene; ++i) {
-      const Material& m = scene.materials[s.material[i]];
+      const Material& m = scene.materials[c.s.material[i]];
       const glm::dvec3 ref = ref::illuminate(scene, m, Pd[i], Nd[i], Vd[i]);
       const ref::GouraudTerms gt = ref::gouraud_terms(scene, m, Pd[i], Nd[i], Vd[i]);
-      const glm::dvec3 kd(D[i].x, D[i].y, D[i].z), ks(S[i].x, S[i].y, S[i].z);
-      const glm::dvec3 kernel = m.Od * kd + m.Os * ks;
+      const glm::dvec3 kd(D[i].x, D[i].y, D[i].z);
+      const glm::dvec3 kernel = colour_of(c, D, S, i);
       // float rounding, amplified by n in x^n: |Δ(x^n)| ≈ n·x^n·|Δx|/x
       const double tol = 2e-5 * (1 + glm::length(ref)) + 2e-7 * m.n * glm::length(gt.Sp) * 4;
       const double err = glm::length(kernel - ref);
@@ -249,6 +278,188 @@ INSTANTIATE_TEST_SUITE_P(Variants, IlluminationTwin,
                                   (info.param.simd ? "X8" : "");
                          });
 
+// Exact light skipping (KernelOptions::light_cull): the cheap tests first and
+// a light that reaches no sample (no lane of 8) skipped must give the same D
+// and S bit for bit as the old order, on random lights of every kind and
+// feature (cones, flaps, spot exponent 0, lights at the shaded point, n = 0
+// and 10^4), with and without the light threshold. Specialised scenes are a
+// program build each, so fewer of them; the generic program serves all.
+struct CullVariant {
+  bool specialise, simd;
+  float threshold;
+};
+class LightCullTwin : public ::testing::TestWithParam<CullVariant> {};
+
+TEST_P(LightCullTwin, SameBitsAsWithout) {
+  const CullVariant v = GetParam();
+  std::mt19937 rng(v.specialise ? 2468 : 8642);
+  const int scenes = v.specialise ? 8 : 30, per_scene = 400;
+  size_t compared = 0, differ = 0, lit = 0;
+  for (int sc = 0; sc < scenes; ++sc) {
+    const ProbeCase c = random_probe_case(rng, per_scene);
+    cl_runtime::KernelOptions on, off;
+    on.specialise = off.specialise = v.specialise;
+    on.light_threshold = off.light_threshold = v.threshold;
+    off.light_cull = false;
+    cl::Program p_on = probe_program(c.scene, on), p_off = probe_program(c.scene, off);
+    auto [D1, S1] = run_illuminate(p_on, c, v.simd);
+    auto [D0, S0] = run_illuminate(p_off, c, v.simd);
+    for (int i = 0; i < per_scene; ++i) {
+      ++compared;
+      const float a[6] = {D1[i].x, D1[i].y, D1[i].z, S1[i].x, S1[i].y, S1[i].z};
+      const float b[6] = {D0[i].x, D0[i].y, D0[i].z, S0[i].x, S0[i].y, S0[i].z};
+      const bool same = std::memcmp(a, b, sizeof a) == 0;
+      differ += !same;
+      lit += S0[i].x + S0[i].y + S0[i].z > 0;
+      EXPECT_TRUE(same) << "scene " << sc << " sample " << i << ": D " << a[0] << "," << a[1] << "," << a[2]
+                        << " vs " << b[0] << "," << b[1] << "," << b[2] << "; S " << a[3] << "," << a[4] << ","
+                        << a[5] << " vs " << b[3] << "," << b[4] << "," << b[5];
+    }
+  }
+  std::printf("[light cull %s%s, threshold %g] %zu samples, %zu with some specular light, %zu differ in any bit\n",
+              v.specialise ? "specialised" : "generic", v.simd ? " x8" : "", v.threshold, compared, lit, differ);
+  EXPECT_GT(lit, compared / 10);  // the samples do get light
+}
+
+INSTANTIATE_TEST_SUITE_P(Variants, LightCullTwin,
+                         ::testing::Values(CullVariant{true, false, 0}, CullVariant{true, true, 0},
+                                           CullVariant{false, false, 0}, CullVariant{false, true, 0},
+                                           CullVariant{false, false, 1e-2f}, CullVariant{false, true, 1e-2f}),
+                         [](const auto& info) {
+                           return std::string(info.param.specialise ? "Specialised" : "Generic") +
+                                  (info.param.simd ? "X8" : "") + (info.param.threshold > 0 ? "Threshold" : "");
+                         });
+
+// The approximate skip (KernelOptions::light_threshold = E): each skipped
+// light adds less than E to any channel of I = Od ⊙ D + Os ⊙ S, so with L
+// lights I differs from the exact one by at most L·E per channel (plus float
+// rounding of the sums that go on without the skipped terms). Sharper, away
+// from steps of the equation: only lights whose own contribution (the
+// reference's, one light at a time) is below E may be missing, so the
+// difference is at most the sum of those contributions.
+class LightThresholdTwin : public ::testing::TestWithParam<std::tuple<float, bool>> {};
+
+TEST_P(LightThresholdTwin, ErrorBelowLightsTimesThreshold) {
+  const float E = std::get<0>(GetParam());
+  const bool simd = std::get<1>(GetParam());
+  std::mt19937 rng(1357);
+  const int scenes = 30, per_scene = 400;
+  double worst_ratio = 0, worst_abs = 0;
+  size_t changed = 0, compared = 0;
+  for (int sc = 0; sc < scenes; ++sc) {
+    const ProbeCase c = random_probe_case(rng, per_scene);
+    cl_runtime::KernelOptions exact, approx;
+    exact.specialise = approx.specialise = false;  // one program for all scenes
+    approx.light_threshold = E;
+    cl::Program p0 = probe_program(c.scene, exact), pE = probe_program(c.scene, approx);
+    auto [D0, S0] = run_illuminate(p0, c, simd);
+    auto [DE, SE] = run_illuminate(pE, c, simd);
+    const double bound = double(c.scene.lights.size()) * E;
+    std::vector<Scene> single(c.scene.lights.size(), c.scene);  // each light alone, no ambient
+    for (size_t l = 0; l < single.size(); ++l) {
+      single[l].lights = {c.scene.lights[l]};
+      single[l].ambient = glm::dvec3(0);
+    }
+    for (int i = 0; i < per_scene; ++i) {
+      const glm::dvec3 I0 = colour_of(c, D0, S0, i), IE = colour_of(c, DE, SE, i);
+      const double rounding = 1e-6 * (1 + std::max({I0.x, I0.y, I0.z}));
+      const Material& m = c.scene.materials[c.s.material[i]];
+      glm::dvec3 below(0);  // the sum of the contributions below E (with the twin tolerance's slack)
+      for (const Scene& one : single) {
+        const glm::dvec3 ci = ref::illuminate(one, m, c.Pd[i], c.Nd[i], c.Vd[i]);
+        if (std::max({ci.x, ci.y, ci.z}) < E + 2e-5 * (1 + m.n * 1e-2)) below += ci;
+      }
+      const bool near_step = distance_to_step(c.scene, c.Pd[i], c.Nd[i], c.Vd[i]) < 1e-4;
+      for (int ch = 0; ch < 3; ++ch) {
+        const double diff = std::abs(IE[ch] - I0[ch]);
+        EXPECT_LE(diff, bound + rounding) << "scene " << sc << " sample " << i << " channel " << ch << ", "
+                                          << c.scene.lights.size() << " lights";
+        if (!near_step)
+          EXPECT_LE(diff, below[ch] + 2e-5 * (1 + I0[ch]))
+              << "scene " << sc << " sample " << i << " channel " << ch << ": a light contributing E or more "
+              << "was skipped";
+        worst_ratio = std::max(worst_ratio, diff / bound);
+        worst_abs = std::max(worst_abs, diff);
+      }
+      ++compared;
+      changed += IE != I0;
+    }
+  }
+  std::printf("[light threshold %g%s] %zu samples, %zu changed; largest difference %.3g, worst difference / "
+              "(lights·E) %.3f (tolerance 1)\n",
+              E, simd ? " x8" : "", compared, changed, worst_abs, worst_ratio);
+  EXPECT_GT(changed, size_t(0)) << "the threshold skipped nothing: the test would not see a wrong bound";
+}
+
+INSTANTIATE_TEST_SUITE_P(Thresholds, LightThresholdTwin,
+                         ::testing::Combine(::testing::Values(1e-3f, 1e-2f), ::testing::Bool()),
+                         [](const auto& info) {
+                           return std::string(std::get<0>(info.param) < 5e-3f ? "E1e_3" : "E1e_2") +
+                                  (std::get<1>(info.param) ? "_x8" : "");
+                         });
+
+// Double accumulation needs cl_khr_fp64 (a whole word of the device's list).
+TEST(DoubleAccumulation, RefusedWithoutFp64) {
+  cl_runtime::KernelOptions o;
+  EXPECT_NO_THROW(cl_runtime::require_double_accumulation(o, "cl_khr_icd", "dev"));  // float: nothing needed
+  o.double_accumulation = true;
+  EXPECT_NO_THROW(cl_runtime::require_double_accumulation(o, "cl_khr_byte_addressable_store cl_khr_fp64 cl_khr_icd", "dev"));
+  EXPECT_NO_THROW(cl_runtime::require_double_accumulation(o, "cl_khr_fp64", "dev"));
+  for (const char* list : {"", "cl_khr_fp16 cl_khr_icd", "cl_khr_fp64x cl_khr_icd", "xcl_khr_fp64"}) {
+    try {
+      cl_runtime::require_double_accumulation(o, list, "TestDevice");
+      ADD_FAILURE() << "accepted without cl_khr_fp64: \"" << list << "\"";
+    } catch (const RenderError& e) {
+      const std::string msg = e.what();
+      EXPECT_NE(msg.find("cl_khr_fp64"), std::string::npos) << msg;
+      EXPECT_NE(msg.find("TestDevice"), std::string::npos) << msg;
+      EXPECT_NE(msg.find("--accumulate float"), std::string::npos) << msg;
+    }
+  }
+}
+
+// The options that change the kernel each name themselves in the variant
+// string (reports and program caches tell them apart), and each changes the
+// program's source.
+TEST(KernelOptionsNames, EachOptionInVariantAndSource) {
+  Scene scene;
+  scene.materials.push_back(Material{});
+  scene.objects.push_back(Object{});
+  const auto f = cl_runtime::scene_features(scene);
+  const cl_runtime::KernelOptions base;
+  std::vector<std::pair<cl_runtime::KernelOptions, std::string>> cases;
+  cl_runtime::KernelOptions o = base;
+  o.light_cull = false;
+  cases.push_back({o, ":nocull"});
+  o = base;
+  o.light_threshold = 1e-3f;
+  cases.push_back({o, ":threshold=0.001"});
+  o = base;
+  o.skip_background = false;
+  cases.push_back({o, ":noskipbg"});
+  o = base;
+  o.double_accumulation = true;
+  cases.push_back({o, ":accum=double"});
+  o = base;
+  o.pow_method = cl_runtime::PowMethod::Squaring;
+  cases.push_back({o, ":pow=squaring"});
+  const std::string v0 = cl_runtime::variant_name(f, base), d0 = cl_runtime::program_defines(f, base, true);
+  for (const auto& [opts, token] : cases) {
+    const std::string v = cl_runtime::variant_name(f, opts);
+    EXPECT_NE(v.find(token), std::string::npos) << v;
+    EXPECT_EQ(v0.find(token), std::string::npos) << v0;
+    EXPECT_NE(cl_runtime::program_defines(f, opts, true), d0) << token;
+  }
+  cl_runtime::PowMethod m{};
+  EXPECT_TRUE(cl_runtime::parse_pow_method("squaring", &m));
+  EXPECT_EQ(m, cl_runtime::PowMethod::Squaring);
+  for (float bad : {-1e-3f, 1.0f, 2.0f, NAN}) {
+    o = base;
+    o.light_threshold = bad;
+    EXPECT_THROW(cl_runtime::program_defines(f, o, true), RenderError) << bad;
+  }
+}
+
 // x^n for each way of computing it: relative error against double pow.
 class PowerTwin : public ::testing::TestWithParam<std::tuple<cl_runtime::PowMethod, bool>> {};
 
@@ -260,9 +471,17 @@ TEST_P(PowerTwin, MatchesDoublePrecision) {
   std::mt19937 rng(99);
   const size_t n = 20000;
   std::vector<float> x(n), e(n);
+  // squaring takes integer n < 2^16 by repeated squaring: there, 2/3 of the
+  // exponents are integers (and x near 1 is common, where its error is largest)
+  const bool squaring = opts.pow_method == cl_runtime::PowMethod::Squaring;
   for (size_t i = 0; i < n; ++i) {
     x[i] = float(i % 50 == 0 ? 0.0 : i % 51 == 0 ? 1.0 : std::pow(10.0, uniform(rng, -4, 0)));
     e[i] = float(i % 7 == 0 ? 0.0 : i % 11 == 0 ? 1e4 : std::pow(10.0, uniform(rng, -1, 4)));
+    if (squaring && i % 3 != 0) {
+      e[i] = std::round(e[i]);
+      if (i % 5 == 0) x[i] = float(1 - std::pow(10.0, uniform(rng, -7, -2)));
+    }
+    if (squaring && i % 97 == 0) e[i] = 65535;  // the largest squared exponent
   }
   cl::Kernel k(prog, simd ? "probe_power_x8" : "probe_power");
   cl::Buffer bx = buffer_of(x), be = buffer_of(e), out = output_buffer<float>(n);
@@ -276,7 +495,10 @@ TEST_P(PowerTwin, MatchesDoublePrecision) {
     // relative error where the result is a normal float; absolute below that
     const double err = std::abs(got[i] - ref) / std::max(ref, 1e-30);
     // exp2/log2 loses ~|n·log2 x|·2^-24 relative: the tolerance scales with it
-    const double tol = 4e-6 + 3e-7 * std::abs(double(e[i]) * std::log2(std::max(double(x[i]), 1e-30)));
+    double tol = 4e-6 + 3e-7 * std::abs(double(e[i]) * std::log2(std::max(double(x[i]), 1e-30)));
+    // repeated squaring: each squaring doubles the relative error of what it
+    // squares, about n·2^-24 in all (tolerance twice that)
+    if (squaring && e[i] < 65536 && e[i] == std::round(e[i])) tol = 4e-6 + 1.2e-7 * double(e[i]);
     EXPECT_LE(err, tol) << "x=" << x[i] << " n=" << e[i] << " got " << got[i] << " ref " << ref;
     if (err / tol > worst) {
       worst = err / tol;
@@ -291,7 +513,8 @@ TEST_P(PowerTwin, MatchesDoublePrecision) {
 INSTANTIATE_TEST_SUITE_P(Methods, PowerTwin,
                          ::testing::Combine(::testing::Values(cl_runtime::PowMethod::Builtin, cl_runtime::PowMethod::Powr,
                                                               cl_runtime::PowMethod::Exp2Log2,
-                                                              cl_runtime::PowMethod::Native, cl_runtime::PowMethod::Poly),
+                                                              cl_runtime::PowMethod::Native, cl_runtime::PowMethod::Poly,
+                                                              cl_runtime::PowMethod::Squaring),
                                             ::testing::Bool()),
                          [](const auto& info) {
                            return std::string(cl_runtime::pow_method_name(std::get<0>(info.param))) +

@@ -101,6 +101,11 @@ OpenCLRenderer::OpenCLRenderer(Runtime& rt, const Scene& scene, const SceneGeome
   if (m.num_triangles >= 0xFFFFFFFFu) throw RenderError("too many triangles for 32-bit triangle ids");
   check_float_range(scene, g);
   try {
+    require_double_accumulation(options, rt.device.getInfo<CL_DEVICE_EXTENSIONS>(), rt.device.getInfo<CL_DEVICE_NAME>());
+  } catch (const cl::Error& e) {
+    throw RenderError("querying the OpenCL device's extensions: " + describe(e));
+  }
+  try {
     std::vector<cls_float4> pos(m.num_vertices), nrm(m.num_vertices), cen(m.num_polygons), pn(m.num_polygons);
     std::vector<uint32_t> vobj(m.num_vertices), pobj(m.num_polygons);
     for (size_t i = 0; i < m.num_vertices; ++i) {

@@ -1,7 +1,11 @@
 #include "opencl/specialisation.h"
 
+#include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <fmt/format.h>
+
+#include "errors.h"
 
 #include "kernels/clshade_types.h"
 
@@ -56,10 +60,33 @@ bool uses_simd_shading(const SceneFeatures& f, const KernelOptions& o) {
   return o.simd && f.phong && !f.flat && !f.gouraud;
 }
 
+std::string float_literal(float x) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%af", double(x));
+  return buf;
+}
+
+static void validate(const KernelOptions& o) {
+  if (!(o.light_threshold >= 0.0f && o.light_threshold < 1.0f))
+    throw RenderError(fmt::format("light_threshold {} is outside [0, 1)", o.light_threshold));
+}
+
+void require_double_accumulation(const KernelOptions& o, const std::string& device_extensions,
+                                 const std::string& device_name) {
+  if (!o.double_accumulation) return;
+  // whole words of the space-separated list
+  const std::string list = " " + device_extensions + " ";
+  if (list.find(" cl_khr_fp64 ") == std::string::npos)
+    throw RenderError("--accumulate double needs double precision (cl_khr_fp64), which the device " + device_name +
+                      " does not offer; use --accumulate float");
+}
+
 std::string program_defines(const SceneFeatures& f, const KernelOptions& o, bool shade_output_ldr) {
+  validate(o);
   const bool s = o.specialise;
   auto flag = [](const char* name, bool on) { return fmt::format("#define {} {}\n", name, on ? 1 : 0); };
   std::string d;
+  if (o.double_accumulation) d += "#pragma OPENCL EXTENSION cl_khr_fp64 : enable\n";
   d += flag("SPECIALISED_LIGHTS", unrolls_lights(f, o));
   d += flag("HAS_FLAT", !s || f.flat);
   d += flag("HAS_GOURAUD", !s || f.gouraud);
@@ -76,6 +103,11 @@ std::string program_defines(const SceneFeatures& f, const KernelOptions& o, bool
   d += fmt::format("#define POW_METHOD {}\n#define TILE {}\n", int(o.pow_method), o.tile);
   if (o.coverage_count) d += "#define RASTER_COVERAGE_COUNT 1\n";
   d += flag("SHADE_CLEARS_VISIBILITY", !(o.keep_visibility || o.coverage_count));
+  d += flag("LIGHT_CULL", o.light_cull);
+  d += flag("HAS_LIGHT_THRESHOLD", o.light_threshold > 0.0f);
+  if (o.light_threshold > 0.0f) d += "#define LIGHT_THRESHOLD " + float_literal(o.light_threshold) + "\n";
+  d += flag("SKIP_BACKGROUND", o.skip_background);
+  d += flag("DOUBLE_ACCUMULATION", o.double_accumulation);
   if (unrolls_lights(f, o)) {
     std::string each;
     for (size_t i = 0; i < f.light_kinds.size(); ++i) {
@@ -102,12 +134,14 @@ const char* pow_method_name(PowMethod m) {
     case PowMethod::Powr: return "powr";
     case PowMethod::Native: return "native_powr";
     case PowMethod::Poly: return "poly";
+    case PowMethod::Squaring: return "squaring";
     default: return "exp2_log2";
   }
 }
 
 bool parse_pow_method(const std::string& name, PowMethod* out) {
-  for (PowMethod m : {PowMethod::Builtin, PowMethod::Powr, PowMethod::Exp2Log2, PowMethod::Native, PowMethod::Poly})
+  for (PowMethod m : {PowMethod::Builtin, PowMethod::Powr, PowMethod::Exp2Log2, PowMethod::Native, PowMethod::Poly,
+                      PowMethod::Squaring})
     if (name == pow_method_name(m)) {
       *out = m;
       return true;
@@ -133,10 +167,16 @@ std::string variant_name(const SceneFeatures& f, const KernelOptions& o) {
     if (f.light_flags[i] & CLS_LF_FLAPS) lights += "f";
   }
   if (uses_simd_shading(f, o)) models += "(x8)";
-  return fmt::format("{}:{}:lights={}:pow={}{}{}:tile={}", o.specialise ? "specialised" : "generic", models,
+  // options away from their defaults (README "Skipping work")
+  std::string skips;
+  if (!o.light_cull) skips += ":nocull";
+  if (o.light_threshold > 0.0f) skips += fmt::format(":threshold={}", o.light_threshold);
+  if (!o.skip_background) skips += ":noskipbg";
+  if (o.double_accumulation) skips += ":accum=double";
+  return fmt::format("{}:{}:lights={}:pow={}{}{}{}:tile={}", o.specialise ? "specialised" : "generic", models,
                      unrolls_lights(f, o) ? lights : std::to_string(f.light_kinds.size()) + "(loop)",
                      pow_method_name(o.pow_method),
-                     o.specialise && f.depth_cue ? ":depthcue" : "", o.fast_relaxed_math ? ":fastmath" : "",
+                     o.specialise && f.depth_cue ? ":depthcue" : "", o.fast_relaxed_math ? ":fastmath" : "", skips,
                      o.tile);
 }
 
