@@ -109,10 +109,18 @@ clshade_library(clshade_app host/report.cpp host/check.cpp host/cli.cpp host/mes
 target_link_libraries(clshade_app PUBLIC clshade_reference clshade_opencl CLI11::CLI11)
 # clshade batch (README "Batch renders").
 target_sources(clshade_app PRIVATE host/batch_manifest.cpp host/batch_plan.cpp host/batch_shard.cpp host/geometry_cache.cpp host/batch_outputs.cpp host/batch_runner.cpp host/batch_progress.cpp host/batch_summary.cpp host/contact_sheet.cpp)
+# clshade bench (README "Benchmarks").
+target_sources(clshade_app PRIVATE host/bench_suite.cpp host/bench_runner.cpp host/bench_results.cpp host/bench_cli.cpp
+  host/subprocess.cpp)
 
 add_executable(clshade host/main.cpp)
 target_link_libraries(clshade PRIVATE clshade_app)
 set_target_properties(clshade PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+# Loop subdivision for the benchmark's scaling series (tools/bench.sh).
+add_executable(clshade_subdivide tools/subdivide/subdivide_mesh.cpp)
+target_link_libraries(clshade_subdivide PRIVATE clshade_mesh CLI11::CLI11)
+set_target_properties(clshade_subdivide PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 if(CLSHADE_TESTS)
   enable_testing()

@@ -227,6 +227,7 @@ int run_cli(int argc, char** argv) {
 
   CliCommand mesh = add_mesh_command(app);
   CliCommand batch = add_batch_command(app);
+  CliCommand bench = add_bench_command(app);
 
   try {
     app.parse(argc, argv);
@@ -238,6 +239,7 @@ int run_cli(int argc, char** argv) {
     if (*render) return cmd_render(render_opts, out_path, backend, report_path, repeat, quiet);
     if (*mesh.app) return mesh.run();
     if (*batch.app) return batch.run();
+    if (*bench.app) return bench.run();
     return cmd_check(check_opts, tolerance, max_share, images_dir);
   } catch (const InputError& e) {
     std::fprintf(stderr, "clshade: error: %s\n", e.what());

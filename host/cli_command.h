@@ -16,5 +16,7 @@ struct CliCommand {
 CliCommand add_mesh_command(CLI::App& app);
 // `clshade batch`: many renders from a manifest (host/batch_cli.cpp).
 CliCommand add_batch_command(CLI::App& app);
+// `clshade bench`: the benchmark suite, time against error (host/bench_cli.cpp).
+CliCommand add_bench_command(CLI::App& app);
 
 }  // namespace clshade
