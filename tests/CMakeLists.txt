@@ -32,3 +32,12 @@ clshade_test(test_bench_suite unit)
 clshade_test(test_bench kernel)
 add_dependencies(test_bench clshade)
 clshade_test(test_stress stress)
+
+# The llvmpipe peer (tools/peer/): its test where the peer is built, on the
+# same condition (EGL and libOpenGL found).
+include(${CMAKE_SOURCE_DIR}/tools/peer/find_gl.cmake)
+if(CLSHADE_PEER_GL_FOUND)
+  set(CLSHADE_TEST_LIBS clshade_reference)
+  clshade_test(test_peer kernel)
+  add_dependencies(test_peer llvmpipe_peer)
+endif()

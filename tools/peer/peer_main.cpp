@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <optional>
 
 #include "egl_context.h"
@@ -47,7 +48,17 @@ std::vector<uint8_t> rgba_to_rgb(const std::vector<uint8_t>& rgba) {
   return rgb;
 }
 
+// Outputs go into existing folders: checked before anything renders.
+void check_folder(const std::string& path) {
+  if (path.empty()) return;
+  const std::filesystem::path folder = std::filesystem::path(path).parent_path();
+  if (!folder.empty() && !std::filesystem::is_directory(folder))
+    throw InputError(path, "", "the folder " + folder.string() + " does not exist");
+}
+
 int run(const Options& o) {
+  check_folder(o.output);
+  check_folder(o.report);
   auto t_load = Clock::now();
   Scene scene = o.scene_path.empty() ? default_scene() : load_scene_file(o.scene_path);
   if (o.width) scene.image.width = o.width;
