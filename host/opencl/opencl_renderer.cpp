@@ -230,7 +230,9 @@ Frame OpenCLRenderer::render(FrameOutput output) {
     m.vis_clear = false;
     set_args(p.setup, m.clip, m.positions, m.triangles, m.objects, m.frame, m.setup, m.tile_count, nt);
     run("setup", p.setup, nt);
-    // Host: exclusive scan of the tile counts (tens of microseconds for 50k triangles).
+    // Host: exclusive scan of the tile counts (tens of microseconds for 50k
+    // triangles). Waiting for setup first keeps that wait out of its time.
+    q.finish();
     auto scan_start = std::chrono::steady_clock::now();
     uint32_t pairs = 0;
     {
