@@ -488,7 +488,7 @@ TEST_P(PowerTwin, MatchesDoublePrecision) {
   k.setArg(0, bx); k.setArg(1, be); k.setArg(2, out); k.setArg(3, uint32_t(n));
   run_1d(k, simd ? n / 8 : n);
   auto got = read_back<float>(out, n);
-  double worst = 0;
+  double worst = 0, worst_rel = 0, worst_sq_units = 0;
   size_t worst_i = 0;
   for (size_t i = 0; i < n; ++i) {
     const double ref = ref::power(double(x[i]), double(e[i]));
@@ -498,16 +498,21 @@ TEST_P(PowerTwin, MatchesDoublePrecision) {
     double tol = 4e-6 + 3e-7 * std::abs(double(e[i]) * std::log2(std::max(double(x[i]), 1e-30)));
     // repeated squaring: each squaring doubles the relative error of what it
     // squares, about n·2^-24 in all (tolerance twice that)
-    if (squaring && e[i] < 65536 && e[i] == std::round(e[i])) tol = 4e-6 + 1.2e-7 * double(e[i]);
+    const bool squared = squaring && e[i] < 65536 && e[i] == std::round(e[i]);
+    if (squared) tol = 4e-6 + 1.2e-7 * double(e[i]);
     EXPECT_LE(err, tol) << "x=" << x[i] << " n=" << e[i] << " got " << got[i] << " ref " << ref;
     if (err / tol > worst) {
       worst = err / tol;
       worst_i = i;
     }
+    worst_rel = std::max(worst_rel, err);
+    if (squared && e[i] > 0) worst_sq_units = std::max(worst_sq_units, err / (double(e[i]) * 0x1p-24));
   }
-  std::printf("[power %s%s] worst error/tolerance %.3f at x=%g n=%g\n", cl_runtime::pow_method_name(opts.pow_method),
+  std::printf("[power %s%s] worst error/tolerance %.3f at x=%g n=%g; largest relative error %.3g", cl_runtime::pow_method_name(opts.pow_method),
               simd ? " x8" : "", worst,
-              x[worst_i], e[worst_i]);
+              x[worst_i], e[worst_i], worst_rel);
+  if (squaring) std::printf(", squared exponents at most %.3f·n·2^-24", worst_sq_units);
+  std::printf("\n");
 }
 
 INSTANTIATE_TEST_SUITE_P(Methods, PowerTwin,
