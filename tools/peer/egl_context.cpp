@@ -34,6 +34,15 @@ std::string gl_string(GLenum name) {
 }  // namespace
 
 EglContext::EglContext() {
+  try {
+    open();
+  } catch (...) {
+    close();  // what was opened before the failure
+    throw;
+  }
+}
+
+void EglContext::open() {
   setenv("LIBGL_ALWAYS_SOFTWARE", "1", /*overwrite=*/0);  // llvmpipe, even where a GPU driver exists
   const char* client = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
   if (!has_extension(client, "EGL_MESA_platform_surfaceless"))
@@ -55,11 +64,15 @@ EglContext::EglContext() {
   if (!eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, context_)) fail("eglMakeCurrent");
 }
 
-EglContext::~EglContext() {
+EglContext::~EglContext() { close(); }
+
+void EglContext::close() {
   if (display_ == EGL_NO_DISPLAY) return;
   eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
   if (context_ != EGL_NO_CONTEXT) eglDestroyContext(display_, context_);
   eglTerminate(display_);
+  display_ = EGL_NO_DISPLAY;
+  context_ = EGL_NO_CONTEXT;
 }
 
 std::string EglContext::renderer() const { return gl_string(GL_RENDERER); }

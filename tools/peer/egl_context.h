@@ -20,6 +20,8 @@ class EglContext {
   std::string glsl_version() const;  // GL_SHADING_LANGUAGE_VERSION
 
  private:
+  void open();
+  void close();
   EGLDisplay display_ = EGL_NO_DISPLAY;
   EGLContext context_ = EGL_NO_CONTEXT;
 };
