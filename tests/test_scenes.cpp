@@ -5,7 +5,9 @@
 // every light kind, depth cueing and every mapping mode, as the scenes do.
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <filesystem>
+#include <fmt/format.h>
 
 #include "check.h"
 #include "opencl/opencl_renderer.h"
@@ -102,4 +104,194 @@ TEST(RealMesh, ArmadilloMatchesReference) {
   std::printf("[armadillo 960x540] worst 8-bit difference away from discontinuities %d, %.4f%% of values off by >1\n",
               r.worst_smooth_8bit, 100 * r.comparison.all.share_8bit_off);
   EXPECT_TRUE(r.passes(1, 0.001));
+}
+
+// ---------------------------------------------------------------------------
+// Skipping work (README "Skipping work"): the exact skips change no bit of
+// the image, the approximate one stays within its bound.
+// ---------------------------------------------------------------------------
+
+namespace {
+
+Scene shipped(const std::string& name) {
+  return name == "(default)" ? default_scene() : load_scene_file(CLSHADE_SOURCE_DIR "/scenes/" + name);
+}
+
+struct Rendered {
+  Frame frame;
+  std::string variant;
+};
+
+Rendered render_with(const Scene& scene, const SceneGeometry& geometry, const cl_runtime::KernelOptions& options,
+                     FrameOutput output = FrameOutput::Linear) {
+  OpenCLRenderer r(clshade::testing::runtime(), scene, geometry, options);
+  Rendered out;
+  out.frame = r.render(output);
+  out.variant = r.variant();
+  return out;
+}
+
+// Values (floats of the linear frame, or bytes of the 8-bit one) that differ in any bit.
+size_t differing_values(const Frame& a, const Frame& b) {
+  size_t n = 0;
+  EXPECT_EQ(a.linear.rgb.size(), b.linear.rgb.size());
+  EXPECT_EQ(a.rgba8.size(), b.rgba8.size());
+  for (size_t i = 0; i < std::min(a.linear.rgb.size(), b.linear.rgb.size()); ++i)
+    n += std::memcmp(&a.linear.rgb[i], &b.linear.rgb[i], sizeof(float)) != 0;
+  for (size_t i = 0; i < std::min(a.rgba8.size(), b.rgba8.size()); ++i) n += a.rgba8[i] != b.rgba8[i];
+  return n;
+}
+
+Scene with_shading(Scene s, Shading shading) {
+  for (auto& o : s.objects) o.shading = shading;
+  return s;
+}
+
+// Renders with light_cull on and off under `base` and expects the same bits.
+void expect_cull_changes_nothing(const std::string& label, const Scene& scene, cl_runtime::KernelOptions base) {
+  const SceneGeometry geometry = build_scene_geometry(scene);
+  base.light_cull = true;
+  const Rendered on = render_with(scene, geometry, base);
+  base.light_cull = false;
+  const Rendered off = render_with(scene, geometry, base);
+  const size_t differ = differing_values(on.frame, off.frame);
+  std::printf("[light cull %s] %s vs %s: %zu of %zu values differ in any bit\n", label.c_str(), on.variant.c_str(),
+              off.variant.c_str(), differ, on.frame.linear.rgb.size());
+  EXPECT_EQ(differ, 0u) << label;
+  EXPECT_NE(on.variant, off.variant);  // two programs, not one compared with itself
+}
+
+class SkipScene : public ::testing::TestWithParam<std::string> {};
+
+}  // namespace
+
+// Spots with cones and flaps (lights_spot, spots_many) and attenuated point
+// lights: 8-wide, one pixel per work-item, and the generic kernel.
+TEST_P(SkipScene, LightCullGivesTheSameImage) {
+  const Scene scene = shipped(GetParam());
+  cl_runtime::KernelOptions o;
+  expect_cull_changes_nothing(GetParam() + ", 8-wide", scene, o);
+  o.simd = false;
+  expect_cull_changes_nothing(GetParam() + ", one pixel per work-item", scene, o);
+  o = {};
+  o.specialise = false;
+  expect_cull_changes_nothing(GetParam() + ", generic", scene, o);
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenes, SkipScene,
+                         ::testing::Values("lights_spot.json", "spots_many.json", "lights_attenuated_many.json"),
+                         [](const auto& info) { return info.param.substr(0, info.param.size() - 5); });
+
+// The per-vertex (Gouraud) and per-polygon (flat) evaluations share
+// lighting.cl's accumulate_light; and the threshold's tests sit in both orders.
+TEST(SkippingWork, LightCullGivesTheSameImageGouraudFlatAndThreshold) {
+  const Scene spots = shipped("spots_many.json");
+  expect_cull_changes_nothing("spots_many, Gouraud", with_shading(spots, Shading::Gouraud), {});
+  expect_cull_changes_nothing("spots_many, flat", with_shading(spots, Shading::Flat), {});
+  cl_runtime::KernelOptions o;
+  o.light_threshold = 1e-2f;
+  expect_cull_changes_nothing("spots_many, threshold 1e-2, 8-wide", spots, o);
+  o.simd = false;
+  expect_cull_changes_nothing("spots_many, threshold 1e-2, one pixel per work-item", spots, o);
+}
+
+// shade_x8's all-background groups shaded and discarded instead of skipped:
+// the same linear and 8-bit frames (linear and sRGB encodings).
+TEST(SkippingWork, SkipBackgroundGivesTheSameImage) {
+  for (const char* name : {"lights_spot.json", "spots_many.json", "encoding_srgb.json"}) {
+    const Scene scene = shipped(name);
+    const SceneGeometry geometry = build_scene_geometry(scene);
+    for (FrameOutput out : {FrameOutput::Linear, FrameOutput::Rgba8}) {
+      cl_runtime::KernelOptions o;
+      const Rendered skip = render_with(scene, geometry, o, out);
+      o.skip_background = false;
+      const Rendered shade = render_with(scene, geometry, o, out);
+      ASSERT_NE(skip.variant.find("(x8)"), std::string::npos) << name << ": the 8-wide kernel should serve";
+      // groups of 8 pixels of a row that show only background (exactly the background colour)
+      size_t groups = 0;
+      if (out == FrameOutput::Linear) {
+        const int W = scene.image.width, H = scene.image.height;
+        const glm::vec3 bg = scene.image.background;
+        for (int j = 0; j < H; ++j)
+          for (int i0 = 0; i0 < W; i0 += 8) {
+            bool all = true;
+            for (int i = i0; i < std::min(W, i0 + 8) && all; ++i)
+              for (int c = 0; c < 3; ++c) all &= skip.frame.linear.rgb[3 * (size_t(j) * W + i) + c] == bg[c];
+            groups += all;
+          }
+        EXPECT_GT(groups, 100u) << name << ": the test needs all-background groups";
+      }
+      const size_t differ = differing_values(skip.frame, shade.frame);
+      std::printf("[skip background %s, %s] %s%zu values differ in any bit\n", name,
+                  out == FrameOutput::Linear ? "linear" : "8-bit",
+                  out == FrameOutput::Linear ? fmt::format("{} all-background groups; ", groups).c_str() : "", differ);
+      EXPECT_EQ(differ, 0u) << name;
+    }
+  }
+}
+
+// The approximate skip on 16 attenuated point lights: every linear value
+// within 16·E of the exact image (each skipped light adds less than E to a
+// channel), and the threshold does skip something.
+TEST(SkippingWork, LightThresholdWithinLightsTimesThreshold) {
+  const Scene scene = shipped("lights_attenuated_many.json");
+  const SceneGeometry geometry = build_scene_geometry(scene);
+  for (bool simd : {true, false}) {
+    cl_runtime::KernelOptions o;
+    o.simd = simd;
+    const Rendered exact = render_with(scene, geometry, o);
+    for (float E : {1e-3f, 1e-2f}) {
+      o.light_threshold = E;
+      const Rendered approx = render_with(scene, geometry, o);
+      const double bound = double(scene.lights.size()) * E;
+      double worst = 0, sum2 = 0;
+      size_t changed = 0, over = 0;
+      const auto& a = approx.frame.linear.rgb;
+      const auto& b = exact.frame.linear.rgb;
+      ASSERT_EQ(a.size(), b.size());
+      for (size_t i = 0; i < a.size(); ++i) {
+        const double d = std::abs(double(a[i]) - double(b[i]));
+        worst = std::max(worst, d);
+        sum2 += d * d;
+        changed += a[i] != b[i];
+        over += d > bound + 1e-6 * (1 + std::abs(double(b[i])));
+      }
+      std::printf("[light threshold %g, %s] %zu lights: largest difference %.3g (bound %.3g), RMSE %.3g, %zu of %zu "
+                  "values changed\n",
+                  E, approx.variant.c_str(), scene.lights.size(), worst, bound, std::sqrt(sum2 / a.size()), changed,
+                  a.size());
+      EXPECT_EQ(over, 0u) << "E = " << E;
+      EXPECT_GT(changed, 0u) << "E = " << E << ": the threshold skipped nothing: the test would not see a wrong bound";
+    }
+  }
+}
+
+// Every new option at once, with the generic (all-features) kernel and the
+// specialised one: squaring powers, double sums, a threshold small enough
+// for the check rule (16 lights · 1e-4 < half an 8-bit level), no cull, no
+// background skip.
+TEST(SkippingWork, AllOptionsTogetherMatchReference) {
+  for (bool specialise : {false, true}) {
+    cl_runtime::KernelOptions o;
+    o.specialise = specialise;
+    o.pow_method = cl_runtime::PowMethod::Squaring;
+    o.double_accumulation = true;
+    o.light_threshold = 1e-4f;
+    o.light_cull = false;
+    o.skip_background = false;
+    for (const char* name : {"spots_many.json", "lights_spot.json"}) expect_scene_passes(name, o);
+  }
+}
+
+// Squaring on the integer specular exponents of the default scene (n = 3, 5,
+// 10, 27, 200) and on Phong and Blinn at n = 10, 40, 160.
+TEST(SkippingWork, PowSquaringMatchesReference) {
+  cl_runtime::KernelOptions o;
+  o.pow_method = cl_runtime::PowMethod::Squaring;
+  for (const char* name : {"(default)", "specular_models.json"}) {
+    expect_scene_passes(name, o);
+    o.simd = false;
+    expect_scene_passes(name, o);
+    o.simd = true;
+  }
 }

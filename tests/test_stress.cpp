@@ -497,29 +497,37 @@ TEST(StressLighting, DepthCuePlanesEqual) {
   }
 }
 
+// count lights on a ring around the scene: every third an attenuated point
+// light, a directional light, a spot with a 50° cone, with total intensity
+// of about 3 whatever the count.
+std::string mixed_lights(int count) {
+  std::string lights;
+  for (int i = 0; i < count; ++i) {
+    const double a = 2 * M_PI * i / count, h = 0.5 + 2.5 * (i % 7) / 6.0;
+    const glm::dvec3 p(3 * std::cos(a), h, 3 * std::sin(a));
+    const glm::dvec3 c(0.5 + 0.5 * std::cos(a), 0.5 + 0.5 * std::sin(3 * a), 0.6);
+    if (!lights.empty()) lights += ", ";
+    if (i % 3 == 0)
+      lights += R"({"type": "point", "position": )" + vec(p) + R"(, "intensity": )" + vec(c * (3.0 / count)) +
+                R"(, "attenuation": [0.5, 0.1, 0.05]})";
+    else if (i % 3 == 1)
+      lights += R"({"type": "directional", "direction": )" + vec(-p) + R"(, "intensity": )" +
+                vec(c * (2.0 / count)) + "}";
+    else
+      lights += R"({"type": "spot", "position": )" + vec(p) + R"(, "direction": )" + vec(-p) +
+                R"(, "exponent": 5, "cutoff": 50, "intensity": )" + vec(c * (3.0 / count)) + "}";
+  }
+  return lights;
+}
+
 // 64 and 128 lights: the error of the sum must stay within the tolerance, and
 // 64 coincident lights of intensity 1/64 must give the image of one light of
 // intensity 1 (summation loses less than a level).
 TEST(StressLighting, ManyLights) {
   for (int count : {64, 128}) {
-    std::string lights;
-    for (int i = 0; i < count; ++i) {
-      const double a = 2 * M_PI * i / count, h = 0.5 + 2.5 * (i % 7) / 6.0;
-      const glm::dvec3 p(3 * std::cos(a), h, 3 * std::sin(a));
-      const glm::dvec3 c(0.5 + 0.5 * std::cos(a), 0.5 + 0.5 * std::sin(3 * a), 0.6);
-      if (!lights.empty()) lights += ", ";
-      if (i % 3 == 0)
-        lights += R"({"type": "point", "position": )" + vec(p) + R"(, "intensity": )" + vec(c * (3.0 / count)) +
-                  R"(, "attenuation": [0.5, 0.1, 0.05]})";
-      else if (i % 3 == 1)
-        lights += R"({"type": "directional", "direction": )" + vec(-p) + R"(, "intensity": )" +
-                  vec(c * (2.0 / count)) + "}";
-      else
-        lights += R"({"type": "spot", "position": )" + vec(p) + R"(, "direction": )" + vec(-p) +
-                  R"(, "exponent": 5, "cutoff": 50, "intensity": )" + vec(c * (3.0 / count)) + "}";
-    }
-    // 64 lights specialised (the kernel unrolled over them) and generic; 128 generic only (PoCL needs
-    // about half a minute to compile the 128-light specialisation).
+    const std::string lights = mixed_lights(count);
+    // 64 lights specialised (beyond 16 the lights are looped over at run time, everything else
+    // specialised) and generic; 128 generic only.
     const Scene s = parse(lit_scene(lights, kMat), "many_lights");
     run_case(std::to_string(count) + " mixed lights", s);
     if (count == 64) run_case(std::to_string(count) + " mixed lights", s, 1, 0.001, kSpecialised);
@@ -541,6 +549,62 @@ TEST(StressLighting, ManyLights) {
   // 64 float additions of values ≤ 1: error ≤ 64·2^-24 ≈ 4e-6 per term, well within 1e-4.
   EXPECT_LE(max_abs, 1e-4);
   EXPECT_LE(worst, 1);
+}
+
+// Double accumulation (KernelOptions::double_accumulation, README "Skipping
+// work") on 64 mixed lights: the check rule holds; the frame differs from the
+// float one (the double sums are in use) by no more than float summation
+// can, 64 terms · 2^-24 of the sum; both errors against the reference are
+// printed. And the 64 coincident lights of 1/64: each term is exactly 1/64 of
+// the one light's (a power of two), which double sums to the one light's
+// value before rounding once to float, so the two images agree to the last
+// bit, or within one float rounding.
+TEST(StressLighting, ManyLightsDoubleAccumulation) {
+  const Scene s = parse(lit_scene(mixed_lights(64), kMat), "many_lights");
+  for (bool simd : {true, false}) {
+    cl_runtime::KernelOptions f = kSpecialised, d = kSpecialised;
+    f.simd = d.simd = simd;
+    d.double_accumulation = true;
+    const CheckResult rf = run_case("64 mixed lights, float sums", s, 1, 0.001, f);
+    const CheckResult rd = run_case("64 mixed lights, double sums", s, 1, 0.001, d);
+    const auto& a = rd.kernel.linear.rgb;
+    const auto& b = rf.kernel.linear.rgb;
+    ASSERT_EQ(a.size(), b.size());
+    double worst = 0, worst_ratio = 0;
+    size_t differ = 0;
+    for (size_t i = 0; i < a.size(); ++i) {
+      const double diff = std::abs(double(a[i]) - double(b[i]));
+      const double bound = 65 * 0x1p-24 * (1 + std::abs(double(a[i])));
+      worst = std::max(worst, diff);
+      worst_ratio = std::max(worst_ratio, diff / bound);
+      differ += a[i] != b[i];
+    }
+    std::printf("[stress 64 lights %s] against the reference, smooth: float sums max %.3g RMSE %.3g, double sums max "
+                "%.3g RMSE %.3g; double vs float: %zu of %zu values differ, largest %.3g (%.3f of 65·2^-24·(1+|I|))\n",
+                simd ? "8-wide" : "one pixel per work-item", rf.comparison.smooth.max_abs, rf.comparison.smooth.rmse,
+                rd.comparison.smooth.max_abs, rd.comparison.smooth.rmse, differ, a.size(), worst, worst_ratio);
+    EXPECT_GT(differ, 0u) << "double sums gave the float frame: are they in use?";
+    EXPECT_LE(worst_ratio, 1.0);
+  }
+  std::string many;
+  for (int i = 0; i < 64; ++i)
+    many += std::string(i ? ", " : "") + R"({"type": "point", "position": [1, 2, 3], "intensity": [0.015625, 0.015625, 0.015625]})";
+  const Scene s64 = parse(lit_scene(many, kMat), "coincident64");
+  const Scene s1 = parse(lit_scene(R"({"type": "point", "position": [1, 2, 3]})", kMat), "one_light");
+  cl_runtime::KernelOptions d = kSpecialised;
+  d.double_accumulation = true;
+  const CheckResult r64 = run_case("64 coincident lights of 1/64, double sums", s64, 1, 0.001, d);
+  const CheckResult r1 = run_case("1 light of 1, double sums", s1, 1, 0.001, d);
+  double max_abs = 0;
+  size_t differ = 0;
+  for (size_t i = 0; i < r64.kernel.linear.rgb.size(); ++i) {
+    const float x = r64.kernel.linear.rgb[i], y = r1.kernel.linear.rgb[i];
+    max_abs = std::max(max_abs, double(std::abs(x - y)));
+    differ += x != y;
+    EXPECT_LE(std::abs(x - y), std::max(std::abs(x), std::abs(y)) * 0x1p-23f) << "value " << i;
+  }
+  std::printf("[stress 64 x 1/64 vs 1 x 1, double sums] %zu of %zu values differ, max abs %.3g (tolerance: one "
+              "rounding)\n", differ, r64.kernel.linear.rgb.size(), max_abs);
 }
 
 // ---------------------------------------------------------------------------
