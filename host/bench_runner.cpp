@@ -234,10 +234,11 @@ class Runner {
         if (!out) throw RenderError("cannot write " + scene_path);
       }
       fs::remove(report_path);
+      const std::string log_path = (dir / "peer" / (stem + ".log")).string();
       const ProcessResult p =
           run_process({o_.peer, scene_path, "--repeat", std::to_string(runs_ + 1), "--report", report_path},
-                      {{"LP_NUM_THREADS", o_.peer_threads}});
-      if (p.exit_code != 0) throw RenderError(p.message);
+                      {{"LP_NUM_THREADS", o_.peer_threads}}, log_path);
+      if (p.exit_code != 0) throw RenderError(p.message + " (its output: " + log_path + ")");
       const ojson r = load_strict_json(report_path, "peer report");
       row.kernel_variant = r.value("renderer", "");
       row.runs = runs_;

@@ -1,5 +1,6 @@
 #include "subprocess.h"
 
+#include <fcntl.h>
 #include <spawn.h>
 #include <sys/wait.h>
 
@@ -13,7 +14,8 @@ extern char** environ;
 namespace clshade {
 
 ProcessResult run_process(const std::vector<std::string>& argv,
-                          const std::vector<std::pair<std::string, std::string>>& extra_env) {
+                          const std::vector<std::pair<std::string, std::string>>& extra_env,
+                          const std::string& output_path) {
   ProcessResult r;
   if (argv.empty()) return r.message = "no program given", r;
   std::vector<std::string> env_text;
@@ -29,8 +31,16 @@ ProcessResult run_process(const std::vector<std::string>& argv,
   for (const auto& e : env_text) env.push_back(const_cast<char*>(e.c_str()));
   args.push_back(nullptr);
   env.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  if (!output_path.empty()) {
+    posix_spawn_file_actions_addopen(&actions, 1, output_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_adddup2(&actions, 1, 2);
+  }
   pid_t pid = 0;
-  if (int err = posix_spawnp(&pid, argv[0].c_str(), nullptr, nullptr, args.data(), env.data())) {
+  const int err = posix_spawnp(&pid, argv[0].c_str(), &actions, nullptr, args.data(), env.data());
+  posix_spawn_file_actions_destroy(&actions);
+  if (err) {
     r.message = fmt::format("cannot start {}: {}", argv[0], std::strerror(err));
     return r;
   }

@@ -13,7 +13,9 @@ struct ProcessResult {
   std::string message;    // why it did not start or how it ended, when not 0
 };
 
+// output_path: where its stdout and stderr go (truncated); empty: ours.
 ProcessResult run_process(const std::vector<std::string>& argv,
-                          const std::vector<std::pair<std::string, std::string>>& extra_env = {});
+                          const std::vector<std::pair<std::string, std::string>>& extra_env = {},
+                          const std::string& output_path = "");
 
 }  // namespace clshade
