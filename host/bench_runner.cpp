@@ -181,12 +181,13 @@ class Runner {
         return std::nullopt;
       }
       renderer.render(FrameOutput::Rgba8);  // warm-up: first-enqueue compilation per local size
-      std::vector<Frame> frames;
+      std::vector<std::vector<PassTime>> frames;
       std::vector<double> times;
-      for (int r = 0; r < runs_; ++r) {
+      for (int r = 0; r < runs_; ++r) {  // each frame freed before the next: its pages are reused
         t0 = Clock::now();
-        frames.push_back(renderer.render(FrameOutput::Rgba8));
+        Frame f = renderer.render(FrameOutput::Rgba8);
         times.push_back(ms_since(t0));
+        frames.push_back(std::move(f.passes));
       }
       row.runs = runs_;
       row.frame_ms = median(times);

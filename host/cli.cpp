@@ -110,15 +110,25 @@ int cmd_render(const CommonOptions& o, const std::string& out_path, const std::s
   rep.repeats = repeat;
   rep.meshes = geometry.reports;
   for (const auto& note : mesh_notes(geometry.reports)) std::fprintf(stderr, "clshade: note: %s\n", note.c_str());
-  std::vector<Frame> frames;
+  // Only the last frame's image is kept: holding every one would make each
+  // frame pay for fresh pages (a 1080p frame's 8 MB: ~3 ms) instead of
+  // reusing the freed ones, as an application rendering in a loop does.
+  Frame last;
+  std::vector<std::vector<PassTime>> passes;
+  auto keep = [&](Frame f) {
+    passes.push_back(f.passes);
+    last = std::move(f);
+  };
   const bool float_out = is_float_format(out_path);  // also validates the extension
   if (backend == "host") {
     rep.device = "host reference (double precision, 1 thread)";
     rep.variant = "reference";
     for (int r = 0; r < repeat; ++r) {
       auto t0 = Clock::now();
-      frames.push_back(render_reference(scene, geometry).frame);
+      last = Frame{};
+      Frame f = render_reference(scene, geometry).frame;
       rep.frame_times_ms.push_back(ms_since(t0));
+      keep(std::move(f));
     }
     rep.first_frame_ms = rep.frame_times_ms.front();
   } else {
@@ -134,15 +144,16 @@ int cmd_render(const CommonOptions& o, const std::string& out_path, const std::s
     rep.program_cache = renderer.build_info().from_memory ? "memory" : renderer.build_info().from_disk ? "disk" : "built";
     for (int r = 0; r < repeat; ++r) {
       auto t0 = Clock::now();
-      frames.push_back(renderer.render(kind));
+      last = Frame{};  // freed before the next is made, so its pages are reused
+      Frame f = renderer.render(kind);
       rep.frame_times_ms.push_back(ms_since(t0));
+      keep(std::move(f));
     }
     rep.first_frame_ms = rep.setup_ms + rep.frame_times_ms.front();
   }
   std::vector<double> warm(rep.frame_times_ms.begin() + (repeat > 1 ? 1 : 0), rep.frame_times_ms.end());
   rep.frame_ms = median(warm);
-  rep.passes = median_passes(std::vector<Frame>(frames.begin() + (repeat > 1 ? 1 : 0), frames.end()));
-  const Frame& last = frames.back();
+  rep.passes = median_passes(std::vector<std::vector<PassTime>>(passes.begin() + (repeat > 1 ? 1 : 0), passes.end()));
   if (!last.rgba8.empty())
     write_image_8bit(out_path, last.width, last.height, rgba_to_rgb(last.rgba8));
   else

@@ -19,11 +19,11 @@ double median(std::vector<double> v) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
-std::vector<std::pair<std::string, double>> median_passes(const std::vector<Frame>& frames) {
+std::vector<std::pair<std::string, double>> median_passes(const std::vector<std::vector<PassTime>>& frames) {
   std::vector<std::string> order;
   std::map<std::string, std::vector<double>> times;
   for (const auto& f : frames)
-    for (const auto& p : f.passes) {
+    for (const auto& p : f) {
       if (!times.count(p.name)) order.push_back(p.name);
       times[p.name].push_back(p.ms);
     }

@@ -32,7 +32,9 @@ std::vector<std::string> mesh_notes(const std::vector<MeshLoadReport>& meshes);
 
 double median(std::vector<double> v);
 // Per-pass medians over frames (passes matched by name, in first-seen order).
-std::vector<std::pair<std::string, double>> median_passes(const std::vector<Frame>& frames);
+// Takes the frames' pass lists, not the frames: holding every frame's image
+// until the end would time fresh page faults instead of the renderer.
+std::vector<std::pair<std::string, double>> median_passes(const std::vector<std::vector<PassTime>>& frames);
 std::string report_json(const RenderReport& r);
 // Writes the report atomically; throws RenderError on failure.
 void write_report(const std::string& path, const RenderReport& r);
