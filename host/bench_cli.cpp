@@ -1,6 +1,7 @@
 // `clshade bench SUITE`: every case of a bench suite, every variant, timed
 // and compared with the reference; the llvmpipe peer beside them when it is
 // built; results.{json,csv,md} in the output folder (README "Benchmarks").
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fmt/format.h>
@@ -19,6 +20,7 @@ namespace fs = std::filesystem;
 
 struct BenchFlags {
   std::string suite, output_dir = "build/bench", filter, peer = "auto", peer_threads = "2", device;
+  std::vector<std::string> variants;  // empty: every case's own list
   int runs = 0;
   bool list = false;
 };
@@ -37,7 +39,17 @@ std::string resolve_peer(const std::string& flag) {
 }
 
 int run_bench_command(const BenchFlags& f) {
-  const BenchSuite suite = load_bench_suite(f.suite);
+  BenchSuite suite = load_bench_suite(f.suite);
+  for (const std::string& v : f.variants)
+    if (std::none_of(suite.variants.begin(), suite.variants.end(), [&](const BenchVariant& x) { return x.name == v; }))
+      throw InputError(f.suite, "/variants", "--variants: no variant is named \"" + v + "\"");
+  if (!f.variants.empty())
+    for (BenchCase& c : suite.cases)
+      c.variants.erase(std::remove_if(c.variants.begin() + 1, c.variants.end(),
+                                      [&](const std::string& v) {
+                                        return std::find(f.variants.begin(), f.variants.end(), v) == f.variants.end();
+                                      }),
+                       c.variants.end());
   const auto cases = select_cases(suite, f.filter);
   if (cases.empty()) throw InputError(f.suite, "", "no case name contains \"" + f.filter + "\"");
   if (f.list) {
@@ -75,6 +87,8 @@ CliCommand add_bench_command(CLI::App& app) {
       ->required();
   b->add_option("-o,--output-dir", flags->output_dir, "Folder for results.{json,csv,md} (default build/bench)");
   b->add_option("--filter", flags->filter, "Only the cases whose name contains this text");
+  b->add_option("--variants", flags->variants, "Only these variants (besides default), comma-separated")
+      ->delimiter(',');
   b->add_option("--runs", flags->runs, "Timed warm frames per measurement (default: the suite's)")
       ->check(CLI::Range(1, 10000));
   b->add_option("--peer", flags->peer, "llvmpipe peer program: auto (beside clshade when built), none, or a path");

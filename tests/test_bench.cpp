@@ -132,6 +132,13 @@ TEST_F(BenchCommand, BadSuiteIsAnInputError) {
   const auto none = run_clshade("bench " + (dir_ / "suite.json").string() + " --filter nothing -o " +
                                 (dir_ / "bad_out").string());
   EXPECT_EQ(none.code, 2) << none.output;
+  const auto unknown = run_clshade("bench " + (dir_ / "suite.json").string() + " --variants exp2,fast --list");
+  EXPECT_EQ(unknown.code, 2) << unknown.output;
+  EXPECT_NE(unknown.output.find("no variant is named \"fast\""), std::string::npos) << unknown.output;
+  // --variants keeps default and the named ones; --list measures nothing.
+  const auto listed = run_clshade("bench " + (dir_ / "suite.json").string() + " --variants exp2 --list");
+  EXPECT_EQ(listed.code, 0) << listed.output;
+  EXPECT_NE(listed.output.find("ball/phong\t96x64\tdefault,exp2\n"), std::string::npos) << listed.output;
 }
 
 }  // namespace
