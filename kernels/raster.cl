@@ -1,10 +1,10 @@
 /* Rasterization into the visibility buffer (SPEC §1).
  *
  * Work: one work-item per (triangle, screen tile) pair; setup.cl counted the
- * tiles of each triangle and the host turned the counts into offsets, so a
- * work-item finds its triangle by binary search. Big triangles spread over
- * many work-items, small ones take one: the work scales with triangles and
- * with pixels.
+ * tiles of each triangle and the host turned the counts into offsets and
+ * wrote each pair's triangle, so a work-item reads its triangle and tile.
+ * Big triangles spread over many work-items, small ones take one: the work
+ * scales with triangles and with pixels.
  *
  * Coverage: exact 64-bit edge functions on 8-bit sub-pixel fixed point, with
  * the top-left rule, so a pixel centre on a shared edge belongs to exactly one
@@ -78,18 +78,13 @@ CLS_INLINE void raster_rect(const ClsSetup* s, int x0, int y0, int x1, int y1, u
   }
 }
 
-kernel void raster_tiles(global const ClsSetup* setup, global const uint* offsets, uint num_triangles,
+kernel void raster_tiles(global const ClsSetup* setup, global const uint* offsets, global const uint* pair_triangle,
                          uint num_pairs, global const float4* clip, global const ClsTriangle* triangles,
                          constant ClsFrame* frame, global ulong* vis) {
   uint g = get_global_id(0);
   if (g >= num_pairs) return;
-  /* the triangle whose range of pairs holds g: largest t with offsets[t] ≤ g */
-  uint lo = 0, hi = num_triangles;
-  while (hi - lo > 1) {
-    uint mid = (lo + hi) >> 1;
-    if (offsets[mid] <= g) lo = mid; else hi = mid;
-  }
-  uint t = lo, k = g - offsets[t];
+  /* the triangle whose range of pairs holds g (the host's scan wrote it) */
+  uint t = pair_triangle[g], k = g - offsets[t];
   ClsSetup s = setup[t];
   int tx0 = s.bx0 / TILE, ty0 = s.by0 / TILE, tw = s.bx1 / TILE - tx0 + 1;
   int tx = tx0 + (int)(k % (uint)tw), ty = ty0 + (int)(k / (uint)tw);

@@ -55,6 +55,8 @@ struct OpenCLRenderer::Impl {
       centroids, poly_normals;
   // per frame
   cl::Buffer frame, clip, setup, tile_count, offsets, vis, vertex_lit, poly_colour, hdr, ldr, partial;
+  cl::Buffer pair_triangle;        // per (triangle, tile) pair: its triangle (grown on demand)
+  size_t pair_capacity = 0;
   ClsFrame frame_host{};
   bool vis_clear = false;  // the visibility buffer holds background everywhere
   struct Program {
@@ -230,8 +232,10 @@ Frame OpenCLRenderer::render(FrameOutput output) {
     m.vis_clear = false;
     set_args(p.setup, m.clip, m.positions, m.triangles, m.objects, m.frame, m.setup, m.tile_count, nt);
     run("setup", p.setup, nt);
-    // Host: exclusive scan of the tile counts (tens of microseconds for 50k
-    // triangles). Waiting for setup first keeps that wait out of its time.
+    // Host: exclusive scan of the tile counts, and each pair's triangle, so
+    // that a raster work-item reads its triangle instead of searching the
+    // offsets (a binary search per pair was a third of raster's time).
+    // Waiting for setup first keeps that wait out of its time.
     q.finish();
     auto scan_start = std::chrono::steady_clock::now();
     uint32_t pairs = 0;
@@ -248,13 +252,23 @@ Frame OpenCLRenderer::render(FrameOutput output) {
       if (sum >= 0xFFFFFFFFull) throw RenderError("too many triangle-tile pairs in one frame");
       offs[nt] = uint32_t(sum);
       pairs = uint32_t(sum);
+      if (pairs > m.pair_capacity) {
+        m.pair_capacity = size_t(pairs) + pairs / 4;  // room for a moving camera
+        m.pair_triangle = cl::Buffer(m.rt.context, CL_MEM_READ_ONLY | CL_MEM_ALLOC_HOST_PTR, 4 * m.pair_capacity);
+      }
+      if (pairs > 0) {
+        auto* owner = static_cast<uint32_t*>(
+            q.enqueueMapBuffer(m.pair_triangle, CL_TRUE, CL_MAP_WRITE_INVALIDATE_REGION, 0, 4 * size_t(pairs)));
+        for (uint32_t t = 0; t < nt; ++t) std::fill_n(owner + offs[t], counts[t], t);
+        q.enqueueUnmapMemObject(m.pair_triangle, owner);
+      }
       q.enqueueUnmapMemObject(m.tile_count, counts);
       q.enqueueUnmapMemObject(m.offsets, offs);
     }
     const double scan_ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - scan_start).count();
     if (pairs > 0) {
-      set_args(p.raster, m.setup, m.offsets, nt, pairs, m.clip, m.triangles, m.frame, m.vis);
+      set_args(p.raster, m.setup, m.offsets, m.pair_triangle, pairs, m.clip, m.triangles, m.frame, m.vis);
       run("raster", p.raster, pairs);
     }
     const cl::Buffer& shade_out = shade_to_hdr ? m.hdr : m.ldr;
