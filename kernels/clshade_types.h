@@ -35,6 +35,11 @@ typedef int32_t cls_int;
 #define CLS_LF_ATTENUATION 1u /* attenuation is not [1, 0, 0] */
 #define CLS_LF_CUTOFF 2u      /* spot cone */
 #define CLS_LF_FLAPS 4u       /* spot flaps */
+/* A spot whose cone, flaps or back may leave a part of the scene dark: with
+ * LIGHT_CULL shade_x8 tests its 8 lanes first and skips the rest when none
+ * is reached. Cleared by the host for spots that contain all the scene's
+ * geometry (there the test would only cost: host/opencl/specialisation.cpp). */
+#define CLS_LF_CULL 8u
 
 /* Shading models (SPEC §3) and object flags. */
 #define CLS_SHADE_FLAT 0

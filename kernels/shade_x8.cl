@@ -196,10 +196,18 @@ CLS_INLINE void accumulate_light_x8(LightAccX8* acc, global const ClsLight* ligh
   real NoL = r3_dot(N, L);
   if (kind == CLS_LIGHT_SPOT) cos_gamma = -r3_dot(L, r3_splat(light->direction));
   reaches &= NoL > 0.0f; /* Lambert's max(N·L, 0); spec is 0 there too */
-#if LIGHT_CULL
-  if (kind == CLS_LIGHT_SPOT) reaches &= spot_reaches_x8(light, flags, P, cos_gamma);
-  if (!any(reaches)) return;
-#endif
+  /* Only spots that may leave a part of the scene dark (CLS_LF_CULL) exit
+   * here: their cone, flaps and back often leave all 8 lanes dark. For the
+   * other lights (N·L ≤ 0 on all 8 lanes alone, or a spot that contains the
+   * whole scene) the exit cost more than it saved in every scene measured —
+   * a branch splits the unrolled lights into blocks the compiler schedules
+   * apart (README "Skipping work") — so they stay branch-free, in the order
+   * without LIGHT_CULL. */
+  const bool cull = LIGHT_CULL && kind == CLS_LIGHT_SPOT && (flags & CLS_LF_CULL);
+  if (cull) {
+    reaches &= spot_reaches_x8(light, flags, P, cos_gamma);
+    if (!any(reaches)) return;
+  }
   if (kind != CLS_LIGHT_DIRECTIONAL) {
     if (flags & CLS_LF_ATTENUATION) {
       /* fatt = min(1, 1/(c1 + c2·d + c3·d²)); 1/0 = ∞ gives 1 */
@@ -214,14 +222,14 @@ CLS_INLINE void accumulate_light_x8(LightAccX8* acc, global const ClsLight* ligh
 #endif
 #endif
       real s = power_x8(fmax(cos_gamma, 0.0f), (real)(light->exponent));
-#if !LIGHT_CULL
-      if (flags & CLS_LF_CUTOFF) s = select(s, (real)(0.0f), cos_gamma < light->cos_cutoff);
-      if (flags & CLS_LF_FLAPS) {
-        float4 lo = light->flap_lo, hi = light->flap_hi;
-        lanes inside = (P.x >= lo.x) & (P.x <= hi.x) & (P.y >= lo.y) & (P.y <= hi.y) & (P.z >= lo.z) & (P.z <= hi.z);
-        s = select((real)(0.0f), s, inside);
+      if (!cull) {
+        if (flags & CLS_LF_CUTOFF) s = select(s, (real)(0.0f), cos_gamma < light->cos_cutoff);
+        if (flags & CLS_LF_FLAPS) {
+          float4 lo = light->flap_lo, hi = light->flap_hi;
+          lanes inside = (P.x >= lo.x) & (P.x <= hi.x) & (P.y >= lo.y) & (P.y <= hi.y) & (P.z >= lo.z) & (P.z <= hi.z);
+          s = select((real)(0.0f), s, inside);
+        }
       }
-#endif
       weight *= s;
     }
   }

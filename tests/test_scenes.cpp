@@ -12,6 +12,7 @@
 #include "check.h"
 #include "opencl/opencl_renderer.h"
 #include "kernel_harness.h"
+#include "kernels/clshade_types.h"
 #include "scene_loader.h"
 
 using namespace clshade;
@@ -294,4 +295,39 @@ TEST(SkippingWork, PowSquaringMatchesReference) {
     expect_scene_passes(name, o);
     o.simd = true;
   }
+}
+
+// The all-lanes exit of shade_x8 is compiled in only for spots that can
+// leave a part of the scene dark (CLS_LF_CULL): not for one whose cone,
+// flaps and front contain all the geometry (the armadillo's spot), where it
+// would only cost.
+TEST(SkippingWork, CullFlagOnlyWhereASpotCanLeaveTheSceneDark) {
+  Scene scene = parse_scene(R"({
+    "camera": {"eye": [0, 0, 5], "target": [0, 0, 0]},
+    "lights": [
+      {"type": "spot", "position": [0, 5, 0], "direction": [0, -1, 0], "cutoff": 30},
+      {"type": "spot", "position": [0, 5, 0], "direction": [0, -1, 0], "cutoff": 5},
+      {"type": "spot", "position": [0, 5, 0], "direction": [0, -1, 0], "flaps": {"x": [-0.5, 0.5]}},
+      {"type": "spot", "position": [0, 5, 0], "direction": [0, -1, 0], "flaps": {"x": [-2, 2], "z": [-3, 1.5]}},
+      {"type": "spot", "position": [0, 5, 0], "direction": [0, 1, 0], "exponent": 0},
+      {"type": "spot", "position": [0, 5, 0], "direction": [0, 1, 0], "exponent": 2},
+      {"type": "spot", "position": [0, 5, 0], "direction": [0, -1, 0], "cutoff": 120},
+      {"type": "point", "position": [0, 5, 0]}
+    ],
+    "objects": [{"mesh": {"primitive": "sphere", "subdivisions": 2}}]
+  })", "cull_flags", "");
+  const SceneGeometry geometry = build_scene_geometry(scene);
+  cl_runtime::SceneFeatures f = cl_runtime::scene_features(scene);
+  for (size_t i = 0; i + 1 < scene.lights.size(); ++i) EXPECT_TRUE(f.light_flags[i] & CLS_LF_CULL) << i;
+  cl_runtime::cull_flags_for_geometry(f, scene, geometry);
+  const bool expect[] = {false, true, true, false, false, true, true, false};
+  for (size_t i = 0; i < scene.lights.size(); ++i)
+    EXPECT_EQ(bool(f.light_flags[i] & CLS_LF_CULL), expect[i]) << "light " << i;
+  // and the image is the same with and without (the flag only places the exit)
+  expect_cull_changes_nothing("cull flags", scene, {});
+  const Scene spots = shipped("lights_spot.json");
+  cl_runtime::SceneFeatures g = cl_runtime::scene_features(spots);
+  cl_runtime::cull_flags_for_geometry(g, spots, build_scene_geometry(spots));
+  EXPECT_EQ(cl_runtime::variant_name(g, {}).find("lights=SScxSfx"), std::string("specialised:phong(x8):").size())
+      << cl_runtime::variant_name(g, {});
 }

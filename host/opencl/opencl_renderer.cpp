@@ -96,6 +96,7 @@ OpenCLRenderer::OpenCLRenderer(Runtime& rt, const Scene& scene, const SceneGeome
   Impl& m = *impl_;
   m.options = options;
   m.features = scene_features(scene);
+  cull_flags_for_geometry(m.features, scene, g);
   m.num_vertices = g.vertices.size();
   m.num_triangles = g.triangles.size();
   m.num_polygons = g.polygons.size();
@@ -133,7 +134,10 @@ OpenCLRenderer::OpenCLRenderer(Runtime& rt, const Scene& scene, const SceneGeome
     std::vector<ClsMaterial> mats;
     for (const auto& mt : scene.materials) mats.push_back(make_material(mt));
     std::vector<ClsLight> lts;
-    for (const auto& l : scene.lights) lts.push_back(make_light(l));
+    for (size_t i = 0; i < scene.lights.size(); ++i) {
+      lts.push_back(make_light(scene.lights[i]));
+      lts.back().flags = m.features.light_flags[i];  // with the geometry's CLS_LF_CULL
+    }
     cl::Context& ctx = rt.context;
     m.positions = upload(ctx, pos);
     m.normals = upload(ctx, nrm);

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fmt/format.h>
+#include <glm/glm.hpp>
 
 #include "errors.h"
 
@@ -16,7 +17,36 @@ unsigned light_flags(const Light& l) {
   if (l.type != LightType::Directional && l.attenuates()) f |= CLS_LF_ATTENUATION;
   if (l.type == LightType::Spot && l.cutoff) f |= CLS_LF_CUTOFF;
   if (l.type == LightType::Spot && l.flaps.any()) f |= CLS_LF_FLAPS;
+  if (l.type == LightType::Spot) f |= CLS_LF_CULL;
   return f;
+}
+
+// Whether every vertex lies well inside the spot's cone, flaps and (for
+// p > 0) front half-space; margins far above float rounding.
+static bool spot_contains_all(const Light& l, const SceneGeometry& g) {
+  const glm::dvec3 axis = glm::normalize(l.direction);
+  const double cos_cutoff = l.cutoff ? std::cos(glm::radians(*l.cutoff)) : -2.0;
+  if (l.cutoff && *l.cutoff >= 90) return false;  // the cone is not convex
+  for (const DrawVertex& v : g.vertices) {
+    const glm::dvec3 to_point = v.position - l.position;
+    const double d = glm::length(to_point);
+    if (!(d > 0)) return false;
+    const double cos_gamma = glm::dot(to_point / d, axis);
+    if (l.cutoff && !(cos_gamma >= cos_cutoff + 1e-4)) return false;
+    if (l.exponent > 0 && !(cos_gamma > 1e-4)) return false;
+    for (int a = 0; a < 3; ++a)
+      if (l.flaps.has[a]) {
+        const double margin = 1e-5 * (1 + std::abs(v.position[a]));
+        if (!(v.position[a] >= l.flaps.lo[a] + margin && v.position[a] <= l.flaps.hi[a] - margin)) return false;
+      }
+  }
+  return true;
+}
+
+void cull_flags_for_geometry(SceneFeatures& f, const Scene& scene, const SceneGeometry& geometry) {
+  for (size_t i = 0; i < scene.lights.size() && i < f.light_flags.size(); ++i)
+    if ((f.light_flags[i] & CLS_LF_CULL) && spot_contains_all(scene.lights[i], geometry))
+      f.light_flags[i] &= ~CLS_LF_CULL;
 }
 
 static unsigned light_kind(LightType t) {
@@ -165,6 +195,7 @@ std::string variant_name(const SceneFeatures& f, const KernelOptions& o) {
     if (f.light_flags[i] & CLS_LF_ATTENUATION) lights += "a";
     if (f.light_flags[i] & CLS_LF_CUTOFF) lights += "c";
     if (f.light_flags[i] & CLS_LF_FLAPS) lights += "f";
+    if (o.light_cull && (f.light_flags[i] & CLS_LF_CULL)) lights += "x";  // its all-lanes exit is compiled in
   }
   if (uses_simd_shading(f, o)) models += "(x8)";
   // options away from their defaults (README "Skipping work")

@@ -5,6 +5,7 @@
 #pragma once
 #include <string>
 #include <vector>
+#include "geometry.h"
 #include "scene.h"
 
 namespace clshade::cl_runtime {
@@ -49,7 +50,15 @@ struct SceneFeatures {
 };
 
 SceneFeatures scene_features(const Scene& scene);
+// CLS_LF_* of a light; every spot gets CLS_LF_CULL (its tests may leave a
+// part of the scene dark) until cull_flags_for_geometry knows better.
 unsigned light_flags(const Light& light);
+// Clears CLS_LF_CULL of each spot whose cone, flaps and front half-space (for
+// exponent > 0) contain every vertex of the geometry, with a margin: all
+// three are convex, so then they contain every drawn point too, and the
+// all-lanes exit could only cost (README "Skipping work"). Affects speed
+// only: the kernels give the same bits either way.
+void cull_flags_for_geometry(SceneFeatures& f, const Scene& scene, const SceneGeometry& geometry);
 
 // The #define block of a render program. shade_output_ldr: the shade kernel
 // maps and encodes to 8 bits itself (no scale_image).
