@@ -1,8 +1,11 @@
 /* Per-pixel shading, eight pixels per work-item in explicit SIMD (SPEC §2, §3).
  *
- * Same contract and results as shade.cl's shade_pixels, for scenes whose
- * objects are all Phong-shaded (the host picks it then; --no-simd keeps the
- * scalar kernel). PoCL does not vectorise shade.cl across work-items (float3
+ * Same contract, arguments and results as shade.cl's shade_pixels, for every
+ * shading model and mixes of them (the host picks it unless --no-simd).
+ * Each model runs only where one of the 8 lanes shows it: flat gathers its
+ * polygons' colours, Gouraud interpolates the vertices' D and Sp (screen
+ * weights per lane where the object asks), Phong evaluates the equation.
+ * PoCL does not vectorise shade.cl across work-items (float3
  * values and library calls stop LLVM's loop vectoriser), so this kernel
  * does it by hand: each work-item takes 8 neighbouring pixels of a row,
  * skips them at once when all show background, else gathers each lane's
@@ -335,10 +338,11 @@ CLS_INLINE rvec3 gather3(global const float4* base, uint8 index) {
 }
 
 kernel void shade_pixels_x8(global ulong* vis, global const float4* positions, global const float4* normals,
-                            global const ClsTriangle* triangles, global const ClsObject* objects,
-                            global const ClsMaterial* materials, global const ClsLight* lights,
-                            constant ClsFrame* frame, global const float4* poly_normals,
-                            global const ClsSetup* setup,
+                            global const float4* clip, global const ClsTriangle* triangles,
+                            global const ClsObject* objects, global const ClsMaterial* materials,
+                            global const ClsLight* lights, constant ClsFrame* frame,
+                            global const float4* poly_colour, global const float4* poly_normals,
+                            global const float4* vertex_lit, global const ClsSetup* setup,
 #if SHADE_OUTPUT_LDR
                             global uchar4* out
 #else
@@ -353,19 +357,19 @@ kernel void shade_pixels_x8(global ulong* vis, global const float4* positions, g
   const int i0 = (g % per_row) * 8, n = min(8, W - i0);
   const size_t p0 = (size_t)j * W + i0;
   uint tri[8];
-  int any = 0, background[8];
+  int any_shown = 0, background[8];
   for (int k = 0; k < 8; ++k) {
     ulong key = k < n ? vis[p0 + k] : CLS_BACKGROUND_KEY;
     background[k] = key == CLS_BACKGROUND_KEY ? -1 : 0;
     tri[k] = background[k] ? 0u : (uint)key;
-    any |= ~background[k];
+    any_shown |= ~background[k];
 #if SHADE_CLEARS_VISIBILITY
     if (k < n) vis[p0 + k] = CLS_BACKGROUND_KEY;
 #endif
   }
   float4 bg = frame->background;
 #if SKIP_BACKGROUND
-  if (!any) { /* all background: the common case at the image's edges */
+  if (!any_shown) { /* all background: the common case at the image's edges */
     for (int k = 0; k < n; ++k) {
 #if SHADE_OUTPUT_LDR
       out[p0 + k] = map_encode_pixel(frame, bg.xyz);
@@ -376,7 +380,7 @@ kernel void shade_pixels_x8(global ulong* vis, global const float4* positions, g
     return;
   }
 #else
-  (void)any; /* measurement variant: such groups are shaded and discarded */
+  (void)any_shown; /* measurement variant: such groups are shaded and discarded */
 #endif
   /* gather each lane's triangle, vertices, material (vectors built in registers) */
 #define BG_LANE(k) background[k]
@@ -386,13 +390,18 @@ kernel void shade_pixels_x8(global ulong* vis, global const float4* positions, g
 #define V2(k) TRI(k)->v2
 #define POLY(k) TRI(k)->polygon
 #define MAT(k) objects[TRI(k)->object].material
+#define MODEL(k) (int)objects[TRI(k)->object].shading
+#define OBJ_FLAGS(k) (int)objects[TRI(k)->object].flags
 #define BACK(k) ((setup[tri[k]].flags & CLS_TRI_BACK) ? -1 : 0)
   uint8 v0 = PER_LANE(uint8, V0), v1 = PER_LANE(uint8, V1), v2 = PER_LANE(uint8, V2);
   uint8 polygon = PER_LANE(uint8, POLY), mat = PER_LANE(uint8, MAT);
   lanes back = PER_LANE(int8, BACK);
+  lanes shown = ~PER_LANE(int8, BG_LANE);
+  /* Each lane's model; a model no shown lane uses costs nothing below. */
+  int8 model = PER_LANE(int8, MODEL);
+  lanes flat = shown & (model == CLS_SHADE_FLAT), gouraud = shown & (model == CLS_SHADE_GOURAUD);
+  lanes phong = shown & (model == CLS_SHADE_PHONG);
   rvec3 P0 = gather3(positions, v0), P1 = gather3(positions, v1), P2 = gather3(positions, v2);
-  rvec3 N0 = gather3(normals, v0), N1 = gather3(normals, v1), N2 = gather3(normals, v2);
-  rvec3 Nface = gather3(poly_normals, polygon);
   MatX8 m;
   {
     global const ClsMaterial* mm[8] = {materials + mat.s0, materials + mat.s1, materials + mat.s2, materials + mat.s3,
@@ -424,19 +433,72 @@ kernel void shade_pixels_x8(global ulong* vis, global const float4* positions, g
   real b2 = select(r3_dot(d, r3_cross(tv, e1)) * inv, (real)(1.0f / 3.0f), edge_on);
   real b0 = 1.0f - b1 - b2;
   rvec3 P = r3_blend(P0, P1, P2, b0, b1, b2);
-  rvec3 nrm = r3_blend(N0, N1, N2, b0, b1, b2);
-  real len2 = r3_dot(nrm, nrm);
-  /* SPEC §4: a zero interpolated normal falls back to the face normal */
-  rvec3 N = r3_select(Nface, r3_scale(nrm, 1.0f / sqrt(select((real)(1.0f), len2, len2 > 0.0f))), len2 > 0.0f);
-  N = r3_select(N, r3_neg(N), back);
+  rvec3 I = r3((real)(0.0f), (real)(0.0f), (real)(0.0f));
+#if HAS_PHONG
+  if (any(phong)) { /* interpolated normal, the equation per pixel */
+    rvec3 N0 = gather3(normals, v0), N1 = gather3(normals, v1), N2 = gather3(normals, v2);
+    rvec3 Nface = gather3(poly_normals, polygon);
+    rvec3 nrm = r3_blend(N0, N1, N2, b0, b1, b2);
+    real len2 = r3_dot(nrm, nrm);
+    /* SPEC §4: a zero interpolated normal falls back to the face normal */
+    rvec3 N = r3_select(Nface, r3_scale(nrm, 1.0f / sqrt(select((real)(1.0f), len2, len2 > 0.0f))), len2 > 0.0f);
+    N = r3_select(N, r3_neg(N), back);
 #if ORTHOGRAPHIC
-  rvec3 V = r3_splat(frame->ortho_view);
+    rvec3 V = r3_splat(frame->ortho_view);
 #else
-  rvec3 toe = r3_sub(r3_splat(frame->eye), P);
-  rvec3 V = r3_scale(toe, 1.0f / sqrt(r3_dot(toe, toe)));
+    rvec3 toe = r3_sub(r3_splat(frame->eye), P);
+    rvec3 V = r3_scale(toe, 1.0f / sqrt(r3_dot(toe, toe)));
 #endif
-  LightSumX8 s = illuminate_x8(lights, frame, P, N, V, &m);
-  rvec3 I = r3_add(r3_mul(m.Od, s.D), r3_mul(m.Os, s.S));
+    LightSumX8 s = illuminate_x8(lights, frame, P, N, V, &m);
+    I = r3_select(I, r3_add(r3_mul(m.Od, s.D), r3_mul(m.Os, s.S)), phong);
+  }
+#endif
+#if HAS_GOURAUD
+  if (any(gouraud)) { /* D and Sp lit at the vertices, interpolated */
+    real w0 = b0, w1 = b1, w2 = b2;
+#if HAS_SCREEN_INTERP
+    /* the chapter's affine screen-space weights, for lanes whose object asks
+     * and whose triangle does not cross near or far (shade.cl's rule) */
+    lanes want = gouraud & ((PER_LANE(int8, OBJ_FLAGS) & (int)CLS_OBJ_SCREEN_INTERP) != 0);
+    if (any(want)) {
+      int want_lane[8], use[8];
+      float w_lane[8][3];
+      vstore8(want, 0, want_lane);
+      for (int k = 0; k < 8; ++k) {
+        float3 w = (float3)(0.0f);
+        use[k] = 0;
+        if (want_lane[k]) {
+          ClsTriangle t = triangles[tri[k]];
+          float4 c0 = clip[t.v0], c1 = clip[t.v1], c2 = clip[t.v2];
+          if (!(crosses_depth_range(c0) || crosses_depth_range(c1) || crosses_depth_range(c2))) {
+            w = screen_barycentrics(frame, c0, c1, c2, (float2)((float)(i0 + k) + 0.5f, (float)j + 0.5f));
+            use[k] = -1;
+          }
+        }
+        w_lane[k][0] = w.x; w_lane[k][1] = w.y; w_lane[k][2] = w.z;
+      }
+#define USE(k) use[k]
+#define W0(k) w_lane[k][0]
+#define W1(k) w_lane[k][1]
+#define W2(k) w_lane[k][2]
+      lanes screen = PER_LANE(int8, USE);
+      w0 = select(w0, PER_LANE(real, W0), screen);
+      w1 = select(w1, PER_LANE(real, W1), screen);
+      w2 = select(w2, PER_LANE(real, W2), screen);
+    }
+#endif
+    uint8 side = select((uint8)(0), (uint8)(2), as_uint8(back));
+    uint8 l0 = v0 * 4u + side, l1 = v1 * 4u + side, l2 = v2 * 4u + side;
+    rvec3 D = r3_blend(gather3(vertex_lit, l0), gather3(vertex_lit, l1), gather3(vertex_lit, l2), w0, w1, w2);
+    rvec3 Sp = r3_blend(gather3(vertex_lit, l0 + 1u), gather3(vertex_lit, l1 + 1u), gather3(vertex_lit, l2 + 1u),
+                        w0, w1, w2);
+    I = r3_select(I, r3_add(r3_mul(m.Od, D), Sp), gouraud);
+  }
+#endif
+#if HAS_FLAT
+  if (any(flat)) /* the polygon's colour, lit once at its centroid */
+    I = r3_select(I, gather3(poly_colour, polygon * 2u + select((uint8)(0), (uint8)(1), as_uint8(back))), flat);
+#endif
 #if DEPTH_CUE
   {
     float4 cue = frame->cue;

@@ -39,10 +39,11 @@ class BenchCommand : public ::testing::Test {
       "variants": {
         "exp2": { "pow": "exp2_log2", "description": "OpenCL exp2/log2" },
         "scalar": { "simd": false },
+        "same": { "tile": 16 },
         "gouraud": { "shading": "gouraud" }
       },
       "cases": [ { "name": "ball", "scene": "scene.json", "shading": ["phong", "gouraud"],
-                   "variants": ["exp2", "scalar", "gouraud"] } ]
+                   "variants": ["exp2", "scalar", "same", "gouraud"] } ]
     })";
     out_ = dir_ / "out";
     result_ = run_clshade("bench " + (dir_ / "suite.json").string() + " -o " + out_.string() + " --peer none");
@@ -66,10 +67,13 @@ TEST_F(BenchCommand, MeasuresEveryVariantThatChangesSomething) {
   EXPECT_EQ(res["runs"], 3);
   ASSERT_EQ(res["cases"].size(), 2u);
   for (const char* v : {"default", "exp2", "scalar", "gouraud"}) EXPECT_TRUE(find(res, "ball/phong", v)) << v;
-  // Gouraud scenes shade one pixel per work-item anyway, and "gouraud" is the scene itself.
+  // "same" asks for the default tile: the very kernel of the default, not
+  // measured; "gouraud" on the Gouraud case is the scene itself.
+  EXPECT_FALSE(find(res, "ball/phong", "same"));
   EXPECT_TRUE(find(res, "ball/gouraud", "default"));
   EXPECT_TRUE(find(res, "ball/gouraud", "exp2"));
-  EXPECT_FALSE(find(res, "ball/gouraud", "scalar"));
+  EXPECT_TRUE(find(res, "ball/gouraud", "scalar"));
+  EXPECT_FALSE(find(res, "ball/gouraud", "same"));
   EXPECT_FALSE(find(res, "ball/gouraud", "gouraud"));
   EXPECT_NE(result_.output.find("scalar"), std::string::npos);
   EXPECT_NE(result_.output.find("same kernel as default here: not measured"), std::string::npos) << result_.output;
@@ -86,7 +90,8 @@ TEST_F(BenchCommand, MeasuresEveryVariantThatChangesSomething) {
   // Every kernel variant renders the scene as check's rule wants; Gouraud on a
   // Phong scene is the accuracy it trades away (its highlights are off).
   for (const char* v : {"default", "exp2", "scalar"})
-    EXPECT_LE((*find(res, "ball/phong", v))["error"]["worst_smooth_8bit"].get<int>(), 1) << v;
+    for (const char* c : {"ball/phong", "ball/gouraud"})
+      EXPECT_LE((*find(res, c, v))["error"]["worst_smooth_8bit"].get<int>(), 1) << c << " " << v;
   const auto& g = (*find(res, "ball/phong", "gouraud"))["error"];
   EXPECT_GT(g["all"]["rmse"].get<double>(), 10 * (*find(res, "ball/phong", "default"))["error"]["all"]["rmse"].get<double>());
   EXPECT_GT(g["worst_smooth_8bit"].get<int>(), 1);
@@ -113,7 +118,7 @@ TEST_F(BenchCommand, WritesTablesAndCsv) {
   EXPECT_NE(md.find("## Passes"), std::string::npos);
   EXPECT_NE(md.find("depth complexity"), std::string::npos);
   const std::string csv = read_bytes(out_ / "results.csv");
-  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 6);  // header + 4 phong + 2 gouraud rows
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 7);  // header + 4 phong + 3 gouraud rows
   // At least one row per case is on its Pareto front.
   const auto res = results();
   for (const char* c : {"ball/phong", "ball/gouraud"}) {

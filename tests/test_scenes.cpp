@@ -49,7 +49,7 @@ class ShippedScene : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(ShippedScene, KernelsMatchReference) { expect_scene_passes(GetParam(), {}); }
 
-// One pixel per work-item where the 8-wide kernel would serve (Phong scenes).
+// One pixel per work-item instead of the 8-wide kernel.
 TEST_P(ShippedScene, ScalarShadingMatchesReference) {
   cl_runtime::KernelOptions o;
   o.simd = false;
@@ -83,6 +83,35 @@ TEST_P(ShippedScene, EightBitOutputMatchesHostMapping) {
     }
   EXPECT_LE(worst, 1) << name;
   EXPECT_LT(differ, host.size() / 100) << name;
+}
+
+// The 8-wide kernel (every model: flat, Gouraud perspective and screen,
+// Phong, mixed) against the scalar one: the same math on float8, so far
+// closer to each other than either is to the reference. A pixel centre on a
+// spot's cone or flap edge may land on either side in float: such values
+// (beyond 1 level) must stay below 1 in 100 000.
+TEST_P(ShippedScene, EightWideMatchesScalarShading) {
+  const std::string name = GetParam();
+  Scene scene = name == "(default)" ? default_scene() : load_scene_file(CLSHADE_SOURCE_DIR "/scenes/" + name);
+  SceneGeometry geometry = build_scene_geometry(scene);
+  cl_runtime::KernelOptions scalar;
+  scalar.simd = false;
+  OpenCLRenderer wide(clshade::testing::runtime(), scene, geometry), one(clshade::testing::runtime(), scene, geometry, scalar);
+  ASSERT_NE(wide.variant(), one.variant());
+  const Frame a = wide.render(FrameOutput::Rgba8), b = one.render(FrameOutput::Rgba8);
+  ASSERT_EQ(a.rgba8.size(), b.rgba8.size());
+  int worst = 0;
+  size_t differ = 0, beyond_one = 0;
+  for (size_t i = 0; i < a.rgba8.size(); ++i) {
+    const int d = std::abs(int(a.rgba8[i]) - int(b.rgba8[i]));
+    worst = std::max(worst, d);
+    differ += d != 0;
+    beyond_one += d > 1;
+  }
+  std::printf("[scene %s] 8-wide vs scalar: worst %d, %zu of %zu values differ, %zu by more than 1\n", name.c_str(),
+              worst, differ, a.rgba8.size(), beyond_one);
+  EXPECT_LT(beyond_one, a.rgba8.size() / 100000 + 1) << name;
+  EXPECT_LT(differ, a.rgba8.size() / 10000 + 1) << name;
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenes, ShippedScene, ::testing::ValuesIn(shipped_scenes()), [](const auto& info) {

@@ -276,15 +276,12 @@ Frame OpenCLRenderer::render(FrameOutput output) {
       run("raster", p.raster, pairs);
     }
     const cl::Buffer& shade_out = shade_to_hdr ? m.hdr : m.ldr;
-    if (p.simd) {  // 8 pixels of a row per work-item
-      set_args(p.shade, m.vis, m.positions, m.normals, m.triangles, m.objects, m.materials, m.lights, m.frame,
-               m.poly_normals, m.setup, shade_out);
+    set_args(p.shade, m.vis, m.positions, m.normals, m.clip, m.triangles, m.objects, m.materials, m.lights, m.frame,
+             m.poly_colour, m.poly_normals, m.vertex_lit, m.setup, shade_out);
+    if (p.simd)  // 8 pixels of a row per work-item
       run("shade", p.shade, size_t((m.scene.image.width + 7) / 8) * m.scene.image.height);
-    } else {
-      set_args(p.shade, m.vis, m.positions, m.normals, m.clip, m.triangles, m.objects, m.materials, m.lights, m.frame,
-               m.poly_colour, m.poly_normals, m.vertex_lit, m.setup, shade_out);
+    else
       run("shade", p.shade, npx);
-    }
     m.vis_clear = !(m.options.keep_visibility || m.options.coverage_count);
     double reduce_ms = 0;
     if (!linear_out && scale_image) {

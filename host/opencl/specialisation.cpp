@@ -86,8 +86,8 @@ bool unrolls_lights(const SceneFeatures& f, const KernelOptions& o) {
   return o.specialise && f.light_kinds.size() <= kMaxUnrolledLights;
 }
 
-bool uses_simd_shading(const SceneFeatures& f, const KernelOptions& o) {
-  return o.simd && f.phong && !f.flat && !f.gouraud;
+bool uses_simd_shading(const SceneFeatures&, const KernelOptions& o) {
+  return o.simd;
 }
 
 std::string float_literal(float x) {

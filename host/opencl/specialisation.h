@@ -20,7 +20,7 @@ struct KernelOptions {
   int tile = 16;                   // raster tile side in pixels
   bool coverage_count = false;     // tests only: the visibility buffer counts coverage instead
   bool keep_visibility = false;    // tests only: shade leaves the visibility buffer for visibility()
-  bool simd = true;                // Phong-only scenes shade 8 pixels per work-item (kernels/shade_x8.cl)
+  bool simd = true;                // shade 8 pixels per work-item (kernels/shade_x8.cl)
   // Exact light skipping (README "Skipping work"): the cheap tests that can
   // make a light's contribution zero (d = 0, N·L ≤ 0, spot cone, flaps, behind
   // a spot with p > 0) come first, and a light no pixel (no lane of 8) reaches
@@ -71,7 +71,8 @@ std::string build_options(const KernelOptions& o);
 constexpr size_t kMaxUnrolledLights = 16;
 bool unrolls_lights(const SceneFeatures& f, const KernelOptions& o);
 
-// Whether the 8-wide shading kernel serves this scene (all objects Phong).
+// Whether the 8-wide shading kernel serves this scene: it serves every
+// shading model (and mixes of them); KernelOptions::simd = false opts out.
 bool uses_simd_shading(const SceneFeatures& f, const KernelOptions& o);
 // A short human-readable name of the variant, for reports.
 std::string variant_name(const SceneFeatures& f, const KernelOptions& o);
