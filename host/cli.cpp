@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fmt/format.h>
 #include <optional>
 
@@ -55,7 +56,12 @@ void add_common(CLI::App* cmd, CommonOptions& o) {
                 "Evaluate every light fully before its zero tests (measurement; same image)");
   cmd->add_option("--light-threshold", o.light_threshold,
                   "Skip a light where its contribution's bound is below E, in [0, 1) (approximate; 0 = exact)")
-      ->check(CLI::Range(0.0f, std::nextafter(1.0f, 0.0f)));
+      ->check(CLI::Validator(
+          [](std::string& v) {
+            const double e = std::atof(v.c_str());
+            return e >= 0 && e < 1 ? std::string() : "must be in [0, 1), got " + v;
+          },
+          "in [0, 1)"));
   cmd->add_flag("--no-skip-background", o.no_skip_background,
                 "Shade 8-pixel groups that show only background too (measurement; same image)");
   cmd->add_option("--accumulate", o.accumulate, "Precision of the sums over lights: float (default) or double")
