@@ -129,7 +129,9 @@ kernel void shade_pixels(global ulong* vis, global const float4* positions, glob
   if (p >= (uint)(width * frame->height)) return;
   ulong key = vis[p];
 #if SHADE_CLEARS_VISIBILITY
-  vis[p] = CLS_BACKGROUND_KEY; /* ready for the next frame: no separate clear pass */
+  /* ready for the next frame, no separate clear pass; background keys are
+   * left alone, which spares most of the write traffic */
+  if (key != CLS_BACKGROUND_KEY) vis[p] = CLS_BACKGROUND_KEY;
 #endif
   float3 I;
   if (key == CLS_BACKGROUND_KEY) {

@@ -364,7 +364,9 @@ kernel void shade_pixels_x8(global ulong* vis, global const float4* positions, g
     tri[k] = background[k] ? 0u : (uint)key;
     any_shown |= ~background[k];
 #if SHADE_CLEARS_VISIBILITY
-    if (k < n) vis[p0 + k] = CLS_BACKGROUND_KEY;
+    /* only where something was drawn: background keys stay as they are,
+     * which spares most of the buffer's write traffic (16 MB at 1080p) */
+    if (!background[k]) vis[p0 + k] = CLS_BACKGROUND_KEY;
 #endif
   }
   float4 bg = frame->background;
