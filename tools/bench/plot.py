@@ -43,12 +43,19 @@ def time_vs_error(res, out, part, label):
     for ax in axes.flat[len(cases):]:
         ax.axis("off")
     for ax, (c, rows) in zip(axes.flat, cases):
+        default = next((r for r in rows if r["variant"] == "default"), None)
+        base = max(default["error"][part]["rmse"], 1e-12) if default else None
         for r in rows:
             x, y = r["frame_ms"], max(r["error"][part]["rmse"], 1e-12)
             peer = r["renderer"] == "llvmpipe"
             ax.scatter([x], [y], marker="s" if peer else "o", s=36 if r["pareto"] else 18,
                        color="tab:red" if peer else ("tab:blue" if r["pareto"] else "tab:gray"), zorder=3)
-            ax.annotate(r["variant"], (x, y), fontsize=6.5, xytext=(3, 3), textcoords="offset points")
+            # Labels only where they tell something: the front, the default, the
+            # peer, and variants whose error differs from the default's; the
+            # rest (same error, slower) are unlabelled grey dots (results.md names them).
+            distinct = base is None or abs(y - base) > 0.05 * base
+            if r["pareto"] or peer or r["variant"] == "default" or distinct:
+                ax.annotate(r["variant"], (x, y), fontsize=7, xytext=(3, 3), textcoords="offset points")
         front = sorted((r["frame_ms"], max(r["error"][part]["rmse"], 1e-12)) for r in rows if r["pareto"])
         if len(front) > 1 and part == "all":
             ax.step([p[0] for p in front], [p[1] for p in front], where="post", color="tab:blue", lw=1, zorder=2)
@@ -59,8 +66,9 @@ def time_vs_error(res, out, part, label):
         ax.set_ylabel(label)
         ax.grid(True, which="both", alpha=0.25)
     fig.suptitle(f"time against error ({label}); {res['machine']}\n"
-                 "blue: Pareto front (on RMSE over all pixels), red square: llvmpipe", fontsize=10)
-    fig.tight_layout()
+                 "blue: Pareto front (on RMSE over all pixels), red square: llvmpipe, "
+                 "grey: same error as the default, slower", fontsize=10)
+    fig.tight_layout(rect=(0, 0, 1, 1 - 0.7 / fig.get_figheight()))
     fig.savefig(out, dpi=110)
     plt.close(fig)
 
