@@ -79,7 +79,7 @@ function(clshade_library name)
   target_compile_options(${name} PRIVATE -Wall -Wextra)
 endfunction()
 
-clshade_library(clshade_scene host/errors.cpp host/scene.cpp host/scene_loader.cpp host/strict_json.cpp host/camera.cpp)
+clshade_library(clshade_scene host/errors.cpp host/atomic_file.cpp host/scene.cpp host/scene_loader.cpp host/strict_json.cpp host/camera.cpp)
 target_link_libraries(clshade_scene PUBLIC glm::glm nlohmann_json::nlohmann_json fmt::fmt)
 target_compile_definitions(clshade_scene PUBLIC GLM_FORCE_XYZW_ONLY)
 

@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "atomic_file.h"  // write_text_atomically, for the summary
+
 namespace clshade {
 
 // Exists (and, with verify, decodes as an image).
@@ -21,7 +23,5 @@ bool output_complete(const std::string& path, bool verify);
 // how many were removed.
 std::size_t remove_stale_temporaries(const std::vector<std::string>& outputs);
 
-// Text written the same atomic way (the summary). Throws RenderError.
-void write_text_atomically(const std::string& path, const std::string& text);
 
 }  // namespace clshade

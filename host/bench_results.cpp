@@ -7,7 +7,7 @@
 
 #include <fmt/format.h>
 
-#include "batch_outputs.h"
+#include "atomic_file.h"
 #include "strict_json.h"
 
 namespace clshade {

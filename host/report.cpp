@@ -1,10 +1,9 @@
 #include "report.h"
 
+#include "atomic_file.h"
+
 #include <algorithm>
-#include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
-#include <unistd.h>
 
 #include <fmt/format.h>
 
@@ -75,26 +74,6 @@ std::string report_json(const RenderReport& r) {
   return j.dump(2) + "\n";
 }
 
-void write_report(const std::string& path, const RenderReport& r) {
-  namespace fs = std::filesystem;
-  const fs::path target(path);
-  fs::path tmp = target.parent_path() / ("." + target.filename().string() + ".tmp-" + std::to_string(getpid()));
-  {
-    std::ofstream out(tmp);
-    out << report_json(r);
-    out.close();
-    if (!out) {
-      std::error_code ec;
-      fs::remove(tmp, ec);
-      throw RenderError("cannot write the report " + path);
-    }
-  }
-  std::error_code ec;
-  fs::rename(tmp, target, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw RenderError("cannot write the report " + path + ": " + ec.message());
-  }
-}
+void write_report(const std::string& path, const RenderReport& r) { write_text_atomically(path, report_json(r)); }
 
 }  // namespace clshade

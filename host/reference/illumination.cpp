@@ -159,4 +159,15 @@ glm::dvec3 apply_depth_cue(const DepthCue& dc, const glm::dvec3& I, double dist)
   return s * I + (1.0 - s) * dc.color;
 }
 
+uint32_t spot_region(const Scene& scene, const glm::dvec3& P) {
+  uint32_t bits = 0;
+  for (size_t k = 0; k < scene.lights.size() && k < 31; ++k) {
+    const Light& light = scene.lights[k];
+    if (light.type != LightType::Spot) continue;
+    const LightVector lv = light_vector(light, P);
+    if (lv.valid && spot_admits(light, P, lv.L)) bits |= 1u << k;
+  }
+  return bits;
+}
+
 }  // namespace clshade::ref

@@ -2,6 +2,7 @@
 // function per term. This is the reference the kernels are checked against; it
 // shares no code with them.
 #pragma once
+#include <cstdint>
 #include <glm/glm.hpp>
 #include "camera.h"
 #include "scene.h"
@@ -23,6 +24,10 @@ double attenuation_factor(const Light& light, double d);
 // cutoff δ (cos γ < cos δ; exactly δ is inside) or P lies outside a given flap
 // range (bounds inclusive); true for non-spots. The steps of the spot factor.
 bool spot_admits(const Light& light, const glm::dvec3& P, const glm::dvec3& L);
+
+// Bit k (k < 31) set when spot light k's cone and flaps admit P: the steps in
+// the lighting, which the discontinuity mask compares between neighbours.
+uint32_t spot_region(const Scene& scene, const glm::dvec3& P);
 // Warn: max(-L·L', 0)^p, 0 outside the cone or the flaps; 1 for non-spots.
 double spot_factor(const Light& light, const glm::dvec3& P, const glm::dvec3& L);
 // max(R·V, 0)^n (Phong) or max(N·H, 0)^n (Blinn), 0 where N·L ≤ 0 or |L+V| = 0.

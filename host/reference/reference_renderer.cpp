@@ -72,17 +72,6 @@ struct Shaded {
   uint32_t region = 0;
 };
 
-// Bit k: spot light k's cone and flaps admit P (the steps in the lighting).
-uint32_t spot_region(const Scene& scene, const glm::dvec3& P) {
-  uint32_t bits = 0;
-  for (size_t k = 0; k < scene.lights.size() && k < 31; ++k) {
-    const Light& light = scene.lights[k];
-    if (light.type != LightType::Spot) continue;
-    const ref::LightVector lv = ref::light_vector(light, P);
-    if (lv.valid && ref::spot_admits(light, P, lv.L)) bits |= 1u << k;
-  }
-  return bits;
-}
 
 class Shader {
  public:
@@ -112,7 +101,7 @@ class Shader {
       const glm::dvec3 N = side * poly.normal;
       const glm::dvec3 V = ref::view_vector(m_, poly.centroid, N);
       cached = Shaded{ref::illuminate(scene_, material, poly.centroid, N, V),
-                      spot_region(scene_, poly.centroid)};
+                      ref::spot_region(scene_, poly.centroid)};
     }
     return *cached;
   }
@@ -155,7 +144,7 @@ class Shader {
     }
     const double length = glm::length(N);
     N = side * (length > 0 ? N / length : g_.polygons[tri.polygon].normal);
-    return {ref::illuminate(scene_, material, P, N, ref::view_vector(m_, P, N)), spot_region(scene_, P)};
+    return {ref::illuminate(scene_, material, P, N, ref::view_vector(m_, P, N)), ref::spot_region(scene_, P)};
   }
 
   const Scene& scene_;

@@ -17,6 +17,7 @@
 #include "gl_renderer.h"
 #include "image_io.h"
 #include "peer_reference.h"
+#include "atomic_file.h"
 #include "peer_report.h"
 #include "reference/reference_comparison.h"
 #include "reference/reference_renderer.h"
@@ -136,7 +137,7 @@ int run(const Options& o) {
     else
       write_image_8bit(o.output, scene.image.width, scene.image.height, rgba_to_rgb(rgba));
   }
-  if (!o.report.empty()) peer::write_text_atomically(o.report, peer::report_json(rep));
+  if (!o.report.empty()) write_text_atomically(o.report, peer::report_json(rep));
   std::fputs(peer::summary(rep).c_str(), stdout);
   return 0;
 }

@@ -9,22 +9,6 @@
 
 namespace clshade::peer {
 
-namespace {
-
-// Bit k (k < 31): spot light k's cone and flaps admit P (reference_renderer.cpp).
-uint32_t spot_region(const Scene& scene, const glm::dvec3& P) {
-  uint32_t bits = 0;
-  for (size_t k = 0; k < scene.lights.size() && k < 31; ++k) {
-    const Light& light = scene.lights[k];
-    if (light.type != LightType::Spot) continue;
-    const ref::LightVector lv = ref::light_vector(light, P);
-    if (lv.valid && ref::spot_admits(light, P, lv.L)) bits |= 1u << k;
-  }
-  return bits;
-}
-
-}  // namespace
-
 Image read_reference_image(const std::string& path, const Scene& scene) {
   if (!is_float_format(path))
     throw InputError(path, "", "--reference needs a float image (.exr or .hdr) of the linear reference frame");
@@ -50,9 +34,9 @@ ReferenceFrame reference_from_image(Image image, const Scene& scene, const Scene
     const DrawTriangle& t = geometry.triangles[size_t(r.triangle[p])];
     const glm::dvec3 P(position[p]);
     switch (scene.objects[t.object].shading) {
-      case Shading::Flat: r.region[p] = spot_region(scene, geometry.polygons[t.polygon].centroid); break;
+      case Shading::Flat: r.region[p] = ref::spot_region(scene, geometry.polygons[t.polygon].centroid); break;
       case Shading::Gouraud: break;  // continuous: region 0
-      case Shading::Phong: r.region[p] = spot_region(scene, P); break;
+      case Shading::Phong: r.region[p] = ref::spot_region(scene, P); break;
     }
     if (cue && cue->front == cue->back && glm::dot(P - eye, forward) > cue->front) r.region[p] |= 1u << 31;
   }

@@ -1,11 +1,8 @@
 #include "peer_report.h"
 
 #include <cmath>
-#include <filesystem>
 #include <fmt/format.h>
-#include <fstream>
 #include <nlohmann/json.hpp>
-#include <unistd.h>
 
 #include "errors.h"
 
@@ -97,28 +94,6 @@ std::string summary(const PeerReport& r) {
                      "differ\n",
                      *r.frame_vs_linear_worst, *r.frame_vs_linear_count);
   return s;
-}
-
-void write_text_atomically(const std::string& path, const std::string& text) {
-  namespace fs = std::filesystem;
-  const fs::path target(path);
-  const fs::path tmp = target.parent_path() / ("." + target.filename().string() + ".tmp-" + std::to_string(getpid()));
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    out << text;
-    out.close();
-    if (!out) {
-      std::error_code ignored;
-      fs::remove(tmp, ignored);
-      throw RenderError("cannot write " + path);
-    }
-  }
-  std::error_code ec;
-  fs::rename(tmp, target, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw RenderError("cannot write " + path + ": " + ec.message());
-  }
 }
 
 }  // namespace clshade::peer

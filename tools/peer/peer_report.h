@@ -33,7 +33,5 @@ struct PeerReport {
 
 std::string report_json(const PeerReport& r);
 std::string summary(const PeerReport& r);
-// Written to a temporary beside the target, renamed when complete.
-void write_text_atomically(const std::string& path, const std::string& text);
 
 }  // namespace clshade::peer
