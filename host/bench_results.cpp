@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "atomic_file.h"
+#include "reference/reference_comparison.h"
 #include "strict_json.h"
 
 namespace clshade {
@@ -23,16 +24,6 @@ double pass_ms(const BenchRow& row, const std::string& name) {
   for (const auto& [n, ms] : row.passes)
     if (n == name) return ms;
   return 0;
-}
-
-ojson stats_json(const ErrorStats& s) {
-  ojson j;
-  j["max_abs"] = s.max_abs;
-  j["rmse"] = s.rmse;
-  j["psnr"] = std::isinf(s.psnr) ? ojson(nullptr) : ojson(s.psnr);
-  j["share_8bit_off"] = s.share_8bit_off;
-  j["count_8bit_off"] = s.count_8bit_off;
-  return j;
 }
 
 std::string psnr_text(double psnr) { return std::isinf(psnr) ? "inf" : fmt::format("{:.1f}", psnr); }
@@ -125,7 +116,7 @@ std::string results_json(const BenchResults& r) {
       x["passes"] = ojson::object();
       for (const auto& [n, ms] : row.passes) x["passes"][n] = ms;
       if (row.has_error) {
-        x["error"] = {{"all", stats_json(row.all)}, {"smooth", stats_json(row.smooth)},
+        x["error"] = {{"all", error_stats_json(row.all)}, {"smooth", error_stats_json(row.smooth)},
                       {"worst_smooth_8bit", row.worst_smooth_8bit}};
       }
       x["pareto"] = row.pareto;

@@ -253,18 +253,9 @@ class Runner {
       }
       if (r.contains("error") && r["error"].is_object()) {
         const ojson& e = r["error"];
-        auto stats = [](const ojson& s) {
-          ErrorStats x;
-          x.max_abs = s.value("max_abs", 0.0);
-          x.rmse = s.value("rmse", 0.0);
-          x.psnr = s["psnr"].is_number() ? s["psnr"].get<double>() : HUGE_VAL;
-          x.share_8bit_off = s.value("share_8bit_off", 0.0);
-          x.count_8bit_off = s.value("count_8bit_off", size_t(0));
-          return x;
-        };
         row.has_error = true;
-        row.all = stats(e.at("all"));
-        row.smooth = stats(e.at("smooth"));
+        row.all = error_stats_from_json(e.at("all"));
+        row.smooth = error_stats_from_json(e.at("smooth"));
         row.worst_smooth_8bit = e.value("worst_smooth_8bit", 0);
       }
     } catch (const std::exception& e) {

@@ -1,6 +1,7 @@
 #include "reference/reference_comparison.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 
 namespace clshade {
@@ -26,6 +27,22 @@ ReferenceComparison compare_with_reference(const Scene& scene, const SceneGeomet
   for (size_t i = 0; i < k8.size(); ++i)
     if (!r.mask[i / 3]) r.worst_smooth_8bit = std::max(r.worst_smooth_8bit, std::abs(int(k8[i]) - int(r8[i])));
   return r;
+}
+
+ojson error_stats_json(const ErrorStats& s) {
+  return {{"max_abs", s.max_abs}, {"rmse", s.rmse}, {"psnr", std::isfinite(s.psnr) ? ojson(s.psnr) : ojson(nullptr)},
+          {"share_8bit_off", s.share_8bit_off}, {"count_8bit_off", s.count_8bit_off}, {"values", s.values}};
+}
+
+ErrorStats error_stats_from_json(const ojson& j) {
+  ErrorStats s;
+  s.max_abs = j.value("max_abs", 0.0);
+  s.rmse = j.value("rmse", 0.0);
+  s.psnr = j.contains("psnr") && j["psnr"].is_number() ? j["psnr"].get<double>() : HUGE_VAL;
+  s.share_8bit_off = j.value("share_8bit_off", 0.0);
+  s.count_8bit_off = j.value("count_8bit_off", size_t(0));
+  s.values = j.value("values", size_t(0));
+  return s;
 }
 
 }  // namespace clshade

@@ -9,6 +9,7 @@
 #include "geometry.h"
 #include "reference/reference_renderer.h"
 #include "scene.h"
+#include "strict_json.h"
 
 namespace clshade {
 
@@ -21,5 +22,10 @@ struct ReferenceComparison {
 // `linear`: unmapped linear RGB, as a backend hands it back.
 ReferenceComparison compare_with_reference(const Scene& scene, const SceneGeometry& geometry,
                                            const ReferenceFrame& reference, const Image& linear);
+
+// ErrorStats as JSON (PSNR null where the images are equal) and back: the
+// form of the peer's report and of the bench's results.
+ojson error_stats_json(const ErrorStats& s);
+ErrorStats error_stats_from_json(const ojson& j);
 
 }  // namespace clshade

@@ -12,13 +12,6 @@ namespace {
 
 using json = nlohmann::ordered_json;
 
-json number_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }  // PSNR is ∞ for equal images
-
-json stats_json(const ErrorStats& s) {
-  return {{"max_abs", s.max_abs}, {"rmse", s.rmse}, {"psnr", number_or_null(s.psnr)},
-          {"share_8bit_off", s.share_8bit_off}, {"count_8bit_off", s.count_8bit_off}, {"values", s.values}};
-}
-
 json threads_json(const std::optional<std::string>& t) {
   if (!t) return nullptr;
   char* end = nullptr;
@@ -57,8 +50,8 @@ std::string report_json(const PeerReport& r) {
   for (const auto& p : r.passes) passes[p.name] = p.ms;
   j["passes"] = passes;
   if (r.error) {
-    j["error"] = {{"all", stats_json(r.error->comparison.all)},
-                  {"smooth", stats_json(r.error->comparison.smooth)},
+    j["error"] = {{"all", error_stats_json(r.error->comparison.all)},
+                  {"smooth", error_stats_json(r.error->comparison.smooth)},
                   {"worst_smooth_8bit", r.error->worst_smooth_8bit}};
   } else {
     j["error"] = nullptr;
