@@ -33,7 +33,7 @@ if(CLSHADE_FUZZ)
     set_target_properties(${target} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
   endforeach()
   target_link_libraries(fuzz_scene_loader PRIVATE clshade_scene)
-  target_link_libraries(fuzz_mesh_loader PRIVATE clshade_mesh)
+  target_link_libraries(fuzz_mesh_loader PRIVATE clshade_geometry)
 endif()
 
 set(CL_HPP_TARGET_OPENCL_VERSION 120)
@@ -48,79 +48,23 @@ find_package(PkgConfig REQUIRED)
 # Debian 12; its pkg-config module does not.
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 
-# Kernels are embedded in the binary: includes are inlined on the host with
-# #line markers (PoCL's -I handling is unreliable), so the program cache key is
-# exactly the bytes that get built.
-set(CLSHADE_KERNELS
-  kernels/clshade_types.h
-  kernels/lighting.cl
-  kernels/vertex_stage.cl
-  kernels/polygon_stage.cl
-  kernels/setup.cl
-  kernels/raster.cl
-  kernels/shade.cl
-  kernels/shade_x8.cl
-  kernels/output.cl
-  kernels/probes.cl
-)
-set(EMBEDDED_KERNELS_CPP ${CMAKE_BINARY_DIR}/embedded_kernels.cpp)
-string(REPLACE ";" "|" CLSHADE_KERNELS_ARG "${CLSHADE_KERNELS}")
-add_custom_command(
-  OUTPUT ${EMBEDDED_KERNELS_CPP}
-  COMMAND ${CMAKE_COMMAND} -DOUT=${EMBEDDED_KERNELS_CPP} -DSRC_DIR=${CMAKE_SOURCE_DIR}
-          "-DFILES=${CLSHADE_KERNELS_ARG}" -P ${CMAKE_SOURCE_DIR}/tools/embed_kernels.cmake
-  DEPENDS ${CLSHADE_KERNELS} tools/embed_kernels.cmake
-  COMMENT "Embedding OpenCL kernels" VERBATIM)
+# One library per stage, in pipeline order; each folder of host/ is one
+# library (docs/architecture.md).
+add_subdirectory(host)
 
-# One library per stage, so each can be built and tested on its own.
-function(clshade_library name)
-  add_library(${name} STATIC ${ARGN})
-  target_include_directories(${name} PUBLIC ${CMAKE_SOURCE_DIR}/host ${CMAKE_SOURCE_DIR})
-  target_compile_options(${name} PRIVATE -Wall -Wextra)
-endfunction()
-
-clshade_library(clshade_scene host/errors.cpp host/atomic_file.cpp host/scene.cpp host/scene_loader.cpp host/strict_json.cpp host/camera.cpp)
-target_link_libraries(clshade_scene PUBLIC glm::glm nlohmann_json::nlohmann_json fmt::fmt)
-target_compile_definitions(clshade_scene PUBLIC GLM_FORCE_XYZW_ONLY)
-
-clshade_library(clshade_mesh host/mesh_io.cpp host/mesh_importer.cpp host/mesh_off.cpp
-  host/mesh_scan.cpp host/mesh_scan_ply.cpp host/primitives.cpp host/vertex_normals.cpp
-  host/triangulate.cpp host/geometry.cpp)
-target_link_libraries(clshade_mesh PUBLIC clshade_scene OpenMeshCore OpenMeshTools)
-# OpenMesh's headers need M_PI and friends.
-target_compile_definitions(clshade_mesh PUBLIC _USE_MATH_DEFINES)
-
-clshade_library(clshade_image host/image.cpp host/image_io.cpp host/compare.cpp)
-target_link_libraries(clshade_image PUBLIC clshade_scene PkgConfig::OIIO)
-
-clshade_library(clshade_reference host/reference/illumination.cpp host/reference/scanline.cpp host/reference/reference_comparison.cpp
-  host/reference/reference_renderer.cpp)
-target_link_libraries(clshade_reference PUBLIC clshade_mesh clshade_image)
-
-clshade_library(clshade_opencl host/opencl/runtime.cpp host/opencl/program_cache.cpp
-  host/opencl/kernel_source.cpp host/opencl/specialisation.cpp host/opencl/device_records.cpp host/opencl/opencl_renderer.cpp
-  ${EMBEDDED_KERNELS_CPP})
-target_link_libraries(clshade_opencl PUBLIC clshade_mesh clshade_image OpenCL::OpenCL)
-target_compile_definitions(clshade_opencl PUBLIC
-  CL_HPP_TARGET_OPENCL_VERSION=120 CL_HPP_MINIMUM_OPENCL_VERSION=120 CL_HPP_ENABLE_EXCEPTIONS)
-
-clshade_library(clshade_app host/report.cpp host/check.cpp host/cli.cpp host/mesh_tool_cli.cpp host/batch_cli.cpp
-  host/vertex_layout.cpp host/mesh_shading.cpp host/mesh_writer.cpp host/mesh_tool.cpp)
-target_link_libraries(clshade_app PUBLIC clshade_reference clshade_opencl CLI11::CLI11)
-# clshade batch (README "Batch renders").
-target_sources(clshade_app PRIVATE host/batch_manifest.cpp host/batch_plan.cpp host/batch_shard.cpp host/geometry_cache.cpp host/batch_outputs.cpp host/batch_runner.cpp host/batch_progress.cpp host/batch_summary.cpp host/contact_sheet.cpp)
-# clshade bench (README "Benchmarks").
-target_sources(clshade_app PRIVATE host/bench_suite.cpp host/bench_runner.cpp host/bench_results.cpp host/bench_cli.cpp
-  host/subprocess.cpp)
-
-add_executable(clshade host/main.cpp)
+add_executable(clshade host/app/main.cpp)
 target_link_libraries(clshade PRIVATE clshade_app)
 set_target_properties(clshade PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 # Loop subdivision for the benchmark's scaling series (tools/bench.sh).
 add_executable(clshade_subdivide tools/subdivide/subdivide_mesh.cpp)
-target_link_libraries(clshade_subdivide PRIVATE clshade_mesh CLI11::CLI11)
+target_link_libraries(clshade_subdivide PRIVATE clshade_geometry CLI11::CLI11)
 set_target_properties(clshade_subdivide PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+# Pixel-exact image comparison for tools/compare_builds.sh.
+add_executable(clshade_image_diff tools/image_diff/image_diff.cpp)
+target_link_libraries(clshade_image_diff PRIVATE PkgConfig::OIIO)
+set_target_properties(clshade_image_diff PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 if(CLSHADE_TESTS)
   enable_testing()

@@ -4,7 +4,7 @@
  * (the kernels in float, host/reference in double), so that comparing the two
  * catches mistakes in either. Every struct uses 16-byte float4 members where
  * OpenCL would use float3 (OpenCL's float3 occupies 16 bytes, glm::vec3 12);
- * tests/test_kernels.cpp checks sizeof/offsetof on both sides.
+ * tests/opencl/lighting_test.cpp checks sizeof/offsetof on both sides.
  */
 #ifndef CLSHADE_TYPES_H
 #define CLSHADE_TYPES_H

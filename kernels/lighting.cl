@@ -214,7 +214,7 @@ CLS_INLINE void add_light(LightAcc* acc, global const ClsLight* light, float wei
  * N·L ≤ 0, the cone, the flaps, behind a spot with p > 0 —, then
  * attenuation, the spot power, the specular power. Every value is computed
  * by the same expression as in the order below, so the results are the
- * same bit for bit (tests/test_scenes.cpp). */
+ * same bit for bit (tests/app/scenes_test.cpp). */
 CLS_INLINE void accumulate_light(LightAcc* acc, global const ClsLight* light, uint kind, uint flags,
                                  float3 P, float3 N, float3 V, global const ClsMaterial* m, float material_bound) {
   float3 L;

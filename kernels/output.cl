@@ -1,7 +1,7 @@
 /* Output stage for frames that need the whole image first: scale_image finds
  * the largest channel value (background included) with a two-level max
  * reduction, then maps and encodes every pixel (shade.cl's map_encode_pixel).
- * Host twin: host/image.cpp apply_mapping + encode_8bit. */
+ * Host twin: host/image/image.cpp apply_mapping + encode_8bit. */
 CLS_INLINE float srgb_encode(float v) {
   return v <= 0.0031308f ? 12.92f * v : 1.055f * exp2(log2(v) * (1.0f / 2.4f)) - 0.055f;
 }

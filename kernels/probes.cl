@@ -1,5 +1,5 @@
 /* Probe kernels: each runs one kernel-side function on arrays of inputs, so
- * tests/test_kernels.cpp can compare it with its host twin on thousands of
+ * tests/opencl/lighting_test.cpp can compare it with its host twin on thousands of
  * random cases. Built only by the tests (render programs leave this file out). */
 
 /* The illumination equation at given points: D and S as lighting.cl sums them. */

@@ -13,7 +13,7 @@
  * one AVX register per quantity. Lanes showing background compute with
  * triangle 0 and are discarded. The math is lighting.cl's, term for term,
  * with selects where the scalar code branches; tests hold it to the same
- * reference and tolerances (tests/test_kernels.cpp, tests/test_scenes.cpp).
+ * reference and tolerances (tests/opencl/lighting_test.cpp, tests/app/scenes_test.cpp).
  */
 #if SHADE_SIMD
 

@@ -20,7 +20,7 @@ if [ ! -f "$data/armadillo.off" ]; then
   fi
   tar -xzf /usr/share/doc/libcgal-dev/data.tar.gz -C "$data" --strip-components=2 data/meshes/armadillo.off
 fi
-# The icosphere of SPEC §9 (host/primitives.h), level 8, as OFF.
+# The icosphere of SPEC §9 (host/geometry/primitives.h), level 8, as OFF.
 if [ ! -f "$data/icosphere8.off" ]; then
   python3 - "$data/icosphere8.off" <<'PY'
 import math, sys

@@ -7,8 +7,8 @@
 
 #include <fmt/format.h>
 
-#include "camera.h"
-#include "errors.h"
+#include "scene/camera.h"
+#include "base/errors.h"
 #include "opencl/specialisation.h"
 
 namespace clshade::cl_runtime {

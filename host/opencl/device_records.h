@@ -4,8 +4,8 @@
 #include <glm/glm.hpp>
 
 #include "kernels/clshade_types.h"
-#include "geometry.h"
-#include "scene.h"
+#include "geometry/scene_geometry.h"
+#include "scene/scene.h"
 
 namespace clshade::cl_runtime {
 

@@ -2,7 +2,7 @@
 
 #include <map>
 
-#include "errors.h"
+#include "base/errors.h"
 
 namespace clshade::embedded {
 const std::map<std::string, std::string>& kernel_files();

@@ -10,7 +10,7 @@
 #include <sstream>
 #include <unistd.h>
 
-#include "errors.h"
+#include "base/errors.h"
 
 namespace fs = std::filesystem;
 

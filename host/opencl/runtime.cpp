@@ -5,7 +5,7 @@
 #include <fmt/format.h>
 #include <vector>
 
-#include "errors.h"
+#include "base/errors.h"
 
 namespace clshade::cl_runtime {
 

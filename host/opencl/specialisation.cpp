@@ -6,7 +6,7 @@
 #include <fmt/format.h>
 #include <glm/glm.hpp>
 
-#include "errors.h"
+#include "base/errors.h"
 
 #include "kernels/clshade_types.h"
 

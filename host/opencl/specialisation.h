@@ -5,8 +5,8 @@
 #pragma once
 #include <string>
 #include <vector>
-#include "geometry.h"
-#include "scene.h"
+#include "geometry/scene_geometry.h"
+#include "scene/scene.h"
 
 namespace clshade::cl_runtime {
 
@@ -15,7 +15,7 @@ enum class PowMethod { Builtin = 0, Powr = 1, Exp2Log2 = 2, Native = 3, Poly = 4
 
 struct KernelOptions {
   bool specialise = true;
-  PowMethod pow_method = PowMethod::Poly;  // fastest on PoCL; error in tests/test_kernels.cpp
+  PowMethod pow_method = PowMethod::Poly;  // fastest on PoCL; error in tests/opencl/lighting_test.cpp
   bool fast_relaxed_math = false;  // -cl-fast-relaxed-math
   int tile = 16;                   // raster tile side in pixels
   bool coverage_count = false;     // tests only: the visibility buffer counts coverage instead

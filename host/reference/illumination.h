@@ -4,8 +4,8 @@
 #pragma once
 #include <cstdint>
 #include <glm/glm.hpp>
-#include "camera.h"
-#include "scene.h"
+#include "scene/camera.h"
+#include "scene/scene.h"
 
 namespace clshade::ref {
 

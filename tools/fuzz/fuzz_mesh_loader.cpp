@@ -12,8 +12,8 @@
 #include <cstdlib>
 #include <string>
 
-#include "errors.h"
-#include "mesh_io.h"
+#include "base/errors.h"
+#include "geometry/mesh_loader.h"
 
 namespace {
 

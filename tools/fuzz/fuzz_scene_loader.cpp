@@ -6,8 +6,8 @@
 #include <cstdint>
 #include <string>
 
-#include "errors.h"
-#include "scene_loader.h"
+#include "base/errors.h"
+#include "scene/loader.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);

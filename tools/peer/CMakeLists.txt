@@ -29,6 +29,6 @@ add_executable(llvmpipe_peer
   peer_reference.cpp peer_report.cpp ${peer_embedded})
 target_compile_options(llvmpipe_peer PRIVATE -Wall -Wextra)
 target_compile_definitions(llvmpipe_peer PRIVATE GL_GLEXT_PROTOTYPES EGL_EGLEXT_PROTOTYPES)
-target_link_libraries(llvmpipe_peer PRIVATE clshade_reference clshade_image clshade_mesh clshade_scene
+target_link_libraries(llvmpipe_peer PRIVATE clshade_verify clshade_reference clshade_image clshade_geometry clshade_scene
   CLI11::CLI11 PkgConfig::CLSHADE_PEER_GL)
 set_target_properties(llvmpipe_peer PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

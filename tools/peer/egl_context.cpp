@@ -6,7 +6,7 @@
 #include <cstring>
 #include <fmt/format.h>
 
-#include "errors.h"
+#include "base/errors.h"
 
 namespace clshade::peer {
 

@@ -2,7 +2,7 @@
 
 #include <fmt/format.h>
 
-#include "errors.h"
+#include "base/errors.h"
 
 namespace clshade::peer {
 

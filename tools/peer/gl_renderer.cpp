@@ -4,7 +4,7 @@
 #include <chrono>
 #include <fmt/format.h>
 
-#include "errors.h"
+#include "base/errors.h"
 
 namespace clshade::peer {
 

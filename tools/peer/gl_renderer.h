@@ -11,12 +11,12 @@
 
 #include <glm/glm.hpp>
 
-#include "frame.h"
-#include "geometry.h"
+#include "backend/frame.h"
+#include "geometry/scene_geometry.h"
 #include "gl_program.h"
 #include "gl_scene.h"
-#include "image.h"
-#include "scene.h"
+#include "image/image.h"
+#include "scene/scene.h"
 #include "shader_source.h"
 
 namespace clshade::peer {

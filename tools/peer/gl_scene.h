@@ -2,7 +2,7 @@
 // per-frame uniform blocks packed std140 as tools/peer/shaders/frame.glsl
 // declares them, and one draw per object with its material.
 //
-// Geometry: the draw geometry of host/geometry.h, in float, exactly the
+// Geometry: the draw geometry of host/geometry/scene_geometry.h, in float, exactly the
 // triangles and normals the kernels and the reference draw. Smooth (Gouraud,
 // Phong) objects are indexed draws of shared vertices (position, vertex
 // normal); flat objects are non-indexed, each corner carrying its polygon's
@@ -12,9 +12,9 @@
 #include <array>
 #include <vector>
 
-#include "geometry.h"
+#include "geometry/scene_geometry.h"
 #include "gl_program.h"
-#include "scene.h"
+#include "scene/scene.h"
 #include "shader_source.h"
 
 namespace clshade::peer {

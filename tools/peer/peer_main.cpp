@@ -12,16 +12,16 @@
 #include <optional>
 
 #include "egl_context.h"
-#include "errors.h"
-#include "geometry.h"
+#include "base/errors.h"
+#include "geometry/scene_geometry.h"
 #include "gl_renderer.h"
-#include "image_io.h"
+#include "image/image_io.h"
 #include "peer_reference.h"
-#include "atomic_file.h"
+#include "base/atomic_file.h"
 #include "peer_report.h"
-#include "reference/reference_comparison.h"
-#include "reference/reference_renderer.h"
-#include "scene_loader.h"
+#include "verify/reference_comparison.h"
+#include "reference/renderer.h"
+#include "scene/loader.h"
 
 namespace {
 

@@ -2,9 +2,9 @@
 
 #include <fmt/format.h>
 
-#include "camera.h"
-#include "errors.h"
-#include "image_io.h"
+#include "scene/camera.h"
+#include "base/errors.h"
+#include "image/image_io.h"
 #include "reference/illumination.h"
 
 namespace clshade::peer {

@@ -1,7 +1,7 @@
 // --reference FILE: the reference image read from a float file (e.g.
 // `clshade render --backend host -o ref.exr`) instead of rendered. A file has
 // no triangle ids, so the discontinuity data that `clshade check` takes from
-// the reference renderer (host/reference/reference_renderer.h) is rebuilt
+// the reference renderer (host/reference/renderer.h) is rebuilt
 // from the peer's own visibility pass: the visible triangle per pixel, and
 // the region bits (spot cone and flaps, depth-cue step) at the point where
 // the equation is evaluated there, exactly as the reference defines them.
@@ -11,9 +11,9 @@
 
 #include <glm/glm.hpp>
 
-#include "geometry.h"
-#include "reference/reference_renderer.h"
-#include "scene.h"
+#include "geometry/scene_geometry.h"
+#include "reference/renderer.h"
+#include "scene/scene.h"
 
 namespace clshade::peer {
 

@@ -4,7 +4,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "errors.h"
+#include "base/errors.h"
 
 namespace clshade::peer {
 

@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "frame.h"
-#include "reference/reference_comparison.h"
+#include "backend/frame.h"
+#include "verify/reference_comparison.h"
 
 namespace clshade::peer {
 

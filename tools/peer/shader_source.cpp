@@ -4,7 +4,7 @@
 #include <map>
 #include <string>
 
-#include "errors.h"
+#include "base/errors.h"
 
 namespace clshade::embedded {
 const std::map<std::string, std::string>& kernel_files();  // tools/embed_kernels.cmake: here the GLSL files

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "gl_program.h"
-#include "scene.h"
+#include "scene/scene.h"
 
 namespace clshade::peer {
 

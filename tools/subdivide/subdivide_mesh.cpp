@@ -18,8 +18,8 @@
 #include <OpenMesh/Tools/Subdivider/Uniform/LoopT.hh>
 #pragma GCC diagnostic pop
 
-#include "errors.h"
-#include "mesh_io.h"
+#include "base/errors.h"
+#include "geometry/mesh_loader.h"
 
 namespace {
 

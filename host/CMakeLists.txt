@@ -1,0 +1,85 @@
+# The host libraries, one per folder, in the order a frame flows through them:
+#   base → scene → geometry → image → reference → opencl → verify → app
+# (docs/architecture.md). Includes are written from host/ ("scene/scene.h"),
+# so every #include names the stage it reaches into.
+function(clshade_library name)
+  add_library(${name} STATIC ${ARGN})
+  target_include_directories(${name} PUBLIC ${CMAKE_SOURCE_DIR}/host ${CMAKE_SOURCE_DIR})
+  target_compile_options(${name} PRIVATE -Wall -Wextra)
+endfunction()
+
+# Errors, atomic files, strict JSON, timing, subprocesses.
+clshade_library(clshade_base base/errors.cpp base/atomic_file.cpp base/strict_json.cpp base/subprocess.cpp)
+target_link_libraries(clshade_base PUBLIC nlohmann_json::nlohmann_json fmt::fmt)
+
+# The scene file (SPEC §9) and the camera (SPEC §1).
+clshade_library(clshade_scene scene/scene.cpp scene/loader.cpp scene/camera.cpp)
+target_link_libraries(clshade_scene PUBLIC clshade_base glm::glm)
+target_compile_definitions(clshade_scene PUBLIC GLM_FORCE_XYZW_ONLY)
+
+# Meshes → draw geometry: loading, primitives, normals, triangulation (SPEC §3, §4).
+clshade_library(clshade_geometry geometry/mesh_loader.cpp geometry/mesh_importer.cpp geometry/off_reader.cpp
+  geometry/prescan.cpp geometry/prescan_ply.cpp geometry/primitives.cpp geometry/normals.cpp
+  geometry/triangulate.cpp geometry/scene_geometry.cpp)
+target_link_libraries(clshade_geometry PUBLIC clshade_scene OpenMeshCore OpenMeshTools)
+# OpenMesh's headers need M_PI and friends.
+target_compile_definitions(clshade_geometry PUBLIC _USE_MATH_DEFINES)
+
+# Linear images, the output mapping and encoding (SPEC §2), image files.
+clshade_library(clshade_image image/image.cpp image/image_io.cpp)
+target_link_libraries(clshade_image PUBLIC clshade_scene PkgConfig::OIIO)
+
+# The host reference backend: scan lines and the equation in double.
+clshade_library(clshade_reference reference/illumination.cpp reference/scanline.cpp reference/renderer.cpp)
+target_link_libraries(clshade_reference PUBLIC clshade_geometry clshade_image)
+
+# Kernels are embedded in the binary: includes are inlined on the host with
+# #line markers (PoCL's -I handling is unreliable), so the program cache key is
+# exactly the bytes that get built.
+set(CLSHADE_KERNELS
+  kernels/clshade_types.h
+  kernels/lighting.cl
+  kernels/vertex_stage.cl
+  kernels/polygon_stage.cl
+  kernels/setup.cl
+  kernels/raster.cl
+  kernels/shade.cl
+  kernels/shade_x8.cl
+  kernels/output.cl
+  kernels/probes.cl
+)
+set(EMBEDDED_KERNELS_CPP ${CMAKE_BINARY_DIR}/embedded_kernels.cpp)
+string(REPLACE ";" "|" CLSHADE_KERNELS_ARG "${CLSHADE_KERNELS}")
+list(TRANSFORM CLSHADE_KERNELS PREPEND ${CMAKE_SOURCE_DIR}/ OUTPUT_VARIABLE CLSHADE_KERNEL_PATHS)
+add_custom_command(
+  OUTPUT ${EMBEDDED_KERNELS_CPP}
+  COMMAND ${CMAKE_COMMAND} -DOUT=${EMBEDDED_KERNELS_CPP} -DSRC_DIR=${CMAKE_SOURCE_DIR}
+          "-DFILES=${CLSHADE_KERNELS_ARG}" -P ${CMAKE_SOURCE_DIR}/tools/embed_kernels.cmake
+  DEPENDS ${CLSHADE_KERNEL_PATHS} ${CMAKE_SOURCE_DIR}/tools/embed_kernels.cmake
+  COMMENT "Embedding OpenCL kernels" VERBATIM)
+
+# The OpenCL backend: runtime, program cache, specialisation, records, renderer.
+clshade_library(clshade_opencl opencl/runtime.cpp opencl/program_cache.cpp
+  opencl/kernel_source.cpp opencl/specialisation.cpp opencl/device_records.cpp opencl/renderer.cpp
+  ${EMBEDDED_KERNELS_CPP})
+target_link_libraries(clshade_opencl PUBLIC clshade_geometry clshade_image OpenCL::OpenCL)
+target_compile_definitions(clshade_opencl PUBLIC
+  CL_HPP_TARGET_OPENCL_VERSION=120 CL_HPP_MINIMUM_OPENCL_VERSION=120 CL_HPP_ENABLE_EXCEPTIONS)
+
+# An image against the reference: metrics, discontinuity masks, `clshade check`.
+clshade_library(clshade_verify verify/compare.cpp verify/reference_comparison.cpp verify/check.cpp)
+target_link_libraries(clshade_verify PUBLIC clshade_reference clshade_opencl)
+
+# The commands: render and check (cli), batch, bench, mesh.
+clshade_library(clshade_app app/cli.cpp app/report.cpp)
+target_link_libraries(clshade_app PUBLIC clshade_verify CLI11::CLI11)
+# clshade batch (docs/batch.md).
+target_sources(clshade_app PRIVATE app/batch/batch_command.cpp app/batch/manifest.cpp app/batch/plan.cpp
+  app/batch/shard.cpp app/batch/geometry_cache.cpp app/batch/outputs.cpp app/batch/runner.cpp
+  app/batch/progress.cpp app/batch/summary.cpp app/batch/contact_sheet.cpp)
+# clshade bench (docs/performance.md).
+target_sources(clshade_app PRIVATE app/bench/bench_command.cpp app/bench/suite.cpp app/bench/runner.cpp
+  app/bench/results.cpp)
+# clshade mesh (docs/meshtool.md).
+target_sources(clshade_app PRIVATE app/meshtool/mesh_command.cpp app/meshtool/tool.cpp app/meshtool/shading.cpp
+  app/meshtool/vertex_layout.cpp app/meshtool/writer.cpp)

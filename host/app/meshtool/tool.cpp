@@ -1,0 +1,341 @@
+#include "app/meshtool/tool.h"
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <optional>
+#include <sys/resource.h>
+#include <fmt/format.h>
+
+#include "base/errors.h"
+#include "image/image_io.h"
+#include "geometry/mesh_loader.h"
+#include "app/meshtool/writer.h"
+#include "opencl/renderer.h"
+#include "reference/renderer.h"
+#include "scene/loader.h"
+#include "app/meshtool/vertex_layout.h"
+
+namespace clshade {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+
+void require_folder(const std::string& path) {
+  const fs::path folder = fs::path(path).parent_path();
+  std::error_code ec;
+  if (!folder.empty() && !fs::is_directory(folder, ec))
+    throw InputError(path, "", fmt::format("the folder {} does not exist", folder.string()));
+}
+
+// Everything that can be checked before the mesh is read.
+void validate(const MeshToolOptions& o) {
+  const MeshFormat format = mesh_output_format(o.output);
+  if (o.binary && format != MeshFormat::Ply)
+    throw InputError(o.output, "", "--binary applies to PLY output only (OFF and OBJ are written as text)");
+  require_folder(o.output);
+  if (!o.preview.empty()) {
+    is_float_format(o.preview);  // throws InputError for an unknown image extension
+    require_folder(o.preview);
+  }
+  if (!o.material_name.empty() && o.scene_path.empty())
+    throw InputError("", "--material", "names a material of --scene, and no scene was given (use --ka, --kd, "
+                                       "--ks, --n, --od to change the default material)");
+  if (o.backend != "opencl" && o.backend != "host")
+    throw InputError("", "--backend", "expected opencl or host, found " + o.backend);
+}
+
+// The scene's part of the setup: lights, ambient, depth cue, camera, image
+// settings, the chosen material and the first object's normal options.
+struct SceneChoice {
+  ShadingSetup setup;
+  NormalOptions normals;
+};
+
+Material pick_material(const Scene& s, const std::string& path, const std::string& name) {
+  if (!name.empty()) {
+    std::string known;
+    for (const Material& m : s.materials) {
+      if (m.name == name) return m;
+      known += (known.empty() ? "" : ", ") + m.name;
+    }
+    throw InputError(path, "--material", fmt::format("no material named '{}' (the scene defines: {})", name,
+                                                     known.empty() ? std::string("none") : known));
+  }
+  if (!s.objects.empty()) return s.materials.at(s.objects[0].material);
+  for (const Material& m : s.materials)
+    if (m.name == "default") return m;
+  return Material{};
+}
+
+SceneChoice from_scene(const MeshToolOptions& o) {
+  SceneChoice c;
+  Scene s = load_scene_file(o.scene_path);
+  c.setup.material = pick_material(s, o.scene_path, o.material_name);
+  if (!s.objects.empty()) c.normals = s.objects[0].normals;
+  c.setup.scene = std::move(s);
+  return c;
+}
+
+void apply_overrides(const MeshToolOptions& o, ShadingSetup& setup, NormalOptions& normals) {
+  Material& m = setup.material;
+  if (o.ka) m.ka = *o.ka;
+  if (o.kd) m.kd = *o.kd;
+  if (o.ks) m.ks = *o.ks;
+  if (o.n) m.n = *o.n;
+  if (o.Od) m.Od = *o.Od;
+  if (o.specular) m.specular = *o.specular;
+  if (o.weighting) normals.weighting = *o.weighting;
+  if (o.crease_angle) normals.crease_angle = *o.crease_angle;
+  if (o.normal_source) normals.source = *o.normal_source;
+  ImageSettings& img = setup.scene.image;
+  if (o.mapping) img.mapping = *o.mapping;
+  if (o.encoding) img.encoding = *o.encoding;
+  if (o.preview_width) img.width = o.preview_width;
+  if (o.preview_height) img.height = o.preview_height;
+}
+
+void bounding_box(const PolyMesh& mesh, glm::dvec3& lo, glm::dvec3& hi) {
+  lo = glm::dvec3(INFINITY), hi = glm::dvec3(-INFINITY);
+  for (auto v : mesh.vertices()) {
+    const PolyMesh::Point& p = mesh.point(v);
+    const glm::dvec3 q(p[0], p[1], p[2]);
+    lo = glm::min(lo, q), hi = glm::max(hi, q);
+  }
+}
+
+// The loader keeps per-corner and per-vertex normals and texture
+// coordinates and face normals (geometry/mesh_loader.h's MeshTraits): 40 bytes per
+// halfedge alone, about 330 bytes per vertex in all. The tool needs the file's
+// normals only for normals.source "file" and never the rest: freeing them
+// before the normals are computed keeps the peak near the loaded mesh's size.
+void release_unused_attributes(LoadedMesh& m, const NormalOptions& normals) {
+  m.mesh.release_halfedge_texcoords2D();
+  m.mesh.release_vertex_texcoords2D();
+  m.mesh.release_face_normals();
+  m.uv = AttributeSource::None;
+  if (normals.source == NormalSource::File) return;
+  m.mesh.release_halfedge_normals();
+  m.mesh.release_vertex_normals();
+  m.normals = AttributeSource::None;
+}
+
+// The mesh as written: the layout's vertices with their colours, the mesh's
+// faces (all of them, zero-area ones too) on the layout's corners.
+class LayoutMesh : public ColouredMesh {
+ public:
+  LayoutMesh(const PolyMesh& mesh, const VertexLayout& layout, const std::vector<uint8_t>& rgb)
+      : mesh_(mesh), layout_(layout), rgb_(rgb) {}
+  size_t vertex_count() const override { return layout_.size(); }
+  glm::dvec3 position(size_t v) const override {
+    const PolyMesh::Point& p = mesh_.point(OpenMesh::VertexHandle(int(layout_.source(v))));
+    return {p[0], p[1], p[2]};
+  }
+  const uint8_t* colour(size_t v) const override { return &rgb_[3 * v]; }
+  size_t face_count() const override { return mesh_.n_faces(); }
+  void face(size_t f, std::vector<uint32_t>& corners) const override {
+    corners.clear();
+    for (OpenMesh::HalfedgeHandle h : mesh_.fh_range(OpenMesh::FaceHandle(int(f))))
+      corners.push_back(layout_.corner_vertex[h.idx()]);
+  }
+
+ private:
+  const PolyMesh& mesh_;
+  const VertexLayout& layout_;
+  const std::vector<uint8_t>& rgb_;
+};
+
+// The preview: `clshade render` of the mesh as the one Gouraud object of
+// the setup's scene, seen from the shading viewpoint.
+void render_preview(const MeshToolOptions& o, const ShadingSetup& setup, const NormalOptions& normals,
+                    std::optional<cl_runtime::Runtime>& rt) {
+  Scene scene = setup.scene;
+  scene.materials = {setup.material};
+  Object object;
+  object.mesh = MeshFile{o.input};
+  object.material = 0;
+  object.shading = Shading::Gouraud;
+  object.normals = normals;
+  scene.objects = {object};
+  const SceneGeometry geometry = build_scene_geometry(scene);
+  if (o.backend == "host") {
+    write_image(o.preview, render_reference(scene, geometry).frame.linear, scene.image);
+    return;
+  }
+  if (!rt) rt = cl_runtime::open_runtime(o.device);
+  OpenCLRenderer renderer(*rt, scene, geometry);
+  write_image(o.preview, renderer.render(FrameOutput::Linear).linear, scene.image);
+}
+
+size_t peak_rss_bytes() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return size_t(u.ru_maxrss) * 1024;  // Linux: kilobytes
+}
+
+}  // namespace
+
+double MeshToolReport::vertices_per_second() const {
+  return times.shade_ms > 0 ? double(vertices_lit) / (times.shade_ms * 1e-3) : 0;
+}
+
+ShadingSetup default_setup(const glm::dvec3& lo, const glm::dvec3& hi) {
+  ShadingSetup s;
+  const glm::dvec3 centre = 0.5 * (lo + hi);
+  double radius = 0.5 * glm::length(hi - lo);
+  if (!(radius > 0 && std::isfinite(radius))) radius = 1;
+  Camera& cam = s.scene.camera;
+  cam.fovy = 40;
+  // In front (+z, OBJ's usual view axis with y up), a little above; the
+  // bounding sphere fills the height with 5% to spare.
+  const glm::dvec3 toward_eye = glm::normalize(glm::dvec3(0, 0.25, 1));
+  const double distance = 1.05 * radius / std::sin(glm::radians(cam.fovy / 2));
+  cam.eye = centre + distance * toward_eye;
+  cam.target = centre;
+  cam.up = {0, 1, 0};
+  cam.near = 0.5 * (distance - radius);
+  cam.far = 2 * (distance + radius);
+  // Over the viewer's left shoulder: from behind the eye, up and to the left.
+  const glm::dvec3 forward = -toward_eye, right = glm::normalize(glm::cross(forward, cam.up));
+  const glm::dvec3 up = glm::cross(right, forward);
+  Light light;
+  light.type = LightType::Directional;
+  light.direction = -glm::normalize(-0.5 * right + 0.6 * up + toward_eye);
+  light.intensity = glm::dvec3(1);
+  s.scene.lights = {light};
+  s.scene.ambient = glm::dvec3(1);
+  s.scene.image.width = 800;
+  s.scene.image.height = 600;
+  s.material.name = "default";
+  s.material.ka = 0.1, s.material.kd = 0.7, s.material.ks = 0.3, s.material.n = 20;
+  return s;
+}
+
+namespace {
+
+// One run's stages, in order; each fills its part of the report.
+class MeshToolRun {
+ public:
+  explicit MeshToolRun(const MeshToolOptions& o) : o_(o), start_(Clock::now()) {
+    rep_.backend = o.backend;
+    if (!o.scene_path.empty()) chosen_ = from_scene(o);
+  }
+
+  MeshToolReport run() {
+    {
+      LoadedMesh mesh = load();
+      const VertexLayout layout = lay_out(mesh);
+      const std::vector<uint8_t> rgb = light(mesh.mesh, layout);
+      if (rep_.check_passed) write(mesh.mesh, layout, rgb);
+    }  // the mesh, layout and colours are freed before the preview
+    if (rep_.check_passed && !o_.preview.empty()) preview();
+    rep_.times.total_ms = ms_since(start_);
+    rep_.peak_rss_bytes = peak_rss_bytes();
+    return rep_;
+  }
+
+ private:
+  LoadedMesh load() {
+    const auto t0 = Clock::now();
+    LoadedMesh mesh = load_mesh_file(o_.input);
+    rep_.times.load_ms = ms_since(t0);
+    rep_.load = mesh.report;
+    rep_.mesh_vertices = mesh.mesh.n_vertices();
+    if (chosen_) {
+      setup_ = chosen_->setup;
+      normals_ = chosen_->normals;
+    } else {
+      glm::dvec3 lo, hi;
+      bounding_box(mesh.mesh, lo, hi);
+      setup_ = default_setup(lo, hi);
+    }
+    apply_overrides(o_, setup_, normals_);
+    release_unused_attributes(mesh, normals_);
+    return mesh;
+  }
+
+  VertexLayout lay_out(const LoadedMesh& mesh) {
+    const auto t0 = Clock::now();
+    VertexLayout layout = build_vertex_layout(mesh, normals_);
+    rep_.times.layout_ms = ms_since(t0);
+    rep_.vertex_copies = layout.copy_of.size();
+    rep_.split_vertices = layout.split_vertices;
+    rep_.unlit_vertices = layout.unlit_vertices;
+    rep_.vertices_lit = layout.size();
+    rep_.load.zero_area_faces = layout.zero_area_faces;  // counted where normals are made, as geometry/scene_geometry.cpp does
+    return layout;
+  }
+
+  // The chosen backend's colours, mapped and encoded; with --check the other
+  // backend's too, compared.
+  std::vector<uint8_t> light(const PolyMesh& mesh, const VertexLayout& layout) {
+    const bool device_first = o_.backend == "opencl";
+    std::vector<glm::vec3> device, reference;
+    if (device_first || o_.check)
+      device = light_on_device(mesh, layout, device_first ? rep_.times.shade_ms : rep_.times.check_ms);
+    if (!device_first || o_.check) {
+      const auto t0 = Clock::now();
+      reference = shade_vertices_reference(setup_, mesh, layout);
+      (device_first ? rep_.times.check_ms : rep_.times.shade_ms) = ms_since(t0);
+      if (!device_first) rep_.device = "host reference (double precision, 1 thread)";
+    }
+    if (o_.check) {
+      rep_.check = compare_vertex_colours(device, reference, setup_.scene.image);
+      rep_.check_passed = rep_.check->within(o_.tolerance);
+    }
+    const auto t0 = Clock::now();
+    std::vector<uint8_t> rgb = encode_vertex_colours(device_first ? device : reference, setup_.scene.image);
+    rep_.times.encode_ms = ms_since(t0);
+    return rgb;
+  }
+
+  std::vector<glm::vec3> light_on_device(const PolyMesh& mesh, const VertexLayout& layout, double& shade_ms) {
+    const auto t0 = Clock::now();
+    rt_ = cl_runtime::open_runtime(o_.device);
+    rep_.times.device_ms = ms_since(t0);
+    DeviceShadingInfo info;
+    std::vector<glm::vec3> lit = shade_vertices_opencl(*rt_, setup_, mesh, layout, &info);
+    rep_.device = info.device;
+    rep_.variant = info.variant;
+    rep_.program_cache = info.program_cache;
+    rep_.kernel_ms = info.kernel_ms;
+    rep_.times.build_ms = info.build_ms;
+    shade_ms = info.shade_ms;
+    return lit;
+  }
+
+  void write(const PolyMesh& mesh, const VertexLayout& layout, const std::vector<uint8_t>& rgb) {
+    const auto t0 = Clock::now();
+    write_coloured_mesh(o_.output, LayoutMesh(mesh, layout, rgb), o_.binary);
+    rep_.times.write_ms = ms_since(t0);
+    rep_.vertices_written = layout.size();
+    rep_.faces_written = mesh.n_faces();
+    rep_.format = mesh_format_name(mesh_output_format(o_.output), o_.binary);
+  }
+
+  void preview() {
+    const auto t0 = Clock::now();
+    render_preview(o_, setup_, normals_, rt_);
+    rep_.times.preview_ms = ms_since(t0);
+    rep_.wrote_preview = true;
+  }
+
+  const MeshToolOptions& o_;
+  const Clock::time_point start_;
+  std::optional<SceneChoice> chosen_;
+  ShadingSetup setup_;
+  NormalOptions normals_;
+  std::optional<cl_runtime::Runtime> rt_;
+  MeshToolReport rep_;
+};
+
+}  // namespace
+
+MeshToolReport run_mesh_tool(const MeshToolOptions& o) {
+  validate(o);
+  return MeshToolRun(o).run();
+}
+
+}  // namespace clshade

@@ -1,0 +1,155 @@
+#include "geometry/mesh_importer.h"
+
+#include <set>
+
+namespace clshade {
+namespace {
+
+// Positions in `in` left after removing each corner equal to the previous kept
+// one, cyclically.
+std::vector<size_t> kept_corners(const std::vector<OpenMesh::VertexHandle>& in) {
+  std::vector<size_t> kept;
+  for (size_t i = 0; i < in.size(); ++i)
+    if (kept.empty() || in[i] != in[kept.back()]) kept.push_back(i);
+  while (kept.size() > 1 && in[kept.back()] == in[kept.front()]) kept.pop_back();
+  return kept;
+}
+
+}  // namespace
+
+MeshImporter::FH MeshImporter::add_face(const VHandles& in) {
+  const size_t index = faces_seen++;
+  const std::map<VH, OpenMesh::Vec3d> normals = std::move(pending_normals_);
+  pending_normals_.clear();
+  last_face_ = FH();
+  last_in_ = in;
+  last_used_.clear();
+  last_kept_.clear();
+
+  for (VH v : in)
+    if (!mesh_.is_valid_handle(v)) {
+      if (!first_bad_index) first_bad_index = BadIndex{index, v.idx()};
+      return FH();
+    }
+  last_kept_ = kept_corners(in);
+  VHandles used;
+  for (size_t k : last_kept_) used.push_back(in[k]);
+  if (std::set<VH>(used.begin(), used.end()).size() < 3) {
+    ++faces_dropped;
+    return FH();
+  }
+
+  bool split = separate_repeats(used);
+  FH f = mesh_.add_face(used);
+  if (!f.is_valid()) {
+    for (VH& v : used) v = copy_vertex(v);
+    f = mesh_.add_face(used);
+    split = true;
+  }
+  if (!f.is_valid()) {  // cannot happen with fresh vertices; counted, not hidden
+    ++faces_dropped;
+    return FH();
+  }
+  if (split) {
+    ++faces_split;
+    mesh_.status(f).set_fixed_nonmanifold(true);
+  }
+  last_face_ = f;
+  last_used_ = used;
+  store_corner_normals(f, normals);
+  flag(face_has_uv, f, false);
+  return f;
+}
+
+// Copies position, normal and texture coordinate (the latter two may be
+// unset; they are only read when the file gave them).
+MeshImporter::VH MeshImporter::copy_vertex(VH v) {
+  const PolyMesh::Point p = mesh_.point(v);  // a copy: add_vertex may reallocate
+  const PolyMesh::Normal n = mesh_.normal(v);
+  const PolyMesh::TexCoord2D t = mesh_.texcoord2D(v);
+  const VH copy = mesh_.add_vertex(p);
+  ++vertex_copies;
+  mesh_.set_normal(copy, n);
+  mesh_.set_texcoord2D(copy, t);
+  mesh_.status(copy).set_fixed_nonmanifold(true);
+  return copy;
+}
+
+// A vertex met again later in the same face (e.g. a polygon touching itself)
+// gets a copy there. Returns whether any copy was made.
+bool MeshImporter::separate_repeats(VHandles& used) {
+  std::set<VH> seen;
+  bool any = false;
+  for (VH& v : used) {
+    if (!seen.insert(v).second) {
+      v = copy_vertex(v);
+      any = true;
+    }
+  }
+  return any;
+}
+
+OpenMesh::HalfedgeHandle MeshImporter::corner(FH f, VH v) const {
+  for (OpenMesh::HalfedgeHandle h : mesh_.fh_range(f))
+    if (mesh_.to_vertex_handle(h) == v) return h;
+  return OpenMesh::HalfedgeHandle();
+}
+
+void MeshImporter::flag(std::vector<char>& flags, FH f, bool value) {
+  if (flags.size() <= size_t(f.idx())) flags.resize(f.idx() + 1, 0);
+  flags[f.idx()] = value;
+}
+
+void MeshImporter::store_corner_normals(FH f, const std::map<VH, OpenMesh::Vec3d>& normals) {
+  bool all = !normals.empty();
+  for (size_t k = 0; k < last_used_.size(); ++k) {
+    const auto it = normals.find(last_in_[last_kept_[k]]);
+    const OpenMesh::HalfedgeHandle h = corner(f, last_used_[k]);
+    if (it == normals.end()) {
+      all = false;
+      mesh_.set_normal(h, PolyMesh::Normal(0, 0, 0));
+    } else {
+      mesh_.set_normal(h, it->second);
+    }
+  }
+  flag(face_has_normals, f, all);
+}
+
+void MeshImporter::set_normal(VH v, const OpenMesh::Vec3f& n) {
+  set_normal(v, OpenMesh::Vec3d(n[0], n[1], n[2]));
+}
+
+void MeshImporter::set_normal(VH v, const OpenMesh::Vec3d& n) {
+  if (mesh_.is_valid_handle(v)) mesh_.set_normal(v, n);
+  pending_normals_[v] = n;
+}
+
+void MeshImporter::add_face_texcoords(FH f, VH first, const std::vector<OpenMesh::Vec2f>& uv) {
+  // OpenMesh's OBJ reader calls this twice per face, for 2D and for 3D
+  // coordinates, one of them empty. A face whose repeated vertices the reader
+  // removed has more coordinates than corners, and which go where is lost:
+  // that face gets none.
+  if (!f.is_valid() || f != last_face_ || uv.empty()) return;
+  if (uv.size() != last_in_.size()) {
+    flag(face_has_uv, f, false);
+    return;
+  }
+  // uv[j] belongs to the reader's corner (start + j), start being `first`'s place.
+  size_t start = 0;
+  while (start < last_in_.size() && last_in_[start] != first) ++start;
+  if (start == last_in_.size()) start = 0;
+  const size_t n = last_in_.size();
+  for (size_t k = 0; k < last_kept_.size(); ++k) {
+    const size_t j = (last_kept_[k] + n - start) % n;
+    mesh_.set_texcoord2D(corner(f, last_used_[k]), PolyMesh::TexCoord2D(uv[j][0], uv[j][1]));
+  }
+  flag(face_has_uv, f, true);
+}
+
+void MeshImporter::add_face_texcoords(FH f, VH first, const std::vector<OpenMesh::Vec3f>& uv) {
+  std::vector<OpenMesh::Vec2f> uv2;
+  for (const OpenMesh::Vec3f& t : uv) uv2.emplace_back(t[0], t[1]);
+  add_face_texcoords(f, first, uv2);
+}
+
+}  // namespace clshade

@@ -1,0 +1,75 @@
+// Mesh files → OpenMesh (SPEC §9 "Meshes": OBJ, OFF, PLY, STL).
+//
+// OBJ, PLY and STL are read by OpenMesh's own readers, through
+// MeshImporter (geometry/mesh_importer.h) instead of read_mesh's plain ImporterT so
+// that every face the reader hands over is accounted for. OpenMesh 9.0's
+// readers accept broken files quietly (a NaN coordinate or a truncated PLY
+// gives a smaller mesh and "success"; a PLY header without end_header makes
+// the reader loop forever), so each file is first checked by geometry/prescan.h,
+// which names the place of any problem, and OpenMesh's result is then
+// compared with the scan's counts.
+//
+// OFF is read by our own strict reader (geometry/off_reader.h) feeding the same importer:
+// OpenMesh 9.0's OFF reader returns an empty or garbage mesh and success for
+// valid files (a comment line after the header, counts on the OFF line) and
+// repeats the last face for a file with too few faces.
+//
+// Faces: a repeat of the previous corner's vertex is removed; a face with
+// fewer than 3 distinct vertices is dropped (MeshLoadReport::faces_dropped);
+// a face OpenMesh refuses (complex edge or vertex) or one using a vertex
+// twice is kept on copies of its vertices (faces_split). One limit: OpenMesh's
+// OBJ reader itself removes every repeated vertex of a face before we see
+// it, so such an OBJ face keeps its other corners in order and loses its
+// texture coordinates.
+//
+// Faces and vertices are numbered from 0 in error places, lines from 1.
+#pragma once
+#include <string>
+#include <vector>
+// OpenMesh's VectorT has a default constructor that leaves its values unset
+// on purpose; GCC then warns inside OpenMesh's property containers.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
+#pragma GCC diagnostic pop
+#include "geometry/scene_geometry.h"
+
+namespace clshade {
+
+// Double precision throughout (the host reference is double). Texture
+// coordinates and file normals live per vertex (OFF, PLY) or per halfedge, that
+// is per face corner (OBJ, primitives): the corner of face(h) at to_vertex(h).
+struct MeshTraits : public OpenMesh::DefaultTraits {
+  using Point = OpenMesh::Vec3d;
+  using Normal = OpenMesh::Vec3d;
+  using TexCoord2D = OpenMesh::Vec2d;
+  VertexAttributes(OpenMesh::Attributes::Status | OpenMesh::Attributes::Normal |
+                   OpenMesh::Attributes::TexCoord2D);
+  HalfedgeAttributes(OpenMesh::Attributes::PrevHalfedge | OpenMesh::Attributes::Normal |
+                     OpenMesh::Attributes::TexCoord2D);
+  EdgeAttributes(OpenMesh::Attributes::Status);
+  FaceAttributes(OpenMesh::Attributes::Status | OpenMesh::Attributes::Normal);
+};
+using PolyMesh = OpenMesh::PolyMesh_ArrayKernelT<MeshTraits>;
+
+// Where a mesh's file normals or texture coordinates are stored.
+enum class AttributeSource { None, PerVertex, PerCorner };
+
+struct LoadedMesh {
+  PolyMesh mesh;
+  AttributeSource normals = AttributeSource::None;  // normals given by the file
+  AttributeSource uv = AttributeSource::None;
+  // PerCorner only, indexed by face: did the file give every corner a value?
+  // (OBJ lets each face choose.)
+  std::vector<char> face_has_normals, face_has_uv;
+  MeshLoadReport report;
+};
+
+// Reads a mesh file; the format comes from the extension (case-insensitive).
+// Throws InputError(path, place, problem) for a missing or unreadable file,
+// an unknown extension, malformed content, NaN/Inf coordinates, indices out
+// of range, an OpenMesh failure, a mesh with no faces, or faces lost by
+// OpenMesh for reasons the file does not show.
+LoadedMesh load_mesh_file(const std::string& path);
+
+}  // namespace clshade

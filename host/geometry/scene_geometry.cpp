@@ -1,0 +1,214 @@
+// Scene → draw geometry. Each distinct (mesh source, normal options) is turned
+// once into object-space geometry: corner normals, polygons triangulated,
+// identical corners shared. Each object then places a copy in world space.
+#include "geometry/scene_geometry.h"
+
+#include <cstring>
+#include <map>
+#include <stdexcept>
+#include <unordered_map>
+#include <fmt/format.h>
+#include "base/errors.h"
+#include "geometry/mesh_loader.h"
+#include "geometry/polygon.h"
+#include "geometry/primitives.h"
+#include "geometry/triangulate.h"
+#include "geometry/normals.h"
+
+namespace clshade {
+namespace {
+
+const glm::dvec3 kNoNormal(0, 0, 1);  // a zero-area polygon's normal: it is never drawn
+
+struct LocalTriangle {
+  std::array<uint32_t, 3> v;
+  uint32_t polygon;
+};
+
+// One mesh with one set of normal options, in object space.
+struct LocalGeometry {
+  std::vector<DrawVertex> vertices;
+  std::vector<LocalTriangle> triangles;
+  std::vector<glm::dvec3> polygon_normals;         // unit, or 0 for zero-area polygons
+  std::vector<uint32_t> ring_start{0};             // polygon k's corners: ring_points[ring_start[k] ..
+  std::vector<glm::dvec3> ring_points;             //   ring_start[k+1])
+  MeshLoadReport report;
+};
+
+// A draw vertex is a mesh vertex with one normal and one uv: corners equal
+// in all three, bit for bit, become one vertex.
+struct CornerKey {
+  uint32_t vertex;
+  uint64_t bits[5];
+  bool operator==(const CornerKey& o) const {
+    return vertex == o.vertex && std::memcmp(bits, o.bits, sizeof bits) == 0;
+  }
+};
+
+struct CornerKeyHash {
+  size_t operator()(const CornerKey& k) const {
+    uint64_t h = k.vertex * 0x9E3779B97F4A7C15ull;
+    for (uint64_t b : k.bits) h = (h ^ b) * 0x100000001B3ull;
+    return size_t(h ^ (h >> 29));
+  }
+};
+
+CornerKey corner_key(uint32_t vertex, const glm::dvec3& n, const glm::dvec2& uv) {
+  CornerKey k{vertex, {}};
+  const double d[5] = {n.x, n.y, n.z, uv.x, uv.y};
+  std::memcpy(k.bits, d, sizeof d);
+  return k;
+}
+
+glm::dvec2 corner_uv(const LoadedMesh& m, OpenMesh::FaceHandle f, OpenMesh::HalfedgeHandle h) {
+  PolyMesh::TexCoord2D t(0, 0);
+  if (m.uv == AttributeSource::PerCorner && m.face_has_uv[f.idx()]) t = m.mesh.texcoord2D(h);
+  if (m.uv == AttributeSource::PerVertex) t = m.mesh.texcoord2D(m.mesh.to_vertex_handle(h));
+  return {t[0], t[1]};
+}
+
+class LocalBuilder {
+ public:
+  LocalBuilder(const LoadedMesh& m, const NormalOptions& options)
+      : m_(m), faces_(face_normals(m.mesh)), normals_(corner_normals(m, faces_, options)) {
+    out_.report = m.report;
+  }
+
+  LocalGeometry build() {
+    for (OpenMesh::FaceHandle f : m_.mesh.faces()) polygon(f);
+    return std::move(out_);
+  }
+
+ private:
+  void polygon(OpenMesh::FaceHandle f) {
+    const std::vector<glm::dvec3> ring = face_ring(m_.mesh, f);
+    std::vector<OpenMesh::HalfedgeHandle> corners;
+    for (OpenMesh::HalfedgeHandle h : m_.mesh.fh_range(f)) corners.push_back(h);
+    out_.polygon_normals.push_back(faces_.unit[f.idx()]);
+    out_.ring_points.insert(out_.ring_points.end(), ring.begin(), ring.end());
+    out_.ring_start.push_back(uint32_t(out_.ring_points.size()));
+    if (faces_.zero_area[f.idx()]) {
+      ++out_.report.zero_area_faces;
+      return;
+    }
+    for (const CornerTriangle& t : triangulate_polygon(ring))
+      out_.triangles.push_back({{vertex(f, corners[t[0]]), vertex(f, corners[t[1]]), vertex(f, corners[t[2]])},
+                                uint32_t(f.idx())});
+  }
+
+  uint32_t vertex(OpenMesh::FaceHandle f, OpenMesh::HalfedgeHandle h) {
+    const auto v = m_.mesh.to_vertex_handle(h);
+    const glm::dvec3& n = normals_[h.idx()];
+    const glm::dvec2 uv = corner_uv(m_, f, h);
+    const auto [it, added] = index_.try_emplace(corner_key(uint32_t(v.idx()), n, uv), uint32_t(out_.vertices.size()));
+    if (added) {
+      const PolyMesh::Point& p = m_.mesh.point(v);
+      out_.vertices.push_back({glm::dvec3(p[0], p[1], p[2]), n, uv});
+    }
+    return it->second;
+  }
+
+  const LoadedMesh& m_;
+  const FaceNormals faces_;
+  const std::vector<glm::dvec3> normals_;
+  std::unordered_map<CornerKey, uint32_t, CornerKeyHash> index_;
+  LocalGeometry out_;
+};
+
+// MeshFile::path is already resolved against the scene's folder (by the
+// scene loader); it is used as it is.
+std::string source_key(const MeshSource& source) {
+  if (const auto* file = std::get_if<MeshFile>(&source)) return "file:" + file->path;
+  return "primitive:" + primitive_name(std::get<Primitive>(source));
+}
+
+std::string options_key(const NormalOptions& o) {
+  return fmt::format("{}/{}/{}", int(o.source), int(o.weighting), o.crease_angle);
+}
+
+LoadedMesh load(const Scene& scene, size_t object) {
+  const MeshSource& source = scene.objects[object].mesh;
+  if (const auto* file = std::get_if<MeshFile>(&source)) return load_mesh_file(file->path);
+  try {
+    return make_primitive(std::get<Primitive>(source));
+  } catch (const std::invalid_argument& e) {
+    throw InputError(scene.path, fmt::format("/objects/{}/mesh", object), e.what());
+  }
+}
+
+// Object space → world: positions by M, normals by the inverse transpose of
+// M's upper 3×3, renormalised.
+class Placement {
+ public:
+  Placement(const Scene& scene, size_t object) : m_(scene.objects[object].transform.matrix()) {
+    const glm::dmat3 upper(m_);
+    const double det = glm::determinant(upper);
+    if (!(std::isfinite(det) && det != 0))
+      throw InputError(scene.path, fmt::format("/objects/{}/transform", object),
+                       "the transform is singular (a zero scale?)");
+    normal_matrix_ = glm::transpose(glm::inverse(upper));
+    mirrored_ = det < 0;
+  }
+  glm::dvec3 point(const glm::dvec3& p) const { return glm::dvec3(m_ * glm::dvec4(p, 1.0)); }
+  glm::dvec3 normal(const glm::dvec3& n, const glm::dvec3& fallback) const {
+    return normalised_or(normal_matrix_ * n, fallback);
+  }
+  // A mirroring transform (negative determinant) reverses the winding seen
+  // from outside; the triangles are re-wound so that culling and two-sided
+  // lighting still agree with the (inverse-transposed, still outward) normals.
+  bool mirrored() const { return mirrored_; }
+
+ private:
+  glm::dmat4 m_;
+  glm::dmat3 normal_matrix_;
+  bool mirrored_ = false;
+};
+
+void append(SceneGeometry& g, const LocalGeometry& local, const Placement& place, uint32_t object) {
+  ObjectRange r;
+  r.first_vertex = uint32_t(g.vertices.size());
+  r.first_triangle = uint32_t(g.triangles.size());
+  r.first_polygon = uint32_t(g.polygons.size());
+  for (const DrawVertex& v : local.vertices)
+    g.vertices.push_back({place.point(v.position), place.normal(v.normal, kNoNormal), v.uv});
+  for (size_t k = 0; k < local.polygon_normals.size(); ++k) {
+    glm::dvec3 sum(0.0);
+    const uint32_t a = local.ring_start[k], b = local.ring_start[k + 1];
+    for (uint32_t i = a; i < b; ++i) sum += place.point(local.ring_points[i]);
+    g.polygons.push_back({place.normal(local.polygon_normals[k], kNoNormal), sum / double(b - a), object});
+  }
+  for (const LocalTriangle& t : local.triangles) {
+    DrawTriangle d{{t.v[0] + r.first_vertex, t.v[1] + r.first_vertex, t.v[2] + r.first_vertex}, object,
+                   t.polygon + r.first_polygon};
+    if (place.mirrored()) std::swap(d.v[1], d.v[2]);
+    g.triangles.push_back(d);
+  }
+  r.vertex_count = uint32_t(local.vertices.size());
+  r.triangle_count = uint32_t(local.triangles.size());
+  r.polygon_count = uint32_t(local.polygon_normals.size());
+  g.objects.push_back(r);
+  g.reports.push_back(local.report);
+}
+
+}  // namespace
+
+SceneGeometry build_scene_geometry(const Scene& scene) {
+  SceneGeometry g;
+  std::map<std::string, LoadedMesh> meshes;        // by source
+  std::map<std::string, LocalGeometry> locals;     // by source and normal options
+  for (size_t i = 0; i < scene.objects.size(); ++i) {
+    const Object& object = scene.objects[i];
+    const std::string source = source_key(object.mesh);
+    const std::string key = source + "|" + options_key(object.normals);
+    auto local = locals.find(key);
+    if (local == locals.end()) {
+      auto mesh = meshes.find(source);
+      if (mesh == meshes.end()) mesh = meshes.emplace(source, load(scene, i)).first;
+      local = locals.emplace(key, LocalBuilder(mesh->second, object.normals).build()).first;
+    }
+    append(g, local->second, Placement(scene, i), uint32_t(i));
+  }
+  return g;
+}
+
+}  // namespace clshade

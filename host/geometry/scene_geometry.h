@@ -1,0 +1,63 @@
+// Draw geometry: every object's mesh loaded, normals computed (SPEC §4),
+// polygons triangulated and everything moved to world space. This is the input
+// both backends rasterize; it holds no camera- or light-dependent data.
+#pragma once
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+#include <glm/glm.hpp>
+#include "scene/scene.h"
+
+namespace clshade {
+
+struct DrawVertex {
+  glm::dvec3 position;  // world space
+  glm::dvec3 normal;    // world space, unit, never NaN
+  glm::dvec2 uv{0};
+};
+
+// Triangles are sorted by (object, polygon): a lower global triangle index
+// means a lower object index, then a lower face index — SPEC §1's tie order.
+struct DrawTriangle {
+  std::array<uint32_t, 3> v;  // global indices into SceneGeometry::vertices
+  uint32_t object;
+  uint32_t polygon;           // global index into SceneGeometry::polygons
+};
+
+// One original polygon (before triangulation), for flat shading.
+struct DrawPolygon {
+  glm::dvec3 normal;    // world space, unit (Newell's method)
+  glm::dvec3 centroid;  // world space, vertex average
+  uint32_t object;
+};
+
+struct ObjectRange {
+  uint32_t first_vertex = 0, vertex_count = 0;
+  uint32_t first_triangle = 0, triangle_count = 0;
+  uint32_t first_polygon = 0, polygon_count = 0;
+};
+
+// What loading did to a mesh, so nothing is lost silently.
+struct MeshLoadReport {
+  std::string source;             // path or primitive name
+  size_t file_vertices = 0, file_faces = 0;
+  size_t faces_kept = 0;
+  size_t faces_split = 0;         // non-manifold faces kept by duplicating vertices
+  size_t faces_dropped = 0;       // faces with fewer than 3 distinct vertices
+  size_t zero_area_faces = 0;     // kept as polygons, not drawn
+};
+
+struct SceneGeometry {
+  std::vector<DrawVertex> vertices;
+  std::vector<DrawTriangle> triangles;
+  std::vector<DrawPolygon> polygons;
+  std::vector<ObjectRange> objects;       // one per Scene::objects entry
+  std::vector<MeshLoadReport> reports;    // one per Scene::objects entry
+};
+
+// Loads every object's mesh (meshes used by several objects are read once),
+// computes normals and triangulates. Throws InputError for bad meshes.
+SceneGeometry build_scene_geometry(const Scene& scene);
+
+}  // namespace clshade

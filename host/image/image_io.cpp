@@ -1,0 +1,123 @@
+// Image files through OpenImageIO. Writes are atomic (SPEC §9: nothing
+// half-written is left behind): the data goes to `<dir>/.<name>.tmp-<pid>`
+// in the target's folder, which is renamed over the target only once the file
+// is complete and closed; on any failure the temporary is removed.
+#include "image/image_io.h"
+
+#include <OpenImageIO/imageio.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cctype>
+#include <filesystem>
+#include <string>
+
+#include "base/errors.h"
+
+namespace clshade {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+enum class FileKind { EightBit, Float };
+
+struct Format {
+  const char* oiio_name;  // OIIO plugin, named outright: the temporary's name has no extension
+  FileKind kind;
+};
+
+std::string lower_extension(const std::string& path) {
+  std::string ext = fs::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext;
+}
+
+Format format_for(const std::string& path) {
+  const std::string ext = lower_extension(path);
+  if (ext == ".png") return {"png", FileKind::EightBit};
+  if (ext == ".jpg" || ext == ".jpeg") return {"jpeg", FileKind::EightBit};
+  if (ext == ".tif" || ext == ".tiff") return {"tiff", FileKind::EightBit};
+  if (ext == ".exr") return {"openexr", FileKind::Float};
+  if (ext == ".hdr") return {"hdr", FileKind::Float};
+  throw InputError(path, "",
+                   "unknown image format '" + ext + "' (expected .png, .jpg, .jpeg, .tif, .tiff, .exr or .hdr)");
+}
+
+fs::path temporary_path(const std::string& path) {
+  const fs::path target(path);
+  return target.parent_path() / ("." + target.filename().string() + ".tmp-" + std::to_string(getpid()));
+}
+
+// Writes RGB pixels of `type` to the temporary, then renames it over `path`.
+void write_atomically(const std::string& path, const Format& format, int width, int height,
+                      OIIO::TypeDesc type, const void* pixels) {
+  const fs::path tmp = temporary_path(path);
+  auto fail = [&](const std::string& why) {
+    std::error_code ignored;
+    fs::remove(tmp, ignored);
+    throw RenderError("cannot write " + path + ": " + why);
+  };
+  auto out = OIIO::ImageOutput::create(format.oiio_name);
+  if (!out) fail(OIIO::geterror());
+  const OIIO::ImageSpec spec(width, height, 3, type);
+  if (!out->open(tmp.string(), spec)) fail(out->geterror());
+  if (!out->write_image(type, pixels)) {
+    const std::string why = out->geterror();
+    out->close();
+    fail(why);
+  }
+  if (!out->close()) fail(out->geterror());
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) fail(ec.message());
+}
+
+}  // namespace
+
+bool is_float_format(const std::string& path) { return format_for(path).kind == FileKind::Float; }
+
+void write_image(const std::string& path, const Image& linear, const ImageSettings& settings) {
+  const Format format = format_for(path);
+  if (format.kind == FileKind::EightBit) {
+    const std::vector<uint8_t> bytes = encode_8bit(apply_mapping(linear, settings.mapping), settings.encoding);
+    write_atomically(path, format, linear.width, linear.height, OIIO::TypeDesc::UINT8, bytes.data());
+    return;
+  }
+  // SPEC §2: float files keep the linear values; only scale_image, which
+  // changes every value by one factor, is applied to them.
+  if (settings.mapping == Mapping::ScaleImage) {
+    const Image mapped = apply_mapping(linear, settings.mapping);
+    write_atomically(path, format, linear.width, linear.height, OIIO::TypeDesc::FLOAT, mapped.rgb.data());
+  } else {
+    write_atomically(path, format, linear.width, linear.height, OIIO::TypeDesc::FLOAT, linear.rgb.data());
+  }
+}
+
+void write_image_8bit(const std::string& path, int width, int height, const std::vector<uint8_t>& rgb) {
+  if (rgb.size() != size_t(width) * height * 3)
+    throw RenderError("cannot write " + path + ": pixel data does not match " + std::to_string(width) +
+                      "x" + std::to_string(height) + " RGB");
+  write_atomically(path, format_for(path), width, height, OIIO::TypeDesc::UINT8, rgb.data());
+}
+
+Image read_image(const std::string& path) {
+  auto in = OIIO::ImageInput::open(path);
+  if (!in) throw InputError(path, "", "cannot read image: " + OIIO::geterror());
+  const OIIO::ImageSpec& spec = in->spec();
+  const int channels = spec.nchannels;
+  std::vector<float> all(size_t(spec.width) * spec.height * channels);
+  if (!in->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, all.data())) {
+    const std::string why = in->geterror();
+    in->close();
+    throw InputError(path, "", "cannot read image: " + why);
+  }
+  in->close();
+  // RGB as stored; a grey image (with or without alpha) is replicated.
+  Image image(spec.width, spec.height);
+  for (size_t p = 0; p < size_t(spec.width) * spec.height; ++p)
+    for (int c = 0; c < 3; ++c) image.rgb[3 * p + c] = all[p * channels + (channels >= 3 ? c : 0)];
+  return image;
+}
+
+}  // namespace clshade

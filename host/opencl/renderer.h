@@ -1,0 +1,54 @@
+// The OpenCL backend: uploads a scene's draw geometry once, builds its
+// specialised program once (cached), then renders frames through the passes
+//   transform → [light vertices] → [light polygons] → clear → setup →
+//   (host: tile offsets) → raster → shade → [image max → map]
+// where bracketed passes run only when the scene needs them.
+#pragma once
+#include <CL/opencl.hpp>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "backend/frame.h"
+#include "geometry/scene_geometry.h"
+#include "opencl/program_cache.h"
+#include "opencl/runtime.h"
+#include "opencl/specialisation.h"
+#include "scene/scene.h"
+
+namespace clshade {
+
+enum class FrameOutput {
+  Linear,  // Frame::linear: unmapped linear RGB floats
+  Rgba8    // Frame::rgba8: mapped and encoded on the device
+};
+
+class OpenCLRenderer {
+ public:
+  OpenCLRenderer(cl_runtime::Runtime& rt, const Scene& scene, const SceneGeometry& geometry,
+                 const cl_runtime::KernelOptions& options = {});
+  ~OpenCLRenderer();
+  OpenCLRenderer(const OpenCLRenderer&) = delete;
+  OpenCLRenderer& operator=(const OpenCLRenderer&) = delete;
+
+  // Renders one frame. Throws RenderError on an OpenCL failure.
+  Frame render(FrameOutput output);
+
+  // Makes sure the program for this output kind is built (timed in build_info()).
+  void prepare(FrameOutput output);
+  const cl_runtime::BuildInfo& build_info() const { return build_info_; }
+  std::string variant() const;
+  // The visibility buffer of the last frame: per pixel (depth bits << 32 |
+  // triangle), CLS_BACKGROUND_KEY where nothing was drawn (or, with
+  // KernelOptions::coverage_count, how many triangles covered the centre).
+  // Needs KernelOptions::keep_visibility (or coverage_count).
+  std::vector<uint64_t> visibility();
+  size_t triangle_count() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  cl_runtime::BuildInfo build_info_;
+};
+
+}  // namespace clshade

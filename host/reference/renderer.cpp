@@ -1,0 +1,217 @@
+// The host reference backend (SPEC §1–§3). Two passes over the triangles, in
+// order:
+//   raster — every triangle is scan-converted (scanline.cpp) into a depth
+//            buffer and a triangle-id buffer: the nearest dist wins, strictly,
+//            so on an exact tie the lower triangle index (lower object, then
+//            lower face) keeps the pixel (SPEC §1).
+//   shade  — every triangle is scanned again and each pixel it won is shaded
+//            once, with that fragment's weights: flat, Gouraud or Phong
+//            (SPEC §3), then depth cued (SPEC §2).
+// Scanning twice costs less than keeping every fragment's weights and keeps
+// each pass simple. Everything is double precision and single-threaded: this
+// is the yardstick, not the fast path.
+#include "reference/renderer.h"
+
+#include <chrono>
+#include <limits>
+#include <optional>
+
+#include "scene/camera.h"
+#include "reference/illumination.h"
+#include "reference/scanline.h"
+
+namespace clshade {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double ms_since(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+// SPEC §1 facing, decided in world space from the winding as seen from the
+// eye: front when the triangle's normal cross(P1 − P0, P2 − P0) points toward
+// the eye (toward the observer at infinity, ortho_view, when orthographic).
+bool front_facing(const CameraMatrices& m, const glm::dvec3 P[3]) {
+  const glm::dvec3 n = glm::cross(P[1] - P[0], P[2] - P[0]);
+  const glm::dvec3 toward_eye = m.orthographic ? m.ortho_view : m.eye - P[0];
+  return glm::dot(n, toward_eye) > 0;
+}
+
+// The per-triangle facts both passes need.
+struct TriangleSetup {
+  glm::dvec4 clip[3];
+  bool drawn = false;   // not culled
+  double side = 1;      // −1: a back face drawn two-sided, lit with negated normals
+};
+
+std::vector<TriangleSetup> setup_triangles(const Scene& scene, const SceneGeometry& g,
+                                           const CameraMatrices& m) {
+  std::vector<TriangleSetup> setups(g.triangles.size());
+  for (size_t t = 0; t < g.triangles.size(); ++t) {
+    const DrawTriangle& tri = g.triangles[t];
+    glm::dvec3 P[3];
+    for (int k = 0; k < 3; ++k) {
+      P[k] = g.vertices[tri.v[k]].position;
+      setups[t].clip[k] = m.view_projection * glm::dvec4(P[k], 1.0);
+    }
+    const bool front = front_facing(m, P);
+    setups[t].drawn = front || scene.objects[tri.object].cull == Cull::None;
+    setups[t].side = front ? 1.0 : -1.0;
+  }
+  return setups;
+}
+
+// ------------------------------------------------------------------ shading --
+
+// One evaluation of the lighting: the colour and the region bits of the point
+// where the equation was evaluated (reference/renderer.h).
+struct Shaded {
+  glm::dvec3 I{0};
+  uint32_t region = 0;
+};
+
+
+class Shader {
+ public:
+  Shader(const Scene& scene, const SceneGeometry& g, const CameraMatrices& m)
+      : scene_(scene), g_(g), m_(m), flat_(2 * g.polygons.size()), vertex_(2 * g.vertices.size()) {}
+
+  Shaded shade(const DrawTriangle& tri, const TriangleSetup& setup, const ref::Fragment& f) {
+    const Object& object = scene_.objects[tri.object];
+    const Material& material = scene_.materials[object.material];
+    switch (object.shading) {
+      case Shading::Flat: return flat(tri, setup.side, material);
+      case Shading::Gouraud: return gouraud(tri, setup.side, material, object, f);
+      case Shading::Phong: break;
+    }
+    return phong(tri, setup.side, material, f);
+  }
+
+ private:
+  static size_t side_index(size_t k, double side) { return 2 * k + (side < 0 ? 1 : 0); }
+
+  // Constant shading: once per original polygon and side, at its centroid
+  // with its Newell normal (SPEC §3).
+  Shaded flat(const DrawTriangle& tri, double side, const Material& material) {
+    std::optional<Shaded>& cached = flat_[side_index(tri.polygon, side)];
+    if (!cached) {
+      const DrawPolygon& poly = g_.polygons[tri.polygon];
+      const glm::dvec3 N = side * poly.normal;
+      const glm::dvec3 V = ref::view_vector(m_, poly.centroid, N);
+      cached = Shaded{ref::illuminate(scene_, material, poly.centroid, N, V),
+                      ref::spot_region(scene_, poly.centroid)};
+    }
+    return *cached;
+  }
+
+  // Gouraud: D and Sp at each vertex (V from the vertex), interpolated; the
+  // pixel is Od ⊙ D + Sp (SPEC §3). Its result is continuous: region 0.
+  Shaded gouraud(const DrawTriangle& tri, double side, const Material& material,
+                 const Object& object, const ref::Fragment& f) {
+    const bool screen = object.interpolation == Interpolation::Screen && !f.clipped;
+    const glm::dvec3& w = screen ? f.screen_weights : f.perspective_weights;
+    ref::GouraudTerms sum;
+    for (int k = 0; k < 3; ++k) {
+      const ref::GouraudTerms& t = vertex_terms(tri.v[k], side, material);
+      sum.D += w[k] * t.D;
+      sum.Sp += w[k] * t.Sp;
+    }
+    return {material.Od * sum.D + sum.Sp, 0};
+  }
+
+  const ref::GouraudTerms& vertex_terms(uint32_t v, double side, const Material& material) {
+    std::optional<ref::GouraudTerms>& cached = vertex_[side_index(v, side)];
+    if (!cached) {
+      const DrawVertex& dv = g_.vertices[v];
+      const glm::dvec3 N = side * dv.normal;
+      cached = ref::gouraud_terms(scene_, material, dv.position, N, ref::view_vector(m_, dv.position, N));
+    }
+    return *cached;
+  }
+
+  // Phong: position and normal interpolated perspective-correctly, the normal
+  // renormalised (zero length → the polygon's normal, SPEC §4), the equation
+  // evaluated at the pixel.
+  Shaded phong(const DrawTriangle& tri, double side, const Material& material,
+               const ref::Fragment& f) {
+    glm::dvec3 P(0), N(0);
+    for (int k = 0; k < 3; ++k) {
+      const DrawVertex& dv = g_.vertices[tri.v[k]];
+      P += f.perspective_weights[k] * dv.position;
+      N += f.perspective_weights[k] * dv.normal;
+    }
+    const double length = glm::length(N);
+    N = side * (length > 0 ? N / length : g_.polygons[tri.polygon].normal);
+    return {ref::illuminate(scene_, material, P, N, ref::view_vector(m_, P, N)), ref::spot_region(scene_, P)};
+  }
+
+  const Scene& scene_;
+  const SceneGeometry& g_;
+  const CameraMatrices& m_;
+  std::vector<std::optional<Shaded>> flat_;               // per polygon and side
+  std::vector<std::optional<ref::GouraudTerms>> vertex_;  // per vertex and side
+};
+
+// Bit 31: beyond a depth-cue step (df = db), where s jumps from sf to sb.
+uint32_t depth_cue_region(const Scene& scene, double dist) {
+  const auto& dc = scene.depth_cue;
+  return dc && dc->front == dc->back && dist > dc->front ? 1u << 31 : 0u;
+}
+
+}  // namespace
+
+ReferenceFrame render_reference(const Scene& scene, const SceneGeometry& geometry) {
+  const int W = scene.image.width, H = scene.image.height;
+  const CameraMatrices m = camera_matrices(scene.camera, W, H);
+  const ref::DepthConvention depth{m.orthographic, scene.camera.near, scene.camera.far};
+  const size_t pixels = size_t(W) * H;
+
+  ReferenceFrame out;
+  out.triangle.assign(pixels, -1);
+  out.region.assign(pixels, 0);
+
+  // Raster: visibility only.
+  auto start = Clock::now();
+  const std::vector<TriangleSetup> setups = setup_triangles(scene, geometry, m);
+  std::vector<double> nearest(pixels, std::numeric_limits<double>::infinity());
+  for (size_t t = 0; t < setups.size(); ++t) {
+    if (!setups[t].drawn) continue;
+    ref::scan_triangle(setups[t].clip, W, H, [&](const ref::Fragment& f) {
+      const size_t p = size_t(f.j) * W + f.i;
+      // SPEC §1: depth test "less" among near ≤ dist ≤ far.
+      if (f.depth < scene.camera.near || f.depth > scene.camera.far) return;
+      if (f.depth < nearest[p]) {
+        nearest[p] = f.depth;
+        out.triangle[p] = int32_t(t);
+      }
+    }, depth);
+  }
+  out.frame.passes.push_back({"raster", ms_since(start)});
+
+  // Shade: each pixel once, by the triangle that won it.
+  start = Clock::now();
+  Image& image = out.frame.linear;
+  image = Image(W, H);
+  for (size_t p = 0; p < pixels; ++p)
+    for (int c = 0; c < 3; ++c) image.rgb[3 * p + c] = float(scene.image.background[c]);
+  Shader shader(scene, geometry, m);
+  for (size_t t = 0; t < setups.size(); ++t) {
+    if (!setups[t].drawn) continue;
+    const DrawTriangle& tri = geometry.triangles[t];
+    ref::scan_triangle(setups[t].clip, W, H, [&](const ref::Fragment& f) {
+      const size_t p = size_t(f.j) * W + f.i;
+      if (out.triangle[p] != int32_t(t)) return;
+      Shaded s = shader.shade(tri, setups[t], f);
+      if (scene.depth_cue) s.I = ref::apply_depth_cue(*scene.depth_cue, s.I, f.depth);
+      float* rgb = image.at(f.i, f.j);
+      for (int c = 0; c < 3; ++c) rgb[c] = float(s.I[c]);
+      out.region[p] = s.region | depth_cue_region(scene, f.depth);
+    }, depth);
+  }
+  out.frame.passes.push_back({"shade", ms_since(start)});
+  return out;
+}
+
+}  // namespace clshade

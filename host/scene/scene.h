@@ -1,0 +1,137 @@
+// The scene as SPEC.md §9 describes it, after validation: every field holds a
+// checked value and every default is filled in. Loading is in scene/loader.cpp.
+#pragma once
+#include <glm/glm.hpp>
+#include <optional>
+#include <string>
+#include <variant>
+#include <vector>
+
+namespace clshade {
+
+enum class Projection { Perspective, Orthographic };
+
+struct Camera {
+  glm::dvec3 eye{0, 0, 5}, target{0, 0, 0}, up{0, 1, 0};
+  double fovy = 45;  // degrees, perspective only
+  double near = 0.1, far = 1000;
+  Projection projection = Projection::Perspective;
+  double height = 2;  // view-volume height in world units, orthographic only
+};
+
+enum class LightType { Point, Directional, Spot };
+
+// Warn's flaps: world-space ranges per axis; an axis without a range is open.
+struct Flaps {
+  bool has[3] = {false, false, false};
+  double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
+  bool any() const { return has[0] || has[1] || has[2]; }
+};
+
+enum class ShadowMethod { Auto, ZPass, ZFail };
+
+struct Light {
+  LightType type = LightType::Point;
+  glm::dvec3 position{0};
+  glm::dvec3 direction{0, -1, 0};       // unit; directional: travel direction, spot: axis L'
+  glm::dvec3 intensity{1};              // Ip, RGB
+  glm::dvec3 attenuation{1, 0, 0};      // c1, c2, c3 (point and spot)
+  double exponent = 1;                  // spot p
+  std::optional<double> cutoff;         // spot cone half-angle δ, degrees
+  Flaps flaps;                          // spot only
+  bool shadows = false;
+  ShadowMethod shadow_method = ShadowMethod::Auto;
+
+  bool attenuates() const { return attenuation != glm::dvec3(1, 0, 0); }
+};
+
+enum class SpecularModel { Phong, Blinn };
+enum class TransparencyMode { Interpolated, Filtered, ScreenDoor };
+
+struct Material {
+  std::string name;
+  double ka = 0, kd = 1, ks = 0, n = 1;
+  glm::dvec3 Od{1}, Os{1}, Ot{1};
+  double kt = 0;
+  SpecularModel specular = SpecularModel::Phong;
+  TransparencyMode transparency = TransparencyMode::Interpolated;
+};
+
+enum class Shading { Flat, Gouraud, Phong };
+enum class Interpolation { Perspective, Screen };
+enum class Cull { Back, None };
+enum class NormalWeighting { Angle, Area, Uniform };
+enum class NormalSource { Computed, File };
+
+struct NormalOptions {
+  NormalWeighting weighting = NormalWeighting::Angle;
+  NormalSource source = NormalSource::Computed;
+  double crease_angle = 180;  // degrees, inclusive
+};
+
+// A mesh file (path resolved against the scene file's folder) or a primitive.
+struct MeshFile {
+  std::string path;
+};
+struct Primitive {
+  std::string kind;        // sphere, uv_sphere, plane, cube, torus
+  int subdivisions = 3;    // sphere (icosphere level)
+  int segments = 32;       // uv_sphere / torus: around the main axis
+  int rings = 16;          // uv_sphere / torus: the other way
+  double size = 1;         // plane, cube: side length
+  double major_radius = 1, minor_radius = 0.25;  // torus
+};
+using MeshSource = std::variant<MeshFile, Primitive>;
+
+struct Transform {
+  glm::dvec3 translate{0};
+  glm::dvec3 rotate_axis{0, 1, 0};
+  double rotate_degrees = 0;
+  glm::dvec3 scale{1};
+  glm::dmat4 matrix() const;  // M = T·R·S
+};
+
+struct Object {
+  MeshSource mesh;
+  int material = 0;  // index into Scene::materials
+  Shading shading = Shading::Phong;
+  Interpolation interpolation = Interpolation::Perspective;
+  NormalOptions normals;
+  Cull cull = Cull::Back;
+  bool casts_shadows = true;
+  Transform transform;
+};
+
+struct DepthCue {
+  double front = 0, back = 1;       // df ≤ db, distances in front of the eye
+  double s_front = 1, s_back = 0;   // sf, sb
+  glm::dvec3 color{0};              // Idc
+};
+
+enum class Mapping { Clamp, ScalePixel, ScaleImage };
+enum class Encoding { Linear, SRGB };
+
+struct ImageSettings {
+  int width = 640, height = 480;
+  glm::dvec3 background{0};
+  Mapping mapping = Mapping::Clamp;
+  Encoding encoding = Encoding::Linear;
+  int max_layers = 16;
+};
+
+struct Scene {
+  std::string path;        // the scene file, as given ("" for built-in scenes)
+  std::string base_dir;    // folder relative paths resolve against
+  ImageSettings image;
+  Camera camera;
+  glm::dvec3 ambient{0};   // Ia
+  std::optional<DepthCue> depth_cue;
+  std::vector<Light> lights;
+  std::vector<Material> materials;
+  std::vector<Object> objects;
+};
+
+// SPEC §2 depth-cue factor s at view distance dist (df = db is a step at df).
+double depth_cue_factor(const DepthCue& dc, double dist);
+
+}  // namespace clshade

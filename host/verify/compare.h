@@ -1,0 +1,46 @@
+// Comparing a backend's image with the reference (`clshade check`): error
+// metrics over all pixels and over the pixels away from discontinuities.
+#pragma once
+#include <array>
+#include <cstdint>
+#include <vector>
+#include "image/image.h"
+#include "scene/scene.h"
+
+namespace clshade {
+
+struct ErrorStats {
+  size_t values = 0;           // channel values compared
+  double max_abs = 0;          // on mapped values in [0, 1]
+  double rmse = 0;
+  double psnr = 0;             // dB, peak 1; infinity when equal
+  double share_8bit_off = 0;   // share of 8-bit values differing by more than 1
+  size_t count_8bit_off = 0;
+};
+
+struct Comparison {
+  ErrorStats all, smooth;      // smooth: away from discontinuities
+};
+
+// mask[p] = 1 where pixel p is at or next to a discontinuity: a neighbour (3×3)
+// shows another triangle of another object or background, another polygon of
+// a flat-shaded object, a triangle of the same object sharing no vertex with
+// p's (one surface occludes another: an inner silhouette, or a crease), or
+// another region value (spot cone/flap, depth-cue step).
+struct DiscontinuityInputs {
+  int width = 0, height = 0;
+  const std::vector<int32_t>* triangle = nullptr;   // -1 background
+  const std::vector<uint32_t>* region = nullptr;
+  std::vector<uint32_t> triangle_object;            // per triangle
+  std::vector<uint32_t> triangle_polygon;           // per triangle
+  std::vector<std::array<uint32_t, 3>> triangle_vertices;  // per triangle; optional
+  std::vector<bool> object_flat;                    // per object
+};
+std::vector<uint8_t> discontinuity_mask(const DiscontinuityInputs& in);
+
+// Both images are linear; each is mapped (settings.mapping) and encoded
+// (settings.encoding) before comparing.
+Comparison compare_images(const Image& test, const Image& reference, const ImageSettings& settings,
+                          const std::vector<uint8_t>& discontinuity);
+
+}  // namespace clshade

@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# Renders every shipped scene (scenes/*.json and the default scene) with two
+# clshade binaries, 8-wide (default) and --no-simd, as PNG (8-bit, mapped) and
+# EXR (linear float), and compares the files' pixels byte for byte. Used to show
+# that a change keeps every image (docs/architecture.md, "Changing the code").
+#   tools/compare_builds.sh OLD_BINARY NEW_BINARY [OUT_DIR]
+# Exit 0 when every image is identical, 1 otherwise (each difference listed,
+# with its largest difference in 8-bit levels).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+old=$(realpath "$1"); new=$(realpath "$2"); out=${3:-build/compare_builds}
+rm -rf "$out"; mkdir -p "$out/old" "$out/new"
+scenes=(default scenes/*.json)
+status=0
+for scene in "${scenes[@]}"; do
+  name=$(basename "$scene" .json)
+  arg=(); [ "$scene" = default ] || arg=("$scene")
+  for variant in simd no_simd; do
+    flags=(); [ "$variant" = simd ] || flags=(--no-simd)
+    for ext in png exr; do
+      f="$name.$variant.$ext"
+      "$old" render "${arg[@]}" "${flags[@]}" -q -o "$out/old/$f"
+      "$new" render "${arg[@]}" "${flags[@]}" -q -o "$out/new/$f"
+      # Pixels only: OpenImageIO stamps EXR files with the time of writing.
+      if ! diff=$(build/clshade_image_diff "$out/old/$f" "$out/new/$f"); then
+        echo "DIFFERS $f: $diff"; status=1
+      fi
+    done
+  done
+done
+[ $status -eq 0 ] && echo "all ${#scenes[@]} scenes identical (8-wide and --no-simd, PNG and EXR)"
+exit $status
