@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Renders every shipped scene (scenes/*.json and the default scene) with two
-# clshade binaries, 8-wide (default) and --no-simd, as PNG (8-bit, mapped) and
-# EXR (linear float), and compares the files' pixels byte for byte. Used to show
+# clshade binaries — the kernels 8-wide (default) and --no-simd, as PNG (8-bit,
+# mapped) and EXR (linear float), and the host reference (--backend host) as
+# EXR — and compares the files' pixels value for value. Used to show
 # that a change keeps every image (docs/architecture.md, "Changing the code").
 #   tools/compare_builds.sh OLD_BINARY NEW_BINARY [OUT_DIR]
 # Exit 0 when every image is identical, 1 otherwise (each difference listed,
@@ -15,9 +16,10 @@ status=0
 for scene in "${scenes[@]}"; do
   name=$(basename "$scene" .json)
   arg=(); [ "$scene" = default ] || arg=("$scene")
-  for variant in simd no_simd; do
-    flags=(); [ "$variant" = simd ] || flags=(--no-simd)
-    for ext in png exr; do
+  for variant in simd no_simd host; do
+    case $variant in simd) flags=();; no_simd) flags=(--no-simd);; host) flags=(--backend host);; esac
+    exts=(png exr); [ "$variant" = host ] && exts=(exr)
+    for ext in "${exts[@]}"; do
       f="$name.$variant.$ext"
       "$old" render "${arg[@]}" "${flags[@]}" -q -o "$out/old/$f"
       "$new" render "${arg[@]}" "${flags[@]}" -q -o "$out/new/$f"
@@ -28,5 +30,5 @@ for scene in "${scenes[@]}"; do
     done
   done
 done
-[ $status -eq 0 ] && echo "all ${#scenes[@]} scenes identical (8-wide and --no-simd, PNG and EXR)"
+[ $status -eq 0 ] && echo "all ${#scenes[@]} scenes identical (kernels 8-wide and --no-simd, PNG and EXR; reference EXR)"
 exit $status

@@ -103,47 +103,69 @@ double specular_factor(SpecularModel model, const glm::dvec3& N, const glm::dvec
   return power(std::max(glm::dot(N, sum / length), 0.0), n);
 }
 
-// Ia·ka·Od: the ambient term (Od applied by the caller for Gouraud's D).
-static glm::dvec3 ambient(const Scene& scene, const Material& m) { return scene.ambient * m.ka; }
+MaterialInputs material_inputs(const Material& m) {
+  MaterialInputs in;
+  in.Od = m.Od;
+  in.Os = m.Os;
+  in.ka = m.ka;
+  in.kd = m.kd;
+  in.ks = m.ks;
+  in.n = m.n;
+  in.specular = m.specular;
+  return in;
+}
 
-// One light's share at P, split the way Gouraud needs it (SPEC §3):
+// One light's share at the surface point, split the way Gouraud needs it
+// (SPEC §3):
 //   diffuse  = spot·fatt·Ip·kd·max(N·L, 0)        (to be multiplied by Od)
 //   specular = spot·fatt·Ip ⊙ ks·Os·spec
 struct LightShare {
   glm::dvec3 diffuse{0}, specular{0};
 };
 
-static LightShare light_share(const Light& light, const Material& m, const glm::dvec3& P,
-                              const glm::dvec3& N, const glm::dvec3& V) {
+static LightShare light_share(const Light& light, const Surface& s) {
   LightShare share;
-  const LightVector lv = light_vector(light, P);
+  const LightVector lv = light_vector(light, s.P);
   if (!lv.valid) return share;
-  const double weight = spot_factor(light, P, lv.L) * attenuation_factor(light, lv.d);
+  const double weight = spot_factor(light, s.P, lv.L) * attenuation_factor(light, lv.d);
   if (weight == 0) return share;
+  const MaterialInputs& m = s.material;
   const glm::dvec3 Ip = weight * light.intensity;
-  share.diffuse = Ip * (m.kd * lambert(N, lv.L));
-  share.specular = Ip * m.Os * (m.ks * specular_factor(m.specular, N, lv.L, V, m.n));
+  share.diffuse = Ip * (m.kd * lambert(s.N, lv.L));
+  share.specular = Ip * m.Os * (m.ks * specular_factor(m.specular, s.N, lv.L, s.V, m.n));
   return share;
 }
 
-GouraudTerms gouraud_terms(const Scene& scene, const Material& m, const glm::dvec3& P,
-                           const glm::dvec3& N, const glm::dvec3& V) {
+GouraudTerms gouraud_terms(const Scene& scene, const Surface& s) {
   GouraudTerms t;
-  t.D = ambient(scene, m);
+  t.D = scene.ambient * s.material.ka;  // Ia·ka: Od is applied by the caller
   for (const Light& light : scene.lights) {
-    const LightShare share = light_share(light, m, P, N, V);
+    const LightShare share = light_share(light, s);
     t.D += share.diffuse;
     t.Sp += share.specular;
   }
   return t;
 }
 
-glm::dvec3 illuminate(const Scene& scene, const Material& m, const glm::dvec3& P,
-                      const glm::dvec3& N, const glm::dvec3& V) {
+glm::dvec3 illuminate(const Scene& scene, const Surface& s) {
   // Od·(Ia·ka + Σ diffuse) + Σ specular is the chapter's equation with Od
   // factored out of the ambient and diffuse terms.
-  const GouraudTerms t = gouraud_terms(scene, m, P, N, V);
-  return m.Od * t.D + t.Sp;
+  const GouraudTerms t = gouraud_terms(scene, s);
+  return s.material.Od * t.D + t.Sp;
+}
+
+static Surface untextured(const Material& m, const glm::dvec3& P, const glm::dvec3& N, const glm::dvec3& V) {
+  return Surface{P, N, V, material_inputs(m)};
+}
+
+GouraudTerms gouraud_terms(const Scene& scene, const Material& m, const glm::dvec3& P,
+                           const glm::dvec3& N, const glm::dvec3& V) {
+  return gouraud_terms(scene, untextured(m, P, N, V));
+}
+
+glm::dvec3 illuminate(const Scene& scene, const Material& m, const glm::dvec3& P,
+                      const glm::dvec3& N, const glm::dvec3& V) {
+  return illuminate(scene, untextured(m, P, N, V));
 }
 
 glm::dvec3 view_vector(const CameraMatrices& m, const glm::dvec3& P, const glm::dvec3& fallback) {

@@ -36,7 +36,29 @@ double specular_factor(SpecularModel model, const glm::dvec3& N, const glm::dvec
 // x^n with x^0 = 1 (also for x = 0).
 double power(double x, double n);
 
+// The material's values at one surface point: what the equation reads. Filled
+// before the shading model runs (material_inputs), so that a texture or a
+// solid texture (SPEC §5, §6) can supply Od, Os, kd or ks at the point.
+struct MaterialInputs {
+  glm::dvec3 Od{1}, Os{1};
+  double ka = 0, kd = 1, ks = 0, n = 1;
+  SpecularModel specular = SpecularModel::Phong;
+};
+// The material's own constants (no textures).
+MaterialInputs material_inputs(const Material& m);
+
+// A point where the equation is evaluated (pbrt's SurfaceInteraction): world
+// position, unit normal (negated for a back face drawn two-sided), unit view
+// vector and the material there. Later features add their fields here
+// (object-space point, uv and its derivatives, Pu and Pv, shadow counts).
+struct Surface {
+  glm::dvec3 P{0}, N{0}, V{0};
+  MaterialInputs material;
+};
+
 // I = Ia·ka·Od + Σ spot·fatt·Ip ⊙ [kd·Od·max(N·L,0) + ks·Os·spec]  (no depth cue).
+glm::dvec3 illuminate(const Scene& scene, const Surface& s);
+// The same for a material without textures at P, N, V.
 glm::dvec3 illuminate(const Scene& scene, const Material& m, const glm::dvec3& P,
                       const glm::dvec3& N, const glm::dvec3& V);
 
@@ -44,6 +66,7 @@ glm::dvec3 illuminate(const Scene& scene, const Material& m, const glm::dvec3& P
 struct GouraudTerms {
   glm::dvec3 D{0}, Sp{0};
 };
+GouraudTerms gouraud_terms(const Scene& scene, const Surface& s);
 GouraudTerms gouraud_terms(const Scene& scene, const Material& m, const glm::dvec3& P,
                            const glm::dvec3& N, const glm::dvec3& V);
 

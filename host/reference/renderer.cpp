@@ -73,6 +73,9 @@ struct Shaded {
 };
 
 
+// Each pixel: the surface point (position, normal, view), then the material
+// inputs at that point, then the shading model (Filament's material_inputs
+// split), so that per-point material values slot in before lighting.
 class Shader {
  public:
   Shader(const Scene& scene, const SceneGeometry& g, const CameraMatrices& m)
@@ -98,16 +101,19 @@ class Shader {
     std::optional<Shaded>& cached = flat_[side_index(tri.polygon, side)];
     if (!cached) {
       const DrawPolygon& poly = g_.polygons[tri.polygon];
-      const glm::dvec3 N = side * poly.normal;
-      const glm::dvec3 V = ref::view_vector(m_, poly.centroid, N);
-      cached = Shaded{ref::illuminate(scene_, material, poly.centroid, N, V),
-                      ref::spot_region(scene_, poly.centroid)};
+      ref::Surface s;
+      s.P = poly.centroid;
+      s.N = side * poly.normal;
+      s.V = ref::view_vector(m_, s.P, s.N);
+      s.material = ref::material_inputs(material);
+      cached = Shaded{ref::illuminate(scene_, s), ref::spot_region(scene_, s.P)};
     }
     return *cached;
   }
 
   // Gouraud: D and Sp at each vertex (V from the vertex), interpolated; the
-  // pixel is Od ⊙ D + Sp (SPEC §3). Its result is continuous: region 0.
+  // pixel is Od ⊙ D + Sp with the pixel's Od (SPEC §3). Its result is
+  // continuous: region 0.
   Shaded gouraud(const DrawTriangle& tri, double side, const Material& material,
                  const Object& object, const ref::Fragment& f) {
     const bool screen = object.interpolation == Interpolation::Screen && !f.clipped;
@@ -118,15 +124,20 @@ class Shader {
       sum.D += w[k] * t.D;
       sum.Sp += w[k] * t.Sp;
     }
-    return {material.Od * sum.D + sum.Sp, 0};
+    const ref::MaterialInputs pixel = ref::material_inputs(material);
+    return {pixel.Od * sum.D + sum.Sp, 0};
   }
 
   const ref::GouraudTerms& vertex_terms(uint32_t v, double side, const Material& material) {
     std::optional<ref::GouraudTerms>& cached = vertex_[side_index(v, side)];
     if (!cached) {
       const DrawVertex& dv = g_.vertices[v];
-      const glm::dvec3 N = side * dv.normal;
-      cached = ref::gouraud_terms(scene_, material, dv.position, N, ref::view_vector(m_, dv.position, N));
+      ref::Surface s;
+      s.P = dv.position;
+      s.N = side * dv.normal;
+      s.V = ref::view_vector(m_, s.P, s.N);
+      s.material = ref::material_inputs(material);
+      cached = ref::gouraud_terms(scene_, s);
     }
     return *cached;
   }
@@ -136,15 +147,18 @@ class Shader {
   // evaluated at the pixel.
   Shaded phong(const DrawTriangle& tri, double side, const Material& material,
                const ref::Fragment& f) {
-    glm::dvec3 P(0), N(0);
+    ref::Surface s;
+    glm::dvec3 N(0);
     for (int k = 0; k < 3; ++k) {
       const DrawVertex& dv = g_.vertices[tri.v[k]];
-      P += f.perspective_weights[k] * dv.position;
+      s.P += f.perspective_weights[k] * dv.position;
       N += f.perspective_weights[k] * dv.normal;
     }
     const double length = glm::length(N);
-    N = side * (length > 0 ? N / length : g_.polygons[tri.polygon].normal);
-    return {ref::illuminate(scene_, material, P, N, ref::view_vector(m_, P, N)), ref::spot_region(scene_, P)};
+    s.N = side * (length > 0 ? N / length : g_.polygons[tri.polygon].normal);
+    s.V = ref::view_vector(m_, s.P, s.N);
+    s.material = ref::material_inputs(material);
+    return {ref::illuminate(scene_, s), ref::spot_region(scene_, s.P)};
   }
 
   const Scene& scene_;
