@@ -9,8 +9,9 @@ function(clshade_library name)
 endfunction()
 
 # Errors, atomic files, strict JSON, timing, subprocesses.
-clshade_library(clshade_base base/errors.cpp base/atomic_file.cpp base/strict_json.cpp base/subprocess.cpp)
-target_link_libraries(clshade_base PUBLIC nlohmann_json::nlohmann_json fmt::fmt)
+clshade_library(clshade_base base/errors.cpp base/atomic_file.cpp base/strict_json.cpp base/json_field.cpp base/subprocess.cpp)
+target_link_libraries(clshade_base PUBLIC nlohmann_json::nlohmann_json fmt::fmt glm::glm)
+target_compile_definitions(clshade_base PUBLIC GLM_FORCE_XYZW_ONLY)
 
 # The scene file (SPEC §9) and the camera (SPEC §1).
 clshade_library(clshade_scene scene/scene.cpp scene/loader.cpp scene/camera.cpp)

@@ -1,11 +1,12 @@
 // A JSON value that knows its file and JSON path, so that every error while
-// reading a manifest or a bench suite names the place (InputError). Reading
-// is strict: unknown keys, wrong types and out-of-range numbers are errors.
+// reading a scene, a manifest or a bench suite names the place (InputError).
+// Reading is strict: unknown keys (with a "did you mean" hint), wrong types
+// and out-of-range numbers are errors; nothing is defaulted silently.
 #pragma once
-#include <algorithm>
 #include <cmath>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <fmt/format.h>
@@ -16,10 +17,13 @@
 
 namespace clshade {
 
-inline std::string article(const ojson& v) {
-  const std::string t = v.type_name();
-  return (t == "array" || t == "object") ? "an " + t : "a " + t;
-}
+// "a string", "an array".
+std::string article(const ojson& v);
+// The candidate closest to `word` (case-insensitive edit distance at most 2,
+// and less than the word's length: "q" is no typo of "n"), or "".
+std::string closest_word(const std::string& word, const std::vector<std::string>& candidates);
+// "unknown key "x" (did you mean "y"?)", or "...; expected one of: a, b, c".
+std::string unknown_word(const char* what, const std::string& word, const std::vector<std::string>& allowed);
 
 class Field {
  public:
@@ -28,69 +32,46 @@ class Field {
   const ojson& raw() const { return *v_; }
   const std::string& path() const { return path_; }
   const std::string& file() const { return *file_; }
-  [[noreturn]] void fail(const std::string& problem) const {
-    throw InputError(*file_, path_.empty() ? "top level" : path_, problem);
-  }
+  [[noreturn]] void fail(const std::string& problem) const;
   void check(bool ok, const std::string& problem) const {
     if (!ok) fail(problem);
   }
 
+  // --- containers
   // An object whose keys are all in `allowed`.
-  void object(const std::vector<std::string>& allowed) const {
-    check(v_->is_object(), "expected an object, got " + article(*v_));
-    for (const auto& [key, value] : v_->items())
-      if (std::find(allowed.begin(), allowed.end(), key) == allowed.end())
-        Field(*file_, value, json_child(path_, key))
-            .fail(fmt::format("unknown key \"{}\"; expected one of: {}", key, fmt::join(allowed, ", ")));
-  }
-  std::optional<Field> get(const std::string& key) const {
-    if (!v_->contains(key)) return std::nullopt;
-    return Field(*file_, v_->at(key), json_child(path_, key));
-  }
-  Field at(const std::string& key) const {
-    auto f = get(key);
-    if (!f) fail(fmt::format("missing required key \"{}\"", key));
-    return *f;
-  }
-  std::vector<Field> elements(bool allow_empty = false) const {
-    check(v_->is_array(), "expected an array, got " + article(*v_));
-    check(allow_empty || !v_->empty(), "the array is empty");
-    std::vector<Field> out;
-    for (std::size_t i = 0; i < v_->size(); ++i) out.emplace_back(*file_, v_->at(i), json_child(path_, i));
-    return out;
-  }
+  void object(const std::vector<std::string>& allowed) const;
+  bool has(const std::string& key) const { return v_->is_object() && v_->contains(key); }
+  std::optional<Field> get(const std::string& key) const;
+  // A missing key is reported at the place it should be ("/camera/eye").
+  Field at(const std::string& key) const;
+  std::vector<Field> elements(bool allow_empty = false) const;
+  std::vector<std::pair<std::string, Field>> members() const;  // in file order
 
-  std::string text(bool allow_empty = false) const {
-    check(v_->is_string(), "expected a string, got " + article(*v_));
-    check(allow_empty || !v_->get<std::string>().empty(), "the string is empty");
-    return v_->get<std::string>();
-  }
-  double number(double lo = -HUGE_VAL, double hi = HUGE_VAL) const {
-    check(v_->is_number(), "expected a number, got " + article(*v_));
-    const double x = v_->get<double>();
-    check(x >= lo && x <= hi, fmt::format("{} is out of range [{}, {}]", x, lo, hi));
-    return x;
-  }
-  int integer(int lo, int hi) const {
-    check(v_->is_number_integer(), "expected an integer, got " + article(*v_));
-    const auto x = v_->get<long long>();
-    check(x >= lo && x <= hi, fmt::format("{} is out of range [{}, {}]", x, lo, hi));
-    return int(x);
-  }
-  glm::dvec3 vec3(double lo = -HUGE_VAL, double hi = HUGE_VAL) const {
-    const auto items = elements();
-    check(items.size() == 3, fmt::format("expected 3 numbers, got {}", items.size()));
-    return {items[0].number(lo, hi), items[1].number(lo, hi), items[2].number(lo, hi)};
-  }
-  std::string pointer() const {
-    const std::string s = text();
-    check(s[0] == '/', "expected a JSON pointer into the scene, such as \"/materials/shiny/n\"");
-    try {
-      (void)ojson::json_pointer(s);
-    } catch (const ojson::exception&) {
-      fail("\"" + s + "\" is not a valid JSON pointer (RFC 6901: \"~\" must be written \"~0\", \"/\" in a key \"~1\")");
+  // --- scalars
+  std::string text(bool allow_empty = false) const;
+  bool boolean() const;
+  double number(double lo = -HUGE_VAL, double hi = HUGE_VAL) const;  // "x is out of range [lo, hi]"
+  double at_least(double lo) const;                                  // x >= lo
+  double above(double lo) const;                                     // x > lo
+  double open(double lo, double hi) const;                           // lo < x < hi
+  // An integral value (2 and 2.0, as a swept range writes it), in [lo, hi].
+  int integer(int lo, int hi) const;
+  std::vector<double> numbers(std::size_t n) const;  // exactly n numbers
+  glm::dvec3 vec3(double lo = -HUGE_VAL, double hi = HUGE_VAL) const;
+  glm::dvec3 nonzero_vec3() const;
+  glm::dvec3 color() const;  // also intensities: each channel >= 0
+  // An RFC 6901 pointer into the scene, such as "/materials/shiny/n".
+  std::string pointer() const;
+  // One of the named options.
+  template <class E>
+  E choice(const std::vector<std::pair<std::string, E>>& options) const {
+    const std::string s = text(true);
+    std::vector<std::string> names;
+    for (const auto& [name, value] : options) {
+      if (name == s) return value;
+      names.push_back(name);
     }
-    return s;
+    fail(unknown_word("value", s, names));
   }
 
  private:

@@ -14,7 +14,11 @@
 
 #include <nlohmann/json.hpp>
 
+#include <chrono>
+#include <fmt/format.h>
+
 #include "base/errors.h"
+#include "base/strict_json.h"
 #include "scene/scene.h"
 #include "scene/loader.h"
 
@@ -481,6 +485,42 @@ TEST(BadInput, NonFiniteNumbers) {
   expect_text_error("{\"ambient\": [-Infinity, 0, 0]}", {"bad.json", "line 1, column"});
 }
 
+// Issue 13: 100 000 nested "[" once took 27 s and 9.9 GB before the refusal.
+// The one JSON reader (scenes, manifests, bench suites) stops at the 65th
+// open container, where its bracket is, before anything grows.
+TEST(BadInput, NestingDeeperThanTheLimitIsRefusedAtOnce) {
+  const std::string deep = std::string(100000, '[') + std::string(100000, ']');
+  const auto start = std::chrono::steady_clock::now();
+  expect_text_error(deep, {"bad.json", "line 1, column 65", "nesting deeper than 64"});
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_LT(seconds, 0.25);  // microseconds in practice; the old loader needed 27 s
+  // Objects count as arrays do, and the place is the bracket's line and column.
+  std::string objects = "{\n  \"description\": ";
+  for (int i = 0; i < 70; ++i) objects += "{\"a\": ";
+  expect_text_error(objects, {"bad.json", fmt::format("line 2, column {}", 18 + 6 * 63), "nesting"});
+  // 64 levels are allowed, by every reader.
+  const std::string limit = std::string(kJsonMaxDepth, '[') + std::string(kJsonMaxDepth, ']');
+  EXPECT_NO_THROW(parse_strict_json(limit, "limit.json"));
+  expect_input_error([&] { parse_strict_json("[" + limit + "]", "over.json"); },
+                     {"over.json", "line 1, column 65", "nesting deeper than 64"});
+}
+
+// The reader keeps the file's order (a manifest's sweep values, a bench suite's
+// cases); the scene's materials are numbered in key order whatever the file's.
+TEST(Parse, MaterialsInKeyOrderWhateverTheFileOrder) {
+  const std::string text = R"({"camera": {"eye": [0, 0, 5], "target": [0, 0, 0]},
+    "materials": {"zinc": {"kd": 0.1}, "brass": {"kd": 0.2}, "copper": {"kd": 0.3}},
+    "objects": [{"mesh": {"primitive": "sphere"}, "material": "zinc"}]})";
+  const Scene s = parse_scene(text, "order.json", "");
+  ASSERT_EQ(s.materials.size(), 3u);
+  EXPECT_EQ(s.materials[0].name, "brass");
+  EXPECT_EQ(s.materials[1].name, "copper");
+  EXPECT_EQ(s.materials[2].name, "zinc");
+  EXPECT_EQ(s.objects[0].material, 2);
+  const ojson doc = parse_strict_json(R"({"b": 1, "a": 2})", "o.json");
+  EXPECT_EQ(doc.begin().key(), "b");
+}
+
 TEST(BadInput, DuplicateKey) {
   expect_text_error(R"({"camera": {"eye": [0,0,5], "target": [0,0,0], "eye": [1,1,1]}})",
                     {"bad.json", "/camera/eye", "duplicate"});
@@ -557,7 +597,7 @@ TEST(BadInput, UnknownEnumerationValues) {
 TEST(BadInput, WrongTypes) {
   json j = minimal();
   j["image"] = {{"width", "640"}};
-  expect_error(j, {"/image/width", "expected a number", "string"});
+  expect_error(j, {"/image/width", "expected an integer", "string"});
   j = minimal();
   j["camera"]["eye"] = {0, 5};
   expect_error(j, {"/camera/eye", "3 numbers", "got 2"});
