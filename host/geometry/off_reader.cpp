@@ -1,8 +1,10 @@
 #include "geometry/off_reader.h"
 
+#include <algorithm>
 #include <fmt/format.h>
 #include "base/errors.h"
 #include "base/text_lines.h"
+#include "geometry/prescan.h"
 
 namespace clshade {
 namespace {
@@ -12,6 +14,8 @@ struct OffHeader {
   long vertices = 0, faces = 0;
   size_t first_data_line = 0;  // index into the lines
 };
+
+bool is_colorspec(size_t numbers) { return numbers == 1 || numbers == 3 || numbers == 4; }
 
 std::string line_place(const char* what, size_t index, const TextLine& line) {
   return fmt::format("{} {}, line {}", what, index, line.number);
@@ -66,9 +70,11 @@ void read_vertex(const std::string& path, const OffHeader& h, size_t k, const Te
   const std::string place = line_place("vertex", k, line);
   const size_t needed = 3 + (h.normals ? 3 : 0) + (h.uv ? 2 : 0);
   const size_t n = line.tokens.size();
-  if (n < needed + (h.colour ? 1 : 0) || (!h.colour && n > needed))
+  // A colour is Geomview's colorspec: an index, RGB or RGBA (1, 3 or 4 numbers).
+  const size_t colour = n - std::min(n, needed);
+  if (n < needed || (!h.colour && n > needed) || (h.colour && !is_colorspec(colour)))
     throw InputError(path, place, fmt::format("expected {} numbers{}, found {}", needed,
-                                              h.colour ? " and a colour" : "", n));
+                                              h.colour ? " and a colour of 1, 3 or 4 numbers" : "", n));
   auto num = [&](size_t i, bool finite) { return number(path, place, line.tokens[i], finite); };
   for (size_t i = 0; i < n; ++i) num(i, false);  // every token must be a number
   const auto v = importer.add_vertex(OpenMesh::Vec3d(num(0, true), num(1, true), num(2, true)));
@@ -83,9 +89,18 @@ void read_face(const std::string& path, const OffHeader& h, size_t k, const Text
   if (!parse_long(line.tokens[0], count) || count < 1)
     throw InputError(path, place, fmt::format("the vertex count {} is not a positive integer",
                                               quoted(line.tokens[0])));
+  if (size_t(count) > kMaxFaceCorners)
+    throw InputError(path, place, fmt::format("a face of {} vertices; at most {} are allowed", count,
+                                              kMaxFaceCorners));
   if (line.tokens.size() < size_t(count) + 1)
     throw InputError(path, place, fmt::format("expected {} vertex indices, found {}", count,
                                               line.tokens.size() - 1));
+  // After the indices, an optional face colour: 0, 1, 3 or 4 numbers.
+  const size_t colour = line.tokens.size() - 1 - size_t(count);
+  if (colour != 0 && !is_colorspec(colour))
+    throw InputError(path, place, fmt::format("{} values after the {} vertex indices: a face colour is 1, 3 or 4 "
+                                              "numbers",
+                                              colour, count));
   MeshImporter::VHandles corners;
   for (long i = 1; i <= count; ++i) {
     long index = 0;

@@ -64,9 +64,25 @@ long obj_index(const std::string& path, const std::string& place, std::string_vi
   return resolved;
 }
 
-// "f v[/vt[/vn]] …" (also "v//vn"). Returns the number of distinct vertices.
+// The form of a corner: which of v/vt/vn it gives.
+const char* corner_form(size_t parts, bool has_vt) {
+  if (parts == 1) return "v";
+  if (parts == 2) return "v/vt";
+  return has_vt ? "v/vt/vn" : "v//vn";
+}
+
+// "f v[/vt[/vn]] …" (also "v//vn"): 3 to kMaxFaceCorners corners, all of one
+// form (the OBJ specification's grammar). Returns the number of distinct vertices.
 size_t check_obj_face(const std::string& path, const TextLine& line, const ObjCounts& c) {
   const std::string place = fmt::format("line {}", line.number);
+  const size_t corners = line.tokens.size() - 1;
+  if (corners < 3)
+    throw InputError(path, place,
+                     fmt::format("a face needs at least 3 vertices, found {} (an OBJ 'f' lists 3 or more)", corners));
+  if (corners > kMaxFaceCorners)
+    throw InputError(path, place, fmt::format("a face of {} vertices; at most {} are allowed", corners,
+                                              kMaxFaceCorners));
+  const char* form = nullptr;
   std::set<long> distinct;
   for (size_t i = 1; i < line.tokens.size(); ++i) {
     std::string_view corner = line.tokens[i];
@@ -79,6 +95,15 @@ size_t check_obj_face(const std::string& path, const TextLine& line, const ObjCo
       if (slash == std::string_view::npos) break;
       corner.remove_prefix(slash + 1);
     }
+    const char* this_form = corner_form(k, k > 1 && !part[1].empty());
+    if (form && std::strcmp(form, this_form) != 0)
+      throw InputError(path, place, fmt::format("corner {} is written {}, the face's first {}: all corners of a "
+                                                "face must have the same form",
+                                                quoted(line.tokens[i]), this_form, form));
+    form = this_form;
+    if (k == 2 && part[1].empty())
+      throw InputError(path, place, fmt::format("bad face corner {} (texture coordinate index missing)",
+                                                quoted(line.tokens[i])));
     distinct.insert(obj_index(path, place, part[0], c.v, "vertex"));
     if (k > 1 && !part[1].empty()) obj_index(path, place, part[1], c.vt, "texture coordinate");
     if (k > 2) obj_index(path, place, part[2], c.vn, "normal");
@@ -150,8 +175,11 @@ class AsciiStl {
 
  private:
   void facet() {
-    expect("facet", 4, 4, false);  // facet normal a b c
-    expect("outer", 1, 1, false);
+    // facet normal a b c (the normal is not used, but must be three numbers)
+    const TextLine& facet = expect("facet", 4, 4, false);
+    expect_word(facet, 1, "normal");
+    for (int c = 2; c < 5; ++c) coordinate(facet, facet.tokens[c]);
+    expect_word(expect("outer", 1, 1, false), 1, "loop");
     std::array<Position, 3> tri;
     for (Position& p : tri) {
       const TextLine& line = expect("vertex", 3, 3, false);
@@ -160,6 +188,12 @@ class AsciiStl {
     expect("endloop", 0, 0, false);
     expect("endfacet", 0, 0, false);
     tally_.add(tri);
+  }
+
+  void expect_word(const TextLine& line, size_t at, const char* word) {
+    if (line.tokens[at] != word)
+      throw InputError(path_, fmt::format("line {}", line.number),
+                       fmt::format("expected '{} {}', found {}", line.tokens[0], word, quoted(line.tokens[at])));
   }
 
   double coordinate(const TextLine& line, std::string_view token) {
@@ -180,9 +214,12 @@ class AsciiStl {
     }
     const TextLine& line = lines_[at_++];
     const size_t more = line.tokens.size() - 1;
-    if (line.tokens[0] != word || (!rest_free && (more < min || more > max)))
+    if (line.tokens[0] != word)
       throw InputError(path_, fmt::format("line {}", line.number),
                        fmt::format("expected '{}', found {}", word, quoted(line.tokens[0])));
+    if (!rest_free && (more < min || more > max))
+      throw InputError(path_, fmt::format("line {}", line.number),
+                       fmt::format("'{}' needs {} more values, found {}", word, min, more));
     return line;
   }
 
@@ -205,8 +242,16 @@ FileInventory scan_obj(const std::string& path, const std::string& text) {
   ObjCounts c;
   for (const TextLine& line : split_lines(text)) {
     const std::string_view kw = line.tokens[0];
+    const std::string place = fmt::format("line {}", line.number);
+    // The specification lets "\" at a line's end continue it; no exporter we
+    // know writes it and OpenMesh does not read it, so it is refused by name.
+    if (line.tokens.back() == "\\")
+      throw InputError(path, place, "a line continued with '\\' is not supported (join the lines)");
     if (kw == "v") {
-      check_obj_numbers(path, line, 3, 7);
+      // x y z, x y z w, or x y z r g b (the common colour extension).
+      check_obj_numbers(path, line, 3, 6);
+      if (line.tokens.size() == 6)
+        throw InputError(path, place, "'v' needs 3, 4 (x y z w) or 6 (x y z r g b) numbers, found 5");
       ++c.v;
     } else if (kw == "vt") {
       check_obj_numbers(path, line, 1, 3);
@@ -224,6 +269,11 @@ FileInventory scan_obj(const std::string& path, const std::string& text) {
                          "a comment after a face's vertices is not supported (put it on its own line)");
       ++inv.faces;
       if (check_obj_face(path, line, c) < 3) ++inv.degenerate_faces;
+    } else if ((kw == "usemtl" || kw == "mtllib") && line.tokens.size() < 2) {
+      // Which materials exist does not matter (clshade takes materials from
+      // the scene, never from .mtl files), but a statement without its name
+      // is malformed.
+      throw InputError(path, place, fmt::format("'{}' needs {}", kw, kw == "usemtl" ? "a material name" : "a material library's file name"));
     } else if (!ignored_obj_statement(kw)) {
       throw InputError(path, fmt::format("line {}", line.number),
                        fmt::format("unknown OBJ statement {}", quoted(kw)));

@@ -6,6 +6,13 @@
 
 namespace clshade {
 
+// The most corners one face may have, in every format. Triangulating a
+// concave face by ear clipping costs O(n²) steps as a rule and O(n³) for a
+// self-intersecting one (geometry/triangulate.h); at this bound the worst
+// case measured takes about a second, so a file cannot buy minutes or hours
+// with one long face line. (docs/inputs.md)
+inline constexpr size_t kMaxFaceCorners = 4096;
+
 struct FileInventory {
   size_t vertices = 0;          // as the file lists them (STL: 3 per triangle)
   size_t mesh_vertices = 0;     // what a reader makes of them (STL: distinct positions)
@@ -13,9 +20,12 @@ struct FileInventory {
   size_t degenerate_faces = 0;  // fewer than 3 distinct vertices: dropped
 };
 
-// OBJ: "v", "vt", "vn" must hold finite numbers, "f" corners valid indices
-// (1-based, or negative = relative); other known OBJ statements are ignored,
-// unknown ones refused. Places: "line N".
+// OBJ: "v" (3, 4 or 6 numbers), "vt" (1 to 3), "vn" (3) must hold finite
+// numbers; "f" 3 to kMaxFaceCorners corners of one form (v, v/vt, v/vt/vn or
+// v//vn), each a valid index (1-based, or negative = relative); "usemtl" and
+// "mtllib" a name; other known OBJ statements are ignored, unknown ones and
+// "\" line continuations refused. Places: "line N". (docs/inputs.md lists
+// each decision.)
 FileInventory scan_obj(const std::string& path, const std::string& text);
 
 // PLY (ascii, binary_little_endian, binary_big_endian): a complete header

@@ -2,6 +2,7 @@
 // ASCII or binary, so that a truncated or inconsistent file is named precisely
 // instead of half-read by OpenMesh.
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <map>
@@ -68,7 +69,10 @@ class HeaderParser {
       const auto& w = t[0].tokens;
       if (w[0] == "end_header") break;
       if (w[0] == "comment" || w[0] == "obj_info") continue;
-      if (w[0] == "format") format(w), format_seen = true;
+      if (w[0] == "format") {
+        if (format_seen) fail("a second format line");
+        format(w), format_seen = true;
+      }
       else if (w[0] == "element") element(w);
       else if (w[0] == "property") property(w);
       else fail(fmt::format("unknown header line {}", quoted(w[0])));
@@ -104,6 +108,8 @@ class HeaderParser {
   void element(const std::vector<std::string_view>& w) {
     long count = 0;
     if (w.size() != 3 || !parse_long(w[2], count) || count < 0) fail("expected 'element <name> <count>'");
+    for (const PlyElement& e : h_.elements)
+      if (e.name == w[1]) fail(fmt::format("a second element {}", quoted(w[1])));
     h_.elements.push_back({std::string(w[1]), size_t(count), {}});
   }
   const PlyType& type(std::string_view name) {
@@ -126,6 +132,9 @@ class HeaderParser {
     } else {
       fail("expected 'property <type> <name>' or 'property list <type> <type> <name>'");
     }
+    for (const PlyProperty& q : h_.elements.back().properties)
+      if (q.name == p.name)
+        fail(fmt::format("a second property {} in element {}", quoted(p.name), quoted(h_.elements.back().name)));
     h_.elements.back().properties.push_back(p);
   }
 
@@ -150,7 +159,9 @@ class PlyValues {
     well_formed = true;
     if (format_ == PlyFormat::Ascii) {
       if (token_ >= tokens_.size()) return false;
-      well_formed = parse_double(tokens_[token_++], out) && (type.is_float || out == std::floor(out));
+      // An integer must fit its type ("uchar 300" is not a uchar).
+      well_formed = parse_double(tokens_[token_++], out) &&
+                    (type.is_float || (out == std::floor(out) && out >= lowest(type) && out <= highest(type)));
       return true;
     }
     if (pos_ + type.size > b_.size()) return false;
@@ -158,6 +169,9 @@ class PlyValues {
     pos_ += type.size;
     return true;
   }
+
+  static double highest(const PlyType& t) { return std::ldexp(1.0, 8 * t.size - (t.is_signed ? 1 : 0)) - 1; }
+  static double lowest(const PlyType& t) { return t.is_signed ? -std::ldexp(1.0, 8 * t.size - 1) : 0; }
 
   bool at_end() const {
     return format_ == PlyFormat::Ascii ? token_ == tokens_.size() : pos_ == b_.size();
@@ -233,7 +247,7 @@ class BodyWalker {
     if (!values_.next(t, v, ok))
       throw InputError(path_, fmt::format("{} {}", e.name, i),
                        fmt::format("the file ends early (the header declares {} {} elements)", e.count, e.name));
-    if (!ok) throw InputError(path_, fmt::format("{} {}", e.name, i), "a value is not a number of its type");
+    if (!ok) throw InputError(path_, fmt::format("{} {}", e.name, i), "a value is not a number of its type (or outside its range)");
     return v;
   }
 
@@ -249,6 +263,9 @@ class BodyWalker {
       }
       const double n = value(e, i, p.count_type);
       if (n < 0) throw InputError(path_, fmt::format("{} {}", e.name, i), "a negative list length");
+      if (is_index_list(e, p) && n > double(kMaxFaceCorners))
+        throw InputError(path_, fmt::format("face {}", i),
+                         fmt::format("a face of {} vertices; at most {} are allowed", n, kMaxFaceCorners));
       std::set<double> distinct;
       for (double k = 0; k < n; ++k) {
         const double v = value(e, i, p.type);

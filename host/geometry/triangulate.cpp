@@ -1,6 +1,9 @@
 // Polygon triangulation: fan for convex polygons, ear clipping otherwise. All
 // decisions are made on a 2D projection that keeps the polygon counter-
 // clockwise, so "left turn" means "convex corner" throughout.
+// Cost: the fan is linear; ear clipping O(n²) as a rule and O(n³) for a
+// self-intersecting polygon, which is why the mesh readers refuse faces of more
+// than kMaxFaceCorners (geometry/prescan.h): 4096 random corners take 1.4 s.
 #include "geometry/triangulate.h"
 
 #include <cmath>

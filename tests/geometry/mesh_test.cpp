@@ -16,6 +16,8 @@
 #include "geometry/primitives.h"
 #include "geometry/triangulate.h"
 #include "geometry/normals.h"
+#include "geometry/prescan.h"
+#include <fmt/format.h>
 
 using namespace clshade;
 using OpenMesh::FaceHandle;
@@ -330,6 +332,24 @@ TEST(MeshIo, EveryBadFileNamesFileAndPlace) {
       {"tests/data/wrong_counts_few.off", "line 8", "2 of the header's 3 faces"},
       {"tests/data/wrong_counts_many.off", "line 8", "more data"},
       {"tests/data/wrong_size.stl", "header", "must be 234 bytes"},
+      // Issue 13: statements that are malformed, not merely degenerate (docs/inputs.md).
+      {"tests/data/obj_face_no_vertices.obj", "line 7", "at least 3 vertices, found 0"},
+      {"tests/data/obj_face_two_vertices.obj", "line 6", "at least 3 vertices, found 2"},
+      {"tests/data/obj_face_mixed_forms.obj", "line 8", "same form"},
+      {"tests/data/obj_vertex_five_numbers.obj", "line 5", "found 5"},
+      {"tests/data/obj_usemtl_without_name.obj", "line 5", "'usemtl' needs a material name"},
+      {"tests/data/obj_mtllib_without_name.obj", "line 1", "'mtllib' needs"},
+      {"tests/data/obj_line_continuation.obj", "line 5", "continued with '\\'"},
+      {"tests/data/obj_corner_empty_texcoord.obj", "line 5", "texture coordinate index missing"},
+      {"tests/data/off_face_colour_two_numbers.off", "face 0", "a face colour is 1, 3 or 4 numbers"},
+      {"tests/data/off_vertex_colour_two_numbers.off", "vertex 0", "a colour of 1, 3 or 4 numbers"},
+      {"tests/data/ply_second_vertex_element.ply", "header, line 7", "a second element 'vertex'"},
+      {"tests/data/ply_duplicate_property.ply", "header, line 7", "a second property 'y'"},
+      {"tests/data/ply_second_format.ply", "header, line 3", "a second format line"},
+      {"tests/data/ply_uchar_out_of_range.ply", "vertex 1", "outside its range"},
+      {"tests/data/stl_facet_without_normal.stl", "line 2", "facet"},
+      {"tests/data/stl_facet_normal_not_a_number.stl", "line 2", "'zero' is not a number"},
+      {"tests/data/stl_outer_without_loop.stl", "line 3", "expected 'outer loop'"},
       {"tests/data/does_not_exist.obj", "", "no such file"},
       {"tests/data", "", "unknown mesh format"},
   };
@@ -345,6 +365,63 @@ TEST(MeshIo, EveryBadFileNamesFileAndPlace) {
       if (*b.place == '\0') EXPECT_EQ(e.place(), "") << e.what();
       EXPECT_NE(e.problem().find(b.problem), std::string::npos) << e.what();
       EXPECT_NE(std::string(e.what()).find(path), std::string::npos);
+    }
+  }
+}
+
+// Legal but degenerate, or legal and unused: read, with a note where faces drop.
+TEST(MeshIo, LegalStatementsThatClshadeDoesNotUseAreAccepted) {
+  // usemtl naming a material no file defines (and an mtllib that is never opened).
+  const LoadedMesh obj = load_mesh_file(src("tests/data/obj_usemtl_undefined.obj"));
+  EXPECT_EQ(obj.mesh.n_faces(), 1u);
+  // COFF colours of 1 (index), 3 (RGB) and 4 (RGBA) numbers, and a face colour.
+  const LoadedMesh off = load_mesh_file(src("tests/data/off_colours_legal.off"));
+  EXPECT_EQ(off.mesh.n_faces(), 1u);
+  EXPECT_EQ(off.mesh.n_vertices(), 3u);
+}
+
+// A face longer than kMaxFaceCorners is refused in every format, naming the
+// place, before OpenMesh or the triangulation sees it.
+TEST(MeshIo, FaceCornerBoundInEveryFormat) {
+  const size_t n = kMaxFaceCorners + 1;
+  const std::string dir = ::testing::TempDir();
+  std::string ring_v, obj_f = "f", off_f = std::to_string(n), ply_f = std::to_string(n);
+  for (size_t i = 0; i < n; ++i) {
+    const double a = 2 * M_PI * double(i) / double(n);
+    ring_v += fmt::format("{} {} 0\n", std::cos(a), std::sin(a));
+    obj_f += " " + std::to_string(i + 1);
+    off_f += " " + std::to_string(i);
+    ply_f += " " + std::to_string(i);
+  }
+  {
+    std::ofstream o(dir + "/long_face.obj");
+    std::string::size_type at = 0;
+    while (at < ring_v.size()) {
+      const auto nl = ring_v.find('\n', at);
+      o << "v " << ring_v.substr(at, nl - at) << "\n";
+      at = nl + 1;
+    }
+    o << obj_f << "\n";
+  }
+  std::ofstream(dir + "/long_face.off") << "OFF\n" << n << " 1 0\n" << ring_v << off_f << "\n";
+  // The list count type int: "uchar" could not even say n.
+  std::ofstream(dir + "/long_face.ply")
+      << "ply\nformat ascii 1.0\nelement vertex " << n
+      << "\nproperty float x\nproperty float y\nproperty float z\nelement face 1\n"
+         "property list int int vertex_indices\nend_header\n"
+      << ring_v << ply_f << "\n";
+  const std::pair<const char*, const char*> files[] = {
+      {"long_face.obj", "line 4098"}, {"long_face.off", "face 0"}, {"long_face.ply", "face 0"}};
+  for (const auto& [name, place] : files) {
+    SCOPED_TRACE(name);
+    try {
+      load_mesh_file(dir + "/" + name);
+      ADD_FAILURE() << "loaded without an error";
+    } catch (const InputError& e) {
+      EXPECT_NE(e.place().find(place), std::string::npos) << e.what();
+      EXPECT_NE(e.problem().find(fmt::format("a face of {} vertices; at most {}", n, kMaxFaceCorners)),
+                std::string::npos)
+          << e.what();
     }
   }
 }
