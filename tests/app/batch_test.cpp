@@ -133,7 +133,7 @@ TEST(BatchManifest, ErrorsNameThePlace) {
   };
   const std::vector<Case> cases = {
       {R"({"scene": "scene.json", "outptu": "a.png"})", "/renders/0/outptu: unknown key \"outptu\""},
-      {R"({"scene": "scene.json"})", "/renders/0: missing required key \"output\""},
+      {R"({"scene": "scene.json"})", "/renders/0/output: missing required key \"output\""},
       {R"({"scene": "scene.json", "output": "a.png", "output": "b.png"})", "/renders/0/output: duplicate key"},
       {R"({"scene": "scene.json", "output": "a.png", "orbit": {"frames": 0}})",
        "/renders/0/orbit/frames: 0 is out of range"},
@@ -180,6 +180,79 @@ TEST(BatchManifest, ErrorsNameThePlace) {
   const std::string msg = error_of(dir, cases[14].renders);
   EXPECT_NE(msg.find("n = -1"), std::string::npos) << msg;
   EXPECT_NE(msg.find("/materials/m/n"), std::string::npos) << msg;
+}
+
+// Issue 13: the manifest goes through the one JSON reader, nesting limit included.
+TEST(BatchManifest, DeepNestingIsRefusedWithLineAndColumn) {
+  std::string text = "{\"renders\": [{\"output\": \"a.png\", \"overrides\": ";
+  text += std::string(100000, '[');
+  try {
+    parse_manifest(text, "m.json", "");
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("m.json: line 1, column 108: nesting deeper than 64", 0), 0u) << e.what();
+  }
+}
+
+// A sweep whose axes multiply past kMaxBatchJobs is refused before it is
+// expanded (10^12 combinations would otherwise be built one by one).
+TEST(BatchPlan, JobCountIsBoundedBeforeExpanding) {
+  const ScopedDir scoped;
+  const std::string axis = R"({"name": "a", "set": "/materials/m/n", "range": {"from": 1, "to": 2, "count": 1000000}})";
+  std::string renders = R"({"scene": "scene.json", "output": "{index}.png", "sweep": [)";
+  renders += axis + "," + std::string(axis).replace(10, 1, "b") + "]}";
+  const auto start = std::chrono::steady_clock::now();
+  const std::string msg = error_of(scoped.path, renders);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 5.0);
+  EXPECT_NE(msg.find("/renders/0: the manifest makes 1000000000000 renders, more than the 100000"), std::string::npos)
+      << msg;
+  // The bound counts every entry's jobs: 2 × 60 000 is too many, 60 000 alone is not refused for it.
+  const std::string frames = R"({"scene": "scene.json", "output": "o{index}.png", "orbit": {"frames": 60000}})";
+  const std::string two = error_of(scoped.path, frames + "," + frames);
+  EXPECT_NE(two.find("/renders/1: the manifest makes 120000 renders up to this entry"), std::string::npos) << two;
+}
+
+// Issue 13: an output pattern that is absolute or leaves -o OUTPUT_DIR is
+// refused before anything renders, naming the manifest's JSON path.
+TEST(BatchPlan, OutputsMustStayInsideTheOutputFolder) {
+  const ScopedDir scoped;
+  const fs::path dir = scoped.path;
+  fs::create_directories(dir / "out");
+  fs::create_directories(dir / "elsewhere");
+  fs::create_directory_symlink(dir / "elsewhere", dir / "out" / "link_out");
+  fs::create_directory_symlink(dir / "out" / "inner", dir / "out" / "link_in");
+  struct Case {
+    std::string renders, expect;
+  };
+  const std::vector<Case> refused = {
+      {R"({"scene": "scene.json", "output": "../escaped_{index}.png"})",
+       "/renders/0/output: output \"../escaped_0.png\" leaves the output folder"},
+      {R"({"scene": "scene.json", "output": "a/../../b.png"})", "/renders/0/output: output \"a/../../b.png\" leaves"},
+      {R"({"scene": "scene.json", "output": "/some/where/abs_{index}.png"})",
+       "/renders/0/output: output \"/some/where/abs_0.png\" is an absolute path"},
+      {R"({"scene": "scene.json", "output": "link_out/x.png"})", "through a symbolic link"},
+      {R"({"scene": "scene.json", "name": "../n", "output": "{name}.png"})", "leaves the output folder"},
+      {R"({"scene": "scene.json", "output": "a.png", "contact_sheet": {"output": "../sheet.png"}})",
+       "/renders/0/contact_sheet/output: output \"../sheet.png\" leaves"},
+      {R"({"scene": "scene.json", "output": "a.png", "contact_sheet": {"output": "/tmp/sheet.png"}})",
+       "/renders/0/contact_sheet/output: output \"/tmp/sheet.png\" is an absolute path"},
+  };
+  for (const Case& c : refused) {
+    const std::string msg = error_of(dir, c.renders);
+    EXPECT_NE(msg.find(c.expect), std::string::npos) << c.renders << "\n" << msg;
+    EXPECT_NE(msg.find("--allow-outside-output"), std::string::npos) << msg;
+  }
+  // Inside: "..", symlinks and subfolders that stay in are fine.
+  for (const char* ok : {R"({"scene": "scene.json", "output": "a/../b.png"})",
+                         R"({"scene": "scene.json", "output": "link_in/c.png"})",
+                         R"({"scene": "scene.json", "output": "./d/e/f.png"})"})
+    EXPECT_EQ(error_of(dir, ok), "") << ok;
+  // Allowed outright by the option.
+  PlanOptions allow;
+  allow.allow_outside_output = true;
+  const BatchPlan plan = expand(dir, refused[0].renders, allow);
+  ASSERT_EQ(plan.jobs.size(), 1u);
+  EXPECT_EQ(plan.jobs[0].output, (dir / "escaped_0.png").string());
 }
 
 TEST(BatchManifest, TopLevelAndSyntax) {
@@ -381,6 +454,61 @@ TEST(BatchCli, BadManifestRendersNothing) {
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("bad.json: /renders/0/sweep: expected an array"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(dir / "out"));
+}
+
+TEST(BatchCli, OutsideOutputRefusedUnlessAllowedAndTemporariesCleanedThere) {
+  const ScopedDir scoped;
+  const fs::path dir = scoped.path, out = dir / "out";
+  write_file(dir / "scene.json", kScene);
+  const fs::path m = write_file(dir / "m.json", manifest_with(R"(
+      {"scene": "scene.json", "output": "../escaped_{index}.png", "orbit": {"frames": 2}},
+      {"scene": "scene.json", "output": "inside.png"})"));
+  RunResult r = run("batch " + m.string() + " -o " + out.string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("m.json: /renders/0/output: output \"../escaped_0.png\" leaves the output folder"),
+            std::string::npos)
+      << r.output;
+  EXPECT_FALSE(fs::exists(out)) << "nothing rendered, not even the entry inside";
+  EXPECT_FALSE(fs::exists(dir / "escaped_0.png"));
+  // Allowed: written there, and a stale temporary of that output removed there too.
+  write_file(dir / ".escaped_1.png.tmp-999999", "half an image");
+  r = run("batch " + m.string() + " -o " + out.string() + " --allow-outside-output");
+  ASSERT_EQ(r.code, 0) << r.output;
+  expect_decodes(dir / "escaped_0.png", 64, 48);
+  expect_decodes(dir / "escaped_1.png", 64, 48);
+  expect_decodes(out / "inside.png", 64, 48);
+  EXPECT_FALSE(fs::exists(dir / ".escaped_1.png.tmp-999999"));
+  EXPECT_TRUE(dot_files(dir).empty()) << dot_files(dir).front();
+}
+
+// Issue 13: every output is the same bytes in a rerun, in another second, with
+// another thread count: images, 8-bit and float, and contact sheets. (The
+// summary holds timings; it is the one file that differs.)
+TEST(BatchCli, OutputsAreByteIdenticalAcrossRunsSecondsAndThreads) {
+  const ScopedDir scoped;
+  const fs::path dir = scoped.path;
+  write_file(dir / "scene.json", kScene);
+  std::string renders;
+  for (const char* ext : {"png", "jpg", "tif", "exr", "hdr"})
+    renders += fmt::format(R"({}{{"scene": "scene.json", "name": "{}", "output": "{{name}}_{{n}}.{}",
+        "sweep": [{{"name": "n", "set": "/materials/m/n", "values": [5, 50]}}]{}}})",
+                           renders.empty() ? "" : ",", ext, ext,
+                           std::string(ext) == "png" ? R"(, "contact_sheet": {"output": "sheet.png", "label": "n = {n}", "title": "t"})"
+                                                     : "");
+  write_file(dir / "m.json", manifest_with(renders));
+  ASSERT_EQ(run("batch " + (dir / "m.json").string() + " -o " + (dir / "a").string(), "POCL_MAX_PTHREAD_COUNT=1").code, 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(1100));  // another second
+  ASSERT_EQ(run("batch " + (dir / "m.json").string() + " -o " + (dir / "b").string(), "POCL_MAX_PTHREAD_COUNT=2").code, 0);
+  std::size_t compared = 0;
+  for (const char* ext : {".png", ".jpg", ".tif", ".exr", ".hdr"}) {
+    const auto a = visible_files(dir / "a", ext), b = visible_files(dir / "b", ext);
+    EXPECT_EQ(a.size(), std::string(ext) == ".png" ? 3u : 2u) << ext;
+    for (const auto& [name, bytes] : a) {
+      EXPECT_TRUE(b.count(name) && b.at(name) == bytes) << name << " differs between the runs";
+      ++compared;
+    }
+  }
+  EXPECT_EQ(compared, 11u);
 }
 
 TEST(BatchCli, KilledInTheMiddleResumes) {

@@ -20,7 +20,7 @@ namespace {
 struct BatchFlags {
   std::string manifest, output_dir = ".", shard, summary, progress = "auto", device;
   int shard_count = 0, width = 0, height = 0;
-  bool verify = false, list = false;
+  bool verify = false, list = false, allow_outside_output = false;
 };
 
 void list_plan(const BatchPlan& plan, const Shard& shard) {
@@ -36,7 +36,7 @@ int run_batch_command(const BatchFlags& f) {
   options.shard = resolve_shard(f.shard, f.shard_count);
   options.verify = f.verify;
   options.device = f.device;
-  const BatchPlan plan = expand_plan(manifest, PlanOptions{f.output_dir, f.width, f.height});
+  const BatchPlan plan = expand_plan(manifest, PlanOptions{f.output_dir, f.width, f.height, f.allow_outside_output});
   if (f.list) return list_plan(plan, options.shard), 0;
 
   BatchProgress progress(progress_mode(f.progress));
@@ -71,6 +71,8 @@ CliCommand add_batch_command(CLI::App& app) {
   b->add_option("--progress", flags->progress, "auto (a bar on a terminal, else lines), bar, lines or quiet")
       ->check(CLI::IsMember({"auto", "bar", "lines", "quiet"}));
   b->add_flag("--verify", flags->verify, "Decode existing outputs and render again those that do not decode");
+  b->add_flag("--allow-outside-output", flags->allow_outside_output,
+              "Let the manifest's output patterns be absolute or leave OUTPUT_DIR (refused by default)");
   b->add_flag("--list", flags->list, "Print this shard's jobs (index, output, values) and render nothing");
   b->add_option("--width", flags->width, "Override every render's image width")->check(CLI::Range(1, 16384));
   b->add_option("--height", flags->height, "Override every render's image height")->check(CLI::Range(1, 16384));

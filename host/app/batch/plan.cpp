@@ -91,7 +91,7 @@ class Expander {
     const std::string name = e.scene.empty() ? "<default scene>" : e.scene;
     const std::string dir = e.scene.empty() ? "" : fs::path(e.scene).parent_path().string();
     try {
-      Scene s = parse_scene(doc.dump(), name, dir);
+      Scene s = read_scene(doc, name, dir);
       if (o_.width) s.image.width = o_.width;
       if (o_.height) s.image.height = o_.height;
       return s;
@@ -124,9 +124,49 @@ class Expander {
   }
 
   std::string output_path(const std::string& pattern, const ojson& values, const std::string& place) const {
-    fs::path path(fill(pattern, values, place));
-    if (!path.is_absolute()) path = fs::path(o_.output_dir) / path;
+    const fs::path filled(fill(pattern, values, place));
+    if (!o_.allow_outside_output) check_inside_output_dir(filled, place);
+    const fs::path path = filled.is_absolute() ? filled : fs::path(o_.output_dir) / filled;
     return path.lexically_normal().string();
+  }
+
+  // The expanded pattern must name a file inside -o OUTPUT_DIR: relative, no
+  // ".." that climbs out, and no symlink on the way that leads out (the part
+  // of the path that exists is resolved, as the write would resolve it).
+  void check_inside_output_dir(const fs::path& filled, const std::string& place) const {
+    const char* allow = "; outputs must stay inside the output folder (-o), or give --allow-outside-output";
+    if (filled.is_absolute())
+      fail(place, fmt::format("output \"{}\" is an absolute path{}", filled.string(), allow));
+    const fs::path normal = filled.lexically_normal();
+    if (normal.empty() || *normal.begin() == ".." || normal == ".")
+      fail(place, fmt::format("output \"{}\" leaves the output folder{}", filled.string(), allow));
+    std::error_code ec;
+    const fs::path resolved = fs::weakly_canonical(output_root() / normal, ec);
+    const fs::path rel = resolved.lexically_relative(output_root());
+    if (ec || rel.empty() || *rel.begin() == "..")
+      fail(place, fmt::format("output \"{}\" leads out of the output folder through a symbolic link (to {}){}",
+                              filled.string(), resolved.string(), allow));
+  }
+
+  const fs::path& output_root() const {
+    if (output_root_.empty()) {
+      std::error_code ec;
+      output_root_ = fs::weakly_canonical(fs::absolute(o_.output_dir), ec);
+      if (ec) output_root_ = fs::absolute(o_.output_dir).lexically_normal();
+    }
+    return output_root_;
+  }
+
+  // The entry's job count (sweep values multiplied, times the orbit's
+  // frames), computed before expanding, so that the bound costs nothing.
+  void check_job_count(const RenderEntry& r) const {
+    long double count = r.orbit ? r.orbit->frames : 1;
+    for (const SweepAxis& a : r.sweep) count *= a.values.size();
+    const long double total = count + plan_.jobs.size();
+    if (total > kMaxBatchJobs)
+      fail(r.place, fmt::format("the manifest makes {:.0f} renders{}, more than the {} one batch may hold; "
+                                "split it into several manifests",
+                                double(total), plan_.jobs.empty() ? "" : " up to this entry", kMaxBatchJobs));
   }
 
   void claim(const std::string& output, const std::string& place) {
@@ -140,6 +180,7 @@ class Expander {
   void entry(std::size_t e) {
     const RenderEntry& r = m_.renders[e];
     const std::size_t first_job = plan_.jobs.size();
+    check_job_count(r);
     ojson doc = base_json(r);
     doc.merge_patch(r.overrides);
     for (const auto& [pointer, value] : r.set) set_value(doc, pointer, value, json_child(r.place + "/set", pointer));
@@ -249,6 +290,7 @@ class Expander {
   BatchPlan plan_;
   std::map<std::string, ojson> bases_;            // scene file → its JSON
   std::map<std::string, std::string> owners_;     // output → who writes it
+  mutable fs::path output_root_;                  // output_dir, absolute, symlinks resolved
 };
 
 }  // namespace

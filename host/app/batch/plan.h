@@ -37,12 +37,24 @@ struct BatchPlan {
 struct PlanOptions {
   std::string output_dir = ".";  // relative output patterns resolve against it
   int width = 0, height = 0;     // when set: every render's image size
+  // Off (the default): an output or contact sheet path that is absolute, or
+  // whose expansion leaves output_dir (".." components, or a symlink in the
+  // part of the path that exists pointing out), is refused before anything
+  // renders — a render farm runs manifests its users submit.
+  bool allow_outside_output = false;
 };
+
+// At most this many jobs (renders) in one manifest: the plan holds every job's
+// scene, so a sweep whose axes multiply to 10^12 is refused before it is
+// expanded, naming the entry, instead of filling the memory.
+inline constexpr std::size_t kMaxBatchJobs = 100000;
 
 // Every job's scene is built (base file, overrides, set, sweep values) and read
 // by the scene loader here, before anything renders, so a manifest that makes
 // an invalid scene is refused as a whole. Meshes are not loaded yet: a
 // missing mesh fails its render only. Throws InputError naming the manifest,
+// the entry's JSON path and the problem for an output outside the output
+// folder (unless allowed) or a plan of more than kMaxBatchJobs jobs; and
 // the entry's JSON path and, for a scene error, the scene's place and problem.
 BatchPlan expand_plan(const Manifest& manifest, const PlanOptions& options);
 
