@@ -9,6 +9,8 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cstdlib>
+#include <ctime>
 #include <filesystem>
 #include <string>
 
@@ -49,6 +51,25 @@ fs::path temporary_path(const std::string& path) {
   return target.parent_path() / ("." + target.filename().string() + ".tmp-" + std::to_string(getpid()));
 }
 
+// The DateTime every written file carries: none by default, so that a file
+// written twice is the same bytes (OpenImageIO 2.4's TIFF and OpenEXR writers
+// stamp the current time unless DateTime is given, and take an empty one as
+// "no date"); SOURCE_DATE_EPOCH's time, in UTC, when that is set (the
+// reproducible-builds convention). docs/inputs.md "Reproducible outputs".
+std::string output_datetime(const std::string& path) {
+  const char* epoch = std::getenv("SOURCE_DATE_EPOCH");
+  if (!epoch || !*epoch) return "";
+  const std::string s(epoch);
+  if (s.size() > 15 || s.find_first_not_of("0123456789") != std::string::npos)
+    throw InputError(path, "", "SOURCE_DATE_EPOCH=\"" + s + "\" is not a number of seconds since 1970");
+  const std::time_t t = std::time_t(std::stoll(s));
+  std::tm utc{};
+  char text[32];
+  if (!gmtime_r(&t, &utc) || !std::strftime(text, sizeof text, "%Y:%m:%d %H:%M:%S", &utc))
+    throw InputError(path, "", "SOURCE_DATE_EPOCH=\"" + s + "\" is out of range");
+  return text;
+}
+
 // Writes RGB pixels of `type` to the temporary, then renames it over `path`.
 void write_atomically(const std::string& path, const Format& format, int width, int height,
                       OIIO::TypeDesc type, const void* pixels) {
@@ -60,7 +81,8 @@ void write_atomically(const std::string& path, const Format& format, int width, 
   };
   auto out = OIIO::ImageOutput::create(format.oiio_name);
   if (!out) fail(OIIO::geterror());
-  const OIIO::ImageSpec spec(width, height, 3, type);
+  OIIO::ImageSpec spec(width, height, 3, type);
+  spec.attribute("DateTime", output_datetime(path));
   if (!out->open(tmp.string(), spec)) fail(out->geterror());
   if (!out->write_image(type, pixels)) {
     const std::string why = out->geterror();

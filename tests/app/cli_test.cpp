@@ -10,6 +10,10 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <sys/wait.h>
+#include <chrono>
+#include <map>
+#include <thread>
+#include <OpenImageIO/imageio.h>
 
 #include "support/cli_harness.h"
 
@@ -149,6 +153,49 @@ TEST(Cli, SameImageAcrossRunsAndThreadCounts) {
     if (first.empty()) first = bytes;
     EXPECT_EQ(bytes, first) << env;
   }
+}
+
+// Issue 13: every image format `render` writes is the same bytes across runs,
+// seconds and thread counts: OpenImageIO's TIFF and OpenEXR writers stamp the
+// current time unless told a DateTime, so none is written — or
+// SOURCE_DATE_EPOCH's, when that is set (the reproducible-builds convention).
+TEST(Cli, EveryFormatByteIdenticalAcrossSecondsAndThreads) {
+  const std::string scene = write_file("repro.json", kGoodScene);
+  const std::vector<std::string> formats = {"png", "jpg", "tif", "exr", "hdr"};
+  auto render_all = [&](const std::string& tag, const std::string& env) {
+    std::map<std::string, std::string> bytes;
+    for (const std::string& ext : formats) {
+      const fs::path out = temp_dir() / ("repro_" + tag + "." + ext);
+      const RunResult r = run("render " + scene + " -o " + out.string(), env);
+      EXPECT_EQ(r.code, 0) << r.output;
+      bytes[ext] = read_bytes(out);
+    }
+    return bytes;
+  };
+  const auto a = render_all("a", "POCL_MAX_PTHREAD_COUNT=1");
+  std::this_thread::sleep_for(std::chrono::milliseconds(1100));  // another second
+  const auto b = render_all("b", "POCL_MAX_PTHREAD_COUNT=2");
+  for (const std::string& ext : formats) EXPECT_TRUE(a.at(ext) == b.at(ext)) << ext << " differs between the runs";
+  for (const std::string& ext : {"tif", "exr"})
+    EXPECT_FALSE(OIIO::ImageInput::open((temp_dir() / ("repro_a." + ext)).string())->spec().find_attribute("DateTime"))
+        << ext << " has a DateTime";
+  // With SOURCE_DATE_EPOCH: that time, in UTC, and still the same bytes run to run.
+  const auto c = render_all("c", "SOURCE_DATE_EPOCH=1700000000");
+  for (const std::string& ext : {"tif", "exr"}) {
+    auto in = OIIO::ImageInput::open((temp_dir() / ("repro_c." + ext)).string());
+    ASSERT_TRUE(in);
+    EXPECT_EQ(in->spec().get_string_attribute("DateTime"), "2023:11:14 22:13:20") << ext;
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(1100));
+  const auto d = render_all("d", "SOURCE_DATE_EPOCH=1700000000");
+  for (const std::string& ext : formats) EXPECT_TRUE(c.at(ext) == d.at(ext)) << ext;
+  // A SOURCE_DATE_EPOCH that is not a number of seconds is an input error, not a silent default.
+  const RunResult bad = run("render " + scene + " -o " + (temp_dir() / "repro_bad.tif").string(),
+                            "SOURCE_DATE_EPOCH=yesterday");
+  EXPECT_EQ(bad.code, 2) << bad.output;
+  EXPECT_NE(bad.output.find("SOURCE_DATE_EPOCH=\"yesterday\" is not a number of seconds"), std::string::npos)
+      << bad.output;
+  EXPECT_FALSE(fs::exists(temp_dir() / "repro_bad.tif"));
 }
 
 // Faces OpenMesh refuses are kept on split vertices, and degenerate ones

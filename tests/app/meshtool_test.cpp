@@ -12,6 +12,8 @@
 #include <fstream>
 #include <random>
 #include <sstream>
+#include <thread>
+#include <chrono>
 #include <sys/wait.h>
 #include <unistd.h>
 #include <fmt/format.h>
@@ -475,9 +477,10 @@ TEST(MeshWriter, UnknownExtensionIsInputErrorAndNothingIsLeft) {
 
 namespace {
 
+using clshade::testing::read_bytes;
 using clshade::testing::RunResult;
 
-RunResult run(const std::string& args) { return clshade::testing::run_clshade(args); }
+RunResult run(const std::string& args, const std::string& env = "") { return clshade::testing::run_clshade(args, env); }
 
 std::string src(const std::string& rel) { return kSource + "/" + rel; }
 
@@ -504,6 +507,40 @@ TEST(MeshCli, ShadesEachFormatWithSummaryAndCheck) {
   EXPECT_TRUE(fs::exists(dir / "p.png"));
   for (const auto& e : fs::directory_iterator(dir))  // no temporaries left
     EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
+}
+
+// Issue 13: the mesh tool's outputs are the same bytes in another run, another
+// second and with another thread count (meshes carry no date; the preview is
+// written like every image, without one).
+TEST(MeshCli, OutputsAreByteIdenticalAcrossRunsSecondsAndThreads) {
+  const fs::path dir = temp_dir() / "cli_reproducible";
+  fs::create_directories(dir);
+  const std::string in = src("meshes/star_prism.off");
+  const std::vector<std::pair<std::string, std::string>> outputs = {
+      {"a.ply", " --binary --preview {dir}/a.png --preview-size 64 48"},
+      {"t.ply", " --preview {dir}/t.tif --preview-size 64 48"},
+      {"m.off", " --preview {dir}/m.exr --preview-size 64 48"},
+      {"m.obj", ""}};
+  auto run_all = [&](const std::string& sub, const char* env) {
+    fs::create_directories(dir / sub);
+    for (const auto& [out, extra] : outputs) {
+      std::string args = extra;
+      for (auto at = args.find("{dir}"); at != std::string::npos; at = args.find("{dir}"))
+        args.replace(at, 5, (dir / sub).string());
+      const RunResult r = run("mesh " + in + " -o " + (dir / sub / out).string() + args, env);
+      ASSERT_EQ(r.code, 0) << r.output;
+    }
+  };
+  run_all("a", "POCL_MAX_PTHREAD_COUNT=1");
+  std::this_thread::sleep_for(std::chrono::milliseconds(1100));
+  run_all("b", "POCL_MAX_PTHREAD_COUNT=2");
+  std::size_t compared = 0;
+  for (const auto& e : fs::directory_iterator(dir / "a")) {
+    const fs::path other = dir / "b" / e.path().filename();
+    EXPECT_EQ(read_bytes(e.path()), read_bytes(other)) << e.path().filename() << " differs between the runs";
+    ++compared;
+  }
+  EXPECT_EQ(compared, 7u);
 }
 
 TEST(MeshCli, SceneMaterialAndOverrides) {
