@@ -461,6 +461,21 @@ TEST(MeshIo, DegenerateFacesDroppedAndCounted) {
   EXPECT_EQ(stl.report.faces_kept, 2u);
 }
 
+// Legal in the grammar but degenerate: read, dropped and counted (the render's
+// note), never an error (docs/inputs.md).
+TEST(MeshIo, LegalDegenerateFacesAreANoteInEveryFormat) {
+  const std::pair<const char*, size_t> files[] = {
+      {"tests/data/obj_degenerate_faces.obj", 2},  // f 1 1 2, f 2 3 3 2
+      {"tests/data/ply_degenerate_faces.ply", 3},  // lists of 0, 2, and 3 with a repeat
+      {"tests/data/off_short_faces.off", 2}};      // faces of 1 and 2 corners
+  for (const auto& [file, dropped] : files) {
+    SCOPED_TRACE(file);
+    const LoadedMesh m = load_mesh_file(src(file));
+    EXPECT_EQ(m.report.faces_dropped, dropped);
+    EXPECT_EQ(m.report.faces_kept, 1u);
+  }
+}
+
 TEST(MeshIo, PolygonTouchingItselfKeepsItsShape) {
   // A hexagon 0 1 2 0 3 4 through vertex 0 twice: two triangles meeting at 0.
   const std::string path = ::testing::TempDir() + "clshade_touching.off";
