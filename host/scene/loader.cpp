@@ -180,7 +180,7 @@ void reject_unsupported(const Field& n, const std::string& key, const char* sect
 
 Material read_material(const std::string& name, const Field& n) {
   n.object({"ka", "kd", "ks", "n", "Od", "Os", "specular", "kt", "Ot", "transparency", "texture",
-                "bump", "solid"});
+            "bump", "solid"});
   reject_unsupported(n, "texture", "§5");
   reject_unsupported(n, "bump", "§6");
   reject_unsupported(n, "solid", "§6");
@@ -326,7 +326,7 @@ class MaterialTable {
 
 Object read_object(const Field& n, MaterialTable& materials, const std::string& base_dir) {
   n.object({"mesh", "material", "transform", "shading", "interpolation", "normals", "cull",
-                "casts_shadows", "displacement", "details"});
+            "casts_shadows", "displacement", "details"});
   reject_unsupported(n, "displacement", "§6");
   reject_unsupported(n, "details", "§6");
   Object o;
@@ -376,7 +376,7 @@ Scene read_scene(const ojson& root, const std::string& name, const std::string& 
   const Field top(name, root, "");
   // "description" is free text for people (the example scenes say what they show).
   top.object({"format", "description", "image", "camera", "ambient", "depth_cue", "lights", "materials",
-                  "objects"});
+             "objects"});
   Scene s;
   s.path = name;
   s.base_dir = base_dir;

@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include <chrono>
+#include <sys/resource.h>
 #include <fmt/format.h>
 
 #include "base/errors.h"
@@ -490,10 +491,17 @@ TEST(BadInput, NonFiniteNumbers) {
 // open container, where its bracket is, before anything grows.
 TEST(BadInput, NestingDeeperThanTheLimitIsRefusedAtOnce) {
   const std::string deep = std::string(100000, '[') + std::string(100000, ']');
+  auto peak_kb = [] {
+    rusage u{};
+    getrusage(RUSAGE_SELF, &u);
+    return long(u.ru_maxrss);
+  };
+  const long peak_before = peak_kb();
   const auto start = std::chrono::steady_clock::now();
   expect_text_error(deep, {"bad.json", "line 1, column 65", "nesting deeper than 64"});
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  EXPECT_LT(seconds, 0.25);  // microseconds in practice; the old loader needed 27 s
+  EXPECT_LT(seconds, 0.25);                      // microseconds in practice; the old loader needed 27 s
+  EXPECT_LT(peak_kb() - peak_before, 4 * 1024);  // the old one 9.9 GB
   // Objects count as arrays do, and the place is the bracket's line and column.
   std::string objects = "{\n  \"description\": ";
   for (int i = 0; i < 70; ++i) objects += "{\"a\": ";
