@@ -1,6 +1,9 @@
 #!/usr/bin/env bash
 # Installs what clshade needs from Debian 12's packages, if anything is missing.
-# Runs apt-get as root (or through sudo).
+# Runs apt-get as root (or through sudo). As root, also the single-node Slurm
+# of the cluster test (tools/cluster/install_slurm.sh; the test is skipped
+# when not root, so a user's machine is not given a scheduler it cannot use;
+# CLSHADE_INSTALL_SLURM=0 leaves it out, e.g. in tools/cluster/Dockerfile).
 set -euo pipefail
 packages=(
   cmake g++ make pkg-config
@@ -14,10 +17,14 @@ missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
-[ ${#missing[@]} -eq 0 ] && exit 0
-echo "installing: ${missing[*]}"
-as_root=()
-[ "$(id -u)" -eq 0 ] || as_root=(sudo)
-export DEBIAN_FRONTEND=noninteractive
-"${as_root[@]}" apt-get update -q
-"${as_root[@]}" apt-get install -y -q --no-install-recommends "${missing[@]}"
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "installing: ${missing[*]}"
+  as_root=()
+  [ "$(id -u)" -eq 0 ] || as_root=(sudo)
+  export DEBIAN_FRONTEND=noninteractive
+  "${as_root[@]}" apt-get update -q
+  "${as_root[@]}" apt-get install -y -q --no-install-recommends "${missing[@]}"
+fi
+if [ "$(id -u)" -eq 0 ] && [ "${CLSHADE_INSTALL_SLURM:-1}" != 0 ]; then
+  "$(dirname "$0")/cluster/install_slurm.sh"
+fi
