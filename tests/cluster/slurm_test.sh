@@ -132,7 +132,7 @@ say "all 4 jobs COMPLETED, task 0 after 1 restart, $((SECONDS - start)) s"
 # The requeued attempt: the small renders and those of `before` skipped, the rest rendered.
 shard0=$out/batch_summary.shard-0-of-3.json
 for k in 0 1 2; do [ -f "$out/batch_summary.shard-$k-of-3.json" ] || fail "task $k wrote no summary"; done
-[ "$(jq -c .shard "$shard0")" = '{"index":0,"count":3,"from":"slurm"}' ] || fail "$shard0: shard $(jq -c .shard "$shard0")"
+[ "$(jq -c .shard "$shard0")" = '{"index":0,"count":3,"from":"--shard"}' ] || fail "$shard0: shard $(jq -c .shard "$shard0")"
 expected=$(for f in "${small[@]}" "${large[@]}"; do
   name=$(basename "$f")
   status=rendered
@@ -177,4 +177,16 @@ $(diff <(images "$tmp/ref") <(images "$out"))"
 while read -r f; do
   cmp "$tmp/ref/$f" "$out/$f" || fail "$f differs from the unsharded run's"
 done < <(images "$out")
-say "18 files (16 renders, 2 contact sheets) identical to the unsharded run; total $((SECONDS - start)) s"
+say "18 files (16 renders, 2 contact sheets) identical to the unsharded run, $((SECONDS - start)) s"
+
+# One task resubmitted alone, as slurm_array.sh says, renders its own shard
+# (here: skips its 5 complete renders), not the whole manifest.
+rm "$out/batch_summary.shard-1-of-3.json"
+again=$(CLSHADE_SHARD_COUNT=3 sbatch --parsable --cpus-per-task=1 --mem=1G --array=1 \
+  "$src/tools/cluster/slurm_array.sh" "$manifest" "$out" "$clshade")
+wait_until "the resubmitted task (job $again)" is_done "${again}_1"
+[ "$(job_state "${again}_1")" = COMPLETED ] || fail "resubmitted task 1 ended $(job_state "${again}_1")"
+s=$out/batch_summary.shard-1-of-3.json
+[ -f "$s" ] && [ "$(jq -c '.counts | [.shard, .rendered, .skipped]' "$s")" = '[5,0,5]' ] ||
+  fail "resubmitted task 1: $(cat "$s" 2>&1 | head -c 300)"
+say "task 1 resubmitted alone skipped its 5 renders; total $((SECONDS - start)) s"

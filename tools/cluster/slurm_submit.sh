@@ -31,7 +31,7 @@ sbatch --test-only --quiet "${options[@]}" --array=0-$((n - 1)) "${job[@]}" 2> /
   { sbatch --test-only "${options[@]}" --array=0-$((n - 1)) "${job[@]}" 2>&1 | sed 's/^/slurm_submit.sh: /' >&2 || true
     echo "slurm_submit.sh: Slurm cannot run these tasks; pass SBATCH_OPTIONs the nodes can meet (--cpus-per-task=, --mem=)" >&2
     exit 2; }
-array=$(sbatch --parsable "${options[@]}" --array=0-$((n - 1)) "${job[@]}")
+array=$(CLSHADE_SHARD_COUNT=$n sbatch --parsable "${options[@]}" --array=0-$((n - 1)) "${job[@]}")
 array=${array%%;*}  # --parsable prints "id;cluster" on a multi-cluster set-up
 # afterany: the sheets of the entries whose renders all succeeded are made even
 # when some other render failed; the final run's summary lists what failed
