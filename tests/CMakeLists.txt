@@ -49,4 +49,4 @@ endif()
 # Batch renders through a real single-node Slurm (tests/cluster/slurm_test.sh,
 # docs/cluster.md): as root; skipped, saying why, otherwise.
 add_test(NAME slurm_cluster COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cluster/slurm_test.sh $<TARGET_FILE:clshade>)
-set_tests_properties(slurm_cluster PROPERTIES LABELS cluster SKIP_RETURN_CODE 77 TIMEOUT 180)
+set_tests_properties(slurm_cluster PROPERTIES LABELS cluster SKIP_RETURN_CODE 77 TIMEOUT 240)

@@ -20,7 +20,7 @@ clshade=$(realpath "${1:?usage: slurm_test.sh CLSHADE}")
 src=$(cd "$(dirname "$0")/../.." && pwd)
 manifest=$src/tests/cluster/manifest.json
 skip=77
-deadline=$((SECONDS + 150))  # below ctest's TIMEOUT, so that the trap runs
+deadline=$((SECONDS + 120))  # well below ctest's TIMEOUT (240 s), so that the stop runs
 
 say() { echo "slurm_test: $*"; }
 fail() { echo "slurm_test: FAIL: $*" >&2; exit 1; }
@@ -187,6 +187,7 @@ again=$(CLSHADE_SHARD_COUNT=3 sbatch --parsable --cpus-per-task=1 --mem=1G --arr
 wait_until "the resubmitted task (job $again)" is_done "${again}_1"
 [ "$(job_state "${again}_1")" = COMPLETED ] || fail "resubmitted task 1 ended $(job_state "${again}_1")"
 s=$out/batch_summary.shard-1-of-3.json
-[ -f "$s" ] && [ "$(jq -c '.counts | [.shard, .rendered, .skipped]' "$s")" = '[5,0,5]' ] ||
-  fail "resubmitted task 1: $(cat "$s" 2>&1 | head -c 300)"
+[ -f "$s" ] || fail "resubmitted task 1 wrote no $s (its log: $(tail -n 1 "clshade-batch-${again}_1.log"))"
+[ "$(jq -c '.counts | [.shard, .rendered, .skipped]' "$s")" = '[5,0,5]' ] ||
+  fail "resubmitted task 1: $s: $(jq -c .counts "$s")"
 say "task 1 resubmitted alone skipped its 5 renders; total $((SECONDS - start)) s"

@@ -119,7 +119,7 @@ start() {
   host=$(hostname -s)
   # The node as slurmd sees it (CPUs, sockets, cores, threads, memory), so
   # that slurmd registers it without draining it for a mismatch.
-  node=$(slurmd -C | head -n 1)
+  node=$(slurmd -C | sed -n 1p)
   ctld_port=$(free_port)
   slurmd_port=$(free_port)
   while [ "$slurmd_port" = "$ctld_port" ]; do slurmd_port=$(free_port); done
@@ -175,12 +175,14 @@ EOF
   log "cluster up in $dir (node $host, ports $ctld_port/$slurmd_port); export SLURM_CONF=$conf"
 }
 
+no_job_running() { [ -z "$(squeue --noheader --states=RUNNING,COMPLETING,SUSPENDED --format=%i)" ]; }
+
 stop() {
   status=0
   # Jobs first: their slurmstepd outlives slurmd.
   if alive slurmctld; then
     scancel --full --quiet --user="$(id -un)" 2> /dev/null || true
-    wait_for - 30 bash -c '[ -z "$(squeue --noheader --states=RUNNING,COMPLETING,SUSPENDED --format=%i)" ]' ||
+    wait_for - 30 no_job_running ||
       log "jobs still running 30 s after scancel: $(squeue --noheader 2>&1)"
   fi
   # munged last: the other two authenticate their last messages through it.
