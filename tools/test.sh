@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Quick start, part 2: install what is missing, build, and run the whole test
-# suite (ctest; labels: unit, kernel, stress, slow).
+# suite (ctest; labels: unit, kernel, stress, cluster — tests/README.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 tools/build.sh
