@@ -58,9 +58,16 @@ add_custom_command(
   DEPENDS ${CLSHADE_KERNEL_PATHS} ${CMAKE_SOURCE_DIR}/tools/embed_kernels.cmake
   COMMENT "Embedding OpenCL kernels" VERBATIM)
 
-# The OpenCL backend: runtime, program cache, specialisation, records, renderer.
+# The OpenCL backend: runtime, program cache, specialisation (Features),
+# records, the scene on the device, the frame's buffers, the raster stream,
+# one file per pass (named after its kernel file) and the renderer.
 clshade_library(clshade_opencl opencl/runtime.cpp opencl/program_cache.cpp
-  opencl/kernel_source.cpp opencl/specialisation.cpp opencl/device_records.cpp opencl/renderer.cpp
+  opencl/kernel_source.cpp opencl/specialisation.cpp opencl/device_records.cpp opencl/device_scene.cpp
+  opencl/frame_buffers.cpp opencl/raster_stream.cpp
+  opencl/passes/pass.cpp opencl/passes/vertex_stage.cpp opencl/passes/polygon_stage.cpp opencl/passes/setup.cpp
+  opencl/passes/tile_offsets.cpp opencl/passes/raster.cpp opencl/passes/shade.cpp opencl/passes/output.cpp
+  opencl/passes/readback.cpp
+  opencl/renderer.cpp
   ${EMBEDDED_KERNELS_CPP})
 target_link_libraries(clshade_opencl PUBLIC clshade_geometry clshade_image OpenCL::OpenCL)
 target_compile_definitions(clshade_opencl PUBLIC

@@ -1,3 +1,4 @@
+#include "base/timing.h"
 #include "app/cli.h"
 
 #include <CLI/CLI.hpp>
@@ -22,11 +23,6 @@
 namespace clshade {
 
 namespace {
-
-using Clock = std::chrono::steady_clock;
-double ms_since(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
 
 struct CommonOptions {
   std::string scene_path;  // empty: the built-in default scene
@@ -87,16 +83,6 @@ cl_runtime::KernelOptions kernel_options(const CommonOptions& o) {
   k.skip_background = !o.no_skip_background;
   k.double_accumulation = o.accumulate == "double";
   return k;
-}
-
-std::vector<uint8_t> rgba_to_rgb(const std::vector<uint8_t>& rgba) {
-  std::vector<uint8_t> rgb(rgba.size() / 4 * 3);
-  for (size_t i = 0, n = rgba.size() / 4; i < n; ++i) {
-    rgb[3 * i] = rgba[4 * i];
-    rgb[3 * i + 1] = rgba[4 * i + 1];
-    rgb[3 * i + 2] = rgba[4 * i + 2];
-  }
-  return rgb;
 }
 
 int cmd_render(const CommonOptions& o, const std::string& out_path, const std::string& backend,
@@ -161,7 +147,7 @@ int cmd_render(const CommonOptions& o, const std::string& out_path, const std::s
   rep.frame_ms = median(warm);
   rep.passes = median_passes(std::vector<std::vector<PassTime>>(passes.begin() + (repeat > 1 ? 1 : 0), passes.end()));
   if (!last.rgba8.empty())
-    write_image_8bit(out_path, last.width, last.height, rgba_to_rgb(last.rgba8));
+    write_image_8bit(out_path, last.width, last.height, rgb_from_rgba(last.rgba8));
   else
     write_image(out_path, last.linear, scene.image);
   if (!report_path.empty()) write_report(report_path, rep);

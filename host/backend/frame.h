@@ -7,6 +7,12 @@
 
 namespace clshade {
 
+// What a frame hands back: the linear image, or the mapped and encoded one.
+enum class FrameOutput {
+  Linear,  // Frame::linear: unmapped linear RGB floats
+  Rgba8    // Frame::rgba8: mapped and encoded by the backend
+};
+
 struct PassTime {
   std::string name;
   double ms = 0;

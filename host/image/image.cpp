@@ -23,15 +23,20 @@ void scale_down(float* first, size_t count, float peak) {
     first[k] = clamp01(scale ? non_negative(first[k]) / peak : first[k]);
 }
 
-float peak_of(const float* first, size_t count) {
+}  // namespace
+
+float scale_image_peak(const float* values, size_t count) {
   float peak = 0;
-  for (size_t k = 0; k < count; ++k) peak = std::max(peak, non_negative(first[k]));
+  for (size_t k = 0; k < count; ++k) peak = std::max(peak, non_negative(values[k]));
   return peak;
 }
 
-}  // namespace
-
 Image apply_mapping(const Image& linear, Mapping mapping) {
+  const bool scale = mapping == Mapping::ScaleImage;
+  return apply_mapping(linear, mapping, scale ? scale_image_peak(linear.rgb.data(), linear.rgb.size()) : 0.f);
+}
+
+Image apply_mapping(const Image& linear, Mapping mapping, float image_peak) {
   Image mapped = linear;
   float* data = mapped.rgb.data();
   const size_t pixels = size_t(mapped.width) * mapped.height;
@@ -40,10 +45,10 @@ Image apply_mapping(const Image& linear, Mapping mapping) {
       for (float& v : mapped.rgb) v = clamp01(v);
       break;
     case Mapping::ScalePixel:  // keeps each pixel's hue
-      for (size_t p = 0; p < pixels; ++p) scale_down(data + 3 * p, 3, peak_of(data + 3 * p, 3));
+      for (size_t p = 0; p < pixels; ++p) scale_down(data + 3 * p, 3, scale_image_peak(data + 3 * p, 3));
       break;
     case Mapping::ScaleImage:  // keeps every ratio; the background counts
-      scale_down(data, mapped.rgb.size(), peak_of(data, mapped.rgb.size()));
+      scale_down(data, mapped.rgb.size(), image_peak);
       break;
   }
   return mapped;
@@ -63,6 +68,13 @@ std::vector<uint8_t> encode_8bit(const Image& mapped, Encoding encoding) {
     bytes[k] = uint8_t(std::lround(255.0 * std::clamp(v, 0.0, 1.0)));
   }
   return bytes;
+}
+
+std::vector<uint8_t> rgb_from_rgba(const std::vector<uint8_t>& rgba) {
+  std::vector<uint8_t> rgb(rgba.size() / 4 * 3);
+  for (size_t p = 0, n = rgba.size() / 4; p < n; ++p)
+    for (int c = 0; c < 3; ++c) rgb[3 * p + c] = rgba[4 * p + c];
+  return rgb;
 }
 
 }  // namespace clshade

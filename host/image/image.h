@@ -19,8 +19,15 @@ struct Image {
 
 // The mapped image: each channel in [0, 1] (SPEC §2 output mapping).
 Image apply_mapping(const Image& linear, Mapping mapping);
+// The same with scale_image's divisor given: for an image mapped in parts
+// (the mesh tool's chunks of vertices), the peak of the whole.
+Image apply_mapping(const Image& linear, Mapping mapping, float scale_image_peak);
+// scale_image's divisor: the largest non-negative value of `count` floats.
+float scale_image_peak(const float* values, size_t count);
 // 8-bit values round(255·v) of a mapped image, after the encoding curve.
 std::vector<uint8_t> encode_8bit(const Image& mapped, Encoding encoding);
 double srgb_encode(double linear);
+// RGBA8 (a backend's frame) → RGB8 (what the image writers take): alpha dropped.
+std::vector<uint8_t> rgb_from_rgba(const std::vector<uint8_t>& rgba);
 
 }  // namespace clshade

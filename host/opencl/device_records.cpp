@@ -18,7 +18,7 @@ cls_float4 f4(const glm::dvec3& v, double w) {
 }
 cls_float4 f4(const glm::dvec4& v) { return cls_float4{float(v.x), float(v.y), float(v.z), float(v.w)}; }
 
-ClsLight make_light(const Light& l) {
+ClsLight make_light(const Light& l, unsigned flags) {
   ClsLight c{};
   c.position = f4(l.position);
   c.direction = f4(glm::normalize(l.direction));
@@ -38,9 +38,11 @@ ClsLight make_light(const Light& l) {
   c.kind = l.type == LightType::Point ? CLS_LIGHT_POINT
            : l.type == LightType::Directional ? CLS_LIGHT_DIRECTIONAL
                                               : CLS_LIGHT_SPOT;
-  c.flags = light_flags(l);
+  c.flags = flags;
   return c;
 }
+
+ClsLight make_light(const Light& l) { return make_light(l, light_flags(l)); }
 
 ClsMaterial make_material(const Material& m) {
   ClsMaterial c{};

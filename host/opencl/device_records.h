@@ -11,7 +11,9 @@ namespace clshade::cl_runtime {
 
 cls_float4 f4(const glm::dvec3& v, double w = 0);
 cls_float4 f4(const glm::dvec4& v);
-ClsLight make_light(const Light& l);
+// flags: CLS_LF_* (Features::uses.light_flags, with the geometry's culling).
+ClsLight make_light(const Light& l, unsigned flags);
+ClsLight make_light(const Light& l);  // with light_flags(l)
 ClsMaterial make_material(const Material& m);
 ClsObject make_object(const Object& o);
 // The kernels compute in float, whose squares overflow beyond ~1.8e19:

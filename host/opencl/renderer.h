@@ -1,7 +1,9 @@
 // The OpenCL backend: uploads a scene's draw geometry once, builds its
-// specialised program once (cached), then renders frames through the passes
-//   transform → [light vertices] → [light polygons] → clear → setup →
-//   (host: tile offsets) → raster → shade → [image max → map]
+// specialised program once per output kind (cached), then renders frames as
+// the list of passes that Features enables (host/opencl/passes/):
+//   transform → [light_vertices] → [light_polygons] → clear →
+//   setup → tile_offsets (host) → raster → shade →
+//   [image_max → image_max_host (host) → map_encode] → readback (host)
 // where bracketed passes run only when the scene needs them.
 #pragma once
 #include <CL/opencl.hpp>
@@ -17,11 +19,6 @@
 #include "scene/scene.h"
 
 namespace clshade {
-
-enum class FrameOutput {
-  Linear,  // Frame::linear: unmapped linear RGB floats
-  Rgba8    // Frame::rgba8: mapped and encoded on the device
-};
 
 class OpenCLRenderer {
  public:

@@ -82,12 +82,11 @@ SceneFeatures scene_features(const Scene& scene) {
   return f;
 }
 
-bool unrolls_lights(const SceneFeatures& f, const KernelOptions& o) {
-  return o.specialise && f.light_kinds.size() <= kMaxUnrolledLights;
-}
-
-bool uses_simd_shading(const SceneFeatures&, const KernelOptions& o) {
-  return o.simd;
+Features Features::of(const Scene& scene, const SceneGeometry& geometry, const KernelOptions& options,
+                      FrameOutput output) {
+  Features f{scene_features(scene), options, output};
+  cull_flags_for_geometry(f.uses, scene, geometry);
+  return f;
 }
 
 std::string float_literal(float x) {
@@ -111,15 +110,17 @@ void require_double_accumulation(const KernelOptions& o, const std::string& devi
                       " does not offer; use --accumulate float");
 }
 
-std::string program_defines(const SceneFeatures& f, const KernelOptions& o, bool shade_output_ldr) {
+std::string Features::defines() const {
+  const SceneFeatures& f = uses;
+  const KernelOptions& o = options;
   validate(o);
   const bool s = o.specialise;
   auto flag = [](const char* name, bool on) { return fmt::format("#define {} {}\n", name, on ? 1 : 0); };
   std::string d;
   if (o.double_accumulation) d += "#pragma OPENCL EXTENSION cl_khr_fp64 : enable\n";
-  d += flag("SPECIALISED_LIGHTS", unrolls_lights(f, o));
-  d += flag("HAS_FLAT", !s || f.flat);
-  d += flag("HAS_GOURAUD", !s || f.gouraud);
+  d += flag("SPECIALISED_LIGHTS", unrolls_lights());
+  d += flag("HAS_FLAT", lights_polygons());
+  d += flag("HAS_GOURAUD", lights_vertices());
   d += flag("HAS_PHONG", !s || f.phong);
   d += flag("HAS_SCREEN_INTERP", !s || f.screen_interpolation);
   d += flag("HAS_SPECULAR", !s || f.specular);
@@ -127,18 +128,18 @@ std::string program_defines(const SceneFeatures& f, const KernelOptions& o, bool
   d += flag("HAS_BLINN_SPEC", !s || f.blinn_specular);
   d += flag("DEPTH_CUE", !s || f.depth_cue);
   d += flag("ORTHOGRAPHIC", f.orthographic);
-  d += flag("SHADE_OUTPUT_LDR", shade_output_ldr);
-  d += flag("SHADE_SIMD", uses_simd_shading(f, o));
+  d += flag("SHADE_OUTPUT_LDR", !shade_writes_linear());
+  d += flag("SHADE_SIMD", shades_8_wide());
   d += fmt::format("#define MAPPING {}\n#define ENCODING {}\n", int(f.mapping), int(f.encoding));
   d += fmt::format("#define POW_METHOD {}\n#define TILE {}\n", int(o.pow_method), o.tile);
   if (o.coverage_count) d += "#define RASTER_COVERAGE_COUNT 1\n";
-  d += flag("SHADE_CLEARS_VISIBILITY", !(o.keep_visibility || o.coverage_count));
+  d += flag("SHADE_CLEARS_VISIBILITY", shade_clears_visibility());
   d += flag("LIGHT_CULL", o.light_cull);
   d += flag("HAS_LIGHT_THRESHOLD", o.light_threshold > 0.0f);
   if (o.light_threshold > 0.0f) d += "#define LIGHT_THRESHOLD " + float_literal(o.light_threshold) + "\n";
   d += flag("SKIP_BACKGROUND", o.skip_background);
   d += flag("DOUBLE_ACCUMULATION", o.double_accumulation);
-  if (unrolls_lights(f, o)) {
+  if (unrolls_lights()) {
     std::string each;
     for (size_t i = 0; i < f.light_kinds.size(); ++i) {
       d += fmt::format("#define LIGHT_KIND_{0} {1}u\n#define LIGHT_FLAGS_{0} {2}u\n", i, f.light_kinds[i],
@@ -148,6 +149,13 @@ std::string program_defines(const SceneFeatures& f, const KernelOptions& o, bool
     d += "#define FOR_EACH_LIGHT(X)" + each + "\n";
   }
   return d;
+}
+
+std::string program_defines(const SceneFeatures& f, const KernelOptions& o, bool shade_output_ldr) {
+  const Features features{f, o, shade_output_ldr ? FrameOutput::Rgba8 : FrameOutput::Linear};
+  if (shade_output_ldr && features.shade_writes_linear())
+    throw RenderError("program_defines: scale_image has no program whose shade writes 8 bits");
+  return features.defines();
 }
 
 std::string build_options(const KernelOptions& o) {
@@ -179,7 +187,9 @@ bool parse_pow_method(const std::string& name, PowMethod* out) {
   return false;
 }
 
-std::string variant_name(const SceneFeatures& f, const KernelOptions& o) {
+std::string Features::variant() const {
+  const SceneFeatures& f = uses;
+  const KernelOptions& o = options;
   std::string models;
   if (!o.specialise) models = "all";
   else {
@@ -197,7 +207,7 @@ std::string variant_name(const SceneFeatures& f, const KernelOptions& o) {
     if (f.light_flags[i] & CLS_LF_FLAPS) lights += "f";
     if (o.light_cull && (f.light_flags[i] & CLS_LF_CULL)) lights += "x";  // its all-lanes exit is compiled in
   }
-  if (uses_simd_shading(f, o)) models += "(x8)";
+  if (shades_8_wide()) models += "(x8)";
   // options away from their defaults (README "Skipping work")
   std::string skips;
   if (!o.light_cull) skips += ":nocull";
@@ -205,10 +215,14 @@ std::string variant_name(const SceneFeatures& f, const KernelOptions& o) {
   if (!o.skip_background) skips += ":noskipbg";
   if (o.double_accumulation) skips += ":accum=double";
   return fmt::format("{}:{}:lights={}:pow={}{}{}{}:tile={}", o.specialise ? "specialised" : "generic", models,
-                     unrolls_lights(f, o) ? lights : std::to_string(f.light_kinds.size()) + "(loop)",
+                     unrolls_lights() ? lights : std::to_string(f.light_kinds.size()) + "(loop)",
                      pow_method_name(o.pow_method),
                      o.specialise && f.depth_cue ? ":depthcue" : "", o.fast_relaxed_math ? ":fastmath" : "", skips,
                      o.tile);
+}
+
+std::string variant_name(const SceneFeatures& f, const KernelOptions& o) {
+  return Features{f, o, FrameOutput::Rgba8}.variant();
 }
 
 }  // namespace clshade::cl_runtime

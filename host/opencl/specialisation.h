@@ -5,6 +5,7 @@
 #pragma once
 #include <string>
 #include <vector>
+#include "backend/frame.h"
 #include "geometry/scene_geometry.h"
 #include "scene/scene.h"
 
@@ -60,21 +61,52 @@ unsigned light_flags(const Light& light);
 // only: the kernels give the same bits either way.
 void cull_flags_for_geometry(SceneFeatures& f, const Scene& scene, const SceneGeometry& geometry);
 
-// The #define block of a render program. shade_output_ldr: the shade kernel
-// maps and encodes to 8 bits itself (no scale_image).
-std::string program_defines(const SceneFeatures& f, const KernelOptions& o, bool shade_output_ldr);
 // Build options (-cl-std, fast math).
 std::string build_options(const KernelOptions& o);
 // Lights are unrolled, each with its kind and features as constants, up to
 // this many; beyond, one loop reads them at run time (still specialised in
 // everything else): PoCL needs ~40 s to build 128 unrolled lights.
 constexpr size_t kMaxUnrolledLights = 16;
-bool unrolls_lights(const SceneFeatures& f, const KernelOptions& o);
 
-// Whether the 8-wide shading kernel serves this scene: it serves every
-// shading model (and mixes of them); KernelOptions::simd = false opts out.
-bool uses_simd_shading(const SceneFeatures& f, const KernelOptions& o);
-// A short human-readable name of the variant, for reports.
+// The variant key of one render program (Filament's Variant, llvmpipe's
+// shader key): what the scene uses, the kernel options and the frame's
+// output. Every decision that follows from them is made here, once: the
+// program's #defines, which passes a frame runs, which buffers exist, the
+// variant's name.
+struct Features {
+  SceneFeatures uses;  // light flags with the geometry's CLS_LF_CULL (cull_flags_for_geometry)
+  KernelOptions options;
+  FrameOutput output = FrameOutput::Rgba8;
+
+  static Features of(const Scene& scene, const SceneGeometry& geometry, const KernelOptions& options,
+                     FrameOutput output);
+
+  // Gouraud objects (or the generic program): light_vertices runs and
+  // vertex_lit holds its D and Sp per vertex; shade interpolates them.
+  bool lights_vertices() const { return !options.specialise || uses.gouraud; }
+  // Flat objects (or generic): light_polygons runs, poly_colour holds its colours.
+  bool lights_polygons() const { return !options.specialise || uses.flat; }
+  // Shade writes linear float4 (hdr): for a linear frame, and for
+  // scale_image, whose divisor needs every pixel first. Else it maps and
+  // encodes to RGBA8 itself (SHADE_OUTPUT_LDR).
+  bool shade_writes_linear() const { return output == FrameOutput::Linear || uses.mapping == Mapping::ScaleImage; }
+  // An 8-bit scale_image frame: image_max, image_max_host and map_encode run after shade.
+  bool maps_after_shade() const { return output == FrameOutput::Rgba8 && uses.mapping == Mapping::ScaleImage; }
+  // shade_pixels_x8, 8 pixels of a row per work-item (kernels/shade_x8.cl).
+  bool shades_8_wide() const { return options.simd; }
+  // Shade leaves background in the visibility buffer, so later frames skip clear.
+  bool shade_clears_visibility() const { return !(options.keep_visibility || options.coverage_count); }
+  bool unrolls_lights() const { return options.specialise && uses.light_kinds.size() <= kMaxUnrolledLights; }
+
+  std::string defines() const;  // the #define block of the program
+  std::string build_options() const { return cl_runtime::build_options(options); }
+  std::string variant() const;  // a short human-readable name, for reports
+};
+
+// The same decisions for callers that hold the parts (the kernel tests):
+// Features{f, o, shade_output_ldr ? Rgba8 : Linear}. shade_output_ldr: the
+// shade kernel maps and encodes to 8 bits itself (not with scale_image).
+std::string program_defines(const SceneFeatures& f, const KernelOptions& o, bool shade_output_ldr);
 std::string variant_name(const SceneFeatures& f, const KernelOptions& o);
 
 const char* pow_method_name(PowMethod m);

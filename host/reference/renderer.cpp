@@ -10,6 +10,7 @@
 // Scanning twice costs less than keeping every fragment's weights and keeps
 // each pass simple. Everything is double precision and single-threaded: this
 // is the yardstick, not the fast path.
+#include "base/timing.h"
 #include "reference/renderer.h"
 
 #include <chrono>
@@ -24,11 +25,6 @@ namespace clshade {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-double ms_since(Clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
 
 // SPEC §1 facing, decided in world space from the winding as seen from the
 // eye: front when the triangle's normal cross(P1 − P0, P2 − P0) points toward

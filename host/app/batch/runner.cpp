@@ -1,3 +1,4 @@
+#include "base/timing.h"
 #include "app/batch/runner.h"
 
 #include <algorithm>
@@ -17,7 +18,6 @@
 namespace clshade {
 
 namespace fs = std::filesystem;
-using Clock = std::chrono::steady_clock;
 
 const char* status_name(JobStatus s) {
   switch (s) {
@@ -47,15 +47,6 @@ bool BatchResult::ok() const {
 }
 
 namespace {
-
-double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
-
-std::vector<uint8_t> rgb_of(const std::vector<uint8_t>& rgba) {
-  std::vector<uint8_t> rgb(rgba.size() / 4 * 3);
-  for (std::size_t i = 0, n = rgba.size() / 4; i < n; ++i)
-    for (int c = 0; c < 3; ++c) rgb[3 * i + c] = rgba[4 * i + c];
-  return rgb;
-}
 
 class Runner {
  public:
@@ -129,7 +120,7 @@ class Runner {
         write_image(job.output, renderer.render(FrameOutput::Linear).linear, job.scene.image);
       } else {
         const Frame f = renderer.render(FrameOutput::Rgba8);
-        write_image_8bit(job.output, f.width, f.height, rgb_of(f.rgba8));
+        write_image_8bit(job.output, f.width, f.height, rgb_from_rgba(f.rgba8));
       }
     } catch (const std::bad_alloc&) {
       r.status = JobStatus::Failed;

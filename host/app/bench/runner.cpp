@@ -1,3 +1,4 @@
+#include "base/timing.h"
 #include "app/bench/runner.h"
 
 #include <algorithm>
@@ -23,9 +24,6 @@ namespace clshade {
 namespace {
 
 namespace fs = std::filesystem;
-using Clock = std::chrono::steady_clock;
-
-double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
 
 std::string machine_description() {
   std::ifstream in("/proc/cpuinfo");

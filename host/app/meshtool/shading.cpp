@@ -1,3 +1,4 @@
+#include "base/timing.h"
 #include "app/meshtool/shading.h"
 
 #include <algorithm>
@@ -19,9 +20,6 @@ namespace clshade {
 using namespace cl_runtime;
 
 namespace {
-
-using Clock = std::chrono::steady_clock;
-double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
 
 constexpr size_t kLocal = 64;  // the render program's work-group size (PoCL builds once per local size)
 size_t grid(size_t count) { return std::max<size_t>(1, (count + kLocal - 1) / kLocal) * kLocal; }
@@ -175,24 +173,18 @@ struct VertexLighter {
 
 // The vertices as a one-row image, for image/image.cpp's mapping and encoding.
 // scale_image needs the peak over all vertices, not one chunk's: it is
-// applied here and the chunk is then only clamped, which is the same
-// arithmetic (image/image.cpp divides non-negative values by the peak, then clamps).
+// taken once here and handed to the mapping of every chunk.
 class VertexMapper {
  public:
   VertexMapper(const std::vector<glm::vec3>& linear, Mapping mapping) : linear_(linear), mapping_(mapping) {
-    if (mapping != Mapping::ScaleImage) return;
-    for (const glm::vec3& c : linear)
-      for (int k = 0; k < 3; ++k) peak_ = std::max(peak_, c[k] > 0 ? c[k] : 0.f);
+    static_assert(sizeof(glm::vec3) == 3 * sizeof(float), "vertex colours are packed floats");
+    if (mapping == Mapping::ScaleImage && !linear.empty()) peak_ = scale_image_peak(&linear.front().x, 3 * linear.size());
   }
   Image mapped(size_t first, size_t count) const {
     Image img(int(count), 1);
-    const bool scale = mapping_ == Mapping::ScaleImage && peak_ > 1;
     for (size_t i = 0; i < count; ++i)
-      for (int k = 0; k < 3; ++k) {
-        const float v = linear_[first + i][k];
-        img.rgb[3 * i + k] = scale ? (v > 0 ? v : 0.f) / peak_ : v;
-      }
-    return apply_mapping(img, mapping_ == Mapping::ScaleImage ? Mapping::Clamp : mapping_);
+      for (int k = 0; k < 3; ++k) img.rgb[3 * i + k] = linear_[first + i][k];
+    return apply_mapping(img, mapping_, peak_);
   }
 
  private:

@@ -1,3 +1,4 @@
+#include "base/timing.h"
 #include "app/meshtool/tool.h"
 
 #include <chrono>
@@ -20,9 +21,6 @@ namespace clshade {
 namespace {
 
 namespace fs = std::filesystem;
-using Clock = std::chrono::steady_clock;
-double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
-
 void require_folder(const std::string& path) {
   const fs::path folder = fs::path(path).parent_path();
   std::error_code ec;

@@ -1,0 +1,36 @@
+// A scene's draw geometry and records on the device, uploaded once and read
+// by every frame (and by both programs of a renderer): the inputs of the
+// passes (host/opencl/passes/).
+#pragma once
+#include <CL/opencl.hpp>
+#include <cstdint>
+
+#include "geometry/scene_geometry.h"
+#include "kernels/clshade_types.h"
+#include "opencl/specialisation.h"
+#include "scene/scene.h"
+
+namespace clshade::cl_runtime {
+
+struct DeviceScene {
+  uint32_t vertices = 0, triangles = 0, polygons = 0;
+  int width = 0, height = 0;
+  uint32_t pixels() const { return uint32_t(size_t(width) * height); }
+  // per vertex (float4 each; the object index as uint)
+  cl::Buffer positions, normals, vertex_object;
+  // per triangle: ClsTriangle (its vertices, object and polygon)
+  cl::Buffer triangles_buffer;
+  // per polygon: centroid, normal (flat shading's), object
+  cl::Buffer centroids, poly_normals, polygon_object;
+  // records: ClsObject, ClsMaterial, ClsLight (flags from Features)
+  cl::Buffer objects, materials, lights;
+  // ClsFrame: camera, rays, ambient, depth cue; frame_host is its host copy
+  // (image_max_host writes output_scale into it).
+  ClsFrame frame_host{};
+  cl::Buffer frame;
+
+  // Throws RenderError (InputError for coordinates beyond float) on failure.
+  DeviceScene(cl::Context& context, const Scene& scene, const SceneGeometry& geometry, const Features& features);
+};
+
+}  // namespace clshade::cl_runtime

@@ -1,0 +1,26 @@
+#include "opencl/frame_buffers.h"
+
+#include <algorithm>
+
+#include "opencl/passes/output.h"
+
+namespace clshade::cl_runtime {
+
+FrameBuffers::FrameBuffers(cl::Context& ctx, const DeviceScene& s, const Features& f) {
+  const size_t nv = std::max<uint32_t>(1, s.vertices), np = std::max<uint32_t>(1, s.polygons);
+  clip = cl::Buffer(ctx, CL_MEM_READ_WRITE, sizeof(cls_float4) * nv);
+  vertex_lit = cl::Buffer(ctx, CL_MEM_READ_WRITE, sizeof(cls_float4) * 4 * (f.lights_vertices() ? nv : 1));
+  poly_colour = cl::Buffer(ctx, CL_MEM_READ_WRITE, sizeof(cls_float4) * 2 * (f.lights_polygons() ? np : 1));
+  vis = cl::Buffer(ctx, CL_MEM_READ_WRITE, sizeof(cl_ulong) * s.pixels());
+  partial = cl::Buffer(ctx, CL_MEM_READ_WRITE | CL_MEM_ALLOC_HOST_PTR, sizeof(float) * kImageMaxGroups);
+}
+
+void FrameBuffers::allocate_outputs(cl::Context& ctx, const DeviceScene& s, const Features& f) {
+  // Host-allocated: mapping them for the read back is free on a CPU device.
+  if (f.shade_writes_linear() && !hdr())
+    hdr = cl::Buffer(ctx, CL_MEM_READ_WRITE | CL_MEM_ALLOC_HOST_PTR, sizeof(cls_float4) * s.pixels());
+  if (f.output == FrameOutput::Rgba8 && !ldr())
+    ldr = cl::Buffer(ctx, CL_MEM_READ_WRITE | CL_MEM_ALLOC_HOST_PTR, 4 * size_t(s.pixels()));
+}
+
+}  // namespace clshade::cl_runtime

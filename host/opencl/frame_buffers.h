@@ -1,0 +1,29 @@
+// The buffers the passes of a frame hand to each other (host/opencl/passes/):
+// which exist, and how large, is decided by Features. Kept between frames
+// and shared by a renderer's two programs (linear and 8-bit output).
+#pragma once
+#include <CL/opencl.hpp>
+
+#include "opencl/device_scene.h"
+#include "opencl/specialisation.h"
+
+namespace clshade::cl_runtime {
+
+struct FrameBuffers {
+  cl::Buffer clip;         // float4 per vertex: transform → setup, raster, shade
+  cl::Buffer vertex_lit;   // 4 float4 per vertex (D, Sp front; D, Sp back): light_vertices → shade
+  cl::Buffer poly_colour;  // 2 float4 per polygon (front, back): light_polygons → shade
+  cl::Buffer vis;          // ulong per pixel (depth bits << 32 | triangle): clear, raster → shade
+  bool vis_clear = false;  // vis holds background everywhere (shade cleared it): clear can skip
+  cl::Buffer hdr;          // float4 per pixel, linear: shade → image_max, map_encode, readback
+  cl::Buffer ldr;          // uchar4 per pixel, RGBA8: shade or map_encode → readback
+  cl::Buffer partial;      // float per work-group of image_max: image_max → image_max_host
+
+  // vertex_lit and poly_colour hold one element where Features leaves their
+  // pass out (OpenCL refuses zero-sized buffers; shade still takes them).
+  FrameBuffers(cl::Context& context, const DeviceScene& scene, const Features& features);
+  // Allocates hdr and ldr, where a frame of this output needs them.
+  void allocate_outputs(cl::Context& context, const DeviceScene& scene, const Features& features);
+};
+
+}  // namespace clshade::cl_runtime

@@ -1,0 +1,52 @@
+// kernels/output.cl: SPEC §2 scale_image for an 8-bit frame, whose divisor
+// (the image's largest channel value, when above 1) needs every pixel
+// shaded first. Other mappings are applied by shade itself.
+#pragma once
+#include "opencl/device_scene.h"
+#include "opencl/frame_buffers.h"
+#include "opencl/passes/pass.h"
+
+namespace clshade::cl_runtime {
+
+constexpr size_t kImageMaxGroups = 64;  // image_max's work-groups: partial maxima
+
+// "image_max": image_max, hdr → partial (each work-group's largest channel value).
+class ImageMaxPass : public Pass {
+ public:
+  static bool enabled(const Features& f) { return f.maps_after_shade(); }
+  ImageMaxPass(const cl::Program& program, const DeviceScene& scene, FrameBuffers& buffers);
+  void enqueue(FrameContext& frame) override;
+
+ private:
+  cl::Kernel kernel_;
+  const DeviceScene& scene_;
+  FrameBuffers& buffers_;
+};
+
+// "image_max_host": partial → the frame's output_scale (1/peak when the
+// peak exceeds 1), written to the device's ClsFrame.
+class ImageMaxHostPass : public Pass {
+ public:
+  static bool enabled(const Features& f) { return f.maps_after_shade(); }
+  ImageMaxHostPass(DeviceScene& scene, FrameBuffers& buffers) : scene_(scene), buffers_(buffers) {}
+  void enqueue(FrameContext& frame) override;
+
+ private:
+  DeviceScene& scene_;  // writes frame_host.output_scale and frame
+  FrameBuffers& buffers_;
+};
+
+// "map_encode": map_encode, hdr, frame → ldr (mapped, encoded RGBA8).
+class MapEncodePass : public Pass {
+ public:
+  static bool enabled(const Features& f) { return f.maps_after_shade(); }
+  MapEncodePass(const cl::Program& program, const DeviceScene& scene, FrameBuffers& buffers);
+  void enqueue(FrameContext& frame) override;
+
+ private:
+  cl::Kernel kernel_;
+  const DeviceScene& scene_;
+  FrameBuffers& buffers_;
+};
+
+}  // namespace clshade::cl_runtime

@@ -1,0 +1,27 @@
+#include "opencl/passes/shade.h"
+
+namespace clshade::cl_runtime {
+
+ShadePass::ShadePass(const cl::Program& program, const Features& f, const DeviceScene& scene, FrameBuffers& buffers,
+                     const RasterStream& stream)
+    : kernel_(program, f.shades_8_wide() ? "shade_pixels_x8" : "shade_pixels"),
+      eight_wide_(f.shades_8_wide()),
+      clears_visibility_(f.shade_clears_visibility()),
+      scene_(scene),
+      buffers_(buffers),
+      out_(f.shade_writes_linear() ? buffers.hdr : buffers.ldr),
+      stream_(stream) {}
+
+void ShadePass::enqueue(FrameContext& frame) {
+  const DeviceScene& s = scene_;
+  const FrameBuffers& b = buffers_;
+  set_args(kernel_, b.vis, s.positions, s.normals, b.clip, s.triangles_buffer, s.objects, s.materials, s.lights,
+           s.frame, b.poly_colour, s.poly_normals, b.vertex_lit, stream_.setup(), out_);
+  if (eight_wide_)  // 8 pixels of a row per work-item
+    frame.launch("shade", kernel_, size_t((s.width + 7) / 8) * s.height);
+  else
+    frame.launch("shade", kernel_, s.pixels());
+  buffers_.vis_clear = clears_visibility_;
+}
+
+}  // namespace clshade::cl_runtime

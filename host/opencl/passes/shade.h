@@ -1,0 +1,32 @@
+// kernels/shade.cl (one pixel per work-item) and kernels/shade_x8.cl (8
+// pixels of a row per work-item): deferred shading of the visible surface.
+#pragma once
+#include "opencl/device_scene.h"
+#include "opencl/frame_buffers.h"
+#include "opencl/passes/pass.h"
+#include "opencl/raster_stream.h"
+
+namespace clshade::cl_runtime {
+
+// "shade": shade_pixels or shade_pixels_x8, per pixel the triangle vis names
+// shaded by its object's model (SPEC §2, §3): vis, positions, normals, clip,
+// triangles, objects, materials, lights, frame, poly_colour, poly_normals,
+// vertex_lit, setup → hdr (linear float4) or ldr (mapped and encoded RGBA8);
+// vis is left clear for the next frame unless kept for visibility().
+class ShadePass : public Pass {
+ public:
+  static bool enabled(const Features&) { return true; }
+  ShadePass(const cl::Program& program, const Features& features, const DeviceScene& scene, FrameBuffers& buffers,
+            const RasterStream& stream);
+  void enqueue(FrameContext& frame) override;
+
+ private:
+  cl::Kernel kernel_;
+  const bool eight_wide_, clears_visibility_;
+  const DeviceScene& scene_;
+  FrameBuffers& buffers_;
+  const cl::Buffer& out_;  // hdr or ldr
+  const RasterStream& stream_;
+};
+
+}  // namespace clshade::cl_runtime
