@@ -1,5 +1,5 @@
 # The host libraries, one per folder, in the order a frame flows through them:
-#   base → scene → geometry → image → reference → opencl → verify → app
+#   base → scene → geometry → image → reference → opencl → backend → verify → app
 # (docs/architecture.md). Includes are written from host/ ("scene/scene.h"),
 # so every #include names the stage it reaches into.
 function(clshade_library name)
@@ -67,15 +67,20 @@ clshade_library(clshade_opencl opencl/runtime.cpp opencl/program_cache.cpp
   opencl/passes/pass.cpp opencl/passes/vertex_stage.cpp opencl/passes/polygon_stage.cpp opencl/passes/setup.cpp
   opencl/passes/tile_offsets.cpp opencl/passes/raster.cpp opencl/passes/shade.cpp opencl/passes/output.cpp
   opencl/passes/readback.cpp
-  opencl/renderer.cpp
+  opencl/renderer.cpp opencl/vertex_shader.cpp
   ${EMBEDDED_KERNELS_CPP})
 target_link_libraries(clshade_opencl PUBLIC clshade_geometry clshade_image OpenCL::OpenCL)
 target_compile_definitions(clshade_opencl PUBLIC
   CL_HPP_TARGET_OPENCL_VERSION=120 CL_HPP_MINIMUM_OPENCL_VERSION=120 CL_HPP_ENABLE_EXCEPTIONS)
 
+# The one interface the commands render through (backend/backend.h): the
+# OpenCL kernels or the host reference, chosen by name.
+clshade_library(clshade_backend backend/backend.cpp backend/opencl_backend.cpp backend/host_backend.cpp)
+target_link_libraries(clshade_backend PUBLIC clshade_reference clshade_opencl)
+
 # An image against the reference: metrics, discontinuity masks, `clshade check`.
 clshade_library(clshade_verify verify/compare.cpp verify/reference_comparison.cpp verify/check.cpp)
-target_link_libraries(clshade_verify PUBLIC clshade_reference clshade_opencl)
+target_link_libraries(clshade_verify PUBLIC clshade_backend)
 
 # The commands: render and check (cli), batch, bench, mesh.
 clshade_library(clshade_app app/cli.cpp app/report.cpp)

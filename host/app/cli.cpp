@@ -1,4 +1,3 @@
-#include "base/timing.h"
 #include "app/cli.h"
 
 #include <CLI/CLI.hpp>
@@ -15,10 +14,10 @@
 #include "base/errors.h"
 #include "geometry/scene_geometry.h"
 #include "image/image_io.h"
-#include "opencl/renderer.h"
-#include "reference/renderer.h"
+#include "backend/backend.h"
 #include "app/report.h"
 #include "scene/loader.h"
+#include "base/timing.h"
 
 namespace clshade {
 
@@ -71,10 +70,10 @@ Scene load(const CommonOptions& o) {
   return s;
 }
 
-cl_runtime::KernelOptions kernel_options(const CommonOptions& o) {
-  cl_runtime::KernelOptions k;
+KernelOptions kernel_options(const CommonOptions& o) {
+  KernelOptions k;
   k.specialise = !o.generic;
-  cl_runtime::parse_pow_method(o.pow_method, &k.pow_method);
+  parse_pow_method(o.pow_method, &k.pow_method);
   k.fast_relaxed_math = o.fast_math;
   k.simd = !o.no_simd;
   k.tile = o.tile;
@@ -112,37 +111,24 @@ int cmd_render(const CommonOptions& o, const std::string& out_path, const std::s
     last = std::move(f);
   };
   const bool float_out = is_float_format(out_path);  // also validates the extension
-  if (backend == "host") {
-    rep.device = "host reference (double precision, 1 thread)";
-    rep.variant = "reference";
-    for (int r = 0; r < repeat; ++r) {
-      auto t0 = Clock::now();
-      last = Frame{};
-      Frame f = render_reference(scene, geometry).frame;
-      rep.frame_times_ms.push_back(ms_since(t0));
-      keep(std::move(f));
-    }
-    rep.first_frame_ms = rep.frame_times_ms.front();
-  } else {
-    auto t_setup = Clock::now();
-    cl_runtime::Runtime rt = cl_runtime::open_runtime(o.device);
-    OpenCLRenderer renderer(rt, scene, geometry, kernel_options(o));
-    const FrameOutput kind = float_out ? FrameOutput::Linear : FrameOutput::Rgba8;
-    renderer.prepare(kind);
-    rep.setup_ms = ms_since(t_setup);
-    rep.device = rt.device_description();
-    rep.variant = renderer.variant();
-    rep.build_ms = renderer.build_info().build_ms;
-    rep.program_cache = renderer.build_info().from_memory ? "memory" : renderer.build_info().from_disk ? "disk" : "built";
-    for (int r = 0; r < repeat; ++r) {
-      auto t0 = Clock::now();
-      last = Frame{};  // freed before the next is made, so its pages are reused
-      Frame f = renderer.render(kind);
-      rep.frame_times_ms.push_back(ms_since(t0));
-      keep(std::move(f));
-    }
-    rep.first_frame_ms = rep.setup_ms + rep.frame_times_ms.front();
+  const FrameOutput kind = float_out ? FrameOutput::Linear : FrameOutput::Rgba8;
+  auto t_setup = Clock::now();
+  const std::unique_ptr<Backend> device = open_backend(backend, o.device);
+  const std::unique_ptr<SceneRenderer> renderer = device->load(scene, geometry, kernel_options(o));
+  renderer->prepare(kind);
+  rep.setup_ms = ms_since(t_setup);
+  rep.device = device->device();
+  rep.variant = renderer->variant();
+  rep.build_ms = renderer->program_info().build_ms;
+  rep.program_cache = renderer->program_info().cache;
+  for (int r = 0; r < repeat; ++r) {
+    auto t0 = Clock::now();
+    last = Frame{};  // freed before the next is made, so its pages are reused
+    Frame f = renderer->render(kind);
+    rep.frame_times_ms.push_back(ms_since(t0));
+    keep(std::move(f));
   }
+  rep.first_frame_ms = rep.setup_ms + rep.frame_times_ms.front();
   std::vector<double> warm(rep.frame_times_ms.begin() + (repeat > 1 ? 1 : 0), rep.frame_times_ms.end());
   rep.frame_ms = median(warm);
   rep.passes = median_passes(std::vector<std::vector<PassTime>>(passes.begin() + (repeat > 1 ? 1 : 0), passes.end()));
@@ -171,8 +157,8 @@ void print_stats(const char* label, const ErrorStats& s) {
 int cmd_check(const CommonOptions& o, int tolerance, double max_share, const std::string& images_dir) {
   Scene scene = load(o);
   SceneGeometry geometry = build_scene_geometry(scene);
-  cl_runtime::Runtime rt = cl_runtime::open_runtime(o.device);
-  CheckResult r = check_scene(rt, scene, geometry, kernel_options(o));
+  const std::unique_ptr<Backend> device = open_backend("opencl", o.device);
+  CheckResult r = check_scene(*device, scene, geometry, kernel_options(o));
   std::printf("check %s: %dx%d, %zu triangles, kernels %s (%.1f ms) vs reference (%.1f ms)\n",
               o.scene_path.empty() ? "(default scene)" : o.scene_path.c_str(), scene.image.width,
               scene.image.height, geometry.triangles.size(), r.variant.c_str(), r.kernel_ms, r.reference_ms);

@@ -6,17 +6,6 @@
 
 namespace clshade::cl_runtime {
 
-namespace {
-
-template <class T>
-cl::Buffer upload(cl::Context& ctx, const std::vector<T>& v) {
-  // OpenCL refuses zero-sized buffers; keep one element.
-  std::vector<T> data = v.empty() ? std::vector<T>(1) : v;
-  return cl::Buffer(ctx, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, sizeof(T) * data.size(), data.data());
-}
-
-}  // namespace
-
 DeviceScene::DeviceScene(cl::Context& ctx, const Scene& scene, const SceneGeometry& g, const Features& features) {
   if (g.triangles.size() >= 0xFFFFFFFFu) throw RenderError("too many triangles for 32-bit triangle ids");
   check_float_range(scene, g);

@@ -4,6 +4,7 @@
 #pragma once
 #include <CL/opencl.hpp>
 #include <cstdint>
+#include <vector>
 
 #include "geometry/scene_geometry.h"
 #include "kernels/clshade_types.h"
@@ -11,6 +12,14 @@
 #include "scene/scene.h"
 
 namespace clshade::cl_runtime {
+
+// A read-only buffer holding v (one element if v is empty: OpenCL refuses
+// zero-sized buffers).
+template <class T>
+cl::Buffer upload(cl::Context& ctx, std::vector<T> v) {
+  if (v.empty()) v.resize(1);
+  return cl::Buffer(ctx, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, sizeof(T) * v.size(), v.data());
+}
 
 struct DeviceScene {
   uint32_t vertices = 0, triangles = 0, polygons = 0;

@@ -166,27 +166,6 @@ std::string build_options(const KernelOptions& o) {
   return opts;
 }
 
-const char* pow_method_name(PowMethod m) {
-  switch (m) {
-    case PowMethod::Builtin: return "pow";
-    case PowMethod::Powr: return "powr";
-    case PowMethod::Native: return "native_powr";
-    case PowMethod::Poly: return "poly";
-    case PowMethod::Squaring: return "squaring";
-    default: return "exp2_log2";
-  }
-}
-
-bool parse_pow_method(const std::string& name, PowMethod* out) {
-  for (PowMethod m : {PowMethod::Builtin, PowMethod::Powr, PowMethod::Exp2Log2, PowMethod::Native, PowMethod::Poly,
-                      PowMethod::Squaring})
-    if (name == pow_method_name(m)) {
-      *out = m;
-      return true;
-    }
-  return false;
-}
-
 std::string Features::variant() const {
   const SceneFeatures& f = uses;
   const KernelOptions& o = options;

@@ -6,40 +6,17 @@
 #include <string>
 #include <vector>
 #include "backend/frame.h"
+#include "backend/options.h"
 #include "geometry/scene_geometry.h"
 #include "scene/scene.h"
 
 namespace clshade::cl_runtime {
 
-// Squaring: x^n by binary exponentiation for integer n < 2^16, else Poly.
-enum class PowMethod { Builtin = 0, Powr = 1, Exp2Log2 = 2, Native = 3, Poly = 4, Squaring = 5 };
-
-struct KernelOptions {
-  bool specialise = true;
-  PowMethod pow_method = PowMethod::Poly;  // fastest on PoCL; error in tests/opencl/lighting_test.cpp
-  bool fast_relaxed_math = false;  // -cl-fast-relaxed-math
-  int tile = 16;                   // raster tile side in pixels
-  bool coverage_count = false;     // tests only: the visibility buffer counts coverage instead
-  bool keep_visibility = false;    // tests only: shade leaves the visibility buffer for visibility()
-  bool simd = true;                // shade 8 pixels per work-item (kernels/shade_x8.cl)
-  // Exact light skipping (README "Skipping work"): the cheap tests that can
-  // make a light's contribution zero (d = 0, N·L ≤ 0, spot cone, flaps, behind
-  // a spot with p > 0) come first, and a light no pixel (no lane of 8) reaches
-  // skips the spot power, the specular power and the sums. Same image bit for
-  // bit; false keeps the old order, to measure what the skip saves.
-  bool light_cull = true;
-  // Approximate: a light is skipped at a point where an upper bound of its
-  // contribution to any channel, fatt·spot·max(Ip)·(kd·max(Od) + ks·max(Os)),
-  // is below this (in [0, 1)); the error is below it per light and channel,
-  // before mapping. 0: exact (compiled out).
-  float light_threshold = 0;
-  // shade_x8 skips 8 lanes at once where all show background (a measurement
-  // option: false shades them and discards the result; same image).
-  bool skip_background = true;
-  // D and S summed over ambient and lights in double (double8 in shade_x8);
-  // needs cl_khr_fp64 (require_double_accumulation refuses otherwise).
-  bool double_accumulation = false;
-};
+// The kernel options are the backend interface's (backend/options.h).
+using clshade::KernelOptions;
+using clshade::parse_pow_method;
+using clshade::pow_method_name;
+using clshade::PowMethod;
 
 struct SceneFeatures {
   bool flat = false, gouraud = false, phong = false, screen_interpolation = false;
@@ -109,13 +86,11 @@ struct Features {
 std::string program_defines(const SceneFeatures& f, const KernelOptions& o, bool shade_output_ldr);
 std::string variant_name(const SceneFeatures& f, const KernelOptions& o);
 
-const char* pow_method_name(PowMethod m);
 // Throws RenderError when options ask for double accumulation and the
 // device's extension list (CL_DEVICE_EXTENSIONS) lacks cl_khr_fp64.
 void require_double_accumulation(const KernelOptions& o, const std::string& device_extensions,
                                  const std::string& device_name);
 // light_threshold as a C99 hexadecimal float literal (exact; the define's text).
 std::string float_literal(float x);
-bool parse_pow_method(const std::string& name, PowMethod* out);
 
 }  // namespace clshade::cl_runtime

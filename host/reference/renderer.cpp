@@ -10,7 +10,6 @@
 // Scanning twice costs less than keeping every fragment's weights and keeps
 // each pass simple. Everything is double precision and single-threaded: this
 // is the yardstick, not the fast path.
-#include "base/timing.h"
 #include "reference/renderer.h"
 
 #include <chrono>
@@ -20,6 +19,7 @@
 #include "scene/camera.h"
 #include "reference/illumination.h"
 #include "reference/scanline.h"
+#include "base/timing.h"
 
 namespace clshade {
 

@@ -6,8 +6,7 @@
 #include "verify/compare.h"
 #include "backend/frame.h"
 #include "geometry/scene_geometry.h"
-#include "opencl/runtime.h"
-#include "opencl/specialisation.h"
+#include "backend/backend.h"
 #include "verify/reference_comparison.h"
 #include "scene/scene.h"
 
@@ -29,7 +28,9 @@ struct CheckResult {
   }
 };
 
-CheckResult check_scene(cl_runtime::Runtime& rt, const Scene& scene, const SceneGeometry& geometry,
-                        const cl_runtime::KernelOptions& options = {});
+// The backend's linear frame (prepared first: kernel_ms is the frame alone)
+// against the reference.
+CheckResult check_scene(Backend& backend, const Scene& scene, const SceneGeometry& geometry,
+                        const KernelOptions& options = {});
 
 }  // namespace clshade

@@ -17,6 +17,7 @@
 #include <fmt/format.h>
 #include <OpenMesh/Core/IO/MeshIO.hh>
 
+#include "support/backend_harness.h"
 #include "support/cli_harness.h"
 #include "support/kernel_harness.h"
 #include "base/errors.h"
@@ -24,7 +25,6 @@
 #include "app/meshtool/shading.h"
 #include "app/meshtool/tool.h"
 #include "app/meshtool/writer.h"
-#include "opencl/runtime.h"
 #include "geometry/primitives.h"
 #include "app/meshtool/vertex_layout.h"
 
@@ -110,7 +110,7 @@ void bounds(const PolyMesh& mesh, glm::dvec3& lo, glm::dvec3& hi) {
 void expect_device_matches_reference(const std::string& what, const ShadingSetup& setup, const LoadedMesh& mesh,
                                       const NormalOptions& normals = {}) {
   const VertexLayout layout = build_vertex_layout(mesh, normals);
-  const auto device = shade_vertices_opencl(runtime(), setup, mesh.mesh, layout);
+  const auto device = shade_vertices(clshade::testing::opencl_backend(), setup, mesh.mesh, layout);
   const auto reference = shade_vertices_reference(setup, mesh.mesh, layout);
   const VertexComparison c = compare_vertex_colours(device, reference, setup.scene.image);
   std::printf("  %-46s %8zu vertices: max abs %.3g (tolerance %.3g), 8-bit off by >1: %zu\n", what.c_str(),
@@ -196,7 +196,7 @@ TEST(VertexLayout, VerticesOnNoDrawnFaceAreUnlit) {
   // Unlit vertices get the ambient term alone, in both backends.
   ShadingSetup s = default_setup({0, 0, 0}, {1, 1, 0});
   const auto ref = shade_vertices_reference(s, m.mesh, l);
-  const auto dev = shade_vertices_opencl(runtime(), s, m.mesh, l);
+  const auto dev = shade_vertices(clshade::testing::opencl_backend(), s, m.mesh, l);
   EXPECT_NEAR(ref[3].x, 0.1, 1e-7);  // Ia·ka·Od = 1·0.1·1
   EXPECT_NEAR(dev[3].x, 0.1, 1e-7);
 }

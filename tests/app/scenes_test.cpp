@@ -11,6 +11,7 @@
 
 #include "verify/check.h"
 #include "opencl/renderer.h"
+#include "support/backend_harness.h"
 #include "support/kernel_harness.h"
 #include "kernels/clshade_types.h"
 #include "scene/loader.h"
@@ -31,7 +32,7 @@ std::vector<std::string> shipped_scenes() {
 void expect_scene_passes(const std::string& name, const cl_runtime::KernelOptions& options) {
   Scene scene = name == "(default)" ? default_scene() : load_scene_file(CLSHADE_SOURCE_DIR "/scenes/" + name);
   SceneGeometry geometry = build_scene_geometry(scene);
-  CheckResult r = check_scene(clshade::testing::runtime(), scene, geometry, options);
+  CheckResult r = check_scene(clshade::testing::opencl_backend(), scene, geometry, options);
   const auto& a = r.comparison.all;
   const auto& s = r.comparison.smooth;
   std::printf("[scene %s, %s] all: max %.3g RMSE %.3g, %zu values off by >1 (%.4f%%); smooth: max %.3g, worst 8-bit "
@@ -130,7 +131,7 @@ TEST(RealMesh, ArmadilloMatchesReference) {
   scene.image.width = 960;
   scene.image.height = 540;
   SceneGeometry geometry = build_scene_geometry(scene);
-  CheckResult r = check_scene(clshade::testing::runtime(), scene, geometry);
+  CheckResult r = check_scene(clshade::testing::opencl_backend(), scene, geometry);
   std::printf("[armadillo 960x540] worst 8-bit difference away from discontinuities %d, %.4f%% of values off by >1\n",
               r.worst_smooth_8bit, 100 * r.comparison.all.share_8bit_off);
   EXPECT_TRUE(r.passes(1, 0.001));

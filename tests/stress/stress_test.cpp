@@ -22,6 +22,7 @@
 
 #include "verify/check.h"
 #include "base/errors.h"
+#include "support/backend_harness.h"
 #include "support/kernel_harness.h"
 #include "opencl/renderer.h"
 #include "scene/loader.h"
@@ -95,7 +96,7 @@ const cl_runtime::KernelOptions kSpecialised{};
 CheckResult run_case(const std::string& name, const Scene& scene, int tolerance = 1, double max_share = 0.001,
                      const cl_runtime::KernelOptions& options = generic()) {
   SceneGeometry geometry = build_scene_geometry(scene);
-  CheckResult r = check_scene(clshade::testing::runtime(), scene, geometry, options);
+  CheckResult r = check_scene(clshade::testing::opencl_backend(), scene, geometry, options);
   const auto& a = r.comparison.all;
   std::printf("[stress %s, %dx%d, %s] all: max %.3g RMSE %.3g, %zu values off by >1 (%.4f%%, limit %.2f%%); "
               "smooth: max %.3g, worst 8-bit difference %d (tolerance %d); %zu of %zu pixels drawn\n",
@@ -347,7 +348,7 @@ void expect_rejected_or_finite(int which) {
     }
     CheckResult r;
     try {
-      r = check_scene(clshade::testing::runtime(), scene, geometry, generic());
+      r = check_scene(clshade::testing::opencl_backend(), scene, geometry, generic());
     } catch (const InputError& e) {  // the float backend refuses what it cannot square
       std::printf("[stress %s] rejected by the kernels: %s\n", label, e.what());
       return;

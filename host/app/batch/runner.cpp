@@ -1,4 +1,3 @@
-#include "base/timing.h"
 #include "app/batch/runner.h"
 
 #include <algorithm>
@@ -13,7 +12,8 @@
 #include "base/errors.h"
 #include "app/batch/geometry_cache.h"
 #include "image/image_io.h"
-#include "opencl/renderer.h"
+#include "backend/backend.h"
+#include "base/timing.h"
 
 namespace clshade {
 
@@ -94,18 +94,18 @@ class Runner {
   }
 
   // Opened on first use, so a rerun with nothing left to render needs no device.
-  cl_runtime::Runtime& runtime() {
-    if (runtime_error_) throw RenderError(*runtime_error_);
-    if (!runtime_) {
+  Backend& backend() {
+    if (backend_error_) throw RenderError(*backend_error_);
+    if (!backend_) {
       try {
-        runtime_.emplace(cl_runtime::open_runtime(options_.device));
-        result_.device = runtime_->device_description();
+        backend_ = open_backend("opencl", options_.device);
+        result_.device = backend_->device();
       } catch (const std::exception& e) {
-        runtime_error_ = std::string("OpenCL device: ") + e.what();
-        throw RenderError(*runtime_error_);
+        backend_error_ = std::string("OpenCL device: ") + e.what();
+        throw RenderError(*backend_error_);
       }
     }
-    return *runtime_;
+    return *backend_;
   }
 
   JobResult render(const BatchJob& job) {
@@ -115,11 +115,11 @@ class Runner {
       const fs::path parent = fs::path(job.output).parent_path();
       if (!parent.empty()) fs::create_directories(parent);
       const auto geometry = geometry_.get(job.scene);
-      OpenCLRenderer renderer(runtime(), job.scene, *geometry, options_.kernel);
+      const std::unique_ptr<SceneRenderer> renderer = backend().load(job.scene, *geometry, options_.kernel);
       if (is_float_format(job.output)) {
-        write_image(job.output, renderer.render(FrameOutput::Linear).linear, job.scene.image);
+        write_image(job.output, renderer->render(FrameOutput::Linear).linear, job.scene.image);
       } else {
-        const Frame f = renderer.render(FrameOutput::Rgba8);
+        const Frame f = renderer->render(FrameOutput::Rgba8);
         write_image_8bit(job.output, f.width, f.height, rgb_from_rgba(f.rgba8));
       }
     } catch (const std::bad_alloc&) {
@@ -178,8 +178,8 @@ class Runner {
   BatchObserver& observer_;
   BatchResult result_;
   GeometryCache geometry_;
-  std::optional<cl_runtime::Runtime> runtime_;
-  std::optional<std::string> runtime_error_;
+  std::unique_ptr<Backend> backend_;
+  std::optional<std::string> backend_error_;
   std::vector<std::size_t> rendered_;  // ascending job indices
 };
 

@@ -11,7 +11,7 @@
 
 #include "app/batch/plan.h"
 #include "app/batch/shard.h"
-#include "opencl/specialisation.h"
+#include "backend/options.h"
 
 namespace clshade {
 
@@ -38,7 +38,7 @@ struct BatchOptions {
   Shard shard;
   bool verify = false;  // decode existing outputs before trusting them
   std::string device;   // OpenCL device selector ("" = CLSHADE_DEVICE or PoCL)
-  cl_runtime::KernelOptions kernel;
+  KernelOptions kernel;
 };
 
 struct BatchResult {

@@ -1,4 +1,3 @@
-#include "base/timing.h"
 #include "app/bench/runner.h"
 
 #include <algorithm>
@@ -14,11 +13,12 @@
 
 #include "base/errors.h"
 #include "geometry/scene_geometry.h"
-#include "opencl/renderer.h"
+#include "backend/backend.h"
 #include "verify/reference_comparison.h"
 #include "reference/renderer.h"
 #include "app/report.h"
 #include "base/subprocess.h"
+#include "base/timing.h"
 
 namespace clshade {
 namespace {
@@ -50,9 +50,9 @@ std::string file_stem(const std::string& name) {
   return s;
 }
 
-cl_runtime::KernelOptions kernel_options(const BenchVariant& v) {
-  cl_runtime::KernelOptions k;
-  if (v.pow) cl_runtime::parse_pow_method(*v.pow, &k.pow_method);
+KernelOptions kernel_options(const BenchVariant& v) {
+  KernelOptions k;
+  if (v.pow) parse_pow_method(*v.pow, &k.pow_method);
   if (v.generic) k.specialise = !*v.generic;
   if (v.fast_math) k.fast_relaxed_math = *v.fast_math;
   if (v.simd) k.simd = *v.simd;
@@ -89,8 +89,8 @@ class Runner {
     results_.runs = runs_;
     results_.started = utc_now();
     results_.machine = machine_description();
-    rt_.emplace(cl_runtime::open_runtime(o_.device));
-    results_.device = rt_->device_description();
+    backend_ = open_backend("opencl", o_.device);
+    results_.device = backend_->device();
     for (const auto& v : suite_.variants)
       for (const BenchCase* c : cases)
         if (std::find(c->variants.begin(), c->variants.end(), v.name) != c->variants.end()) {
@@ -169,21 +169,21 @@ class Runner {
     try {
       const Scene scene = variant_scene(c.scene, v);
       auto t0 = Clock::now();
-      OpenCLRenderer renderer(*rt_, scene, geometry, kernel_options(v));
-      renderer.prepare(FrameOutput::Rgba8);
+      const std::unique_ptr<SceneRenderer> renderer = backend_->load(scene, geometry, kernel_options(v));
+      renderer->prepare(FrameOutput::Rgba8);
       row.setup_ms = ms_since(t0);
-      row.kernel_variant = renderer.variant();
+      row.kernel_variant = renderer->variant();
       if (v.name == "default") default_kernel_ = row.kernel_variant;
       else if (!v.shading && row.kernel_variant == default_kernel_) {
         log(fmt::format("    {:<22} (same kernel as default here: not measured)", v.name));
         return std::nullopt;
       }
-      renderer.render(FrameOutput::Rgba8);  // warm-up: first-enqueue compilation per local size
+      renderer->render(FrameOutput::Rgba8);  // warm-up: first-enqueue compilation per local size
       std::vector<std::vector<PassTime>> frames;
       std::vector<double> times;
       for (int r = 0; r < runs_; ++r) {  // each frame freed before the next: its pages are reused
         t0 = Clock::now();
-        Frame f = renderer.render(FrameOutput::Rgba8);
+        Frame f = renderer->render(FrameOutput::Rgba8);
         times.push_back(ms_since(t0));
         frames.push_back(std::move(f.passes));
       }
@@ -192,7 +192,7 @@ class Runner {
       row.frame_min_ms = *std::min_element(times.begin(), times.end());
       row.frame_max_ms = *std::max_element(times.begin(), times.end());
       row.passes = median_passes(frames);
-      const Frame linear = renderer.render(FrameOutput::Linear);
+      const Frame linear = renderer->render(FrameOutput::Linear);
       set_error(row, compare_with_reference(c.scene, geometry, reference, linear.linear));
     } catch (const std::exception& e) {
       row.failure = e.what();
@@ -203,11 +203,11 @@ class Runner {
   // One extra frame that counts, per pixel, the triangles covering its centre.
   void overdraw(const Scene& scene, const SceneGeometry& geometry, BenchCaseInfo& info) {
     try {
-      cl_runtime::KernelOptions k;
+      KernelOptions k;
       k.coverage_count = true;
-      OpenCLRenderer renderer(*rt_, scene, geometry, k);
-      renderer.render(FrameOutput::Linear);
-      for (uint64_t n : renderer.visibility()) {
+      const std::unique_ptr<SceneRenderer> renderer = backend_->load(scene, geometry, k);
+      renderer->render(FrameOutput::Linear);
+      for (uint64_t n : renderer->visibility()) {
         if (n == 0) continue;
         info.fragments += double(n);
         info.covered_pixels += 1;
@@ -265,7 +265,7 @@ class Runner {
   const BenchSuite& suite_;
   const BenchOptions& o_;
   int runs_ = 7;
-  std::optional<cl_runtime::Runtime> rt_;
+  std::unique_ptr<Backend> backend_;
   std::string default_kernel_;  // the current case's default kernel variant
   BenchResults results_;
 };

@@ -11,7 +11,7 @@
 
 #include "base/errors.h"
 #include "base/json_field.h"
-#include "opencl/specialisation.h"
+#include "backend/options.h"
 #include "scene/loader.h"
 
 namespace clshade {
@@ -56,8 +56,8 @@ BenchVariant read_variant(const Field& f, const std::string& name) {
   if (auto x = f.get("disables")) v.disables = x->text();
   if (auto x = f.get("pow")) {
     v.pow = x->text();
-    cl_runtime::PowMethod m;
-    x->check(cl_runtime::parse_pow_method(*v.pow, &m), "unknown power method \"" + *v.pow + "\"");
+    PowMethod m;
+    x->check(parse_pow_method(*v.pow, &m), "unknown power method \"" + *v.pow + "\"");
   }
   flag("generic", v.generic);
   flag("fast_math", v.fast_math);

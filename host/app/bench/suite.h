@@ -19,7 +19,7 @@ namespace clshade {
 // case's own scene, so a shading change shows what it costs in accuracy.
 struct BenchVariant {
   std::string name;
-  std::optional<std::string> pow;          // cl_runtime::parse_pow_method names
+  std::optional<std::string> pow;          // parse_pow_method names (backend/options.h)
   std::optional<bool> generic, fast_math, simd, light_cull, skip_background, double_accumulation;
   std::optional<double> light_threshold;
   std::optional<int> tile;

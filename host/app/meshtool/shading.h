@@ -1,53 +1,40 @@
 // Per-vertex shading of a mesh (`clshade mesh`): the illumination equation
-// (SPEC §2) at every vertex of a VertexLayout, the way Gouraud shading
-// (SPEC §3) evaluates it, on the OpenCL device and, as its twin, in the
-// double-precision host reference.
-//
-// Device: the mesh is one front-facing Gouraud object and the render
-// program's own `light_vertices` kernel (kernels/vertex_stage.cl) computes
-// D and Sp per vertex, specialised for the lights and material; the vertices
-// stream through fixed-size buffers (kChunkVertices), so device memory does
-// not grow with the mesh. The host then forms I = Od ⊙ D + Sp and applies
-// depth cueing at the vertex's view distance, in float, as shade.cl does per
-// pixel. Reference: ref::illuminate and ref::apply_depth_cue in double.
-//
-// Both return unmapped linear colours, one per output vertex. V points from
-// the vertex to the camera's eye (constant for an orthographic camera): the
-// colours are what Gouraud shading shows seen from there. Each vertex is lit
-// on the side its normal faces (a vertex colour has one side).
+// at every vertex of a VertexLayout through a backend (backend/vertex_shading.h:
+// the OpenCL kernels' light_vertices, or the double-precision reference as
+// its twin), then the output mapping and encoding, and the comparison of the
+// two.
 #pragma once
 #include <cstdint>
 #include <string>
 #include <vector>
 #include <glm/glm.hpp>
-#include "geometry/mesh_loader.h"
-#include "opencl/runtime.h"
-#include "scene/scene.h"
 #include "app/meshtool/vertex_layout.h"
+#include "backend/backend.h"
+#include "geometry/mesh_loader.h"
+#include "scene/scene.h"
 
 namespace clshade {
 
-// What lights the vertices: scene.lights, ambient, depth_cue, camera (the
-// viewpoint) and image (mapping and encoding; the size only matters for a
-// preview). scene.objects and scene.materials are not used.
-struct ShadingSetup {
-  Scene scene;
-  Material material;
+// A VertexLayout's output vertices: positions from the mesh, the layout's normals.
+class LayoutVertices : public VertexSource {
+ public:
+  LayoutVertices(const PolyMesh& mesh, const VertexLayout& layout) : mesh_(mesh), layout_(layout) {}
+  size_t size() const override { return layout_.size(); }
+  glm::dvec3 position(size_t v) const override {
+    const PolyMesh::Point& p = mesh_.point(OpenMesh::VertexHandle(int(layout_.source(v))));
+    return {p[0], p[1], p[2]};
+  }
+  glm::dvec3 normal(size_t v) const override { return layout_.normals[v]; }
+
+ private:
+  const PolyMesh& mesh_;
+  const VertexLayout& layout_;
 };
 
-struct DeviceShadingInfo {
-  std::string device, variant;
-  double build_ms = 0;     // program build or cache fetch
-  double kernel_ms = 0;    // light_vertices, summed over the chunks (device profiling)
-  double shade_ms = 0;     // everything after the build: fill, kernel, read back, combine
-  std::string program_cache;  // "memory", "disk" or "built"
-};
-
-constexpr size_t kChunkVertices = size_t(1) << 18;
-
-std::vector<glm::vec3> shade_vertices_opencl(cl_runtime::Runtime& rt, const ShadingSetup& setup,
-                                             const PolyMesh& mesh, const VertexLayout& layout,
-                                             DeviceShadingInfo* info = nullptr);
+// Unmapped linear colours, one per output vertex.
+std::vector<glm::vec3> shade_vertices(Backend& backend, const ShadingSetup& setup, const PolyMesh& mesh,
+                                      const VertexLayout& layout, VertexShadingInfo* info = nullptr);
+// The same on the host reference backend.
 std::vector<glm::vec3> shade_vertices_reference(const ShadingSetup& setup, const PolyMesh& mesh,
                                                 const VertexLayout& layout);
 

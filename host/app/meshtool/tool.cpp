@@ -1,4 +1,3 @@
-#include "base/timing.h"
 #include "app/meshtool/tool.h"
 
 #include <chrono>
@@ -12,10 +11,10 @@
 #include "image/image_io.h"
 #include "geometry/mesh_loader.h"
 #include "app/meshtool/writer.h"
-#include "opencl/renderer.h"
-#include "reference/renderer.h"
+#include "backend/backend.h"
 #include "scene/loader.h"
 #include "app/meshtool/vertex_layout.h"
+#include "base/timing.h"
 
 namespace clshade {
 namespace {
@@ -148,7 +147,7 @@ class LayoutMesh : public ColouredMesh {
 // The preview: `clshade render` of the mesh as the one Gouraud object of
 // the setup's scene, seen from the shading viewpoint.
 void render_preview(const MeshToolOptions& o, const ShadingSetup& setup, const NormalOptions& normals,
-                    std::optional<cl_runtime::Runtime>& rt) {
+                    std::unique_ptr<Backend>& backend) {
   Scene scene = setup.scene;
   scene.materials = {setup.material};
   Object object;
@@ -158,13 +157,8 @@ void render_preview(const MeshToolOptions& o, const ShadingSetup& setup, const N
   object.normals = normals;
   scene.objects = {object};
   const SceneGeometry geometry = build_scene_geometry(scene);
-  if (o.backend == "host") {
-    write_image(o.preview, render_reference(scene, geometry).frame.linear, scene.image);
-    return;
-  }
-  if (!rt) rt = cl_runtime::open_runtime(o.device);
-  OpenCLRenderer renderer(*rt, scene, geometry);
-  write_image(o.preview, renderer.render(FrameOutput::Linear).linear, scene.image);
+  if (!backend || backend->name() != o.backend) backend = open_backend(o.backend, o.device);
+  write_image(o.preview, backend->load(scene, geometry)->render(FrameOutput::Linear).linear, scene.image);
 }
 
 size_t peak_rss_bytes() {
@@ -291,11 +285,11 @@ class MeshToolRun {
 
   std::vector<glm::vec3> light_on_device(const PolyMesh& mesh, const VertexLayout& layout, double& shade_ms) {
     const auto t0 = Clock::now();
-    rt_ = cl_runtime::open_runtime(o_.device);
+    backend_ = open_backend("opencl", o_.device);
     rep_.times.device_ms = ms_since(t0);
-    DeviceShadingInfo info;
-    std::vector<glm::vec3> lit = shade_vertices_opencl(*rt_, setup_, mesh, layout, &info);
-    rep_.device = info.device;
+    VertexShadingInfo info;
+    std::vector<glm::vec3> lit = shade_vertices(*backend_, setup_, mesh, layout, &info);
+    rep_.device = backend_->device();
     rep_.variant = info.variant;
     rep_.program_cache = info.program_cache;
     rep_.kernel_ms = info.kernel_ms;
@@ -315,7 +309,7 @@ class MeshToolRun {
 
   void preview() {
     const auto t0 = Clock::now();
-    render_preview(o_, setup_, normals_, rt_);
+    render_preview(o_, setup_, normals_, backend_);
     rep_.times.preview_ms = ms_since(t0);
     rep_.wrote_preview = true;
   }
@@ -325,7 +319,7 @@ class MeshToolRun {
   std::optional<SceneChoice> chosen_;
   ShadingSetup setup_;
   NormalOptions normals_;
-  std::optional<cl_runtime::Runtime> rt_;
+  std::unique_ptr<Backend> backend_;  // the one --check or the preview opened
   MeshToolReport rep_;
 };
 

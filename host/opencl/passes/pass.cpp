@@ -6,13 +6,13 @@ namespace {
 
 size_t round_up(size_t n, size_t m) { return n == 0 ? m : (n + m - 1) / m * m; }
 
+}  // namespace
+
 double event_ms(const cl::Event& e) {
   const cl_ulong a = e.getProfilingInfo<CL_PROFILING_COMMAND_START>();
   const cl_ulong b = e.getProfilingInfo<CL_PROFILING_COMMAND_END>();
   return double(b - a) * 1e-6;
 }
-
-}  // namespace
 
 std::vector<PassTime> PassTimes::resolve() const {
   std::vector<PassTime> out;

@@ -49,6 +49,9 @@ class Pass {
   virtual void enqueue(FrameContext& frame) = 0;
 };
 
+// A profiled command's device time.
+double event_ms(const cl::Event& e);
+
 // k.setArg(0, a0); k.setArg(1, a1); ... (the kernel's argument order).
 template <class... Args>
 void set_args(cl::Kernel& k, const Args&... args) {

@@ -1,0 +1,13 @@
+// The two implementations of backend/backend.h, opened by open_backend.
+#pragma once
+#include <memory>
+#include <string>
+
+#include "backend/backend.h"
+
+namespace clshade {
+
+std::unique_ptr<Backend> open_opencl_backend(const std::string& device);
+std::unique_ptr<Backend> open_host_backend();
+
+}  // namespace clshade

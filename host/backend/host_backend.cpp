@@ -1,0 +1,66 @@
+// The double-precision host reference behind the backend interface
+// (`--backend host`): scan lines and the equation in double, one thread.
+// Its frames are linear only; the image writers map and encode them.
+#include "backend/backends.h"
+
+#include "base/errors.h"
+#include "base/timing.h"
+#include "reference/illumination.h"
+#include "reference/renderer.h"
+#include "scene/camera.h"
+
+namespace clshade {
+
+namespace {
+
+class HostSceneRenderer : public SceneRenderer {
+ public:
+  HostSceneRenderer(const Scene& scene, const SceneGeometry& geometry) : scene_(scene), geometry_(geometry) {}
+  void prepare(FrameOutput) override {}
+  ProgramInfo program_info() const override { return {}; }
+  Frame render(FrameOutput) override { return render_reference(scene_, geometry_).frame; }
+  std::string variant() const override { return "reference"; }
+  std::vector<uint64_t> visibility() override {
+    throw RenderError("the host reference keeps no visibility buffer");
+  }
+
+ private:
+  const Scene& scene_;
+  const SceneGeometry& geometry_;
+};
+
+class HostBackend : public Backend {
+ public:
+  std::string name() const override { return "host"; }
+  std::string device() const override { return "host reference (double precision, 1 thread)"; }
+  std::unique_ptr<SceneRenderer> load(const Scene& scene, const SceneGeometry& geometry,
+                                      const KernelOptions&) override {
+    return std::make_unique<HostSceneRenderer>(scene, geometry);
+  }
+  // ref::illuminate and ref::apply_depth_cue in double at each vertex.
+  std::vector<glm::vec3> shade_vertices(const ShadingSetup& setup, const VertexSource& vertices,
+                                        VertexShadingInfo* info) override {
+    const auto t0 = Clock::now();
+    const Scene& scene = setup.scene;
+    const CameraMatrices cm = camera_matrices(scene.camera, scene.image.width, scene.image.height);
+    const glm::dvec3 forward = glm::normalize(scene.camera.target - scene.camera.eye);
+    std::vector<glm::vec3> out(vertices.size());
+    for (size_t v = 0; v < out.size(); ++v) {
+      const glm::dvec3 P = vertices.position(v), N = vertices.normal(v);
+      glm::dvec3 I = ref::illuminate(scene, setup.material, P, N, ref::view_vector(cm, P, N));
+      if (scene.depth_cue) I = ref::apply_depth_cue(*scene.depth_cue, I, glm::dot(P - cm.eye, forward));
+      out[v] = glm::vec3(I);
+    }
+    if (info) {
+      info->variant = "reference";
+      info->shade_ms = ms_since(t0);
+    }
+    return out;
+  }
+};
+
+}  // namespace
+
+std::unique_ptr<Backend> open_host_backend() { return std::make_unique<HostBackend>(); }
+
+}  // namespace clshade
