@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include "base/errors.h"
+#include "base/timing.h"
 
 namespace fs = std::filesystem;
 
@@ -79,7 +80,7 @@ std::string cache_directory() {
 }
 
 cl::Program get_program(Runtime& rt, const std::string& source, const std::string& options, BuildInfo* info) {
-  auto t0 = std::chrono::steady_clock::now();
+  const auto t0 = Clock::now();
   const std::string key_text = rt.device_description() + "\n" + rt.platform.getInfo<CL_PLATFORM_VERSION>() +
                                "\n" + options + "\n" + source;
   const std::string key = digest(key_text);
@@ -88,7 +89,7 @@ cl::Program get_program(Runtime& rt, const std::string& source, const std::strin
   bi = BuildInfo{};
   bi.key = key;
   auto finish = [&](cl::Program p) {
-    bi.build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    bi.build_ms = ms_since(t0);
     return p;
   };
   {

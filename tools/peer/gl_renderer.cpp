@@ -5,12 +5,12 @@
 #include <fmt/format.h>
 
 #include "base/errors.h"
+#include "base/timing.h"
 
 namespace clshade::peer {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
 
 GlRenderbuffer make_renderbuffer(GLenum format, int w, int h) {
   GLuint id = 0;
@@ -54,9 +54,8 @@ std::array<float, 4> mapped_background(const Scene& scene) {
 void add_pass(std::vector<PassTime>* passes, const char* name, Clock::time_point& t) {
   if (!passes) return;
   glFinish();
-  const auto now = Clock::now();
-  passes->push_back({name, std::chrono::duration<double, std::milli>(now - t).count()});
-  t = now;
+  passes->push_back({name, ms_since(t)});
+  t = Clock::now();
 }
 
 }  // namespace

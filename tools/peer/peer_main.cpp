@@ -22,13 +22,11 @@
 #include "verify/reference_comparison.h"
 #include "reference/renderer.h"
 #include "scene/loader.h"
+#include "base/timing.h"
 
 namespace {
 
 using namespace clshade;
-using Clock = std::chrono::steady_clock;
-
-double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
 
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
@@ -41,13 +39,6 @@ struct Options {
   int width = 0, height = 0, repeat = 16;
   bool no_check = false;
 };
-
-std::vector<uint8_t> rgba_to_rgb(const std::vector<uint8_t>& rgba) {
-  std::vector<uint8_t> rgb(rgba.size() / 4 * 3);
-  for (size_t p = 0; p < rgba.size() / 4; ++p)
-    for (int c = 0; c < 3; ++c) rgb[3 * p + c] = rgba[4 * p + c];
-  return rgb;
-}
 
 // Outputs go into existing folders: checked before anything renders.
 void check_folder(const std::string& path) {
@@ -135,7 +126,7 @@ int run(const Options& o) {
     if (float_output)
       write_image(o.output, *linear, scene.image);
     else
-      write_image_8bit(o.output, scene.image.width, scene.image.height, rgba_to_rgb(rgba));
+      write_image_8bit(o.output, scene.image.width, scene.image.height, rgb_from_rgba(rgba));
   }
   if (!o.report.empty()) write_text_atomically(o.report, peer::report_json(rep));
   std::fputs(peer::summary(rep).c_str(), stdout);

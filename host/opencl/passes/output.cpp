@@ -4,9 +4,6 @@
 
 namespace clshade::cl_runtime {
 
-ImageMaxPass::ImageMaxPass(const cl::Program& program, const DeviceScene& scene, FrameBuffers& buffers)
-    : kernel_(program, "image_max"), scene_(scene), buffers_(buffers) {}
-
 void ImageMaxPass::enqueue(FrameContext& frame) {
   set_args(kernel_, buffers_.hdr, scene_.pixels(), buffers_.partial);
   frame.launch("image_max", kernel_, kImageMaxGroups * kLocal);  // a fixed grid: each item strides over the image
@@ -24,9 +21,6 @@ void ImageMaxHostPass::enqueue(FrameContext& frame) {
   q.enqueueWriteBuffer(scene_.frame, CL_TRUE, 0, sizeof(ClsFrame), &scene_.frame_host);
   frame.times.host("image_max_host", ms_since(t0));
 }
-
-MapEncodePass::MapEncodePass(const cl::Program& program, const DeviceScene& scene, FrameBuffers& buffers)
-    : kernel_(program, "map_encode"), scene_(scene), buffers_(buffers) {}
 
 void MapEncodePass::enqueue(FrameContext& frame) {
   set_args(kernel_, buffers_.hdr, scene_.frame, buffers_.ldr, scene_.pixels());

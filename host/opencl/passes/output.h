@@ -2,8 +2,6 @@
 // (the image's largest channel value, when above 1) needs every pixel
 // shaded first. Other mappings are applied by shade itself.
 #pragma once
-#include "opencl/device_scene.h"
-#include "opencl/frame_buffers.h"
 #include "opencl/passes/pass.h"
 
 namespace clshade::cl_runtime {
@@ -11,16 +9,12 @@ namespace clshade::cl_runtime {
 constexpr size_t kImageMaxGroups = 64;  // image_max's work-groups: partial maxima
 
 // "image_max": image_max, hdr → partial (each work-group's largest channel value).
-class ImageMaxPass : public Pass {
+class ImageMaxPass : public ScenePass {
  public:
   static bool enabled(const Features& f) { return f.maps_after_shade(); }
-  ImageMaxPass(const cl::Program& program, const DeviceScene& scene, FrameBuffers& buffers);
+  ImageMaxPass(const cl::Program& program, const DeviceScene& scene, FrameBuffers& buffers)
+      : ScenePass(program, "image_max", scene, buffers) {}
   void enqueue(FrameContext& frame) override;
-
- private:
-  cl::Kernel kernel_;
-  const DeviceScene& scene_;
-  FrameBuffers& buffers_;
 };
 
 // "image_max_host": partial → the frame's output_scale (1/peak when the
@@ -37,16 +31,12 @@ class ImageMaxHostPass : public Pass {
 };
 
 // "map_encode": map_encode, hdr, frame → ldr (mapped, encoded RGBA8).
-class MapEncodePass : public Pass {
+class MapEncodePass : public ScenePass {
  public:
   static bool enabled(const Features& f) { return f.maps_after_shade(); }
-  MapEncodePass(const cl::Program& program, const DeviceScene& scene, FrameBuffers& buffers);
+  MapEncodePass(const cl::Program& program, const DeviceScene& scene, FrameBuffers& buffers)
+      : ScenePass(program, "map_encode", scene, buffers) {}
   void enqueue(FrameContext& frame) override;
-
- private:
-  cl::Kernel kernel_;
-  const DeviceScene& scene_;
-  FrameBuffers& buffers_;
 };
 
 }  // namespace clshade::cl_runtime

@@ -9,6 +9,8 @@
 
 #include "backend/frame.h"
 #include "base/timing.h"
+#include "opencl/device_scene.h"
+#include "opencl/frame_buffers.h"
 
 namespace clshade::cl_runtime {
 
@@ -47,6 +49,16 @@ class Pass {
   // Enqueues this frame's work (a pass may find nothing to do, e.g. clear
   // when shade left the visibility buffer clear) and records its time.
   virtual void enqueue(FrameContext& frame) = 0;
+};
+
+// A pass that runs one kernel over the scene's buffers and the frame's.
+class ScenePass : public Pass {
+ protected:
+  ScenePass(const cl::Program& program, const char* kernel, const DeviceScene& scene, FrameBuffers& buffers)
+      : kernel_(program, kernel), scene_(scene), buffers_(buffers) {}
+  cl::Kernel kernel_;
+  const DeviceScene& scene_;
+  FrameBuffers& buffers_;
 };
 
 // A profiled command's device time.

@@ -2,9 +2,6 @@
 
 namespace clshade::cl_runtime {
 
-LightPolygonsPass::LightPolygonsPass(const cl::Program& program, const DeviceScene& scene, FrameBuffers& buffers)
-    : kernel_(program, "light_polygons"), scene_(scene), buffers_(buffers) {}
-
 void LightPolygonsPass::enqueue(FrameContext& frame) {
   const DeviceScene& s = scene_;
   set_args(kernel_, s.centroids, s.poly_normals, s.polygon_object, s.objects, s.materials, s.lights, s.frame,

@@ -2,9 +2,6 @@
 
 namespace clshade::cl_runtime {
 
-ClearPass::ClearPass(const cl::Program& program, const DeviceScene& scene, FrameBuffers& buffers)
-    : kernel_(program, "clear_visibility"), scene_(scene), buffers_(buffers) {}
-
 void ClearPass::enqueue(FrameContext& frame) {
   if (!buffers_.vis_clear) {
     set_args(kernel_, buffers_.vis, scene_.pixels());

@@ -1,6 +1,5 @@
 // kernels/raster.cl: the visibility buffer's two kernels.
 #pragma once
-#include "opencl/frame_buffers.h"
 #include "opencl/passes/pass.h"
 #include "opencl/raster_stream.h"
 
@@ -9,16 +8,12 @@ namespace clshade::cl_runtime {
 // "clear": clear_visibility, vis ← background everywhere. Only where the
 // previous frame's shade did not leave it clear (the first frame, or
 // KernelOptions::keep_visibility).
-class ClearPass : public Pass {
+class ClearPass : public ScenePass {
  public:
   static bool enabled(const Features&) { return true; }
-  ClearPass(const cl::Program& program, const DeviceScene& scene, FrameBuffers& buffers);
+  ClearPass(const cl::Program& program, const DeviceScene& scene, FrameBuffers& buffers)
+      : ScenePass(program, "clear_visibility", scene, buffers) {}
   void enqueue(FrameContext& frame) override;
-
- private:
-  cl::Kernel kernel_;
-  const DeviceScene& scene_;
-  FrameBuffers& buffers_;  // writes vis
 };
 
 // "raster": raster_tiles, one work-item per triangle-tile pair: setup,

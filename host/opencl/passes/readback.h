@@ -1,7 +1,5 @@
 // The last pass of every frame (no kernel): the image to the host.
 #pragma once
-#include "opencl/device_scene.h"
-#include "opencl/frame_buffers.h"
 #include "opencl/passes/pass.h"
 
 namespace clshade::cl_runtime {

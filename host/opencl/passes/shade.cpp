@@ -4,11 +4,9 @@ namespace clshade::cl_runtime {
 
 ShadePass::ShadePass(const cl::Program& program, const Features& f, const DeviceScene& scene, FrameBuffers& buffers,
                      const RasterStream& stream)
-    : kernel_(program, f.shades_8_wide() ? "shade_pixels_x8" : "shade_pixels"),
+    : ScenePass(program, f.shades_8_wide() ? "shade_pixels_x8" : "shade_pixels", scene, buffers),
       eight_wide_(f.shades_8_wide()),
       clears_visibility_(f.shade_clears_visibility()),
-      scene_(scene),
-      buffers_(buffers),
       out_(f.shade_writes_linear() ? buffers.hdr : buffers.ldr),
       stream_(stream) {}
 

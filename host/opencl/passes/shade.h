@@ -1,8 +1,6 @@
 // kernels/shade.cl (one pixel per work-item) and kernels/shade_x8.cl (8
 // pixels of a row per work-item): deferred shading of the visible surface.
 #pragma once
-#include "opencl/device_scene.h"
-#include "opencl/frame_buffers.h"
 #include "opencl/passes/pass.h"
 #include "opencl/raster_stream.h"
 
@@ -13,7 +11,7 @@ namespace clshade::cl_runtime {
 // triangles, objects, materials, lights, frame, poly_colour, poly_normals,
 // vertex_lit, setup → hdr (linear float4) or ldr (mapped and encoded RGBA8);
 // vis is left clear for the next frame unless kept for visibility().
-class ShadePass : public Pass {
+class ShadePass : public ScenePass {
  public:
   static bool enabled(const Features&) { return true; }
   ShadePass(const cl::Program& program, const Features& features, const DeviceScene& scene, FrameBuffers& buffers,
@@ -21,10 +19,7 @@ class ShadePass : public Pass {
   void enqueue(FrameContext& frame) override;
 
  private:
-  cl::Kernel kernel_;
   const bool eight_wide_, clears_visibility_;
-  const DeviceScene& scene_;
-  FrameBuffers& buffers_;
   const cl::Buffer& out_;  // hdr or ldr
   const RasterStream& stream_;
 };
