@@ -92,9 +92,13 @@ cl::Program get_program(Runtime& rt, const std::string& source, const std::strin
     bi.build_ms = ms_since(t0);
     return p;
   };
+  // A program belongs to its context: two runtimes in one process (a tool's
+  // and a test's) each build their own. The cached program keeps its context
+  // alive, so the handle cannot be reused by another while it is here.
+  const std::string memory_key = fmt::format("{}@{}", key, static_cast<const void*>(rt.context()));
   {
     std::lock_guard<std::mutex> lock(g_mutex);
-    auto it = memory_cache().find(key);
+    auto it = memory_cache().find(memory_key);
     if (it != memory_cache().end()) {
       bi.from_memory = true;
       return finish(it->second);
@@ -143,7 +147,7 @@ cl::Program get_program(Runtime& rt, const std::string& source, const std::strin
     }
   }
   std::lock_guard<std::mutex> lock(g_mutex);
-  memory_cache()[key] = program;
+  memory_cache()[memory_key] = program;
   return finish(program);
 }
 
