@@ -19,16 +19,12 @@
 #include "scene/camera.h"
 #include "reference/illumination.h"
 #include "reference/scanline.h"
+#include "base/timing.h"
 
 namespace clshade {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-double ms_since(Clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
 
 // SPEC §1 facing, decided in world space from the winding as seen from the
 // eye: front when the triangle's normal cross(P1 − P0, P2 − P0) points toward
