@@ -62,10 +62,16 @@ typedef int32_t cls_int;
 #define CLS_TRI_CLIPPED 1u  /* crosses near/far or the guard band: raster clips again */
 #define CLS_TRI_BACK 2u     /* back-facing (only kept for two-sided objects) */
 
-/* Rasterizer constants: 8 sub-pixel bits; the guard band keeps fixed-point
- * coordinates within ±2^23 so 64-bit edge functions are exact. */
-#define CLS_SUBPIXEL_BITS 8
-#define CLS_SUBPIXEL_ONE 256
+/* Rasterizer constants: 14 sub-pixel bits, about the resolution of the
+ * float screen position itself (2^-13 pixel at x ≈ 2000), so snapping moves an
+ * edge by at most 2^-15 pixel: an occluding edge that passes 10^-3 pixel
+ * from a centre stays on the side the exact edge is (8 bits moved it by up
+ * to 2^-9 and put centres on the wrong side of silhouettes). The guard band
+ * (8192 pixels) and the largest image (16384) keep fixed-point coordinates
+ * within ±2^29 (differences within int) and the 64-bit edge functions
+ * (products of two differences, < 2^61) exact. */
+#define CLS_SUBPIXEL_BITS 14
+#define CLS_SUBPIXEL_ONE 16384
 #define CLS_GUARD_PIXELS 8192
 #define CLS_BACKGROUND_KEY 0xFFFFFFFFFFFFFFFFul
 
@@ -130,8 +136,13 @@ typedef struct CLS_ALIGN16 {
 typedef struct CLS_ALIGN16 {
   cls_int x0, y0, x1, y1, x2, y2; /* fixed-point pixel coordinates, positive area */
   cls_int bx0, by0, bx1, by1;     /* pixel bounding box, inclusive, inside the image */
-  float z0, dzdx, dzdy;           /* depth key plane: z(x, y) = z0 + dzdx·(x - x0) + dzdy·(y - y0), pixels */
-  cls_uint flags;                 /* CLS_TRI_* */
+  /* Depth key plane at pixel centres, anchored at the box's first pixel:
+   * z(i, j) = z0 + dzdx·(i - bx0) + dzdy·(j - by0), clamped to [zmin, zmax]
+   * (the range of the vertices' values). Computed from the triangle's world
+   * plane and the pixel rays, not from snapped vertices (setup.cl). */
+  float z0, dzdx, dzdy;
+  cls_uint flags; /* CLS_TRI_* */
+  float zmin, zmax;
 } ClsSetup;
 
 #endif /* CLSHADE_TYPES_H */

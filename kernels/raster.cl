@@ -6,7 +6,7 @@
  * Big triangles spread over many work-items, small ones take one: the work
  * scales with triangles and with pixels.
  *
- * Coverage: exact 64-bit edge functions on 8-bit sub-pixel fixed point, with
+ * Coverage: exact 64-bit edge functions on 14-bit sub-pixel fixed point, with
  * the top-left rule, so a pixel centre on a shared edge belongs to exactly one
  * triangle. Visibility: each pixel holds a 64-bit key, depth in the high
  * half and the triangle index in the low half, and keeps the smallest with
@@ -29,7 +29,7 @@ CLS_INLINE uint depth_key_bits(float z) {
 #if ORTHOGRAPHIC
   return as_uint(fmax(z, 0.0f));
 #else
-  return 0xFFFFFFFFu - as_uint(fmax(z, 0.0f)); /* z = 1/w: larger is nearer */
+  return 0xFFFFFFFFu - as_uint(fmax(z, 0.0f)); /* z = 1/dist: larger is nearer */
 #endif
 }
 
@@ -45,8 +45,11 @@ CLS_INLINE long edge_at(int ax, int ay, int bx, int by, long px, long py) {
   return (long)(bx - ax) * (py - ay) - (long)(by - ay) * (px - ax);
 }
 
-CLS_INLINE void raster_rect(const ClsSetup* s, int x0, int y0, int x1, int y1, uint tri, int width,
-                        global ulong* vis) {
+/* Covers the centres of s's triangle in the pixel rectangle [x0, x1] ×
+ * [y0, y1]; the depth comes from `plane` (s itself, or for a clipped
+ * triangle's fan the whole triangle's record). */
+CLS_INLINE void raster_rect(const ClsSetup* s, const ClsSetup* plane, int x0, int y0, int x1, int y1, uint tri,
+                        int width, global ulong* vis) {
   const long one = CLS_SUBPIXEL_ONE, half_px = CLS_SUBPIXEL_ONE / 2;
   long px0 = (long)x0 * one + half_px, py = (long)y0 * one + half_px;
   long e0r = edge_at(s->x1, s->y1, s->x2, s->y2, px0, py) - edge_bias(s->x1, s->y1, s->x2, s->y2);
@@ -56,15 +59,15 @@ CLS_INLINE void raster_rect(const ClsSetup* s, int x0, int y0, int x1, int y1, u
   long e0x = -(long)(s->y2 - s->y1) * one, e0y = (long)(s->x2 - s->x1) * one;
   long e1x = -(long)(s->y0 - s->y2) * one, e1y = (long)(s->x0 - s->x2) * one;
   long e2x = -(long)(s->y1 - s->y0) * one, e2y = (long)(s->x1 - s->x0) * one;
-  const float inv_one = 1.0f / CLS_SUBPIXEL_ONE;
-  float vx = s->x0 * inv_one, vy = s->y0 * inv_one;
+  const float dzdx = plane->dzdx, zmin = plane->zmin, zmax = plane->zmax;
   for (int j = y0; j <= y1; ++j) {
     long e0 = e0r, e1 = e1r, e2 = e2r;
-    float zrow = s->z0 + s->dzdy * ((float)j + 0.5f - vy);
+    float zrow = plane->z0 + plane->dzdy * (float)(j - plane->by0);
     global ulong* row = vis + (size_t)j * width;
     for (int i = x0; i <= x1; ++i) {
       if ((e0 | e1 | e2) >= 0) { /* all three non-negative */
-        float z = zrow + s->dzdx * ((float)i + 0.5f - vx);
+        /* clamped: an ill-conditioned (nearly edge-on) plane stays within its triangle's depths */
+        float z = clamp(zrow + dzdx * (float)(i - plane->bx0), zmin, zmax);
 #if RASTER_COVERAGE_COUNT
         atom_inc(&row[i]); /* tests: how many triangles cover each centre */
 #else
@@ -92,7 +95,7 @@ kernel void raster_tiles(global const ClsSetup* setup, global const uint* offset
   int rx1 = min(s.bx1, tx * TILE + TILE - 1), ry1 = min(s.by1, ty * TILE + TILE - 1);
   int width = frame->width;
   if (!(s.flags & CLS_TRI_CLIPPED)) {
-    raster_rect(&s, rx0, ry0, rx1, ry1, t, width, vis);
+    raster_rect(&s, &s, rx0, ry0, rx1, ry1, t, width, vis);
     return;
   }
   /* rare: rebuild the clipped polygon exactly as setup did, draw its fan */
@@ -105,7 +108,7 @@ kernel void raster_tiles(global const ClsSetup* setup, global const uint* offset
     ClsSetup sub;
     if (!setup_screen_triangle(frame, poly[0], poly[f], poly[f + 1], s.flags, &sub)) continue;
     int ax0 = max(rx0, sub.bx0), ay0 = max(ry0, sub.by0), ax1 = min(rx1, sub.bx1), ay1 = min(ry1, sub.by1);
-    if (ax0 <= ax1 && ay0 <= ay1) raster_rect(&sub, ax0, ay0, ax1, ay1, t, width, vis);
+    if (ax0 <= ax1 && ay0 <= ay1) raster_rect(&sub, &s, ax0, ay0, ax1, ay1, t, width, vis);
   }
 }
 

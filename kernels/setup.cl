@@ -73,30 +73,65 @@ CLS_INLINE int2 snap(constant ClsFrame* frame, float4 c) {
   return convert_int2_rte((float2)(x, y) * (float)CLS_SUBPIXEL_ONE);
 }
 
-/* The quantity compared for visibility, linear in screen space. */
-CLS_INLINE float depth_quantity(float4 c) {
+/* Visibility depth (SPEC §1: nearest along the pixel's ray wins).
+ *
+ * Perspective: 1/dist, larger is nearer; orthographic: dist - near, smaller
+ * is nearer. Both are affine in the pixel (i, j), so a triangle's depth is a
+ * plane in pixel units. The plane is taken from the triangle's world-space
+ * plane and the frame's pixel rays (a ray/plane intersection), not from the
+ * vertices' depths at their snapped screen positions: snapping moves a
+ * vertex (by up to 1/512 pixel with 8 sub-pixel bits), which at grazing
+ * incidence shifts the depth by as much as two nearly coincident surfaces
+ * are apart (a fold), and the kernels then picked the wrong one. The world plane has float's relative
+ * precision whatever the slope, at every scene size. */
+
+/* The depth of a clip-space point (a vertex of the triangle or of its
+ * clipped polygon): the bounds the plane is clamped to. */
+CLS_INLINE float depth_quantity(constant ClsFrame* frame, float4 c) {
 #if ORTHOGRAPHIC
-  return c.z / c.w * 0.5f + 0.5f; /* window depth: nearer is smaller */
+  /* glm::ortho: row 2 of the view-projection is 2/(far - near)·forward */
+  float range = 2.0f / length(frame->vp_row2.xyz);
+  return (c.z / c.w + 1.0f) * 0.5f * range;
 #else
-  return 1.0f / c.w; /* 1/w = 1/dist: nearer is larger; full float precision at every distance */
+  return 1.0f / c.w; /* w = dist */
 #endif
 }
 
-/* Fills a setup record for one screen triangle; false when it covers no
- * pixel centre's area (zero area after snapping, or off the image). */
+/* Fills s->z0, dzdx, dzdy (about the pixel (bx0, by0)) from the world
+ * triangle P0 P1 P2; zmin and zmax are the caller's. */
+CLS_INLINE void depth_plane(constant ClsFrame* frame, float3 P0, float3 P1, float3 P2, ClsSetup* s) {
+  float3 n = cross(P1 - P0, P2 - P0);
+  float fi = (float)s->bx0, fj = (float)s->by0;
+#if ORTHOGRAPHIC
+  /* ray O(i, j) + t·F with O on the near plane: t = n·(P0 - O) / n·F */
+  float3 o = frame->ray_origin.xyz + fi * frame->ray_dx.xyz + fj * frame->ray_dy.xyz;
+  float inv = 1.0f / dot(n, frame->ray_dir.xyz);
+  s->z0 = dot(n, P0 - o) * inv;
+  s->dzdx = -dot(n, frame->ray_dx.xyz) * inv;
+  s->dzdy = -dot(n, frame->ray_dy.xyz) * inv;
+#else
+  /* ray eye + t·D(i, j) with D·forward = 1: 1/dist = n·D / n·(P0 - eye) */
+  float3 d = frame->ray_dir.xyz + fi * frame->ray_dx.xyz + fj * frame->ray_dy.xyz;
+  float inv = 1.0f / dot(n, P0 - frame->eye.xyz);
+  s->z0 = dot(n, d) * inv;
+  s->dzdx = dot(n, frame->ray_dx.xyz) * inv;
+  s->dzdy = dot(n, frame->ray_dy.xyz) * inv;
+#endif
+}
+
+/* Fills a setup record's coverage for one screen triangle; false when it
+ * covers no pixel centre's area (zero area after snapping, or off the
+ * image). The depth plane is depth_plane's. */
 CLS_INLINE bool setup_screen_triangle(constant ClsFrame* frame, float4 c0, float4 c1, float4 c2, uint flags,
                                   ClsSetup* s) {
   int2 p0 = snap(frame, c0), p1 = snap(frame, c1), p2 = snap(frame, c2);
-  float z0 = depth_quantity(c0), z1 = depth_quantity(c1), z2 = depth_quantity(c2);
   long area = (long)(p1.x - p0.x) * (long)(p2.y - p0.y) - (long)(p1.y - p0.y) * (long)(p2.x - p0.x);
   if (area == 0) return false;
   if (area < 0) { /* make the winding positive: coverage does not depend on it */
     int2 tp = p1; p1 = p2; p2 = tp;
-    float tz = z1; z1 = z2; z2 = tz;
-    area = -area;
   }
   /* pixel box of the centres that can be inside: centre i+0.5 ≥ min x, so
-   * i ≥ ceil(min/256 - 0.5) */
+   * i ≥ ceil(min/ONE - 0.5) */
   int minx = min(p0.x, min(p1.x, p2.x)), maxx = max(p0.x, max(p1.x, p2.x));
   int miny = min(p0.y, min(p1.y, p2.y)), maxy = max(p0.y, max(p1.y, p2.y));
   const int half_px = CLS_SUBPIXEL_ONE / 2;
@@ -106,14 +141,6 @@ CLS_INLINE bool setup_screen_triangle(constant ClsFrame* frame, float4 c0, float
   s->by1 = min(frame->height - 1, (maxy - half_px) >> CLS_SUBPIXEL_BITS);
   if (s->bx0 > s->bx1 || s->by0 > s->by1) return false;
   s->x0 = p0.x; s->y0 = p0.y; s->x1 = p1.x; s->y1 = p1.y; s->x2 = p2.x; s->y2 = p2.y;
-  /* depth plane in pixel units about vertex 0 */
-  const float scale = 1.0f / CLS_SUBPIXEL_ONE;
-  float dx1 = (p1.x - p0.x) * scale, dy1 = (p1.y - p0.y) * scale;
-  float dx2 = (p2.x - p0.x) * scale, dy2 = (p2.y - p0.y) * scale;
-  float inv_det = 1.0f / ((float)area * scale * scale);
-  s->z0 = z0;
-  s->dzdx = ((z1 - z0) * dy2 - (z2 - z0) * dy1) * inv_det;
-  s->dzdy = ((z2 - z0) * dx1 - (z1 - z0) * dx2) * inv_det;
   s->flags = flags;
   return true;
 }
@@ -150,9 +177,14 @@ kernel void setup_triangles(global const float4* clip, global const float4* posi
   float2 guard = frame->guard.xy;
   uint o0 = outcode(c0, guard), o1 = outcode(c1, guard), o2 = outcode(c2, guard);
   if (o0 & o1 & o2) return; /* wholly outside one plane */
+  float3 P0 = positions[tri.v0].xyz, P1 = positions[tri.v1].xyz, P2 = positions[tri.v2].xyz;
   ClsSetup s;
   if ((o0 | o1 | o2) == 0) {
     if (!setup_screen_triangle(frame, c0, c1, c2, flags, &s)) return;
+    float z0 = depth_quantity(frame, c0), z1 = depth_quantity(frame, c1), z2 = depth_quantity(frame, c2);
+    s.zmin = fmin(z0, fmin(z1, z2));
+    s.zmax = fmax(z0, fmax(z1, z2));
+    depth_plane(frame, P0, P1, P2, &s);
     setup[t] = s;
     tile_count[t] = tiles_of(&s);
     return;
@@ -168,6 +200,14 @@ kernel void setup_triangles(global const float4* clip, global const float4* posi
   if (bx1 < 0) return;
   s.bx0 = bx0; s.by0 = by0; s.bx1 = bx1; s.by1 = by1;
   s.flags = flags | CLS_TRI_CLIPPED;
+  /* one plane for the whole polygon (raster.cl draws its fan with it) */
+  s.zmin = s.zmax = depth_quantity(frame, poly[0]);
+  for (int k = 1; k < n; ++k) {
+    float z = depth_quantity(frame, poly[k]);
+    s.zmin = fmin(s.zmin, z);
+    s.zmax = fmax(s.zmax, z);
+  }
+  depth_plane(frame, P0, P1, P2, &s);
   setup[t] = s;
   tile_count[t] = tiles_of(&s);
 }

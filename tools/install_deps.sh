@@ -8,6 +8,7 @@ packages=(
   libglm-dev libopenimageio-dev libopenmesh-dev nlohmann-json3-dev libcli11-dev libfmt-dev
   libgtest-dev
   fonts-dejavu-core  # the contact sheets' labels (clshade batch)
+  libcgal-demo  # CGAL's meshes (armadillo, Chinese dragon) for the bench and tests/opencl/visibility_test; ~40 MB download with libcgal-dev's boost headers
   libegl-dev libopengl-dev libegl-mesa0 libgl1-mesa-dri  # the llvmpipe peer (tools/peer): headless EGL, GL 4.5, llvmpipe
 )
 missing=()
