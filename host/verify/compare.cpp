@@ -69,20 +69,54 @@ struct Accumulator {
   }
 };
 
-}  // namespace
+// Vertex neighbourhoods of the mesh (compressed rows): the vertices that
+// share a triangle with each vertex, sorted.
+struct VertexNeighbours {
+  std::vector<uint32_t> first, list;
 
-// Two visible triangles of one object meet continuously on screen only when
-// they share a vertex (index: a crease splits vertices, and shading does jump
-// there); otherwise one occludes the other — a silhouette inside the object.
-static bool surface_continues(const DiscontinuityInputs& in, int32_t a, int32_t b) {
+  explicit VertexNeighbours(const std::vector<std::array<uint32_t, 3>>& triangles) {
+    uint32_t n = 0;
+    for (const auto& t : triangles)
+      for (uint32_t v : t) n = std::max(n, v + 1);
+    std::vector<std::vector<uint32_t>> adj(n);
+    for (const auto& t : triangles)
+      for (int k = 0; k < 3; ++k) {
+        adj[t[k]].push_back(t[(k + 1) % 3]);
+        adj[t[k]].push_back(t[(k + 2) % 3]);
+      }
+    first.assign(size_t(n) + 1, 0);
+    for (uint32_t v = 0; v < n; ++v) {
+      std::sort(adj[v].begin(), adj[v].end());
+      adj[v].erase(std::unique(adj[v].begin(), adj[v].end()), adj[v].end());
+      first[v + 1] = first[v] + uint32_t(adj[v].size());
+      list.insert(list.end(), adj[v].begin(), adj[v].end());
+    }
+  }
+  bool adjacent(uint32_t a, uint32_t b) const {
+    return std::binary_search(list.begin() + first[a], list.begin() + first[a + 1], b);
+  }
+};
+
+// Two visible triangles of one object belong to one continuous surface when
+// they lie within two rings of each other in the mesh: a vertex of one is a
+// vertex of the other or shares a triangle with one. The 3×3 neighbourhood
+// spans at most 1.5 pixels, and a straight path that short crosses at most
+// four edges of triangles half a pixel wide or more, which keeps it within
+// two rings; triangles farther apart that meet on screen are one surface
+// occluding another (an inner silhouette) or surfaces crossing. (A crease
+// splits vertices, so its two sides are not one surface either: shading
+// jumps there.)
+bool one_surface(const DiscontinuityInputs& in, const VertexNeighbours* nb, int32_t a, int32_t b) {
   if (a == b || a < 0 || b < 0 || in.triangle_vertices.empty()) return true;
   const auto& va = in.triangle_vertices[size_t(a)];
   const auto& vb = in.triangle_vertices[size_t(b)];
   for (uint32_t x : va)
     for (uint32_t y : vb)
-      if (x == y) return true;
+      if (x == y || nb->adjacent(x, y)) return true;
   return false;
 }
+
+}  // namespace
 
 std::vector<uint8_t> discontinuity_mask(const DiscontinuityInputs& in) {
   const size_t pixels = size_t(in.width) * in.height;
@@ -90,18 +124,22 @@ std::vector<uint8_t> discontinuity_mask(const DiscontinuityInputs& in) {
     throw RenderError("discontinuity_mask: buffers do not match the image size");
   std::vector<PixelClass> classes(pixels);
   for (size_t p = 0; p < pixels; ++p) classes[p] = classify(in, p);
+  const VertexNeighbours neighbours(in.triangle_vertices);
 
   std::vector<uint8_t> mask(pixels, 0);
   for (int j = 0; j < in.height; ++j)
     for (int i = 0; i < in.width; ++i) {
-      const PixelClass& here = classes[size_t(j) * in.width + i];
-      for (int dj = -1; dj <= 1; ++dj)
+      const size_t p = size_t(j) * in.width + i;
+      const PixelClass& here = classes[p];
+      for (int dj = -1; dj <= 1 && !mask[p]; ++dj)
         for (int di = -1; di <= 1; ++di) {
           const int ni = i + di, nj = j + dj;
           if (ni < 0 || nj < 0 || ni >= in.width || nj >= in.height) continue;
           const size_t q = size_t(nj) * in.width + ni;
-          if (classes[q] != here || !surface_continues(in, (*in.triangle)[size_t(j) * in.width + i], (*in.triangle)[q]))
-            mask[size_t(j) * in.width + i] = 1;
+          if (classes[q] != here || !one_surface(in, &neighbours, (*in.triangle)[p], (*in.triangle)[q])) {
+            mask[p] = 1;
+            break;
+          }
         }
     }
   return mask;

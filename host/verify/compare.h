@@ -24,9 +24,11 @@ struct Comparison {
 
 // mask[p] = 1 where pixel p is at or next to a discontinuity: a neighbour (3×3)
 // shows another triangle of another object or background, another polygon of
-// a flat-shaded object, a triangle of the same object sharing no vertex with
-// p's (one surface occludes another: an inner silhouette, or a crease), or
-// another region value (spot cone/flap, depth-cue step).
+// a flat-shaded object, a triangle of the same object more than two rings
+// from p's in the mesh (no vertex of one is a vertex of the other or shares a
+// triangle with one: one surface occludes another, an inner silhouette, or a
+// crease, which splits vertices), or another region value (spot cone/flap,
+// depth-cue step).
 struct DiscontinuityInputs {
   int width = 0, height = 0;
   const std::vector<int32_t>* triangle = nullptr;   // -1 background

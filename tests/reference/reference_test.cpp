@@ -1342,3 +1342,29 @@ TEST(Compare, InnerSilhouetteOfOneObject) {
   m = discontinuity_mask(in);
   EXPECT_EQ(m, (std::vector<uint8_t>(6, 0)));
 }
+
+// Small triangles: pixels a step apart on one continuous surface can lie on
+// triangles that share no vertex. Within two rings (a vertex of one shares a
+// triangle with a vertex of the other) they are one surface and not marked;
+// farther apart they are one surface occluding another and marked.
+TEST(Compare, TrianglesTwoRingsApartAreOneSurface) {
+  const int W = 6, H = 1;
+  std::vector<int32_t> tri = {0, 0, 0, 3, 3, 3};
+  std::vector<uint32_t> region(W * H, 0);
+  DiscontinuityInputs in;
+  in.width = W;
+  in.height = H;
+  in.triangle = &tri;
+  in.region = &region;
+  in.triangle_object = {0, 0, 0, 0, 0};
+  in.triangle_polygon = {0, 1, 2, 3, 4};
+  in.object_flat = {false};
+  // a strip 0-1-2-3: triangles 0 and 3 share no vertex, but 2–3, 2–4 and 1–3
+  // are edges of triangles 1 and 2
+  in.triangle_vertices = {{0, 1, 2}, {1, 3, 2}, {2, 3, 4}, {3, 5, 4}, {6, 7, 8}};
+  EXPECT_EQ(discontinuity_mask(in), (std::vector<uint8_t>(6, 0)));
+  tri = {0, 0, 0, 4, 4, 4};  // triangle 4 is not connected to 0: an occluder
+  EXPECT_EQ(discontinuity_mask(in), (std::vector<uint8_t>{0, 0, 1, 1, 0, 0}));
+  in.triangle_vertices[4] = {5, 9, 10};  // three rings from triangle 0 (0-1-3-5): still apart
+  EXPECT_EQ(discontinuity_mask(in), (std::vector<uint8_t>{0, 0, 1, 1, 0, 0}));
+}
