@@ -85,22 +85,29 @@ CLS_INLINE int2 snap(constant ClsFrame* frame, float4 c) {
  * are apart (a fold), and the kernels then picked the wrong one. The world plane has float's relative
  * precision whatever the slope, at every scene size. */
 
-/* The depth of a clip-space point (a vertex of the triangle or of its
- * clipped polygon): the bounds the plane is clamped to. */
-CLS_INLINE float depth_quantity(constant ClsFrame* frame, float4 c) {
+/* s->zmin, zmax: the depths of the clip-space points c[0..n) (the
+ * triangle's vertices or its clipped polygon's), the bounds the plane is
+ * clamped to. */
+CLS_INLINE void depth_range(constant ClsFrame* frame, const float4* c, int n, ClsSetup* s) {
 #if ORTHOGRAPHIC
+  float lo = c[0].z, hi = c[0].z; /* w = 1 */
+  for (int k = 1; k < n; ++k) { lo = fmin(lo, c[k].z); hi = fmax(hi, c[k].z); }
   /* glm::ortho: row 2 of the view-projection is 2/(far - near)·forward */
-  float range = 2.0f / length(frame->vp_row2.xyz);
-  return (c.z / c.w + 1.0f) * 0.5f * range;
+  float half_range = 1.0f / length(frame->vp_row2.xyz);
+  s->zmin = (lo + 1.0f) * half_range;
+  s->zmax = (hi + 1.0f) * half_range;
 #else
-  return 1.0f / c.w; /* w = dist */
+  float lo = c[0].w, hi = c[0].w; /* w = dist: 1/w is monotonic, two divisions suffice */
+  for (int k = 1; k < n; ++k) { lo = fmin(lo, c[k].w); hi = fmax(hi, c[k].w); }
+  s->zmin = 1.0f / hi;
+  s->zmax = 1.0f / lo;
 #endif
 }
 
 /* Fills s->z0, dzdx, dzdy (about the pixel (bx0, by0)) from the world
- * triangle P0 P1 P2; zmin and zmax are the caller's. */
-CLS_INLINE void depth_plane(constant ClsFrame* frame, float3 P0, float3 P1, float3 P2, ClsSetup* s) {
-  float3 n = cross(P1 - P0, P2 - P0);
+ * plane through P0 with normal n = (P1 - P0) × (P2 - P0); zmin and zmax are
+ * the caller's. */
+CLS_INLINE void depth_plane(constant ClsFrame* frame, float3 P0, float3 n, ClsSetup* s) {
   float fi = (float)s->bx0, fj = (float)s->by0;
 #if ORTHOGRAPHIC
   /* ray O(i, j) + t·F with O on the near plane: t = n·(P0 - O) / n·F */
@@ -149,10 +156,9 @@ CLS_INLINE int tiles_of(const ClsSetup* s) {
   return ((s->bx1 / TILE) - (s->bx0 / TILE) + 1) * ((s->by1 / TILE) - (s->by0 / TILE) + 1);
 }
 
-/* Front-facing as the reference decides it: world-space winding seen from
- * the eye (or along the orthographic view direction). */
-CLS_INLINE bool is_front_facing(constant ClsFrame* frame, float3 P0, float3 P1, float3 P2) {
-  float3 n = cross(P1 - P0, P2 - P0);
+/* Front-facing as the reference decides it: world-space winding (n as in
+ * depth_plane) seen from the eye (or along the orthographic view direction). */
+CLS_INLINE bool is_front_facing(constant ClsFrame* frame, float3 P0, float3 n) {
 #if ORTHOGRAPHIC
   return dot(n, frame->ortho_view.xyz) > 0.0f;
 #else
@@ -169,7 +175,9 @@ kernel void setup_triangles(global const float4* clip, global const float4* posi
   ClsTriangle tri = triangles[t];
   tile_count[t] = 0;
   uint flags = 0;
-  if (!is_front_facing(frame, positions[tri.v0].xyz, positions[tri.v1].xyz, positions[tri.v2].xyz)) {
+  float3 P0 = positions[tri.v0].xyz;
+  float3 normal = cross(positions[tri.v1].xyz - P0, positions[tri.v2].xyz - P0);
+  if (!is_front_facing(frame, P0, normal)) {
     if (!(objects[tri.object].flags & CLS_OBJ_TWO_SIDED)) return; /* back-face culling */
     flags |= CLS_TRI_BACK;
   }
@@ -177,14 +185,12 @@ kernel void setup_triangles(global const float4* clip, global const float4* posi
   float2 guard = frame->guard.xy;
   uint o0 = outcode(c0, guard), o1 = outcode(c1, guard), o2 = outcode(c2, guard);
   if (o0 & o1 & o2) return; /* wholly outside one plane */
-  float3 P0 = positions[tri.v0].xyz, P1 = positions[tri.v1].xyz, P2 = positions[tri.v2].xyz;
   ClsSetup s;
   if ((o0 | o1 | o2) == 0) {
     if (!setup_screen_triangle(frame, c0, c1, c2, flags, &s)) return;
-    float z0 = depth_quantity(frame, c0), z1 = depth_quantity(frame, c1), z2 = depth_quantity(frame, c2);
-    s.zmin = fmin(z0, fmin(z1, z2));
-    s.zmax = fmax(z0, fmax(z1, z2));
-    depth_plane(frame, P0, P1, P2, &s);
+    float4 c[3] = {c0, c1, c2};
+    depth_range(frame, c, 3, &s);
+    depth_plane(frame, P0, normal, &s);
     setup[t] = s;
     tile_count[t] = tiles_of(&s);
     return;
@@ -201,13 +207,8 @@ kernel void setup_triangles(global const float4* clip, global const float4* posi
   s.bx0 = bx0; s.by0 = by0; s.bx1 = bx1; s.by1 = by1;
   s.flags = flags | CLS_TRI_CLIPPED;
   /* one plane for the whole polygon (raster.cl draws its fan with it) */
-  s.zmin = s.zmax = depth_quantity(frame, poly[0]);
-  for (int k = 1; k < n; ++k) {
-    float z = depth_quantity(frame, poly[k]);
-    s.zmin = fmin(s.zmin, z);
-    s.zmax = fmax(s.zmax, z);
-  }
-  depth_plane(frame, P0, P1, P2, &s);
+  depth_range(frame, poly, n, &s);
+  depth_plane(frame, P0, normal, &s);
   setup[t] = s;
   tile_count[t] = tiles_of(&s);
 }
