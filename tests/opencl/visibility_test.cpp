@@ -13,10 +13,9 @@
 
 #include "geometry/scene_geometry.h"
 #include "kernels/clshade_types.h"
-#include "opencl/renderer.h"
 #include "reference/renderer.h"
 #include "scene/loader.h"
-#include "support/kernel_harness.h"
+#include "support/backend_harness.h"
 #include "verify/check.h"
 
 using namespace clshade;
@@ -31,11 +30,11 @@ struct VisibilityDiff {
 
 // Kernels against the reference, triangle by triangle, over the whole frame.
 VisibilityDiff compare_visibility(const Scene& s, const SceneGeometry& g, std::vector<uint64_t>* keys = nullptr) {
-  cl_runtime::KernelOptions keep;
+  KernelOptions keep;
   keep.keep_visibility = true;
-  OpenCLRenderer r(clshade::testing::runtime(), s, g, keep);
-  r.render(FrameOutput::Linear);
-  const std::vector<uint64_t> vis = r.visibility();
+  std::unique_ptr<SceneRenderer> r = clshade::testing::opencl_backend().load(s, g, keep);
+  r->render(FrameOutput::Linear);
+  const std::vector<uint64_t> vis = r->visibility();
   const ReferenceFrame ref = render_reference(s, g);
   VisibilityDiff d;
   for (size_t p = 0; p < vis.size(); ++p) {
@@ -108,11 +107,11 @@ Fold make_fold(double size, double grazing_degrees) {
 
 void expect_fold_resolved(double size, double grazing_degrees) {
   Fold f = make_fold(size, grazing_degrees);
-  cl_runtime::KernelOptions keep;
+  KernelOptions keep;
   keep.keep_visibility = true;
-  OpenCLRenderer r(clshade::testing::runtime(), f.scene, f.geometry, keep);
-  r.render(FrameOutput::Linear);
-  const std::vector<uint64_t> vis = r.visibility();
+  std::unique_ptr<SceneRenderer> r = clshade::testing::opencl_backend().load(f.scene, f.geometry, keep);
+  r->render(FrameOutput::Linear);
+  const std::vector<uint64_t> vis = r->visibility();
   const ReferenceFrame ref = render_reference(f.scene, f.geometry);
   const int W = f.scene.image.width, H = f.scene.image.height;
   auto upper = [&](int32_t t) { return t >= int32_t(f.upper_first); };
@@ -163,7 +162,7 @@ TEST(RealMesh, DragonMatchesReference) {
   Scene scene = load_scene_file(CLSHADE_SOURCE_DIR "/tools/bench/dragon.json");
   std::get<MeshFile>(scene.objects.at(0).mesh).path = mesh;
   SceneGeometry geometry = build_scene_geometry(scene);
-  CheckResult r = check_scene(clshade::testing::runtime(), scene, geometry);
+  CheckResult r = check_scene(clshade::testing::opencl_backend(), scene, geometry);
   std::printf("[dragon 1920x1080] worst 8-bit difference away from discontinuities %d, %.4f%% of values off by >1\n",
               r.worst_smooth_8bit, 100 * r.comparison.all.share_8bit_off);
   EXPECT_TRUE(r.passes(1, 0.001));
