@@ -17,6 +17,23 @@
  * ENCODING.
  */
 
+/* Shade's 14 arguments, written once for shade_pixels and shade_pixels_x8
+ * (the host sets them by position: keep the order). The output is RGBA8
+ * with SHADE_OUTPUT_LDR, else linear float4. */
+#define CLS_SHADE_INPUTS                                                                                          \
+  global const float4 *positions, global const float4 *normals, global const float4 *clip,                      \
+      global const ClsTriangle *triangles, global const ClsObject *objects, global const ClsMaterial *materials, \
+      global const ClsLight *lights, constant ClsFrame *frame, global const float4 *poly_colour,                 \
+      global const float4 *poly_normals, global const float4 *vertex_lit, global const ClsSetup *setup
+#define CLS_SHADE_INPUT_NAMES \
+  positions, normals, clip, triangles, objects, materials, lights, frame, poly_colour, poly_normals, vertex_lit, setup
+#if SHADE_OUTPUT_LDR
+#define CLS_SHADE_OUTPUT global uchar4* out
+#else
+#define CLS_SHADE_OUTPUT global float4* out
+#endif
+#define CLS_SHADE_PARAMS global ulong *vis, CLS_SHADE_INPUTS, CLS_SHADE_OUTPUT
+
 /* Barycentrics (b0, b1, b2) of the point where the ray o + t·d meets the
  * plane of P0 P1 P2 (Möller–Trumbore without the inside test). */
 CLS_INLINE float3 ray_barycentrics(float3 o, float3 d, float3 P0, float3 P1, float3 P2) {
@@ -50,12 +67,7 @@ CLS_INLINE float3 screen_barycentrics(constant ClsFrame* frame, float4 c0, float
 CLS_INLINE bool crosses_depth_range(float4 c) { return c.z < -c.w || c.z > c.w; }
 #endif
 
-CLS_INLINE float3 shade_visible(uint t, int i, int j, global const float4* positions, global const float4* normals,
-                            global const float4* clip, global const ClsTriangle* triangles,
-                            global const ClsObject* objects, global const ClsMaterial* materials,
-                            global const ClsLight* lights, constant ClsFrame* frame,
-                            global const float4* poly_colour, global const float4* poly_normals,
-                            global const float4* vertex_lit, global const ClsSetup* setup) {
+CLS_INLINE float3 shade_visible(uint t, int i, int j, CLS_SHADE_INPUTS) {
   ClsTriangle tri = triangles[t];
   ClsObject obj = objects[tri.object];
   global const ClsMaterial* m = &materials[obj.material];
@@ -112,18 +124,7 @@ CLS_INLINE float3 shade_visible(uint t, int i, int j, global const float4* posit
   return I;
 }
 
-kernel void shade_pixels(global ulong* vis, global const float4* positions, global const float4* normals,
-                         global const float4* clip, global const ClsTriangle* triangles,
-                         global const ClsObject* objects, global const ClsMaterial* materials,
-                         global const ClsLight* lights, constant ClsFrame* frame,
-                         global const float4* poly_colour, global const float4* poly_normals,
-                         global const float4* vertex_lit, global const ClsSetup* setup,
-#if SHADE_OUTPUT_LDR
-                         global uchar4* out
-#else
-                         global float4* out
-#endif
-) {
+kernel void shade_pixels(CLS_SHADE_PARAMS) {
   uint p = get_global_id(0);
   int width = frame->width;
   if (p >= (uint)(width * frame->height)) return;
@@ -138,8 +139,7 @@ kernel void shade_pixels(global ulong* vis, global const float4* positions, glob
     I = frame->background.xyz;
   } else {
     int i = (int)(p % (uint)width), j = (int)(p / (uint)width);
-    I = shade_visible((uint)key, i, j, positions, normals, clip, triangles, objects, materials, lights, frame,
-                      poly_colour, poly_normals, vertex_lit, setup);
+    I = shade_visible((uint)key, i, j, CLS_SHADE_INPUT_NAMES);
   }
 #if SHADE_OUTPUT_LDR
   out[p] = map_encode_pixel(frame, I);

@@ -337,18 +337,7 @@ CLS_INLINE rvec3 gather3(global const float4* base, uint8 index) {
             (real)(a0.z, a1.z, a2.z, a3.z, a4.z, a5.z, a6.z, a7.z));
 }
 
-kernel void shade_pixels_x8(global ulong* vis, global const float4* positions, global const float4* normals,
-                            global const float4* clip, global const ClsTriangle* triangles,
-                            global const ClsObject* objects, global const ClsMaterial* materials,
-                            global const ClsLight* lights, constant ClsFrame* frame,
-                            global const float4* poly_colour, global const float4* poly_normals,
-                            global const float4* vertex_lit, global const ClsSetup* setup,
-#if SHADE_OUTPUT_LDR
-                            global uchar4* out
-#else
-                            global float4* out
-#endif
-) {
+kernel void shade_pixels_x8(CLS_SHADE_PARAMS) {
   const int W = frame->width, H = frame->height;
   const int per_row = (W + 7) / 8;
   const int g = (int)get_global_id(0);
