@@ -38,6 +38,10 @@ target_link_libraries(clshade_reference PUBLIC clshade_geometry clshade_image)
 # exactly the bytes that get built.
 set(CLSHADE_KERNELS
   kernels/clshade_types.h
+  kernels/width_begin.h
+  kernels/width_end.h
+  kernels/shading_terms.h
+  kernels/probe_terms.h
   kernels/lighting.cl
   kernels/vertex_stage.cl
   kernels/polygon_stage.cl

@@ -1,26 +1,12 @@
 /* Output stage for frames that need the whole image first: scale_image finds
  * the largest channel value (background included) with a two-level max
- * reduction, then maps and encodes every pixel (shade.cl's map_encode_pixel).
- * Host twin: host/image/image.cpp apply_mapping + encode_8bit. */
-CLS_INLINE float srgb_encode(float v) {
-  return v <= 0.0031308f ? 12.92f * v : 1.055f * exp2(log2(v) * (1.0f / 2.4f)) - 0.055f;
-}
-
-/* SPEC §2 output mapping per pixel (clamp or scale_pixel; scale_image comes
- * with frame->output_scale), then the encoding and round(255·v). */
+ * reduction, then maps and encodes every pixel (map_encode_pixel, as shade
+ * does when it writes 8 bits itself). Host twin: host/image/image.cpp
+ * apply_mapping + encode_8bit. */
+/* map_encode_w1 (shading_terms.h) as the uchar4 an 8-bit image holds:
+ * R in the low byte. */
 CLS_INLINE uchar4 map_encode_pixel(constant ClsFrame* frame, float3 I) {
-#if MAPPING == CLS_MAP_SCALE_PIXEL
-  float peak = fmax(I.x, fmax(I.y, I.z));
-  if (peak > 1.0f) I = I / peak;
-#elif MAPPING == CLS_MAP_SCALE_IMAGE
-  I = I * frame->output_scale;
-#endif
-  I = clamp(I, 0.0f, 1.0f);
-#if ENCODING == CLS_ENC_SRGB
-  I = (float3)(srgb_encode(I.x), srgb_encode(I.y), srgb_encode(I.z));
-#endif
-  uint3 q = convert_uint3(I * 255.0f + 0.5f); /* round half up, as the host does */
-  return (uchar4)((uchar)q.x, (uchar)q.y, (uchar)q.z, 255);
+  return as_uchar4(map_encode_w1(frame, v3_w1(I.x, I.y, I.z)));
 }
 
 #ifndef REDUCE_WG

@@ -11,10 +11,11 @@ kernel void light_polygons(global const float4* centroids, global const float4* 
   if (p >= count) return;
   ClsObject obj = objects[polygon_object[p]];
   if (obj.shading != CLS_SHADE_FLAT) return;
-  global const ClsMaterial* m = &materials[obj.material];
-  float3 P = centroids[p].xyz, N = poly_normals[p].xyz, V = view_vector(frame, P);
-  colour[2 * p] = (float4)(surface_colour(illuminate(lights, frame, P, N, V, m), m), 0.0f);
-  if (obj.flags & CLS_OBJ_TWO_SIDED)
-    colour[2 * p + 1] = (float4)(surface_colour(illuminate(lights, frame, P, -N, V, m), m), 0.0f);
+  ClsSurface_w1 s = surface_at_w1(frame, centroids[p], poly_normals[p], &materials[obj.material]);
+  colour[2 * p] = float4_of_w1(surface_colour_w1(illuminate_w1(lights, frame, &s), &s.material));
+  if (obj.flags & CLS_OBJ_TWO_SIDED) {
+    s.N = v3_neg_w1(s.N);
+    colour[2 * p + 1] = float4_of_w1(surface_colour_w1(illuminate_w1(lights, frame, &s), &s.material));
+  }
 }
 #endif

@@ -1,43 +1,64 @@
-/* Probe kernels: each runs one kernel-side function on arrays of inputs, so
- * tests/opencl/lighting_test.cpp can compare it with its host twin on thousands of
- * random cases. Built only by the tests (render programs leave this file out). */
+/* Probe kernels: each runs one kernel-side term on arrays of inputs, so
+ * tests/opencl/lighting_test.cpp can compare it with its host twin on
+ * thousands of random cases, at width 1 (probe_power_w1, ...) and width 8
+ * (probe_power_w8, ...) from the one source, probe_terms.h. Built only by
+ * the tests (render programs leave this file out). */
 
-/* The illumination equation at given points: D and S as lighting.cl sums them. */
-kernel void probe_illuminate(global const float4* P, global const float4* N, global const float4* V,
-                             global const uint* material, global const ClsMaterial* materials,
-                             global const ClsLight* lights, constant ClsFrame* frame, global float4* D,
-                             global float4* S, uint count) {
-  uint k = get_global_id(0);
-  if (k >= count) return;
-  global const ClsMaterial* m = &materials[material[k]];
-  LightSum s = illuminate(lights, frame, P[k].xyz, N[k].xyz, V[k].xyz, m);
-  D[k] = (float4)(s.D, 0.0f);
-  S[k] = (float4)(s.S, 0.0f);
+/* Lane I/O at width 1: sample base. Arrays of float4 hold one sample per
+ * `stride` float4s, this one at `offset`. */
+CLS_INLINE vec3_w1 probe_load3_w1(global const float4* a, uint base, uint count, uint stride, uint offset) {
+  return v3_of_w1(a[base * stride + offset]);
+}
+CLS_INLINE float probe_load_w1(global const float* a, uint base, uint count) { return a[base]; }
+CLS_INLINE ClsMaterialInputs_w1 probe_material_w1(global const ClsMaterial* materials, global const uint* material,
+                                                  uint base, uint count) {
+  return material_inputs_w1(materials + material[base]);
+}
+CLS_INLINE void probe_store3_w1(global float4* a, uint base, uint count, vec3_w1 v) { a[base] = float4_of_w1(v); }
+CLS_INLINE void probe_store_w1(global float* a, uint base, uint count, float v) { a[base] = v; }
+CLS_INLINE void probe_store_uint_w1(global uint* a, uint base, uint count, uint v) { a[base] = v; }
+
+/* Lane I/O at width 8: samples base … base + 7; past count, lanes repeat
+ * the last sample and are not stored. */
+CLS_INLINE uint8 probe_lanes(uint base, uint count) {
+  return min((uint8)(base) + (uint8)(0, 1, 2, 3, 4, 5, 6, 7), (uint8)(count - 1));
+}
+CLS_INLINE vec3_w8 probe_load3_w8(global const float4* a, uint base, uint count, uint stride, uint offset) {
+  return gather3(a, probe_lanes(base, count) * stride + offset);
+}
+CLS_INLINE float8 probe_load_w8(global const float* a, uint base, uint count) {
+  uint8 idx = probe_lanes(base, count);
+  return (float8)(a[idx.s0], a[idx.s1], a[idx.s2], a[idx.s3], a[idx.s4], a[idx.s5], a[idx.s6], a[idx.s7]);
+}
+CLS_INLINE ClsMaterialInputs_w8 probe_material_w8(global const ClsMaterial* materials, global const uint* material,
+                                                  uint base, uint count) {
+  uint8 idx = probe_lanes(base, count);
+  uint8 mat = (uint8)(material[idx.s0], material[idx.s1], material[idx.s2], material[idx.s3], material[idx.s4],
+                      material[idx.s5], material[idx.s6], material[idx.s7]);
+  return material_inputs_w8(materials, mat);
+}
+CLS_INLINE void probe_store3_w8(global float4* a, uint base, uint count, vec3_w8 v) {
+  float x[8], y[8], z[8];
+  vstore8(v.x, 0, x);
+  vstore8(v.y, 0, y);
+  vstore8(v.z, 0, z);
+  for (uint k = 0; k < 8 && base + k < count; ++k) a[base + k] = (float4)(x[k], y[k], z[k], 0.0f);
+}
+CLS_INLINE void probe_store_w8(global float* a, uint base, uint count, float8 v) {
+  float x[8];
+  vstore8(v, 0, x);
+  for (uint k = 0; k < 8 && base + k < count; ++k) a[base + k] = x[k];
+}
+CLS_INLINE void probe_store_uint_w8(global uint* a, uint base, uint count, uint8 v) {
+  uint x[8];
+  vstore8(v, 0, x);
+  for (uint k = 0; k < 8 && base + k < count; ++k) a[base + k] = x[k];
 }
 
-kernel void probe_power(global const float* x, global const float* n, global float* out, uint count) {
-  uint k = get_global_id(0);
-  if (k < count) out[k] = power(x[k], n[k]);
-}
-
-kernel void probe_depth_cue(global const float4* I, global const float* dist, constant ClsFrame* frame,
-                            global float4* out, uint count) {
-  uint k = get_global_id(0);
-  if (k < count) out[k] = (float4)(apply_depth_cue(frame, I[k].xyz, dist[k]), 0.0f);
-}
-
-kernel void probe_map_encode(global const float4* I, constant ClsFrame* frame, global uchar4* out, uint count) {
-  uint k = get_global_id(0);
-  if (k < count) out[k] = map_encode_pixel(frame, I[k].xyz);
-}
-
-/* Barycentrics of a ray against a triangle: P0 P1 P2 o d packed per case. */
-kernel void probe_barycentrics(global const float4* data, global float4* out, uint count) {
-  uint k = get_global_id(0);
-  if (k >= count) return;
-  global const float4* c = data + 5 * k;
-  out[k] = (float4)(ray_barycentrics(c[3].xyz, c[4].xyz, c[0].xyz, c[1].xyz, c[2].xyz), 0.0f);
-}
+#define CLS_WIDTH 1
+#include "probe_terms.h"
+#define CLS_WIDTH 8
+#include "probe_terms.h"
 
 /* Layout check: sizes and offsets as the kernel compiler sees them. */
 kernel void probe_layout(global uint* out) {
@@ -53,46 +74,3 @@ kernel void probe_layout(global uint* out) {
   out[9] = __builtin_offsetof(ClsMaterial, specular);
   out[10] = __builtin_offsetof(ClsSetup, z0);
 }
-
-#if SHADE_SIMD
-/* The 8-wide twins (kernels/shade_x8.cl): samples 8g … 8g+7 per work-item;
- * count is a multiple of 8. */
-CLS_INLINE rvec3 probe_load8(global const float4* a, uint base) {
-  uint8 idx = (uint8)(base) + (uint8)(0, 1, 2, 3, 4, 5, 6, 7);
-  return gather3(a, idx);
-}
-
-kernel void probe_illuminate_x8(global const float4* P, global const float4* N, global const float4* V,
-                                global const uint* material, global const ClsMaterial* materials,
-                                global const ClsLight* lights, constant ClsFrame* frame, global float4* D,
-                                global float4* S, uint count) {
-  uint base = 8 * get_global_id(0);
-  if (base >= count) return;
-  uint8 mat = vload8(0, material + base);
-  global const ClsMaterial* mm[8] = {materials + mat.s0, materials + mat.s1, materials + mat.s2, materials + mat.s3,
-                                     materials + mat.s4, materials + mat.s5, materials + mat.s6, materials + mat.s7};
-  MatX8 m;
-  m.ka = PER_LANE(real, KA); m.kd = PER_LANE(real, KD); m.ks = PER_LANE(real, KS); m.n = PER_LANE(real, NE);
-  m.blinn = PER_LANE(int8, BLINN);
-  m.Od = gather3((global const float4*)materials + 0, mat * (uint)(sizeof(ClsMaterial) / sizeof(float4)));
-  m.Os = gather3((global const float4*)materials + 1, mat * (uint)(sizeof(ClsMaterial) / sizeof(float4)));
-  LightSumX8 s = illuminate_x8(lights, frame, probe_load8(P, base), probe_load8(N, base), probe_load8(V, base), &m);
-  float dx[8], dy[8], dz[8], sx[8], sy[8], sz[8];
-  vstore8(s.D.x, 0, dx); vstore8(s.D.y, 0, dy); vstore8(s.D.z, 0, dz);
-  vstore8(s.S.x, 0, sx); vstore8(s.S.y, 0, sy); vstore8(s.S.z, 0, sz);
-  for (int k = 0; k < 8; ++k) {
-    D[base + k] = (float4)(dx[k], dy[k], dz[k], 0.0f);
-    S[base + k] = (float4)(sx[k], sy[k], sz[k], 0.0f);
-  }
-}
-
-kernel void probe_power_x8(global const float* x, global const float* n, global float* out, uint count) {
-  uint base = 8 * get_global_id(0);
-  if (base < count) vstore8(power_x8(vload8(0, x + base), vload8(0, n + base)), 0, out + base);
-}
-
-kernel void probe_map_encode_x8(global const float4* I, constant ClsFrame* frame, global uint* out, uint count) {
-  uint base = 8 * get_global_id(0);
-  if (base < count) vstore8(map_encode_x8(frame, probe_load8(I, base)), 0, out + base);
-}
-#endif

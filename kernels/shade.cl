@@ -5,9 +5,11 @@
  * the triangle's plane, which yields the perspective-correct barycentrics of
  * its original vertices directly (no dependence on clipping or snapping).
  * Then: flat looks up its polygon's colour, Gouraud interpolates D and Sp,
- * Phong interpolates position and normal and evaluates the equation. Depth
- * cueing follows at the visible point's distance, then the output mapping
- * when the frame goes straight to 8 bits.
+ * Phong interpolates position and normal into the surface record and
+ * evaluates the equation. Depth cueing follows at the visible point's
+ * distance, then the output mapping when the frame goes straight to 8 bits.
+ * Every term is shading_terms.h's at width 1; shade_x8.cl is this kernel at
+ * width 8.
  *
  * The pixel's visibility key is reset to background once read (unless
  * SHADE_CLEARS_VISIBILITY is 0), so frames after the first need no clear pass.
@@ -34,21 +36,6 @@
 #endif
 #define CLS_SHADE_PARAMS global ulong *vis, CLS_SHADE_INPUTS, CLS_SHADE_OUTPUT
 
-/* Barycentrics (b0, b1, b2) of the point where the ray o + t·d meets the
- * plane of P0 P1 P2 (Möller–Trumbore without the inside test). */
-CLS_INLINE float3 ray_barycentrics(float3 o, float3 d, float3 P0, float3 P1, float3 P2) {
-  float3 e1 = P1 - P0, e2 = P2 - P0;
-  float3 pv = cross(d, e2);
-  float det = dot(e1, pv);
-  if (det == 0.0f) return (float3)(1.0f / 3.0f); /* ray in the plane: edge-on, any point */
-  float inv = 1.0f / det;
-  float3 tv = o - P0;
-  float b1 = dot(tv, pv) * inv;
-  float3 qv = cross(tv, e1);
-  float b2 = dot(d, qv) * inv;
-  return (float3)(1.0f - b1 - b2, b1, b2);
-}
-
 #if HAS_SCREEN_INTERP
 /* Affine barycentrics of the pixel centre in screen space: the chapter's
  * scan-line interpolation (Ia, Ib, Ip), distorted under perspective. */
@@ -70,58 +57,54 @@ CLS_INLINE bool crosses_depth_range(float4 c) { return c.z < -c.w || c.z > c.w; 
 CLS_INLINE float3 shade_visible(uint t, int i, int j, CLS_SHADE_INPUTS) {
   ClsTriangle tri = triangles[t];
   ClsObject obj = objects[tri.object];
-  global const ClsMaterial* m = &materials[obj.material];
-  bool back = (setup[t].flags & CLS_TRI_BACK) != 0;
-  float3 P0 = positions[tri.v0].xyz, P1 = positions[tri.v1].xyz, P2 = positions[tri.v2].xyz;
-  float fi = (float)i, fj = (float)j;
-#if ORTHOGRAPHIC
-  float3 o = frame->ray_origin.xyz + fi * frame->ray_dx.xyz + fj * frame->ray_dy.xyz;
-  float3 d = frame->ray_dir.xyz;
-#else
-  float3 o = frame->ray_origin.xyz;
-  float3 d = frame->ray_dir.xyz + fi * frame->ray_dx.xyz + fj * frame->ray_dy.xyz;
-#endif
-  float3 b = ray_barycentrics(o, d, P0, P1, P2);
-  float3 P = b.x * P0 + b.y * P1 + b.z * P2;
-  float3 I;
+  int back = (setup[t].flags & CLS_TRI_BACK) != 0;
+  vec3_w1 P0 = v3_of_w1(positions[tri.v0]), P1 = v3_of_w1(positions[tri.v1]), P2 = v3_of_w1(positions[tri.v2]);
+  vec3_w1 o, d;
+  pixel_ray_w1(frame, (float)i, (float)j, &o, &d);
+  vec3_w1 b = ray_barycentrics_w1(o, d, P0, P1, P2);
+  ClsSurface_w1 s;
+  s.P = v3_blend_w1(P0, P1, P2, b);
+  s.material = material_inputs_w1(&materials[obj.material]);
+  vec3_w1 I;
 #if HAS_FLAT
   if (obj.shading == CLS_SHADE_FLAT) {
-    I = poly_colour[2 * tri.polygon + (back ? 1 : 0)].xyz;
+    I = v3_of_w1(poly_colour[2 * tri.polygon + (back ? 1 : 0)]);
   } else
 #endif
 #if HAS_GOURAUD
   if (obj.shading == CLS_SHADE_GOURAUD) {
-    float3 w = b;
+    vec3_w1 w = b;
 #if HAS_SCREEN_INTERP
     if (obj.flags & CLS_OBJ_SCREEN_INTERP) {
       float4 c0 = clip[tri.v0], c1 = clip[tri.v1], c2 = clip[tri.v2];
-      if (!(crosses_depth_range(c0) || crosses_depth_range(c1) || crosses_depth_range(c2)))
-        w = screen_barycentrics(frame, c0, c1, c2, (float2)(fi + 0.5f, fj + 0.5f));
+      if (!(crosses_depth_range(c0) || crosses_depth_range(c1) || crosses_depth_range(c2))) {
+        float3 ws = screen_barycentrics(frame, c0, c1, c2, (float2)((float)i + 0.5f, (float)j + 0.5f));
+        w = v3_w1(ws.x, ws.y, ws.z);
+      }
     }
 #endif
     uint side = back ? 2 : 0;
-    float3 D = w.x * vertex_lit[4 * tri.v0 + side].xyz + w.y * vertex_lit[4 * tri.v1 + side].xyz +
-               w.z * vertex_lit[4 * tri.v2 + side].xyz;
-    float3 Sp = w.x * vertex_lit[4 * tri.v0 + side + 1].xyz + w.y * vertex_lit[4 * tri.v1 + side + 1].xyz +
-                w.z * vertex_lit[4 * tri.v2 + side + 1].xyz;
-    I = m->Od.xyz * D + Sp;
+    vec3_w1 D = v3_blend_w1(v3_of_w1(vertex_lit[4 * tri.v0 + side]), v3_of_w1(vertex_lit[4 * tri.v1 + side]),
+                            v3_of_w1(vertex_lit[4 * tri.v2 + side]), w);
+    vec3_w1 Sp = v3_blend_w1(v3_of_w1(vertex_lit[4 * tri.v0 + side + 1]), v3_of_w1(vertex_lit[4 * tri.v1 + side + 1]),
+                             v3_of_w1(vertex_lit[4 * tri.v2 + side + 1]), w);
+    I = gouraud_colour_w1(D, Sp, &s.material);
   } else
 #endif
   {
 #if HAS_PHONG
-    float3 n = b.x * normals[tri.v0].xyz + b.y * normals[tri.v1].xyz + b.z * normals[tri.v2].xyz;
-    float len2 = dot(n, n);
-    float3 N = len2 > 0.0f ? n * rsqrt(len2) : poly_normals[tri.polygon].xyz; /* SPEC §4 fallback */
-    if (back) N = -N;
-    I = surface_colour(illuminate(lights, frame, P, N, view_vector(frame, P), m), m);
+    s.N = shading_normal_w1(v3_of_w1(normals[tri.v0]), v3_of_w1(normals[tri.v1]), v3_of_w1(normals[tri.v2]), b,
+                            v3_of_w1(poly_normals[tri.polygon]), back);
+    s.V = view_vector_w1(frame, s.P);
+    I = surface_colour_w1(illuminate_w1(lights, frame, &s), &s.material);
 #else
-    I = (float3)(0.0f);
+    I = v3_of_w1((float4)(0.0f));
 #endif
   }
 #if DEPTH_CUE
-  I = apply_depth_cue(frame, I, dot(P - frame->eye.xyz, frame->forward.xyz));
+  I = apply_depth_cue_w1(frame, I, view_distance_w1(frame, s.P));
 #endif
-  return I;
+  return (float3)(I.x, I.y, I.z);
 }
 
 kernel void shade_pixels(CLS_SHADE_PARAMS) {

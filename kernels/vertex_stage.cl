@@ -25,15 +25,15 @@ kernel void light_vertices(global const float4* positions, global const float4* 
   if (v >= count) return;
   ClsObject obj = objects[vertex_object[v]];
   if (obj.shading != CLS_SHADE_GOURAUD) return;
-  global const ClsMaterial* m = &materials[obj.material];
-  float3 P = positions[v].xyz, N = normals[v].xyz, V = view_vector(frame, P);
-  LightSum front = illuminate(lights, frame, P, N, V, m);
-  lit[4 * v + 0] = (float4)(front.D, 0.0f);
-  lit[4 * v + 1] = (float4)(m->Os.xyz * front.S, 0.0f);
+  ClsSurface_w1 s = surface_at_w1(frame, positions[v], normals[v], &materials[obj.material]);
+  LightSum_w1 front = illuminate_w1(lights, frame, &s);
+  lit[4 * v + 0] = float4_of_w1(front.D);
+  lit[4 * v + 1] = float4_of_w1(v3_mul_w1(s.material.Os, front.S));
   if (obj.flags & CLS_OBJ_TWO_SIDED) {
-    LightSum back = illuminate(lights, frame, P, -N, V, m);
-    lit[4 * v + 2] = (float4)(back.D, 0.0f);
-    lit[4 * v + 3] = (float4)(m->Os.xyz * back.S, 0.0f);
+    s.N = v3_neg_w1(s.N);
+    LightSum_w1 back = illuminate_w1(lights, frame, &s);
+    lit[4 * v + 2] = float4_of_w1(back.D);
+    lit[4 * v + 3] = float4_of_w1(v3_mul_w1(s.material.Os, back.S));
   }
 }
 #endif

@@ -1,6 +1,9 @@
-// Each kernel-side function against its host twin (host/reference, double
-// precision) on thousands of random inputs. Every test prints the largest
-// error it found next to the tolerance it asserts.
+// Each kernel-side term against its host twin (host/reference, double
+// precision) on thousands of random inputs. The terms are written once
+// (kernels/shading_terms.h) and instantiated at width 1 and width 8; every
+// twin runs both instances (probe kernels probe_*_w1 and probe_*_w8,
+// kernels/probe_terms.h) and prints the largest error it found next to the
+// tolerance it asserts.
 #include <gtest/gtest.h>
 
 #include <cfloat>
@@ -165,7 +168,12 @@ ProbeCase random_probe_case(std::mt19937& rng, int per_scene) {
   return c;
 }
 
-// D and S from probe_illuminate (simd: probe_illuminate_x8) of prog.
+// The probe kernel `name` at width 8 (simd) or 1, and the work-items that
+// cover n samples at that width.
+std::string probe_name(const char* name, bool simd) { return std::string(name) + (simd ? "_w8" : "_w1"); }
+size_t work_items(size_t n, bool simd) { return simd ? (n + 7) / 8 : n; }
+
+// D and S from probe_illuminate_w1 (simd: _w8) of prog.
 std::pair<std::vector<cls_float4>, std::vector<cls_float4>> run_illuminate(cl::Program& prog, const ProbeCase& c,
                                                                           bool simd) {
   const size_t count = c.s.P.size();
@@ -174,14 +182,14 @@ std::pair<std::vector<cls_float4>, std::vector<cls_float4>> run_illuminate(cl::P
   std::vector<ClsLight> lts;
   for (auto& l : c.scene.lights) lts.push_back(cl_runtime::make_light(l));
   ClsFrame frame = cl_runtime::make_frame(c.scene, 16);
-  cl::Kernel k(prog, simd ? "probe_illuminate_x8" : "probe_illuminate");
+  cl::Kernel k(prog, probe_name("probe_illuminate", simd).c_str());
   cl::Buffer bP = buffer_of(c.s.P), bN = buffer_of(c.s.N), bV = buffer_of(c.s.V), bm = buffer_of(c.s.material),
              bmats = buffer_of(mats), blights = buffer_of(lts);
   cl::Buffer bframe(runtime().context, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, sizeof frame, &frame);
   cl::Buffer bD = output_buffer<cls_float4>(count), bS = output_buffer<cls_float4>(count);
   k.setArg(0, bP); k.setArg(1, bN); k.setArg(2, bV); k.setArg(3, bm); k.setArg(4, bmats); k.setArg(5, blights);
   k.setArg(6, bframe); k.setArg(7, bD); k.setArg(8, bS); k.setArg(9, uint32_t(count));
-  run_1d(k, simd ? count / 8 : count);
+  run_1d(k, work_items(count, simd));
   return {read_back<cls_float4>(bD, count), read_back<cls_float4>(bS, count)};
 }
 
@@ -216,7 +224,7 @@ TEST(KernelLayout, SharedStructsMatchTheHost) {
 
 // The whole equation (every light kind, attenuation, cones, flaps, Phong and
 // Blinn, n from 0 to 10^4) at random points: specialised and generic kernels,
-// one pixel per work-item (lighting.cl) and eight (shade_x8.cl).
+// illuminate_w1 (one pixel per work-item) and illuminate_w8 (eight).
 struct TwinVariant {
   bool specialise, simd;
 };
@@ -483,10 +491,10 @@ TEST_P(PowerTwin, MatchesDoublePrecision) {
     }
     if (squaring && i % 97 == 0) e[i] = 65535;  // the largest squared exponent
   }
-  cl::Kernel k(prog, simd ? "probe_power_x8" : "probe_power");
+  cl::Kernel k(prog, probe_name("probe_power", simd).c_str());
   cl::Buffer bx = buffer_of(x), be = buffer_of(e), out = output_buffer<float>(n);
   k.setArg(0, bx); k.setArg(1, be); k.setArg(2, out); k.setArg(3, uint32_t(n));
-  run_1d(k, simd ? n / 8 : n);
+  run_1d(k, work_items(n, simd));
   auto got = read_back<float>(out, n);
   double worst = 0, worst_rel = 0, worst_sq_units = 0;
   size_t worst_i = 0;
@@ -526,8 +534,12 @@ INSTANTIATE_TEST_SUITE_P(Methods, PowerTwin,
                                   (std::get<1>(info.param) ? "_x8" : "");
                          });
 
-// Depth cueing, including df = db (a step) and points exactly on the planes.
-TEST(DepthCueTwin, MatchesReference) {
+// Depth cueing, including df = db (a step) and points exactly on the planes;
+// n = 500 is no multiple of 8, so the last work-item at width 8 is partial.
+class DepthCueTwin : public ::testing::TestWithParam<bool> {};
+
+TEST_P(DepthCueTwin, MatchesReference) {
+  const bool simd = GetParam();
   std::mt19937 rng(7);
   double worst = 0;
   for (int c = 0; c < 40; ++c) {
@@ -551,10 +563,10 @@ TEST(DepthCueTwin, MatchesReference) {
     }
     ClsFrame frame = cl_runtime::make_frame(scene, 16);
     cl::Buffer bframe(runtime().context, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, sizeof frame, &frame);
-    cl::Kernel k(prog, "probe_depth_cue");
+    cl::Kernel k(prog, probe_name("probe_depth_cue", simd).c_str());
     cl::Buffer bI = buffer_of(I), bd = buffer_of(dist), out = output_buffer<cls_float4>(n);
     k.setArg(0, bI); k.setArg(1, bd); k.setArg(2, bframe); k.setArg(3, out); k.setArg(4, uint32_t(n));
-    run_1d(k, n);
+    run_1d(k, work_items(n, simd));
     auto got = read_back<cls_float4>(out, n);
     for (size_t i = 0; i < n; ++i) {
       const glm::dvec3 ref = ref::apply_depth_cue(dc, glm::dvec3(I[i].x, I[i].y, I[i].z), double(dist[i]));
@@ -563,8 +575,11 @@ TEST(DepthCueTwin, MatchesReference) {
       worst = std::max(worst, err);
     }
   }
-  std::printf("[depth cue] largest error %.3g (tolerance 1e-5)\n", worst);
+  std::printf("[depth cue%s] largest error %.3g (tolerance 1e-5)\n", simd ? " x8" : "", worst);
 }
+
+INSTANTIATE_TEST_SUITE_P(Widths, DepthCueTwin, ::testing::Bool(),
+                         [](const auto& info) { return std::string(info.param ? "W8" : "W1"); });
 
 // Output mapping and 8-bit encoding: the kernel's against host/image.cpp.
 class MapEncodeTwin : public ::testing::TestWithParam<std::tuple<Mapping, Encoding, bool>> {};
@@ -590,10 +605,10 @@ TEST_P(MapEncodeTwin, MatchesHost) {
     frame.output_scale = peak > 1 ? 1 / peak : 1;
   }
   cl::Buffer bframe(runtime().context, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, sizeof frame, &frame);
-  cl::Kernel k(prog, simd ? "probe_map_encode_x8" : "probe_map_encode");
+  cl::Kernel k(prog, probe_name("probe_map_encode", simd).c_str());
   cl::Buffer bI = buffer_of(I), out = output_buffer<cl_uchar4>(w * h);
   k.setArg(0, bI); k.setArg(1, bframe); k.setArg(2, out); k.setArg(3, uint32_t(w * h));
-  run_1d(k, simd ? w * h / 8 : w * h);
+  run_1d(k, work_items(w * h, simd));
   auto got = read_back<cl_uchar4>(out, w * h);
   auto ref = encode_8bit(apply_mapping(img, mapping), encoding);
   int worst = 0;
@@ -614,8 +629,12 @@ INSTANTIATE_TEST_SUITE_P(Modes, MapEncodeTwin,
                          ::testing::Combine(::testing::Values(Mapping::Clamp, Mapping::ScalePixel, Mapping::ScaleImage),
                                             ::testing::Values(Encoding::Linear, Encoding::SRGB), ::testing::Bool()));
 
-// The shade kernel's ray/plane barycentrics against a double computation.
-TEST(BarycentricTwin, RayPlaneIntersection) {
+// The shade kernels' ray/plane barycentrics against a double computation
+// (the rays are filtered, so their count is no multiple of 8 in general).
+class BarycentricTwin : public ::testing::TestWithParam<bool> {};
+
+TEST_P(BarycentricTwin, RayPlaneIntersection) {
+  const bool simd = GetParam();
   cl::Program prog = probe_program(Scene{});
   std::mt19937 rng(11);
   const size_t n = 5000;
@@ -642,10 +661,10 @@ TEST(BarycentricTwin, RayPlaneIntersection) {
     for (auto& v : {P0, P1, P2, o, d}) data.push_back(f4(v));
   }
   const size_t m = expect.size();
-  cl::Kernel k(prog, "probe_barycentrics");
+  cl::Kernel k(prog, probe_name("probe_barycentrics", simd).c_str());
   cl::Buffer bd = buffer_of(data), out = output_buffer<cls_float4>(m);
   k.setArg(0, bd); k.setArg(1, out); k.setArg(2, uint32_t(m));
-  run_1d(k, m);
+  run_1d(k, work_items(m, simd));
   auto got = read_back<cls_float4>(out, m);
   double worst = 0;
   for (size_t i = 0; i < m; ++i) {
@@ -653,8 +672,11 @@ TEST(BarycentricTwin, RayPlaneIntersection) {
     EXPECT_LE(err, 1e-4) << "case " << i;
     worst = std::max(worst, err);
   }
-  std::printf("[barycentrics] %zu rays, largest error %.3g (tolerance 1e-4)\n", m, worst);
+  std::printf("[barycentrics%s] %zu rays, largest error %.3g (tolerance 1e-4)\n", simd ? " x8" : "", m, worst);
 }
+
+INSTANTIATE_TEST_SUITE_P(Widths, BarycentricTwin, ::testing::Bool(),
+                         [](const auto& info) { return std::string(info.param ? "W8" : "W1"); });
 
 // A program that does not compile: the error names the call and carries the
 // build log, with the file and line the #line markers give.

@@ -21,8 +21,9 @@ inline cl_runtime::Runtime& runtime() {
   return rt;
 }
 
-// A scene without objects gets one Phong object, so the 8-wide kernels
-// (Phong-only scenes) are compiled too.
+// A scene without objects gets one Phong object, so the program holds what
+// a render's would (shade_pixels_x8 included). The probes of both widths
+// (probe_*_w1, probe_*_w8: kernels/probes.cl) are always in it.
 inline cl::Program probe_program(const Scene& in, const cl_runtime::KernelOptions& options = {},
                                  const std::string& extra_defines = "") {
   Scene scene = in;
