@@ -4,10 +4,11 @@
  * `#define CLS_WIDTH 1` or `#define CLS_WIDTH 8` (kernels/lighting.cl does
  * both), as llvmpipe includes lp_rast_tri_tmp.h once per size. Every name
  * it defines goes through W(): W(power) is power_w1 at width 1 and power_w8
- * at width 8, so both instances live in one program. Width 1 works on
- * float, width 8 on float8 — eight pixels per work-item, one AVX register
- * per quantity, because PoCL's implicit vectoriser does not fire on float3
- * code and library calls (shade_x8.cl).
+ * at width 8, so both instances live in one program, and a term added here
+ * exists at both widths. Width 1 works on float and float3 (the vertex,
+ * polygon and --no-simd pixel stages), width 8 on float8 — eight pixels per
+ * work-item, one AVX register per quantity, because PoCL's implicit
+ * vectoriser does not fire on float3 code and library calls (shade_x8.cl).
  *
  * The code is written in lanes: real_t (float, float8), mask_t (int, int8),
  * W(vec3) (float3, or three float8: the one type whose operations are
