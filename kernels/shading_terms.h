@@ -429,9 +429,42 @@ CLS_INLINE void W(pixel_ray)(constant ClsFrame* frame, real_t fi, real_t fj, vec
 #endif
 }
 
+/* A sliver's plane is not resolved in float: its normal's error grows like
+ * ε·L/h (L its longest edge, h its height), so the ray/plane point can land
+ * far off the triangle. Where h/L is below about CLS_SLIVER_RATIO the point
+ * is taken on the longest edge instead, the one nearest the ray: within h of
+ * the true point. The test compares the largest component of the edge cross
+ * product (L·h, within √3) with L², which cannot overflow where the
+ * coordinates' squares do not. */
+#define CLS_SLIVER_RATIO 1e-3f
+
+/* Barycentrics of the point of the longest edge nearest the ray, for the
+ * lanes where `sliver` is set (else unused). */
+CLS_INLINE vec3_t W(edge_barycentrics)(vec3_t o, vec3_t d, vec3_t P0, vec3_t P1, vec3_t e1, vec3_t e2, vec3_t e3,
+                                       real_t l1, real_t l2, real_t l3) {
+  mask_t on1 = (l1 >= l2) & (l1 >= l3);                /* P0 → P1 */
+  mask_t on2 = (on1 == 0) & (l2 >= l3);                /* P0 → P2 */
+  mask_t on3 = (on1 == 0) & (on2 == 0);                /* P1 → P2 */
+  vec3_t A = W(v3_select)(P0, P1, on3);
+  vec3_t u = W(v3_select)(W(v3_select)(e3, e2, on2), e1, on1);
+  /* the point A + t·u nearest the ray: t minimises |w⊥ + t·u⊥|², with ⊥ the
+   * parts across the ray (better conditioned than a·c − b² when the ray
+   * nearly follows the edge) */
+  vec3_t dn = W(v3_normalize)(d);
+  vec3_t w = W(v3_sub)(A, o);
+  vec3_t u_across = W(v3_mad)(u, dn, -W(v3_dot)(u, dn)), w_across = W(v3_mad)(w, dn, -W(v3_dot)(w, dn));
+  real_t den = W(v3_dot)(u_across, u_across);
+  mask_t parallel = !(den > 0.0f);
+  real_t t = select(-W(v3_dot)(u_across, w_across) / select(den, (real_t)(1.0f), parallel), (real_t)(0.5f), parallel);
+  t = clamp(t, 0.0f, 1.0f);
+  real_t zero = (real_t)(0.0f), one_t = 1.0f - t;
+  return W(v3)(select(one_t, zero, on3), select(select(zero, one_t, on3), t, on1), select(zero, t, on1 == 0));
+}
+
 /* Barycentrics (b0, b1, b2) as (x, y, z) of the point where the ray o + t·d
  * meets the plane of P0 P1 P2 (Möller–Trumbore without the inside test);
- * (⅓, ⅓, ⅓) for a ray in the plane (edge-on: any point). */
+ * (⅓, ⅓, ⅓) for a ray in the plane (edge-on: any point); a sliver's from its
+ * longest edge (above). */
 CLS_INLINE vec3_t W(ray_barycentrics)(vec3_t o, vec3_t d, vec3_t P0, vec3_t P1, vec3_t P2) {
   vec3_t e1 = W(v3_sub)(P1, P0), e2 = W(v3_sub)(P2, P0);
   vec3_t pv = W(v3_cross)(d, e2);
@@ -441,7 +474,13 @@ CLS_INLINE vec3_t W(ray_barycentrics)(vec3_t o, vec3_t d, vec3_t P0, vec3_t P1, 
   vec3_t tv = W(v3_sub)(o, P0);
   real_t b1 = select(W(v3_dot)(tv, pv) * inv, (real_t)(1.0f / 3.0f), edge_on);
   real_t b2 = select(W(v3_dot)(d, W(v3_cross)(tv, e1)) * inv, (real_t)(1.0f / 3.0f), edge_on);
-  return W(v3)(1.0f - b1 - b2, b1, b2);
+  vec3_t bary = W(v3)(1.0f - b1 - b2, b1, b2);
+  vec3_t e3 = W(v3_sub)(P2, P1), n = W(v3_cross)(e1, e2);
+  real_t l1 = W(v3_dot)(e1, e1), l2 = W(v3_dot)(e2, e2), l3 = W(v3_dot)(e3, e3);
+  real_t n_max = fmax(fmax(fabs(n.x), fabs(n.y)), fabs(n.z));
+  mask_t sliver = n_max < CLS_SLIVER_RATIO * fmax(l1, fmax(l2, l3));
+  if (ANY(sliver)) bary = W(v3_select)(bary, W(edge_barycentrics)(o, d, P0, P1, e1, e2, e3, l1, l2, l3), sliver);
+  return bary;
 }
 
 /* Phong's normal: the vertex normals interpolated and normalised; a zero

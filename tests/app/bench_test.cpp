@@ -132,7 +132,7 @@ TEST_F(BenchCommand, BadSuiteIsAnInputError) {
   std::ofstream(dir_ / "bad.json") << R"({ "format": "clshade-bench/1", "cases": [ { "name": "x" } ] })";
   const auto r = run_clshade("bench " + (dir_ / "bad.json").string() + " -o " + (dir_ / "bad_out").string());
   EXPECT_EQ(r.code, 2) << r.output;
-  EXPECT_NE(r.output.find("/cases/0: missing required key \"scene\""), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("/cases/0/scene: missing required key \"scene\""), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(dir_ / "bad_out" / "results.json"));
   const auto none = run_clshade("bench " + (dir_ / "suite.json").string() + " --filter nothing -o " +
                                 (dir_ / "bad_out").string());

@@ -675,6 +675,59 @@ TEST_P(BarycentricTwin, RayPlaneIntersection) {
   std::printf("[barycentrics%s] %zu rays, largest error %.3g (tolerance 1e-4)\n", simd ? " x8" : "", m, worst);
 }
 
+
+// Slivers (height/longest edge 1e-7 … 1e-4): float cannot resolve their
+// plane, so the kernels take the point on the longest edge nearest the ray
+// (kernels/shading_terms.h). The point the barycentrics give must lie within
+// 2h/sin θ (h the sliver's height, θ the angle between the ray and that edge)
+// plus float's resolution of where the ray meets it, and the barycentrics
+// inside [0, 1]; the plane formula alone put it up to the triangle's size
+// away (tests/stress/stress_test.cpp, Slivers).
+TEST_P(BarycentricTwin, SliversStayOnTheTriangle) {
+  const bool simd = GetParam();
+  cl::Program prog = probe_program(Scene{});
+  std::mt19937 rng(12);
+  const size_t n = 2000;
+  std::vector<cls_float4> data;
+  std::vector<glm::dvec3> target, corner[3];
+  std::vector<double> height, sine;
+  for (size_t i = 0; i < n; ++i) {
+    const glm::dvec3 A(uniform(rng, -2, 2), uniform(rng, -2, 2), uniform(rng, -8, -4));
+    const glm::dvec3 axis = random_unit(rng), across = glm::normalize(glm::cross(axis, random_unit(rng)));
+    const double L = uniform(rng, 0.1, 3), h = L * std::pow(10.0, uniform(rng, -7, -4));
+    glm::dvec3 P[3] = {A, A + L * axis, A + uniform(rng, 0.1, 0.9) * L * axis + h * across};
+    std::shuffle(P, P + 3, rng);
+    for (auto& v : P) v = to_float(v);
+    double a = uniform(rng, 0, 1), b = uniform(rng, 0, 1 - a);
+    const glm::dvec3 X = (1 - a - b) * P[0] + a * P[1] + b * P[2];
+    const glm::dvec3 o(0, 0, 0), d = to_float(X - o);
+    for (int k = 0; k < 3; ++k) corner[k].push_back(P[k]);
+    target.push_back(X);
+    const glm::dvec3 edges[3] = {P[1] - P[0], P[2] - P[0], P[2] - P[1]};
+    const glm::dvec3 longest = *std::max_element(edges, edges + 3, [](const glm::dvec3& x, const glm::dvec3& y) {
+      return glm::length(x) < glm::length(y);
+    });
+    height.push_back(glm::length(glm::cross(edges[0], edges[1])) / glm::length(longest));
+    sine.push_back(glm::length(glm::cross(glm::normalize(longest), glm::normalize(d))));
+    for (auto& v : {P[0], P[1], P[2], o, d}) data.push_back(f4(v));
+  }
+  cl::Kernel k(prog, probe_name("probe_barycentrics", simd).c_str());
+  cl::Buffer bd = buffer_of(data), out = output_buffer<cls_float4>(n);
+  k.setArg(0, bd); k.setArg(1, out); k.setArg(2, uint32_t(n));
+  run_1d(k, work_items(n, simd));
+  auto got = read_back<cls_float4>(out, n);
+  double worst = 0;  // position error over its tolerance
+  for (size_t i = 0; i < n; ++i) {
+    const glm::dvec3 w(got[i].x, got[i].y, got[i].z);
+    const glm::dvec3 X = w.x * corner[0][i] + w.y * corner[1][i] + w.z * corner[2][i];
+    const double tolerance = 2 * height[i] / sine[i] + 1e-6 * glm::length(target[i]);
+    worst = std::max(worst, glm::length(X - target[i]) / tolerance);
+    EXPECT_LE(glm::length(X - target[i]), tolerance) << "case " << i;
+    for (int c = 0; c < 3; ++c) EXPECT_TRUE(w[c] >= 0 && w[c] <= 1) << "case " << i << " weight " << w[c];
+  }
+  std::printf("[sliver barycentrics%s] %zu rays, largest position error %.3g of its tolerance (2h/sin θ + 1e-6|P|)\n",
+              simd ? " x8" : "", n, worst);
+}
 INSTANTIATE_TEST_SUITE_P(Widths, BarycentricTwin, ::testing::Bool(),
                          [](const auto& info) { return std::string(info.param ? "W8" : "W1"); });
 
