@@ -71,6 +71,6 @@ if(CLSHADE_TESTS)
   add_subdirectory(tests)
 endif()
 
-# The llvmpipe peer (tools/peer/, README "The llvmpipe peer"): built where
+# The llvmpipe peer (tools/peer/, tools/peer/README.md): built where
 # EGL and libOpenGL are found, else skipped with a status message.
 add_subdirectory(tools/peer)

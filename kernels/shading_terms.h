@@ -298,7 +298,7 @@ typedef struct {
  * 8 is reached — their cone, flaps and back often leave all 8 dark. For the
  * other lights the exit cost more than it saved in every scene measured at
  * width 8 (a branch splits the unrolled lights into blocks the compiler
- * schedules apart: README "Skipping work"), so they stay branch-free, and a
+ * schedules apart: docs/performance.md, "Skipping work"), so they stay branch-free, and a
  * lane that is not reached adds exactly +0. Every value is computed by the
  * same expression with or without LIGHT_CULL, so the results are the same
  * bit for bit (tests/opencl/lighting_test.cpp LightCullTwin). material_bound:

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The benchmark suite of issue 3 (README "Benchmarks"): prepares the meshes
+# The benchmark suite of issue 3 (docs/performance.md): prepares the meshes
 # (CGAL's armadillo and Chinese dragon from Debian's libcgal-demo, the
 # armadillo Loop-subdivided to 0.2, 0.8 and 3.3 M triangles), runs
 # `clshade bench tools/bench/suite.json` with the llvmpipe peer beside it when

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Throughput of `clshade mesh` (README "Mesh shading tool"): CGAL's armadillo
+# Throughput of `clshade mesh` (docs/meshtool.md): CGAL's armadillo
 # (26 002 vertices) and an icosphere of level 8 (655 362 vertices, 1 310 720
 # triangles) written as ASCII OFF and as binary PLY, each shaded 5 times
 # into binary PLY with the default light and viewpoint. Prints the median

@@ -17,7 +17,7 @@ struct KernelOptions {
   bool coverage_count = false;     // tests only: the visibility buffer counts coverage instead
   bool keep_visibility = false;    // tests only: shade leaves the visibility buffer for visibility()
   bool simd = true;                // shade 8 pixels per work-item (kernels/shade_x8.cl)
-  // Exact light skipping (README "Skipping work"): the cheap tests that can
+  // Exact light skipping (docs/performance.md, "Skipping work"): the cheap tests that can
   // make a light's contribution zero (d = 0, N·L ≤ 0, spot cone, flaps, behind
   // a spot with p > 0) come first, and a light no pixel (no lane of 8) reaches
   // skips the spot power, the specular power and the sums. Same image bit for

@@ -187,7 +187,7 @@ std::string Features::variant() const {
     if (o.light_cull && (f.light_flags[i] & CLS_LF_CULL)) lights += "x";  // its all-lanes exit is compiled in
   }
   if (shades_8_wide()) models += "(x8)";
-  // options away from their defaults (README "Skipping work")
+  // options away from their defaults (docs/performance.md, "Skipping work")
   std::string skips;
   if (!o.light_cull) skips += ":nocull";
   if (o.light_threshold > 0.0f) skips += fmt::format(":threshold={}", o.light_threshold);

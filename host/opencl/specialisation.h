@@ -34,7 +34,7 @@ unsigned light_flags(const Light& light);
 // Clears CLS_LF_CULL of each spot whose cone, flaps and front half-space (for
 // exponent > 0) contain every vertex of the geometry, with a margin: all
 // three are convex, so then they contain every drawn point too, and the
-// all-lanes exit could only cost (README "Skipping work"). Affects speed
+// all-lanes exit could only cost (docs/performance.md, "Skipping work"). Affects speed
 // only: the kernels give the same bits either way.
 void cull_flags_for_geometry(SceneFeatures& f, const Scene& scene, const SceneGeometry& geometry);
 

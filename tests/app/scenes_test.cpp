@@ -138,7 +138,7 @@ TEST(RealMesh, ArmadilloMatchesReference) {
 }
 
 // ---------------------------------------------------------------------------
-// Skipping work (README "Skipping work"): the exact skips change no bit of
+// Skipping work (docs/performance.md, "Skipping work"): the exact skips change no bit of
 // the image, the approximate one stays within its bound.
 // ---------------------------------------------------------------------------
 

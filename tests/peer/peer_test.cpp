@@ -1,4 +1,4 @@
-// The llvmpipe peer (tools/peer/, README "The llvmpipe peer") as `clshade
+// The llvmpipe peer (tools/peer/, tools/peer/README.md) as `clshade
 // bench` runs it: the binary on shipped scenes, its JSON report, and its
 // image against the double-precision reference by `clshade check`'s rule —
 // away from discontinuities no 8-bit value differs by more than 1, and

@@ -552,7 +552,7 @@ TEST(StressLighting, ManyLights) {
   EXPECT_LE(worst, 1);
 }
 
-// Double accumulation (KernelOptions::double_accumulation, README "Skipping
+// Double accumulation (KernelOptions::double_accumulation, docs/performance.md, "Skipping
 // work") on 64 mixed lights: the check rule holds; the frame differs from the
 // float one (the double sums are in use) by no more than float summation
 // can, 64 terms · 2^-24 of the sum; both errors against the reference are

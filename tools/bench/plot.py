@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Plots of `clshade bench` results (README "Benchmarks").
+"""Plots of `clshade bench` results (docs/performance.md).
 
     plot.py RESULTS_DIR
 

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Fuzzes the scene and mesh loaders (README "Fuzzing and sanitizers").
+# Fuzzes the scene and mesh loaders (docs/fuzzing.md).
 #
 #   tools/fuzz/run.sh [SECONDS]     # per target, default 60
 #

@@ -1,4 +1,4 @@
-# The llvmpipe peer (README "The llvmpipe peer"): the same scene drawn with
+# The llvmpipe peer (tools/peer/README.md): the same scene drawn with
 # OpenGL 4.5 on Mesa's llvmpipe, timed and checked against the reference.
 # Built only where EGL and libOpenGL are found.
 include(${CMAKE_CURRENT_SOURCE_DIR}/find_gl.cmake)

@@ -1,7 +1,7 @@
 // llvmpipe_peer: the same scene drawn with OpenGL 4.5 on Mesa's llvmpipe —
 // same geometry, camera, lights and equations, in GLSL — timed per frame and
 // compared with the double-precision reference by `clshade check`'s metrics
-// (README "The llvmpipe peer"). Exit codes: 0 done, 1 GL/EGL or render
+// (tools/peer/README.md). Exit codes: 0 done, 1 GL/EGL or render
 // failure, 2 bad input.
 #include <CLI/CLI.hpp>
 #include <algorithm>

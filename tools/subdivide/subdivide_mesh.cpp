@@ -1,6 +1,6 @@
 // clshade_subdivide: Loop subdivision of a triangle mesh (OpenMesh's
-// Subdivider::Uniform::LoopT), for the benchmark's scaling series (README
-// "Benchmarks"): each step multiplies the triangle count by 4. The input is
+// Subdivider::Uniform::LoopT), for the benchmark's scaling series (docs/performance.md):
+// each step multiplies the triangle count by 4. The input is
 // read by the project's strict loader; polygons are fanned into triangles
 // first. The output is written by OpenMesh (binary PLY keeps it compact:
 // 3.3 M triangles in ~60 MB).

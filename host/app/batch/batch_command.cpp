@@ -58,7 +58,7 @@ int run_batch_command(const BatchFlags& f) {
 CliCommand add_batch_command(CLI::App& app) {
   auto flags = std::make_shared<BatchFlags>();
   CliCommand c;
-  c.app = app.add_subcommand("batch", "Render every job of a batch manifest (README \"Batch renders\"); "
+  c.app = app.add_subcommand("batch", "Render every job of a batch manifest (docs/batch.md); "
                                       "reruns skip complete outputs");
   CLI::App* b = c.app;
   b->add_option("manifest", flags->manifest, "Batch manifest (JSON, format clshade-batch/1)")->required();

@@ -1,5 +1,5 @@
 // The batch manifest (`clshade batch MANIFEST`, format "clshade-batch/1";
-// README "Batch renders"): a list of render entries, each a scene file with
+// docs/batch.md): a list of render entries, each a scene file with
 // overrides and optional generators (a camera orbit, parameter sweeps), an
 // output path pattern and an optional contact sheet. Reading checks every key
 // and value (unknown keys are errors, with JSON paths, as in scenes); what the

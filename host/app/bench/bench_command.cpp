@@ -1,6 +1,6 @@
 // `clshade bench SUITE`: every case of a bench suite, every variant, timed
 // and compared with the reference; the llvmpipe peer beside them when it is
-// built; results.{json,csv,md} in the output folder (README "Benchmarks").
+// built; results.{json,csv,md} in the output folder (docs/performance.md).
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
@@ -81,7 +81,7 @@ CliCommand add_bench_command(CLI::App& app) {
   auto flags = std::make_shared<BenchFlags>();
   CliCommand c;
   c.app = app.add_subcommand("bench", "Time every case and variant of a bench suite against its error "
-                                      "(README \"Benchmarks\")");
+                                      "(docs/performance.md)");
   CLI::App* b = c.app;
   b->add_option("suite", flags->suite, "Bench suite (JSON, format clshade-bench/1), e.g. tools/bench/suite.json")
       ->required();

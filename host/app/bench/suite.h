@@ -1,5 +1,5 @@
 // The benchmark suite (`clshade bench SUITE`, format "clshade-bench/1";
-// README "Benchmarks"): scenes, each expanded over lists of shading models,
+// docs/performance.md): scenes, each expanded over lists of shading models,
 // light sets, image sizes and meshes into cases, and the renderer variants to
 // time on each. Reading checks every key (errors name the file and JSON path);
 // every case's scene is built and validated before anything renders.
