@@ -20,6 +20,7 @@
 #include <OpenMesh/Core/IO/MeshIO.hh>
 
 #include "support/backend_harness.h"
+#include "support/cgal_data.h"
 #include "support/cli_harness.h"
 #include "support/kernel_harness.h"
 #include "base/errors.h"
@@ -61,13 +62,8 @@ LoadedMesh wrap(PolyMesh mesh, const std::string& name) {
   return m;
 }
 
-// The armadillo (tools/bench_armadillo.sh extracts it) when present.
-std::string armadillo() {
-  for (const std::string p :
-       {std::string(CLSHADE_BINARY_DIR "/data/armadillo.off"), kSource + "/build/data/armadillo.off"})
-    if (fs::exists(p)) return p;
-  return "";
-}
+// CGAL's armadillo (support/cgal_data.h), or "" where the archive is missing.
+std::string armadillo() { return clshade::testing::cgal_mesh("armadillo.off"); }
 
 // Every light kind and feature, Blinn and Phong, a coloured material.
 ShadingSetup busy_setup(const glm::dvec3& lo, const glm::dvec3& hi, SpecularModel specular) {

@@ -12,6 +12,7 @@
 #include "verify/check.h"
 #include "opencl/renderer.h"
 #include "support/backend_harness.h"
+#include "support/cgal_data.h"
 #include "support/kernel_harness.h"
 #include "kernels/clshade_types.h"
 #include "scene/loader.h"
@@ -122,12 +123,14 @@ INSTANTIATE_TEST_SUITE_P(Scenes, ShippedScene, ::testing::ValuesIn(shipped_scene
   return n;
 });
 
-// A real mesh: CGAL's armadillo (52k triangles), when tools/bench_armadillo.sh
-// has extracted it from Debian's libcgal-demo; at a quarter of its pixels.
+// A real mesh: CGAL's armadillo (52k triangles, extracted from Debian's
+// libcgal-demo into the build tree), at a quarter of the bench's pixels.
 TEST(RealMesh, ArmadilloMatchesReference) {
-  if (!fs::exists(CLSHADE_SOURCE_DIR "/build/data/armadillo.off"))
-    GTEST_SKIP() << "build/data/armadillo.off not extracted (tools/bench_armadillo.sh does it)";
+  const std::string mesh = clshade::testing::cgal_mesh("armadillo.off");
+  ASSERT_FALSE(mesh.empty()) << "CGAL's armadillo is not available: " << clshade::testing::kCgalArchive
+                             << " is missing (tools/install_deps.sh installs Debian's libcgal-demo)";
   Scene scene = load_scene_file(CLSHADE_SOURCE_DIR "/tools/bench/armadillo.json");
+  std::get<MeshFile>(scene.objects.at(0).mesh).path = mesh;
   scene.image.width = 960;
   scene.image.height = 540;
   SceneGeometry geometry = build_scene_geometry(scene);

@@ -16,6 +16,7 @@
 #include "reference/renderer.h"
 #include "scene/loader.h"
 #include "support/backend_harness.h"
+#include "support/cgal_data.h"
 #include "verify/check.h"
 
 using namespace clshade;
@@ -133,17 +134,7 @@ void expect_fold_resolved(double size, double grazing_degrees) {
 }
 
 // The dragon's mesh, extracted from Debian's libcgal-demo into the build tree.
-std::string dragon_mesh() {
-  const fs::path out = fs::path(CLSHADE_BINARY_DIR) / "data" / "ChineseDragon-10kv.off";
-  if (fs::exists(out)) return out.string();
-  const char* archive = "/usr/share/doc/libcgal-dev/data.tar.gz";
-  if (!fs::exists(archive)) return "";
-  fs::create_directories(out.parent_path());
-  const std::string cmd = "tar -xzf " + std::string(archive) + " -C '" + out.parent_path().string() +
-                          "' --strip-components=2 data/meshes/ChineseDragon-10kv.off";
-  if (std::system(cmd.c_str()) != 0) return "";
-  return fs::exists(out) ? out.string() : "";
-}
+std::string dragon_mesh() { return clshade::testing::cgal_mesh("ChineseDragon-10kv.off"); }
 
 }  // namespace
 
