@@ -61,6 +61,8 @@ typedef int32_t cls_int;
 /* Triangle setup flags. */
 #define CLS_TRI_CLIPPED 1u  /* crosses near/far or the guard band: raster clips again */
 #define CLS_TRI_BACK 2u     /* back-facing (only kept for two-sided objects) */
+#define CLS_TRI_SLIVER 4u   /* height/longest edge below CLS_SLIVER_RATIO: shade takes its point on that edge */
+#define CLS_SLIVER_RATIO 1e-3f
 
 /* Rasterizer constants: 14 sub-pixel bits, about the resolution of the
  * float screen position itself (2^-13 pixel at x ≈ 2000), so snapping moves an

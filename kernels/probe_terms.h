@@ -43,14 +43,15 @@ kernel void W(probe_map_encode)(global const float4* I, constant ClsFrame* frame
   W(probe_store_uint)(out, base, count, W(map_encode)(frame, W(probe_load3)(I, base, count, 1, 0)));
 }
 
-/* Barycentrics of a ray against a triangle: P0 P1 P2 o d packed per case. */
+/* Barycentrics of a ray against a triangle, sliver or not (as setup decides
+ * it): P0 P1 P2 o d packed per case. */
 kernel void W(probe_barycentrics)(global const float4* data, global float4* out, uint count) {
   const uint base = CLS_WIDTH * get_global_id(0);
   if (base >= count) return;
   vec3_t P0 = W(probe_load3)(data, base, count, 5, 0), P1 = W(probe_load3)(data, base, count, 5, 1),
          P2 = W(probe_load3)(data, base, count, 5, 2), o = W(probe_load3)(data, base, count, 5, 3),
          d = W(probe_load3)(data, base, count, 5, 4);
-  W(probe_store3)(out, base, count, W(ray_barycentrics)(o, d, P0, P1, P2));
+  W(probe_store3)(out, base, count, W(ray_barycentrics)(o, d, P0, P1, P2, W(is_sliver)(P0, P1, P2)));
 }
 
 #include "width_end.h"

@@ -177,6 +177,7 @@ kernel void setup_triangles(global const float4* clip, global const float4* posi
   uint flags = 0;
   float3 P0 = positions[tri.v0].xyz;
   float3 normal = cross(positions[tri.v1].xyz - P0, positions[tri.v2].xyz - P0);
+  if (is_sliver_w1(P0, positions[tri.v1].xyz, positions[tri.v2].xyz)) flags |= CLS_TRI_SLIVER;
   if (!is_front_facing(frame, P0, normal)) {
     if (!(objects[tri.object].flags & CLS_OBJ_TWO_SIDED)) return; /* back-face culling */
     flags |= CLS_TRI_BACK;

@@ -57,11 +57,12 @@ CLS_INLINE bool crosses_depth_range(float4 c) { return c.z < -c.w || c.z > c.w; 
 CLS_INLINE float3 shade_visible(uint t, int i, int j, CLS_SHADE_INPUTS) {
   ClsTriangle tri = triangles[t];
   ClsObject obj = objects[tri.object];
-  int back = (setup[t].flags & CLS_TRI_BACK) != 0;
+  const uint flags = setup[t].flags;
+  int back = (flags & CLS_TRI_BACK) != 0;
   vec3_w1 P0 = v3_of_w1(positions[tri.v0]), P1 = v3_of_w1(positions[tri.v1]), P2 = v3_of_w1(positions[tri.v2]);
   vec3_w1 o, d;
   pixel_ray_w1(frame, (float)i, (float)j, &o, &d);
-  vec3_w1 b = ray_barycentrics_w1(o, d, P0, P1, P2);
+  vec3_w1 b = ray_barycentrics_w1(o, d, P0, P1, P2, (flags & CLS_TRI_SLIVER) != 0);
   ClsSurface_w1 s;
   s.P = v3_blend_w1(P0, P1, P2, b);
   s.material = material_inputs_w1(&materials[obj.material]);

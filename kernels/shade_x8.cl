@@ -100,10 +100,11 @@ kernel void shade_pixels_x8(CLS_SHADE_PARAMS) {
 #define MAT(k) objects[TRI(k)->object].material
 #define MODEL(k) (int)objects[TRI(k)->object].shading
 #define OBJ_FLAGS(k) (int)objects[TRI(k)->object].flags
-#define BACK(k) ((setup[tri[k]].flags & CLS_TRI_BACK) ? -1 : 0)
+#define TRI_FLAGS(k) setup[tri[k]].flags
   uint8 v0 = PER_LANE(uint8, V0), v1 = PER_LANE(uint8, V1), v2 = PER_LANE(uint8, V2);
   uint8 polygon = PER_LANE(uint8, POLY), mat = PER_LANE(uint8, MAT);
-  int8 back = PER_LANE(int8, BACK);
+  uint8 tri_flags = PER_LANE(uint8, TRI_FLAGS);
+  int8 back = as_int8(tri_flags & CLS_TRI_BACK) != 0, sliver = as_int8(tri_flags & CLS_TRI_SLIVER) != 0;
   int8 shown = ~PER_LANE(int8, BG_LANE);
   /* Each lane's model; a model no shown lane uses costs nothing below. */
   int8 model = PER_LANE(int8, MODEL);
@@ -114,7 +115,7 @@ kernel void shade_pixels_x8(CLS_SHADE_PARAMS) {
   vec3_w8 o, d;
   pixel_ray_w8(frame, (float8)((float)i0) + (float8)(0.0f, 1.0f, 2.0f, 3.0f, 4.0f, 5.0f, 6.0f, 7.0f),
                (float8)((float)j), &o, &d);
-  vec3_w8 b = ray_barycentrics_w8(o, d, P0, P1, P2);
+  vec3_w8 b = ray_barycentrics_w8(o, d, P0, P1, P2, sliver);
   ClsSurface_w8 s;
   s.P = v3_blend_w8(P0, P1, P2, b);
   s.material = material_inputs_w8(materials, mat);

@@ -431,17 +431,22 @@ CLS_INLINE void W(pixel_ray)(constant ClsFrame* frame, real_t fi, real_t fj, vec
 
 /* A sliver's plane is not resolved in float: its normal's error grows like
  * ε·L/h (L its longest edge, h its height), so the ray/plane point can land
- * far off the triangle. Where h/L is below about CLS_SLIVER_RATIO the point
- * is taken on the longest edge instead, the one nearest the ray: within h of
- * the true point. The test compares the largest component of the edge cross
- * product (L·h, within √3) with L², which cannot overflow where the
- * coordinates' squares do not. */
-#define CLS_SLIVER_RATIO 1e-3f
+ * far off the triangle. Where h/L is below about CLS_SLIVER_RATIO
+ * (clshade_types.h) the point is taken on the longest edge instead, the one
+ * nearest the ray: within h of the true point. The test compares the largest
+ * component of the edge cross product (L·h, within √3) with L², which cannot
+ * overflow where the coordinates' squares do not. Setup decides it once per
+ * triangle (CLS_TRI_SLIVER); shade reads the flag. */
+CLS_INLINE mask_t W(is_sliver)(vec3_t P0, vec3_t P1, vec3_t P2) {
+  vec3_t e1 = W(v3_sub)(P1, P0), e2 = W(v3_sub)(P2, P0), e3 = W(v3_sub)(P2, P1), n = W(v3_cross)(e1, e2);
+  real_t longest = fmax(W(v3_dot)(e1, e1), fmax(W(v3_dot)(e2, e2), W(v3_dot)(e3, e3)));
+  return fmax(fmax(fabs(n.x), fabs(n.y)), fabs(n.z)) < CLS_SLIVER_RATIO * longest;
+}
 
-/* Barycentrics of the point of the longest edge nearest the ray, for the
- * lanes where `sliver` is set (else unused). */
-CLS_INLINE vec3_t W(edge_barycentrics)(vec3_t o, vec3_t d, vec3_t P0, vec3_t P1, vec3_t e1, vec3_t e2, vec3_t e3,
-                                       real_t l1, real_t l2, real_t l3) {
+/* Barycentrics of the point of the longest edge of P0 P1 P2 nearest the ray. */
+CLS_INLINE vec3_t W(edge_barycentrics)(vec3_t o, vec3_t d, vec3_t P0, vec3_t P1, vec3_t P2) {
+  vec3_t e1 = W(v3_sub)(P1, P0), e2 = W(v3_sub)(P2, P0), e3 = W(v3_sub)(P2, P1);
+  real_t l1 = W(v3_dot)(e1, e1), l2 = W(v3_dot)(e2, e2), l3 = W(v3_dot)(e3, e3);
   mask_t on1 = (l1 >= l2) & (l1 >= l3);                /* P0 → P1 */
   mask_t on2 = (on1 == 0) & (l2 >= l3);                /* P0 → P2 */
   mask_t on3 = (on1 == 0) & (on2 == 0);                /* P1 → P2 */
@@ -463,9 +468,9 @@ CLS_INLINE vec3_t W(edge_barycentrics)(vec3_t o, vec3_t d, vec3_t P0, vec3_t P1,
 
 /* Barycentrics (b0, b1, b2) as (x, y, z) of the point where the ray o + t·d
  * meets the plane of P0 P1 P2 (Möller–Trumbore without the inside test);
- * (⅓, ⅓, ⅓) for a ray in the plane (edge-on: any point); a sliver's from its
- * longest edge (above). */
-CLS_INLINE vec3_t W(ray_barycentrics)(vec3_t o, vec3_t d, vec3_t P0, vec3_t P1, vec3_t P2) {
+ * (⅓, ⅓, ⅓) for a ray in the plane (edge-on: any point); where `sliver`
+ * (W(is_sliver), CLS_TRI_SLIVER) from the longest edge instead (above). */
+CLS_INLINE vec3_t W(ray_barycentrics)(vec3_t o, vec3_t d, vec3_t P0, vec3_t P1, vec3_t P2, mask_t sliver) {
   vec3_t e1 = W(v3_sub)(P1, P0), e2 = W(v3_sub)(P2, P0);
   vec3_t pv = W(v3_cross)(d, e2);
   real_t det = W(v3_dot)(e1, pv);
@@ -475,11 +480,7 @@ CLS_INLINE vec3_t W(ray_barycentrics)(vec3_t o, vec3_t d, vec3_t P0, vec3_t P1, 
   real_t b1 = select(W(v3_dot)(tv, pv) * inv, (real_t)(1.0f / 3.0f), edge_on);
   real_t b2 = select(W(v3_dot)(d, W(v3_cross)(tv, e1)) * inv, (real_t)(1.0f / 3.0f), edge_on);
   vec3_t bary = W(v3)(1.0f - b1 - b2, b1, b2);
-  vec3_t e3 = W(v3_sub)(P2, P1), n = W(v3_cross)(e1, e2);
-  real_t l1 = W(v3_dot)(e1, e1), l2 = W(v3_dot)(e2, e2), l3 = W(v3_dot)(e3, e3);
-  real_t n_max = fmax(fmax(fabs(n.x), fabs(n.y)), fabs(n.z));
-  mask_t sliver = n_max < CLS_SLIVER_RATIO * fmax(l1, fmax(l2, l3));
-  if (ANY(sliver)) bary = W(v3_select)(bary, W(edge_barycentrics)(o, d, P0, P1, e1, e2, e3, l1, l2, l3), sliver);
+  if (ANY(sliver)) bary = W(v3_select)(bary, W(edge_barycentrics)(o, d, P0, P1, P2), sliver);
   return bary;
 }
 
