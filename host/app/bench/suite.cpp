@@ -224,7 +224,7 @@ class SuiteReader {
     c.name = fmt::format("{}", fmt::join(parts, "/"));
     c.scene_json = doc;
     try {
-      c.scene = parse_scene(doc.dump(), base.scene_path, fs::path(base.scene_path).parent_path().string());
+      c.scene = read_scene(doc, base.scene_path, fs::path(base.scene_path).parent_path().string());
     } catch (const InputError& err) {
       f.fail(fmt::format("case \"{}\": scene {}: {}: {}", c.name, base.scene_path,
                          err.place().empty() ? "top level" : err.place(), err.problem()));
