@@ -50,6 +50,10 @@ class Backend {
                                                 VertexShadingInfo* info = nullptr) = 0;
 };
 
+// Shadows (SPEC §7) are accepted by the loader but not drawn by a backend yet:
+// exit 2 naming the first shadowed light. Removed when each backend draws them.
+void refuse_shadows_until_implemented(const Scene& scene);
+
 // kind: "opencl" (device: "platform substring[:device substring]", "" =
 // CLSHADE_DEVICE or PoCL) or "host". Throws RenderError when no device matches.
 std::unique_ptr<Backend> open_backend(const std::string& kind, const std::string& device = "");

@@ -35,6 +35,7 @@ class HostBackend : public Backend {
   std::string device() const override { return "host reference (double precision, 1 thread)"; }
   std::unique_ptr<SceneRenderer> load(const Scene& scene, const SceneGeometry& geometry,
                                       const KernelOptions&) override {
+    refuse_shadows_until_implemented(scene);
     return std::make_unique<HostSceneRenderer>(scene, geometry);
   }
   // ref::illuminate and ref::apply_depth_cue in double at each vertex.

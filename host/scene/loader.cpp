@@ -164,11 +164,13 @@ Light read_light(const Field& n) {
   if (auto v = n.get("flaps")) l.flaps = read_flaps(*v);
   if (auto v = n.get("shadows")) {
     l.shadows = v->boolean();
-    v->check(!l.shadows, "shadows are not supported yet (SPEC §7)");
   }
   if (auto v = n.get("shadow_method"))
     l.shadow_method = v->choice<ShadowMethod>(
-        {{"auto", ShadowMethod::Auto}, {"zpass", ShadowMethod::ZPass}, {"zfail", ShadowMethod::ZFail}});
+        {{"auto", ShadowMethod::Auto},
+         {"zpass", ShadowMethod::ZPass},
+         {"zfail", ShadowMethod::ZFail},
+         {"raycast", ShadowMethod::Raycast}});
   return l;
 }
 
@@ -387,7 +389,13 @@ Scene read_scene(const ojson& root, const std::string& name, const std::string& 
   if (auto v = top.get("ambient")) s.ambient = v->color();
   if (auto v = top.get("depth_cue")) s.depth_cue = read_depth_cue(*v);
   if (auto v = top.get("lights"))
-    for (const Field& l : v->elements(true)) s.lights.push_back(read_light(l));
+    for (const Field& l : v->elements(true)) {
+      s.lights.push_back(read_light(l));
+      // The kernels keep one bit per shadowed light and pixel (a 32-bit mask).
+      if (s.lights.back().shadows)
+        l.check(shadowed_light_count(s) <= kMaxShadowedLights,
+                fmt::format("at most {} lights may cast shadows", kMaxShadowedLights));
+    }
   if (auto v = top.get("materials"))
     for (const auto& [mname, m] : materials_in_key_order(*v)) s.materials.push_back(read_material(mname, m));
   read_objects(top.at("objects"), s);

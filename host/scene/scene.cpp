@@ -28,4 +28,10 @@ double depth_cue_factor(const DepthCue& dc, double dist) {
   return dc.s_front + (dist - dc.front) * (dc.s_back - dc.s_front) / (dc.back - dc.front);
 }
 
+int shadowed_light_count(const Scene& scene) {
+  int n = 0;
+  for (const Light& l : scene.lights) n += l.shadows ? 1 : 0;
+  return n;
+}
+
 }  // namespace clshade

@@ -28,7 +28,10 @@ struct Flaps {
   bool any() const { return has[0] || has[1] || has[2]; }
 };
 
-enum class ShadowMethod { Auto, ZPass, ZFail };
+// The kernels' way of finding S_L (SPEC §7); the reference always uses the
+// chapter's scan-line shadows (or the exact ray test above its size limit).
+// Raycast is the project's extension: a BVH ray test on the device.
+enum class ShadowMethod { Auto, ZPass, ZFail, Raycast };
 
 struct Light {
   LightType type = LightType::Point;
@@ -130,6 +133,11 @@ struct Scene {
   std::vector<Material> materials;
   std::vector<Object> objects;
 };
+
+// Lights with "shadows": true, at most kMaxShadowedLights (the kernels keep
+// one bit per shadowed light and pixel).
+constexpr int kMaxShadowedLights = 32;
+int shadowed_light_count(const Scene& scene);
 
 // SPEC §2 depth-cue factor s at view distance dist (df = db is a step at df).
 double depth_cue_factor(const DepthCue& dc, double dist);

@@ -795,10 +795,8 @@ TEST(BadInput, UnsupportedFeatures) {
     expect_error(j, {std::string("/objects/0/") + key, "not supported yet", "§6"});
   }
   json j = minimal();
-  j["lights"] = json::array({{{"type", "point"}, {"position", {0, 1, 0}}, {"shadows", true}}});
-  expect_error(j, {"/lights/0/shadows", "not supported yet", "§7"});
   // What is accepted and stored for later.
-  j["lights"][0]["shadows"] = false;
+  j["lights"] = json::array({{{"type", "point"}, {"position", {0, 1, 0}}, {"shadows", false}}});
   j["lights"][0]["shadow_method"] = "zpass";
   j["materials"] = {{"m", {{"Ot", {1, 0.5, 0}}, {"transparency", "screen_door"}, {"kt", 0}}}};
   j["objects"][0]["material"] = "m";
@@ -807,6 +805,29 @@ TEST(BadInput, UnsupportedFeatures) {
   EXPECT_EQ(s.lights[0].shadow_method, ShadowMethod::ZPass);
   EXPECT_EQ(s.materials[0].transparency, TransparencyMode::ScreenDoor);
   EXPECT_FALSE(s.objects[0].casts_shadows);
+}
+
+TEST(SceneLoader, ShadowKeys) {
+  json j = minimal();
+  j["lights"] = json::array({{{"type", "point"}, {"position", {0, 1, 0}}, {"shadows", true}},
+                             {{"type", "directional"}, {"direction", {0, -1, 0}}, {"shadow_method", "raycast"}}});
+  j["objects"][0]["casts_shadows"] = false;
+  const Scene s = parse(j);
+  EXPECT_TRUE(s.lights[0].shadows);
+  EXPECT_EQ(s.lights[0].shadow_method, ShadowMethod::Auto);
+  EXPECT_FALSE(s.lights[1].shadows);
+  EXPECT_EQ(s.lights[1].shadow_method, ShadowMethod::Raycast);
+  EXPECT_FALSE(s.objects[0].casts_shadows);
+  EXPECT_EQ(shadowed_light_count(s), 1);
+  j["lights"][0]["shadow_method"] = "zfial";
+  expect_error(j, {"/lights/0/shadow_method", "zfail"});
+  j["lights"][0]["shadow_method"] = "zfail";
+  j["lights"][0]["shadows"] = 1;
+  expect_error(j, {"/lights/0/shadows", "true or false"});
+  j["lights"] = json::array();
+  for (int i = 0; i < 33; ++i)
+    j["lights"].push_back({{"type", "point"}, {"position", {0, 1, 0}}, {"shadows", true}});
+  expect_error(j, {"/lights/32", "at most 32 lights may cast shadows"});
 }
 
 TEST(BadInput, MissingOrUnreadableSceneFile) {
