@@ -40,6 +40,11 @@ typedef int32_t cls_int;
  * is reached. Cleared by the host for spots that contain all the scene's
  * geometry (there the test would only cost: host/opencl/specialisation.cpp). */
 #define CLS_LF_CULL 8u
+/* The light casts shadows (SPEC §7); its bit in the per-pixel shadow mask
+ * (the index among the scene's shadowed lights, < 32) is flags >> 8. */
+#define CLS_LF_SHADOW 16u
+#define CLS_LF_SHADOW_SHIFT 8
+#define CLS_LIGHT_SHADOW_BIT(flags) ((flags) >> CLS_LF_SHADOW_SHIFT)
 
 /* Shading models (SPEC §3) and object flags. */
 #define CLS_SHADE_FLAT 0

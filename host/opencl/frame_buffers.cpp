@@ -12,6 +12,7 @@ FrameBuffers::FrameBuffers(cl::Context& ctx, const DeviceScene& s, const Feature
   vertex_lit = cl::Buffer(ctx, CL_MEM_READ_WRITE, sizeof(cls_float4) * 4 * (f.lights_vertices() ? nv : 1));
   poly_colour = cl::Buffer(ctx, CL_MEM_READ_WRITE, sizeof(cls_float4) * 2 * (f.lights_polygons() ? np : 1));
   vis = cl::Buffer(ctx, CL_MEM_READ_WRITE, sizeof(cl_ulong) * s.pixels());
+  shadow_mask = cl::Buffer(ctx, CL_MEM_READ_WRITE, sizeof(cl_uint) * (f.has_shadows() ? s.pixels() : 1));
   partial = cl::Buffer(ctx, CL_MEM_READ_WRITE | CL_MEM_ALLOC_HOST_PTR, sizeof(float) * kImageMaxGroups);
 }
 

@@ -18,6 +18,10 @@ struct FrameBuffers {
   cl::Buffer hdr;          // float4 per pixel, linear: shade → image_max, map_encode, readback
   cl::Buffer ldr;          // uchar4 per pixel, RGBA8: shade or map_encode → readback
   cl::Buffer partial;      // float per work-group of image_max: image_max → image_max_host
+  // uint per pixel, bit k: the visible point is in shadow for the k-th shadowed
+  // light (CLS_LIGHT_SHADOW_BIT); 0 for background: the shadow passes → shade.
+  // One element when the scene has no shadowed light.
+  cl::Buffer shadow_mask;
 
   // vertex_lit and poly_colour hold one element where Features leaves their
   // pass out (OpenCL refuses zero-sized buffers; shade still takes them).

@@ -105,6 +105,17 @@ std::vector<uint64_t> OpenCLRenderer::visibility() {
   return v;
 }
 
+std::vector<uint32_t> OpenCLRenderer::shadow_masks() {
+  if (!impl_->features.has_shadows()) return {};
+  std::vector<uint32_t> v(impl_->scene.pixels());
+  try {
+    impl_->rt.queue.enqueueReadBuffer(impl_->buffers.shadow_mask, CL_TRUE, 0, sizeof(uint32_t) * v.size(), v.data());
+  } catch (const cl::Error& e) {
+    throw RenderError("reading the shadow mask: " + describe(e));
+  }
+  return v;
+}
+
 Frame OpenCLRenderer::render(FrameOutput output) {
   Impl& m = *impl_;
   Frame frame;

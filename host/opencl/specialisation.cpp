@@ -21,6 +21,12 @@ unsigned light_flags(const Light& l) {
   return f;
 }
 
+unsigned light_flags(const Light& l, int shadow_bit) {
+  unsigned f = light_flags(l);
+  if (l.shadows) f |= CLS_LF_SHADOW | (unsigned(shadow_bit) << CLS_LF_SHADOW_SHIFT);
+  return f;
+}
+
 // Whether every vertex lies well inside the spot's cone, flaps and (for
 // p > 0) front half-space; margins far above float rounding.
 static bool spot_contains_all(const Light& l, const SceneGeometry& g) {
@@ -75,9 +81,14 @@ SceneFeatures scene_features(const Scene& scene) {
   f.orthographic = scene.camera.projection == Projection::Orthographic;
   f.mapping = scene.image.mapping;
   f.encoding = scene.image.encoding;
+  int shadow_bit = 0;
   for (const auto& l : scene.lights) {
     f.light_kinds.push_back(light_kind(l.type));
-    f.light_flags.push_back(light_flags(l));
+    f.light_flags.push_back(light_flags(l, shadow_bit));
+    if (!l.shadows) continue;
+    ++shadow_bit;
+    if (l.shadow_method == ShadowMethod::Raycast) f.shadow_raycast = true;
+    else f.shadow_volumes = true;
   }
   return f;
 }
@@ -139,6 +150,9 @@ std::string Features::defines() const {
   if (o.light_threshold > 0.0f) d += "#define LIGHT_THRESHOLD " + float_literal(o.light_threshold) + "\n";
   d += flag("SKIP_BACKGROUND", o.skip_background);
   d += flag("DOUBLE_ACCUMULATION", o.double_accumulation);
+  d += flag("HAS_SHADOWS", !s || has_shadows());
+  d += flag("SHADOW_VOLUMES", counts_shadow_volumes());
+  d += flag("SHADOW_RAYCAST", casts_shadow_rays());
   if (unrolls_lights()) {
     std::string each;
     for (size_t i = 0; i < f.light_kinds.size(); ++i) {
@@ -185,6 +199,7 @@ std::string Features::variant() const {
     if (f.light_flags[i] & CLS_LF_CUTOFF) lights += "c";
     if (f.light_flags[i] & CLS_LF_FLAPS) lights += "f";
     if (o.light_cull && (f.light_flags[i] & CLS_LF_CULL)) lights += "x";  // its all-lanes exit is compiled in
+    if (f.light_flags[i] & CLS_LF_SHADOW) lights += "s";
   }
   if (shades_8_wide()) models += "(x8)";
   // options away from their defaults (docs/performance.md, "Skipping work")
@@ -193,6 +208,8 @@ std::string Features::variant() const {
   if (o.light_threshold > 0.0f) skips += fmt::format(":threshold={}", o.light_threshold);
   if (!o.skip_background) skips += ":noskipbg";
   if (o.double_accumulation) skips += ":accum=double";
+  if (f.shadow_volumes) skips += ":shadows=volumes";
+  if (f.shadow_raycast) skips += ":shadows=raycast";
   return fmt::format("{}:{}:lights={}:pow={}{}{}{}:tile={}", o.specialise ? "specialised" : "generic", models,
                      unrolls_lights() ? lights : std::to_string(f.light_kinds.size()) + "(loop)",
                      pow_method_name(o.pow_method),

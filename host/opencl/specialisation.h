@@ -25,12 +25,16 @@ struct SceneFeatures {
   Mapping mapping = Mapping::Clamp;
   Encoding encoding = Encoding::Linear;
   std::vector<unsigned> light_kinds, light_flags;  // CLS_LIGHT_*, CLS_LF_*
+  // Some shadowed light counts shadow volumes (auto, zpass, zfail) / casts rays (raycast).
+  bool shadow_volumes = false, shadow_raycast = false;
 };
 
 SceneFeatures scene_features(const Scene& scene);
 // CLS_LF_* of a light; every spot gets CLS_LF_CULL (its tests may leave a
 // part of the scene dark) until cull_flags_for_geometry knows better.
 unsigned light_flags(const Light& light);
+// The same with CLS_LF_SHADOW and the light's mask bit for a shadowed light.
+unsigned light_flags(const Light& light, int shadow_bit);
 // Clears CLS_LF_CULL of each spot whose cone, flaps and front half-space (for
 // exponent > 0) contain every vertex of the geometry, with a margin: all
 // three are convex, so then they contain every drawn point too, and the
@@ -73,6 +77,13 @@ struct Features {
   bool shades_8_wide() const { return options.simd; }
   // Shade leaves background in the visibility buffer, so later frames skip clear.
   bool shade_clears_visibility() const { return !(options.keep_visibility || options.coverage_count); }
+  // Some light casts shadows: shadow_mask exists (a bit per shadowed light
+  // and pixel, written by the shadow passes before shade), shade reads it.
+  bool has_shadows() const { return uses.shadow_volumes || uses.shadow_raycast; }
+  // The shadow-volume passes run (SPEC §7 counting: auto, zpass, zfail).
+  bool counts_shadow_volumes() const { return uses.shadow_volumes; }
+  // The ray-cast shadow pass runs ("shadow_method": "raycast").
+  bool casts_shadow_rays() const { return uses.shadow_raycast; }
   bool unrolls_lights() const { return options.specialise && uses.light_kinds.size() <= kMaxUnrolledLights; }
 
   std::string defines() const;  // the #define block of the program
