@@ -15,6 +15,7 @@
  *   HAS_LIGHT_THRESHOLD / LIGHT_THRESHOLD   skip a light whose contribution's
  *                    bound is below LIGHT_THRESHOLD (approximate)
  *   DOUBLE_ACCUMULATION  D and S summed in double (needs cl_khr_fp64)
+ *   HAS_SHADOWS / SHADOWED_LIGHTS  lights with shadows: S_L from the mask
  */
 #ifndef POW_METHOD
 #define POW_METHOD 4
@@ -34,6 +35,20 @@
 #ifndef DOUBLE_ACCUMULATION
 #define DOUBLE_ACCUMULATION 0
 #endif
+/* HAS_SHADOWS: some light casts shadows; SHADOWED_LIGHTS of them, each with
+ * its bit of the per-pixel shadow mask (CLS_LIGHT_SHADOW_BIT). */
+#ifndef HAS_SHADOWS
+#define HAS_SHADOWS 0
+#endif
+#ifndef SHADOWED_LIGHTS
+#define SHADOWED_LIGHTS 0
+#endif
+/* Gouraud's and flat shading's stored terms (SPEC §3): the sum of the
+ * unshadowed lights (with the ambient term) first, then each shadowed
+ * light's own, which the pixel's S_L multiplies. Per vertex: D, Sp front;
+ * D, Sp back; per polygon: front, back colour. */
+#define CLS_VERTEX_LIT_STRIDE (4 * (1 + SHADOWED_LIGHTS))
+#define CLS_POLY_COLOUR_STRIDE (2 * (1 + SHADOWED_LIGHTS))
 
 /* Largest exponent POW_SQUARING takes by squaring: 16 bits, 16 steps. */
 #define CLS_SQUARING_LIMIT 65536.0f
@@ -64,6 +79,9 @@ CLS_INLINE ClsSurface_w1 surface_at_w1(constant ClsFrame* frame, float4 P, float
   s.N = v3_of_w1(N);
   s.V = view_vector_w1(frame, s.P);
   s.material = material_inputs_w1(m);
+#if HAS_SHADOWS
+  s.shadow = 0xffffffffu; /* the stored sums leave the shadowed lights out: each has its own terms */
+#endif
   return s;
 }
 

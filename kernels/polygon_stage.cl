@@ -12,10 +12,16 @@ kernel void light_polygons(global const float4* centroids, global const float4* 
   ClsObject obj = objects[polygon_object[p]];
   if (obj.shading != CLS_SHADE_FLAT) return;
   ClsSurface_w1 s = surface_at_w1(frame, centroids[p], poly_normals[p], &materials[obj.material]);
-  colour[2 * p] = float4_of_w1(surface_colour_w1(illuminate_w1(lights, frame, &s), &s.material));
-  if (obj.flags & CLS_OBJ_TWO_SIDED) {
-    s.N = v3_neg_w1(s.N);
-    colour[2 * p + 1] = float4_of_w1(surface_colour_w1(illuminate_w1(lights, frame, &s), &s.material));
+  global float4* out = colour + CLS_POLY_COLOUR_STRIDE * p;
+  const int sides = (obj.flags & CLS_OBJ_TWO_SIDED) ? 2 : 1;
+  for (int side = 0; side < sides; ++side) {
+    if (side == 1) s.N = v3_neg_w1(s.N);
+    out[side] = float4_of_w1(surface_colour_w1(illuminate_w1(lights, frame, &s), &s.material));
+#if HAS_SHADOWS
+    for (uint k = 0; k < SHADOWED_LIGHTS; ++k) /* each shadowed light's own colour */
+      out[2 * (1 + k) + side] =
+          float4_of_w1(surface_colour_w1(illuminate_shadowed_w1(lights, frame, &s, k), &s.material));
+#endif
   }
 }
 #endif

@@ -19,16 +19,18 @@
  * ENCODING.
  */
 
-/* Shade's 14 arguments, written once for shade_pixels and shade_pixels_x8
+/* Shade's 15 arguments, written once for shade_pixels and shade_pixels_x8
  * (the host sets them by position: keep the order). The output is RGBA8
  * with SHADE_OUTPUT_LDR, else linear float4. */
 #define CLS_SHADE_INPUTS                                                                                          \
   global const float4 *positions, global const float4 *normals, global const float4 *clip,                      \
       global const ClsTriangle *triangles, global const ClsObject *objects, global const ClsMaterial *materials, \
       global const ClsLight *lights, constant ClsFrame *frame, global const float4 *poly_colour,                 \
-      global const float4 *poly_normals, global const float4 *vertex_lit, global const ClsSetup *setup
-#define CLS_SHADE_INPUT_NAMES \
-  positions, normals, clip, triangles, objects, materials, lights, frame, poly_colour, poly_normals, vertex_lit, setup
+      global const float4 *poly_normals, global const float4 *vertex_lit, global const ClsSetup *setup,           \
+      global const uint *shadow_mask
+#define CLS_SHADE_INPUT_NAMES                                                                                \
+  positions, normals, clip, triangles, objects, materials, lights, frame, poly_colour, poly_normals, vertex_lit, \
+      setup, shadow_mask
 #if SHADE_OUTPUT_LDR
 #define CLS_SHADE_OUTPUT global uchar4* out
 #else
@@ -54,7 +56,7 @@ CLS_INLINE float3 screen_barycentrics(constant ClsFrame* frame, float4 c0, float
 CLS_INLINE bool crosses_depth_range(float4 c) { return c.z < -c.w || c.z > c.w; }
 #endif
 
-CLS_INLINE float3 shade_visible(uint t, int i, int j, CLS_SHADE_INPUTS) {
+CLS_INLINE float3 shade_visible(uint t, int i, int j, uint shadow, CLS_SHADE_INPUTS) {
   ClsTriangle tri = triangles[t];
   ClsObject obj = objects[tri.object];
   const uint flags = setup[t].flags;
@@ -66,10 +68,20 @@ CLS_INLINE float3 shade_visible(uint t, int i, int j, CLS_SHADE_INPUTS) {
   ClsSurface_w1 s;
   s.P = v3_blend_w1(P0, P1, P2, b);
   s.material = material_inputs_w1(&materials[obj.material]);
+#if HAS_SHADOWS
+  s.shadow = shadow;
+#else
+  (void)shadow;
+#endif
   vec3_w1 I;
 #if HAS_FLAT
   if (obj.shading == CLS_SHADE_FLAT) {
-    I = v3_of_w1(poly_colour[2 * tri.polygon + (back ? 1 : 0)]);
+    global const float4* colour = poly_colour + CLS_POLY_COLOUR_STRIDE * tri.polygon + (back ? 1 : 0);
+    I = v3_of_w1(colour[0]);
+#if HAS_SHADOWS
+    for (uint k = 0; k < SHADOWED_LIGHTS; ++k) /* the lit shadowed lights' own colours */
+      if (!((shadow >> k) & 1u)) I = v3_add_w1(I, v3_of_w1(colour[2 * (1 + k)]));
+#endif
   } else
 #endif
 #if HAS_GOURAUD
@@ -85,10 +97,19 @@ CLS_INLINE float3 shade_visible(uint t, int i, int j, CLS_SHADE_INPUTS) {
     }
 #endif
     uint side = back ? 2 : 0;
-    vec3_w1 D = v3_blend_w1(v3_of_w1(vertex_lit[4 * tri.v0 + side]), v3_of_w1(vertex_lit[4 * tri.v1 + side]),
-                            v3_of_w1(vertex_lit[4 * tri.v2 + side]), w);
-    vec3_w1 Sp = v3_blend_w1(v3_of_w1(vertex_lit[4 * tri.v0 + side + 1]), v3_of_w1(vertex_lit[4 * tri.v1 + side + 1]),
-                             v3_of_w1(vertex_lit[4 * tri.v2 + side + 1]), w);
+    global const float4* l0 = vertex_lit + CLS_VERTEX_LIT_STRIDE * tri.v0 + side;
+    global const float4* l1 = vertex_lit + CLS_VERTEX_LIT_STRIDE * tri.v1 + side;
+    global const float4* l2 = vertex_lit + CLS_VERTEX_LIT_STRIDE * tri.v2 + side;
+    vec3_w1 D = v3_blend_w1(v3_of_w1(l0[0]), v3_of_w1(l1[0]), v3_of_w1(l2[0]), w);
+    vec3_w1 Sp = v3_blend_w1(v3_of_w1(l0[1]), v3_of_w1(l1[1]), v3_of_w1(l2[1]), w);
+#if HAS_SHADOWS
+    for (uint k = 0; k < SHADOWED_LIGHTS; ++k) /* the lit shadowed lights' own D_L, Sp_L */
+      if (!((shadow >> k) & 1u)) {
+        uint o = 4 * (1 + k);
+        D = v3_add_w1(D, v3_blend_w1(v3_of_w1(l0[o]), v3_of_w1(l1[o]), v3_of_w1(l2[o]), w));
+        Sp = v3_add_w1(Sp, v3_blend_w1(v3_of_w1(l0[o + 1]), v3_of_w1(l1[o + 1]), v3_of_w1(l2[o + 1]), w));
+      }
+#endif
     I = gouraud_colour_w1(D, Sp, &s.material);
   } else
 #endif
@@ -123,7 +144,12 @@ kernel void shade_pixels(CLS_SHADE_PARAMS) {
     I = frame->background.xyz;
   } else {
     int i = (int)(p % (uint)width), j = (int)(p / (uint)width);
-    I = shade_visible((uint)key, i, j, CLS_SHADE_INPUT_NAMES);
+#if HAS_SHADOWS
+    uint shadow = shadow_mask[p];
+#else
+    uint shadow = 0u;
+#endif
+    I = shade_visible((uint)key, i, j, shadow, CLS_SHADE_INPUT_NAMES);
   }
 #if SHADE_OUTPUT_LDR
   out[p] = map_encode_pixel(frame, I);

@@ -119,6 +119,18 @@ kernel void shade_pixels_x8(CLS_SHADE_PARAMS) {
   ClsSurface_w8 s;
   s.P = v3_blend_w8(P0, P1, P2, b);
   s.material = material_inputs_w8(materials, mat);
+#if HAS_SHADOWS
+  /* each lane's shadow bits (S_L, SPEC §7); background lanes are 0 */
+  uint8 shadow;
+  if (n == 8) {
+    shadow = vload8(0, shadow_mask + p0);
+  } else {
+    uint lanes[8];
+    for (int k = 0; k < 8; ++k) lanes[k] = k < n ? shadow_mask[p0 + k] : 0u;
+    shadow = vload8(0, lanes);
+  }
+  s.shadow = shadow;
+#endif
   vec3_w8 I = v3_of_w8((float4)(0.0f));
 #if HAS_PHONG
   if (any(phong)) { /* interpolated normal, the equation per pixel */
@@ -161,15 +173,37 @@ kernel void shade_pixels_x8(CLS_SHADE_PARAMS) {
     }
 #endif
     uint8 side = select((uint8)(0), (uint8)(2), as_uint8(back));
-    uint8 l0 = v0 * 4u + side, l1 = v1 * 4u + side, l2 = v2 * 4u + side;
+    const uint stride = CLS_VERTEX_LIT_STRIDE;
+    uint8 l0 = v0 * stride + side, l1 = v1 * stride + side, l2 = v2 * stride + side;
     vec3_w8 D = v3_blend_w8(gather3(vertex_lit, l0), gather3(vertex_lit, l1), gather3(vertex_lit, l2), w);
     vec3_w8 Sp = v3_blend_w8(gather3(vertex_lit, l0 + 1u), gather3(vertex_lit, l1 + 1u), gather3(vertex_lit, l2 + 1u), w);
+#if HAS_SHADOWS
+    for (uint k = 0; k < SHADOWED_LIGHTS; ++k) { /* the lit shadowed lights' own D_L, Sp_L */
+      int8 lit = gouraud & (as_int8((shadow >> k) & 1u) == 0);
+      if (!any(lit)) continue;
+      uint o = 4 * (1 + k);
+      vec3_w8 Dk = v3_blend_w8(gather3(vertex_lit, l0 + o), gather3(vertex_lit, l1 + o), gather3(vertex_lit, l2 + o), w);
+      vec3_w8 Sk = v3_blend_w8(gather3(vertex_lit, l0 + o + 1u), gather3(vertex_lit, l1 + o + 1u),
+                               gather3(vertex_lit, l2 + o + 1u), w);
+      D = v3_select_w8(D, v3_add_w8(D, Dk), lit);
+      Sp = v3_select_w8(Sp, v3_add_w8(Sp, Sk), lit);
+    }
+#endif
     I = v3_select_w8(I, gouraud_colour_w8(D, Sp, &s.material), gouraud);
   }
 #endif
 #if HAS_FLAT
-  if (any(flat)) /* the polygon's colour, lit once at its centroid */
-    I = v3_select_w8(I, gather3(poly_colour, polygon * 2u + select((uint8)(0), (uint8)(1), as_uint8(back))), flat);
+  if (any(flat)) { /* the polygon's colour, lit once at its centroid */
+    uint8 c = polygon * (uint)CLS_POLY_COLOUR_STRIDE + select((uint8)(0), (uint8)(1), as_uint8(back));
+    vec3_w8 C = gather3(poly_colour, c);
+#if HAS_SHADOWS
+    for (uint k = 0; k < SHADOWED_LIGHTS; ++k) { /* the lit shadowed lights' own colours */
+      int8 lit = flat & (as_int8((shadow >> k) & 1u) == 0);
+      if (any(lit)) C = v3_select_w8(C, v3_add_w8(C, gather3(poly_colour, c + 2u * (1 + k))), lit);
+    }
+#endif
+    I = v3_select_w8(I, C, flat);
+  }
 #endif
 #if DEPTH_CUE
   I = apply_depth_cue_w8(frame, I, view_distance_w8(frame, s.P));

@@ -179,6 +179,9 @@ typedef struct {
   vec3_t N;                       /* unit normal, toward the viewer's side for back faces of two-sided objects */
   vec3_t V;                       /* unit vector toward the eye */
   W(ClsMaterialInputs) material;
+#if HAS_SHADOWS
+  uint_t shadow;                  /* bit k: in shadow for the k-th shadowed light (S_L = 0), SPEC §7 */
+#endif
 } W(ClsSurface);
 
 /* --- the illumination equation --------------------------------------- */
@@ -309,12 +312,21 @@ CLS_INLINE void W(accumulate_light)(W(LightAcc)* acc, global const ClsLight* lig
   vec3_t L;
   real_t weight = (real_t)(1.0f), d = (real_t)(0.0f), cos_gamma = (real_t)(0.0f);
   mask_t reaches = (mask_t)(CLS_TRUE);
+#if HAS_SHADOWS
+  /* S_L (SPEC §7): nothing where the point is in this light's shadow; a
+   * light whose shadow covers every lane is skipped at either width (the
+   * lanes would add exactly +0) */
+  if (flags & CLS_LF_SHADOW) {
+    reaches = AS_INT((s->shadow >> (uint)CLS_LIGHT_SHADOW_BIT(flags)) & 1u) == 0;
+    if (!ANY(reaches)) return;
+  }
+#endif
   if (kind == CLS_LIGHT_DIRECTIONAL) {
     L = W(v3_neg)(W(v3_of)(light->direction));
   } else {
     vec3_t to_light = W(v3_sub)(W(v3_of)(light->position), s->P);
     real_t d2 = W(v3_dot)(to_light, to_light);
-    reaches = d2 > 0.0f; /* a light at the shaded point contributes nothing */
+    reaches &= d2 > 0.0f; /* a light at the shaded point contributes nothing */
     if (CLS_EXITS && !ANY(reaches)) return;
     d = sqrt(select((real_t)(1.0f), d2, reaches));
     L = W(v3_scale)(to_light, 1.0f / d);
@@ -393,6 +405,40 @@ CLS_INLINE W(LightSum) W(illuminate)(global const ClsLight* lights, constant Cls
   r.S = W(acc_result)(acc.S);
   return r;
 }
+
+#if HAS_SHADOWS
+/* One shadowed light's own terms (the one with mask bit `bit`), as if lit,
+ * without the ambient term: Gouraud's D_L, Sp_L at a vertex and flat's
+ * colour per light (SPEC §3), which the pixel's S_L then multiplies. */
+CLS_INLINE W(LightSum) W(illuminate_shadowed)(global const ClsLight* lights, constant ClsFrame* frame,
+                                              const W(ClsSurface)* in, uint bit) {
+  W(ClsSurface) s = *in;
+  s.shadow = (uint_t)(0u);
+  W(LightAcc) acc;
+  acc.D = W(acc_zero)();
+  acc.S = W(acc_zero)();
+#if HAS_LIGHT_THRESHOLD
+  const real_t mb = W(material_threshold_bound)(&s.material);
+#else
+  const real_t mb = (real_t)(0.0f);
+#endif
+#define CLS_IS_SHADOWED(f) (((f) & CLS_LF_SHADOW) && CLS_LIGHT_SHADOW_BIT(f) == bit)
+#if SPECIALISED_LIGHTS
+#define CLS_ACCUMULATE(i) \
+  if (CLS_IS_SHADOWED(LIGHT_FLAGS_##i)) W(accumulate_light)(&acc, &lights[i], LIGHT_KIND_##i, LIGHT_FLAGS_##i, &s, mb);
+  FOR_EACH_LIGHT(CLS_ACCUMULATE)
+#undef CLS_ACCUMULATE
+#else
+  for (uint i = 0; i < frame->num_lights; ++i)
+    if (CLS_IS_SHADOWED(lights[i].flags)) W(accumulate_light)(&acc, &lights[i], lights[i].kind, lights[i].flags, &s, mb);
+#endif
+#undef CLS_IS_SHADOWED
+  W(LightSum) r;
+  r.D = W(acc_result)(acc.D);
+  r.S = W(acc_result)(acc.S);
+  return r;
+}
+#endif
 
 /* I = Od ⊙ D + Os ⊙ S: Phong per pixel, flat per polygon. */
 CLS_INLINE vec3_t W(surface_colour)(W(LightSum) sum, const W(ClsMaterialInputs)* m) {

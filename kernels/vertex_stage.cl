@@ -26,14 +26,20 @@ kernel void light_vertices(global const float4* positions, global const float4* 
   ClsObject obj = objects[vertex_object[v]];
   if (obj.shading != CLS_SHADE_GOURAUD) return;
   ClsSurface_w1 s = surface_at_w1(frame, positions[v], normals[v], &materials[obj.material]);
-  LightSum_w1 front = illuminate_w1(lights, frame, &s);
-  lit[4 * v + 0] = float4_of_w1(front.D);
-  lit[4 * v + 1] = float4_of_w1(v3_mul_w1(s.material.Os, front.S));
-  if (obj.flags & CLS_OBJ_TWO_SIDED) {
-    s.N = v3_neg_w1(s.N);
-    LightSum_w1 back = illuminate_w1(lights, frame, &s);
-    lit[4 * v + 2] = float4_of_w1(back.D);
-    lit[4 * v + 3] = float4_of_w1(v3_mul_w1(s.material.Os, back.S));
+  global float4* out = lit + CLS_VERTEX_LIT_STRIDE * v;
+  const int sides = (obj.flags & CLS_OBJ_TWO_SIDED) ? 2 : 1;
+  for (int side = 0; side < sides; ++side) {
+    if (side == 1) s.N = v3_neg_w1(s.N);
+    LightSum_w1 sum = illuminate_w1(lights, frame, &s);
+    out[2 * side + 0] = float4_of_w1(sum.D);
+    out[2 * side + 1] = float4_of_w1(v3_mul_w1(s.material.Os, sum.S));
+#if HAS_SHADOWS
+    for (uint k = 0; k < SHADOWED_LIGHTS; ++k) { /* D_L, Sp_L of each shadowed light */
+      LightSum_w1 own = illuminate_shadowed_w1(lights, frame, &s, k);
+      out[4 * (1 + k) + 2 * side + 0] = float4_of_w1(own.D);
+      out[4 * (1 + k) + 2 * side + 1] = float4_of_w1(v3_mul_w1(s.material.Os, own.S));
+    }
+#endif
   }
 }
 #endif

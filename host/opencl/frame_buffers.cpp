@@ -9,8 +9,9 @@ namespace clshade::cl_runtime {
 FrameBuffers::FrameBuffers(cl::Context& ctx, const DeviceScene& s, const Features& f) {
   const size_t nv = std::max<uint32_t>(1, s.vertices), np = std::max<uint32_t>(1, s.polygons);
   clip = cl::Buffer(ctx, CL_MEM_READ_WRITE, sizeof(cls_float4) * nv);
-  vertex_lit = cl::Buffer(ctx, CL_MEM_READ_WRITE, sizeof(cls_float4) * 4 * (f.lights_vertices() ? nv : 1));
-  poly_colour = cl::Buffer(ctx, CL_MEM_READ_WRITE, sizeof(cls_float4) * 2 * (f.lights_polygons() ? np : 1));
+  vertex_lit = cl::Buffer(ctx, CL_MEM_READ_WRITE, sizeof(cls_float4) * f.vertex_lit_stride() * (f.lights_vertices() ? nv : 1));
+  poly_colour =
+      cl::Buffer(ctx, CL_MEM_READ_WRITE, sizeof(cls_float4) * f.poly_colour_stride() * (f.lights_polygons() ? np : 1));
   vis = cl::Buffer(ctx, CL_MEM_READ_WRITE, sizeof(cl_ulong) * s.pixels());
   shadow_mask = cl::Buffer(ctx, CL_MEM_READ_WRITE, sizeof(cl_uint) * (f.has_shadows() ? s.pixels() : 1));
   partial = cl::Buffer(ctx, CL_MEM_READ_WRITE | CL_MEM_ALLOC_HOST_PTR, sizeof(float) * kImageMaxGroups);

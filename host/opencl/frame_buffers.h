@@ -11,8 +11,12 @@ namespace clshade::cl_runtime {
 
 struct FrameBuffers {
   cl::Buffer clip;         // float4 per vertex: transform → setup, raster, shade
-  cl::Buffer vertex_lit;   // 4 float4 per vertex (D, Sp front; D, Sp back): light_vertices → shade
-  cl::Buffer poly_colour;  // 2 float4 per polygon (front, back): light_polygons → shade
+  // Features::vertex_lit_stride() float4 per vertex (D, Sp front; D, Sp back;
+  // then the same for each shadowed light): light_vertices → shade
+  cl::Buffer vertex_lit;
+  // Features::poly_colour_stride() float4 per polygon (front, back; then each
+  // shadowed light's): light_polygons → shade
+  cl::Buffer poly_colour;
   cl::Buffer vis;          // ulong per pixel (depth bits << 32 | triangle): clear, raster → shade
   bool vis_clear = false;  // vis holds background everywhere (shade cleared it): clear can skip
   cl::Buffer hdr;          // float4 per pixel, linear: shade → image_max, map_encode, readback

@@ -86,7 +86,7 @@ SceneFeatures scene_features(const Scene& scene) {
     f.light_kinds.push_back(light_kind(l.type));
     f.light_flags.push_back(light_flags(l, shadow_bit));
     if (!l.shadows) continue;
-    ++shadow_bit;
+    f.shadowed_lights = ++shadow_bit;
     if (l.shadow_method == ShadowMethod::Raycast) f.shadow_raycast = true;
     else f.shadow_volumes = true;
   }
@@ -150,7 +150,8 @@ std::string Features::defines() const {
   if (o.light_threshold > 0.0f) d += "#define LIGHT_THRESHOLD " + float_literal(o.light_threshold) + "\n";
   d += flag("SKIP_BACKGROUND", o.skip_background);
   d += flag("DOUBLE_ACCUMULATION", o.double_accumulation);
-  d += flag("HAS_SHADOWS", !s || has_shadows());
+  d += flag("HAS_SHADOWS", has_shadows());
+  d += fmt::format("#define SHADOWED_LIGHTS {}\n", f.shadowed_lights);
   d += flag("SHADOW_VOLUMES", counts_shadow_volumes());
   d += flag("SHADOW_RAYCAST", casts_shadow_rays());
   if (unrolls_lights()) {

@@ -27,6 +27,7 @@ struct SceneFeatures {
   std::vector<unsigned> light_kinds, light_flags;  // CLS_LIGHT_*, CLS_LF_*
   // Some shadowed light counts shadow volumes (auto, zpass, zfail) / casts rays (raycast).
   bool shadow_volumes = false, shadow_raycast = false;
+  int shadowed_lights = 0;  // lights with shadows; light_flags hold each one's mask bit
 };
 
 SceneFeatures scene_features(const Scene& scene);
@@ -79,7 +80,13 @@ struct Features {
   bool shade_clears_visibility() const { return !(options.keep_visibility || options.coverage_count); }
   // Some light casts shadows: shadow_mask exists (a bit per shadowed light
   // and pixel, written by the shadow passes before shade), shade reads it.
-  bool has_shadows() const { return uses.shadow_volumes || uses.shadow_raycast; }
+  // Follows the scene in the generic program too: the mask and the per-light
+  // Gouraud/flat terms are data of the scene's shadowed lights.
+  bool has_shadows() const { return uses.shadowed_lights > 0; }
+  // float4 per vertex in vertex_lit / per polygon in poly_colour: the
+  // unshadowed sums, then each shadowed light's own (kernels/lighting.cl).
+  size_t vertex_lit_stride() const { return 4 * (1 + size_t(uses.shadowed_lights)); }
+  size_t poly_colour_stride() const { return 2 * (1 + size_t(uses.shadowed_lights)); }
   // The shadow-volume passes run (SPEC §7 counting: auto, zpass, zfail).
   bool counts_shadow_volumes() const { return uses.shadow_volumes; }
   // The ray-cast shadow pass runs ("shadow_method": "raycast").

@@ -14,7 +14,7 @@ void ShadePass::enqueue(FrameContext& frame) {
   const DeviceScene& s = scene_;
   const FrameBuffers& b = buffers_;
   set_args(kernel_, b.vis, s.positions, s.normals, b.clip, s.triangles_buffer, s.objects, s.materials, s.lights,
-           s.frame, b.poly_colour, s.poly_normals, b.vertex_lit, stream_.setup(), out_);
+           s.frame, b.poly_colour, s.poly_normals, b.vertex_lit, stream_.setup(), b.shadow_mask, out_);
   if (eight_wide_)  // 8 pixels of a row per work-item
     frame.launch("shade", kernel_, size_t((s.width + 7) / 8) * s.height);
   else
