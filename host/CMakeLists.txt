@@ -31,7 +31,8 @@ clshade_library(clshade_image image/image.cpp image/image_io.cpp)
 target_link_libraries(clshade_image PUBLIC clshade_scene PkgConfig::OIIO)
 
 # The host reference backend: scan lines and the equation in double.
-clshade_library(clshade_reference reference/illumination.cpp reference/scanline.cpp reference/renderer.cpp)
+clshade_library(clshade_reference reference/illumination.cpp reference/scanline.cpp reference/renderer.cpp
+  reference/shadow_rays.cpp reference/scanline_shadows.cpp)
 target_link_libraries(clshade_reference PUBLIC clshade_geometry clshade_image)
 
 # Kernels are embedded in the binary: includes are inlined on the host with

@@ -1,5 +1,6 @@
 // The double-precision host reference behind the backend interface
-// (`--backend host`): scan lines and the equation in double, one thread.
+// (`--backend host`): scan lines, the equation and the chapter's scan-line
+// shadows in double, one thread.
 // Its frames are linear only; the image writers map and encode them.
 #include "backend/backends.h"
 
@@ -7,6 +8,7 @@
 #include "base/timing.h"
 #include "reference/illumination.h"
 #include "reference/renderer.h"
+#include "reference/shadow_rays.h"
 #include "scene/camera.h"
 
 namespace clshade {
@@ -15,10 +17,18 @@ namespace {
 
 class HostSceneRenderer : public SceneRenderer {
  public:
-  HostSceneRenderer(const Scene& scene, const SceneGeometry& geometry) : scene_(scene), geometry_(geometry) {}
+  // The casting triangles' BVH depends on the geometry only: built once here
+  // when a light has shadows, reused by every frame.
+  HostSceneRenderer(const Scene& scene, const SceneGeometry& geometry) : scene_(scene), geometry_(geometry) {
+    if (shadowed_light_count(scene) > 0) casters_ = std::make_unique<ref::ShadowCasters>(scene, geometry);
+  }
   void prepare(FrameOutput) override {}
   ProgramInfo program_info() const override { return {}; }
-  Frame render(FrameOutput) override { return render_reference(scene_, geometry_).frame; }
+  Frame render(FrameOutput) override {
+    if (!casters_ && shadowed_light_count(scene_) > 0)
+      casters_ = std::make_unique<ref::ShadowCasters>(scene_, geometry_);
+    return render_reference(scene_, geometry_, casters_.get()).frame;
+  }
   std::string variant() const override { return "reference"; }
   std::vector<uint64_t> visibility() override {
     throw RenderError("the host reference keeps no visibility buffer");
@@ -27,6 +37,7 @@ class HostSceneRenderer : public SceneRenderer {
  private:
   const Scene& scene_;
   const SceneGeometry& geometry_;
+  std::unique_ptr<ref::ShadowCasters> casters_;
 };
 
 class HostBackend : public Backend {
@@ -35,7 +46,6 @@ class HostBackend : public Backend {
   std::string device() const override { return "host reference (double precision, 1 thread)"; }
   std::unique_ptr<SceneRenderer> load(const Scene& scene, const SceneGeometry& geometry,
                                       const KernelOptions&) override {
-    refuse_shadows_until_implemented(scene);
     return std::make_unique<HostSceneRenderer>(scene, geometry);
   }
   // ref::illuminate and ref::apply_depth_cue in double at each vertex.

@@ -5,7 +5,8 @@
 //
 // The chapter builds it up term by term (ambient, Lambert's diffuse, fatt,
 // coloured lights, Phong's specular, Warn's spot); the functions below follow
-// the same order. Shadows (S_L, SPEC §7) are not part of this file: S_L = 1.
+// the same order. Shadows (S_L, SPEC §7) are decided elsewhere
+// (shadow_rays.h, scanline_shadows.h); here S_L arrives as `lit`.
 #include "reference/illumination.h"
 
 #include <cmath>
@@ -136,23 +137,33 @@ static LightShare light_share(const Light& light, const Surface& s) {
   return share;
 }
 
-GouraudTerms gouraud_terms(const Scene& scene, const Surface& s) {
+GouraudTerms gouraud_terms(const Scene& scene, const Surface& s, const std::vector<bool>& lit) {
   GouraudTerms t;
   t.D = scene.ambient * s.material.ka;  // Ia·ka: Od is applied by the caller
-  for (const Light& light : scene.lights) {
-    const LightShare share = light_share(light, s);
+  for (size_t k = 0; k < scene.lights.size(); ++k) {
+    if (!lit.empty() && !lit[k]) continue;  // S_L = 0 (§7)
+    const LightShare share = light_share(scene.lights[k], s);
     t.D += share.diffuse;
     t.Sp += share.specular;
   }
   return t;
 }
 
-glm::dvec3 illuminate(const Scene& scene, const Surface& s) {
+GouraudTerms gouraud_terms(const Scene& scene, const Surface& s) { return gouraud_terms(scene, s, {}); }
+
+GouraudTerms light_terms(const Light& light, const Surface& s) {
+  const LightShare share = light_share(light, s);
+  return {share.diffuse, share.specular};
+}
+
+glm::dvec3 illuminate(const Scene& scene, const Surface& s, const std::vector<bool>& lit) {
   // Od·(Ia·ka + Σ diffuse) + Σ specular is the chapter's equation with Od
   // factored out of the ambient and diffuse terms.
-  const GouraudTerms t = gouraud_terms(scene, s);
+  const GouraudTerms t = gouraud_terms(scene, s, lit);
   return s.material.Od * t.D + t.Sp;
 }
+
+glm::dvec3 illuminate(const Scene& scene, const Surface& s) { return illuminate(scene, s, {}); }
 
 static Surface untextured(const Material& m, const glm::dvec3& P, const glm::dvec3& N, const glm::dvec3& V) {
   return Surface{P, N, V, material_inputs(m)};

@@ -3,6 +3,7 @@
 // shares no code with them.
 #pragma once
 #include <cstdint>
+#include <vector>
 #include <glm/glm.hpp>
 #include "scene/camera.h"
 #include "scene/scene.h"
@@ -56,7 +57,8 @@ struct Surface {
   MaterialInputs material;
 };
 
-// I = Ia·ka·Od + Σ spot·fatt·Ip ⊙ [kd·Od·max(N·L,0) + ks·Os·spec]  (no depth cue).
+// I = Ia·ka·Od + Σ spot·fatt·Ip ⊙ [kd·Od·max(N·L,0) + ks·Os·spec]  (no depth
+// cue, every S_L = 1; the overloads below take S_L).
 glm::dvec3 illuminate(const Scene& scene, const Surface& s);
 // The same for a material without textures at P, N, V.
 glm::dvec3 illuminate(const Scene& scene, const Material& m, const glm::dvec3& P,
@@ -69,6 +71,16 @@ struct GouraudTerms {
 GouraudTerms gouraud_terms(const Scene& scene, const Surface& s);
 GouraudTerms gouraud_terms(const Scene& scene, const Material& m, const glm::dvec3& P,
                            const glm::dvec3& N, const glm::dvec3& V);
+
+// Shadows (SPEC §7): `lit` holds S_L per scene light (false: S_L = 0, the
+// light is left out of the sum); empty means every light is lit, the same sum
+// as above bit for bit.
+GouraudTerms gouraud_terms(const Scene& scene, const Surface& s, const std::vector<bool>& lit);
+glm::dvec3 illuminate(const Scene& scene, const Surface& s, const std::vector<bool>& lit);
+// One light's own share at s, with S_L = 1 and no ambient term: D = spot·fatt·
+// Ip·kd·max(N·L, 0), Sp = spot·fatt·Ip ⊙ ks·Os·spec. What a shadowed light
+// keeps apart under Gouraud and flat shading, to be multiplied by S_L (§3).
+GouraudTerms light_terms(const Light& light, const Surface& s);
 
 // V, the unit vector from P toward the observer (SPEC §2); constant under
 // orthographic projection. `fallback` (usually N) guards a point at the eye.

@@ -4,9 +4,15 @@
 //            buffer and a triangle-id buffer: the nearest dist wins, strictly,
 //            so on an exact tie the lower triangle index (lower object, then
 //            lower face) keeps the pixel (SPEC §1).
+//   shadows — only with a light that has shadows (SPEC §7): every triangle is
+//            scanned again and, for each pixel it won, S_L of each shadowed
+//            light is decided at the visible point (the chapter's scan-line
+//            shadows, or the exact ray test above 100 000 casting triangles)
+//            into ReferenceFrame::shadow;
 //   shade  — every triangle is scanned again and each pixel it won is shaded
 //            once, with that fragment's weights: flat, Gouraud or Phong
-//            (SPEC §3), then depth cued (SPEC §2).
+//            (SPEC §3), each shadowed light's terms times the pixel's S_L,
+//            then depth cued (SPEC §2).
 // Scanning twice costs less than keeping every fragment's weights and keeps
 // each pass simple. Everything is double precision and single-threaded: this
 // is the yardstick, not the fast path.
@@ -14,11 +20,14 @@
 
 #include <chrono>
 #include <limits>
+#include <memory>
 #include <optional>
 
 #include "scene/camera.h"
 #include "reference/illumination.h"
 #include "reference/scanline.h"
+#include "reference/scanline_shadows.h"
+#include "reference/shadow_rays.h"
 #include "base/timing.h"
 
 namespace clshade {
@@ -69,32 +78,81 @@ struct Shaded {
 };
 
 
+// The visible point of a fragment: the triangle's vertices at the
+// perspective-correct weights (Phong's P, and where S_L is decided).
+glm::dvec3 visible_point(const SceneGeometry& g, const DrawTriangle& tri, const ref::Fragment& f) {
+  glm::dvec3 P(0);
+  for (int k = 0; k < 3; ++k) P += f.perspective_weights[k] * g.vertices[tri.v[k]].position;
+  return P;
+}
+
+// The scene lights with "shadows", in scene order: bit k of a pixel's shadow
+// word belongs to scene light shadowed_lights()[k].
+std::vector<size_t> shadowed_lights(const Scene& scene) {
+  std::vector<size_t> out;
+  for (size_t k = 0; k < scene.lights.size(); ++k)
+    if (scene.lights[k].shadows) out.push_back(k);
+  return out;
+}
+
 // Each pixel: the surface point (position, normal, view), then the material
 // inputs at that point, then the shading model (Filament's material_inputs
 // split), so that per-point material values slot in before lighting.
+//
+// Shadowed lights (SPEC §3, §7): Phong leaves the lights in shadow at the
+// pixel out of its sum; Gouraud keeps each shadowed light's D and Sp per
+// vertex apart from the sum of the others, and flat each one's colour per
+// polygon, and adds those the pixel's S_L lets through. Without shadowed
+// lights every sum is the one it was before shadows existed.
 class Shader {
  public:
   Shader(const Scene& scene, const SceneGeometry& g, const CameraMatrices& m)
-      : scene_(scene), g_(g), m_(m), flat_(2 * g.polygons.size()), vertex_(2 * g.vertices.size()) {}
+      : scene_(scene), g_(g), m_(m), shadowed_(shadowed_lights(scene)), flat_(2 * g.polygons.size()),
+        vertex_(2 * g.vertices.size()) {
+    if (!shadowed_.empty()) {
+      unshadowed_.assign(scene.lights.size(), true);
+      for (size_t k : shadowed_) unshadowed_[k] = false;
+    }
+  }
 
-  Shaded shade(const DrawTriangle& tri, const TriangleSetup& setup, const ref::Fragment& f) {
+  // shadow: the pixel's bits (ReferenceFrame::shadow), 0 without shadowed lights.
+  Shaded shade(const DrawTriangle& tri, const TriangleSetup& setup, const ref::Fragment& f, uint32_t shadow) {
     const Object& object = scene_.objects[tri.object];
     const Material& material = scene_.materials[object.material];
     switch (object.shading) {
-      case Shading::Flat: return flat(tri, setup.side, material);
-      case Shading::Gouraud: return gouraud(tri, setup.side, material, object, f);
+      case Shading::Flat: return flat(tri, setup.side, material, shadow);
+      case Shading::Gouraud: return gouraud(tri, setup.side, material, object, f, shadow);
       case Shading::Phong: break;
     }
-    return phong(tri, setup.side, material, f);
+    return phong(tri, setup.side, material, f, shadow);
   }
 
  private:
   static size_t side_index(size_t k, double side) { return 2 * k + (side < 0 ? 1 : 0); }
+  static bool in_shadow(uint32_t shadow, size_t k) { return (shadow >> k) & 1u; }
+
+  // A point's terms: the sum over every light without shadows (and the
+  // ambient term), and each shadowed light's own share (empty without them).
+  struct SplitTerms {
+    ref::GouraudTerms others;
+    std::vector<ref::GouraudTerms> shadowed;
+  };
+  SplitTerms split_terms(const ref::Surface& s) const {
+    SplitTerms t;
+    t.others = ref::gouraud_terms(scene_, s, unshadowed_);
+    for (size_t k : shadowed_) t.shadowed.push_back(ref::light_terms(scene_.lights[k], s));
+    return t;
+  }
 
   // Constant shading: once per original polygon and side, at its centroid
-  // with its Newell normal (SPEC §3).
-  Shaded flat(const DrawTriangle& tri, double side, const Material& material) {
-    std::optional<Shaded>& cached = flat_[side_index(tri.polygon, side)];
+  // with its Newell normal (SPEC §3); a shadowed light's colour is added
+  // where the pixel's S_L is 1.
+  struct FlatTerms {
+    Shaded others;
+    std::vector<glm::dvec3> shadowed;
+  };
+  Shaded flat(const DrawTriangle& tri, double side, const Material& material, uint32_t shadow) {
+    std::optional<FlatTerms>& cached = flat_[side_index(tri.polygon, side)];
     if (!cached) {
       const DrawPolygon& poly = g_.polygons[tri.polygon];
       ref::Surface s;
@@ -102,30 +160,48 @@ class Shader {
       s.N = side * poly.normal;
       s.V = ref::view_vector(m_, s.P, s.N);
       s.material = ref::material_inputs(material);
-      cached = Shaded{ref::illuminate(scene_, s), ref::spot_region(scene_, s.P)};
+      const SplitTerms t = split_terms(s);
+      FlatTerms f;
+      f.others = Shaded{s.material.Od * t.others.D + t.others.Sp, ref::spot_region(scene_, s.P)};
+      for (const ref::GouraudTerms& l : t.shadowed) f.shadowed.push_back(s.material.Od * l.D + l.Sp);
+      cached = std::move(f);
     }
-    return *cached;
+    Shaded out = cached->others;
+    for (size_t k = 0; k < shadowed_.size(); ++k)
+      if (!in_shadow(shadow, k)) out.I += cached->shadowed[k];
+    return out;
   }
 
   // Gouraud: D and Sp at each vertex (V from the vertex), interpolated; the
   // pixel is Od ⊙ D + Sp with the pixel's Od (SPEC §3). Its result is
   // continuous: region 0.
   Shaded gouraud(const DrawTriangle& tri, double side, const Material& material,
-                 const Object& object, const ref::Fragment& f) {
+                 const Object& object, const ref::Fragment& f, uint32_t shadow) {
     const bool screen = object.interpolation == Interpolation::Screen && !f.clipped;
     const glm::dvec3& w = screen ? f.screen_weights : f.perspective_weights;
     ref::GouraudTerms sum;
+    const SplitTerms* t[3];
     for (int k = 0; k < 3; ++k) {
-      const ref::GouraudTerms& t = vertex_terms(tri.v[k], side, material);
-      sum.D += w[k] * t.D;
-      sum.Sp += w[k] * t.Sp;
+      t[k] = &vertex_terms(tri.v[k], side, material);
+      sum.D += w[k] * t[k]->others.D;
+      sum.Sp += w[k] * t[k]->others.Sp;
+    }
+    for (size_t l = 0; l < shadowed_.size(); ++l) {
+      if (in_shadow(shadow, l)) continue;
+      ref::GouraudTerms light;
+      for (int k = 0; k < 3; ++k) {
+        light.D += w[k] * t[k]->shadowed[l].D;
+        light.Sp += w[k] * t[k]->shadowed[l].Sp;
+      }
+      sum.D += light.D;
+      sum.Sp += light.Sp;
     }
     const ref::MaterialInputs pixel = ref::material_inputs(material);
     return {pixel.Od * sum.D + sum.Sp, 0};
   }
 
-  const ref::GouraudTerms& vertex_terms(uint32_t v, double side, const Material& material) {
-    std::optional<ref::GouraudTerms>& cached = vertex_[side_index(v, side)];
+  const SplitTerms& vertex_terms(uint32_t v, double side, const Material& material) {
+    std::optional<SplitTerms>& cached = vertex_[side_index(v, side)];
     if (!cached) {
       const DrawVertex& dv = g_.vertices[v];
       ref::Surface s;
@@ -133,16 +209,16 @@ class Shader {
       s.N = side * dv.normal;
       s.V = ref::view_vector(m_, s.P, s.N);
       s.material = ref::material_inputs(material);
-      cached = ref::gouraud_terms(scene_, s);
+      cached = split_terms(s);
     }
     return *cached;
   }
 
   // Phong: position and normal interpolated perspective-correctly, the normal
   // renormalised (zero length → the polygon's normal, SPEC §4), the equation
-  // evaluated at the pixel.
+  // evaluated at the pixel with the pixel's S_L.
   Shaded phong(const DrawTriangle& tri, double side, const Material& material,
-               const ref::Fragment& f) {
+               const ref::Fragment& f, uint32_t shadow) {
     ref::Surface s;
     glm::dvec3 N(0);
     for (int k = 0; k < 3; ++k) {
@@ -154,15 +230,52 @@ class Shader {
     s.N = side * (length > 0 ? N / length : g_.polygons[tri.polygon].normal);
     s.V = ref::view_vector(m_, s.P, s.N);
     s.material = ref::material_inputs(material);
+    if (shadow != 0) {
+      lit_.assign(scene_.lights.size(), true);
+      for (size_t k = 0; k < shadowed_.size(); ++k)
+        if (in_shadow(shadow, k)) lit_[shadowed_[k]] = false;
+      return {ref::illuminate(scene_, s, lit_), ref::spot_region(scene_, s.P)};
+    }
     return {ref::illuminate(scene_, s), ref::spot_region(scene_, s.P)};
   }
 
   const Scene& scene_;
   const SceneGeometry& g_;
   const CameraMatrices& m_;
-  std::vector<std::optional<Shaded>> flat_;               // per polygon and side
-  std::vector<std::optional<ref::GouraudTerms>> vertex_;  // per vertex and side
+  const std::vector<size_t> shadowed_;             // scene indices of the shadowed lights
+  std::vector<bool> unshadowed_;                   // per scene light: no shadows (empty: all)
+  std::vector<bool> lit_;                          // scratch: S_L per scene light at a pixel
+  std::vector<std::optional<FlatTerms>> flat_;     // per polygon and side
+  std::vector<std::optional<SplitTerms>> vertex_;  // per vertex and side
 };
+
+// The shadows pass: S_L of every shadowed light at each pixel's visible point,
+// with the chapter's scan-line shadows (`scanline`) or the exact ray test.
+void decide_shadows(const Scene& scene, const SceneGeometry& geometry, const ref::ShadowCasters& casters,
+                    const std::vector<TriangleSetup>& setups, const ref::DepthConvention& depth,
+                    bool scanline, ReferenceFrame& out) {
+  const int W = scene.image.width, H = scene.image.height;
+  const std::vector<size_t> lights = shadowed_lights(scene);
+  out.shadow_method = scanline ? "scanline" : "raycast";
+  std::vector<std::unique_ptr<ref::ScanlineShadows>> methods;
+  if (scanline)
+    for (size_t k : lights) methods.push_back(std::make_unique<ref::ScanlineShadows>(casters, geometry, scene.lights[k]));
+  for (size_t t = 0; t < setups.size(); ++t) {
+    if (!setups[t].drawn) continue;
+    const DrawTriangle& tri = geometry.triangles[t];
+    ref::scan_triangle(setups[t].clip, W, H, [&](const ref::Fragment& f) {
+      const size_t p = size_t(f.j) * W + f.i;
+      if (out.triangle[p] != int32_t(t)) return;
+      const glm::dvec3 P = visible_point(geometry, tri, f);
+      uint32_t bits = 0;
+      for (size_t k = 0; k < lights.size(); ++k) {
+        const bool dark = scanline ? methods[k]->shadowed(uint32_t(t), P) : casters.blocked(scene.lights[lights[k]], P);
+        if (dark) bits |= 1u << k;
+      }
+      out.shadow[p] = bits;
+    }, depth);
+  }
+}
 
 // Bit 31: beyond a depth-cue step (df = db), where s jumps from sf to sb.
 uint32_t depth_cue_region(const Scene& scene, double dist) {
@@ -172,7 +285,8 @@ uint32_t depth_cue_region(const Scene& scene, double dist) {
 
 }  // namespace
 
-ReferenceFrame render_reference(const Scene& scene, const SceneGeometry& geometry) {
+ReferenceFrame render_reference(const Scene& scene, const SceneGeometry& geometry,
+                                const ref::ShadowCasters* casters, bool force_ray_test) {
   const int W = scene.image.width, H = scene.image.height;
   const CameraMatrices m = camera_matrices(scene.camera, W, H);
   const ref::DepthConvention depth{m.orthographic, scene.camera.near, scene.camera.far};
@@ -200,6 +314,22 @@ ReferenceFrame render_reference(const Scene& scene, const SceneGeometry& geometr
   }
   out.frame.passes.push_back({"raster", ms_since(start)});
 
+  // Shadows: S_L per pixel and shadowed light.
+  if (shadowed_light_count(scene) > 0) {
+    std::optional<ref::ShadowCasters> own;
+    if (!casters) {
+      start = Clock::now();
+      own.emplace(scene, geometry);
+      casters = &*own;
+      out.frame.passes.push_back({"shadow_bvh", ms_since(start)});
+    }
+    start = Clock::now();
+    out.shadow.assign(pixels, 0);
+    decide_shadows(scene, geometry, *casters, setups, depth, !force_ray_test && ref::use_scanline_shadows(*casters),
+                   out);
+    out.frame.passes.push_back({"shadows", ms_since(start)});
+  }
+
   // Shade: each pixel once, by the triangle that won it.
   start = Clock::now();
   Image& image = out.frame.linear;
@@ -213,7 +343,7 @@ ReferenceFrame render_reference(const Scene& scene, const SceneGeometry& geometr
     ref::scan_triangle(setups[t].clip, W, H, [&](const ref::Fragment& f) {
       const size_t p = size_t(f.j) * W + f.i;
       if (out.triangle[p] != int32_t(t)) return;
-      Shaded s = shader.shade(tri, setups[t], f);
+      Shaded s = shader.shade(tri, setups[t], f, out.shadow.empty() ? 0u : out.shadow[p]);
       if (scene.depth_cue) s.I = ref::apply_depth_cue(*scene.depth_cue, s.I, f.depth);
       float* rgb = image.at(f.i, f.j);
       for (int c = 0; c < 3; ++c) rgb[c] = float(s.I[c]);

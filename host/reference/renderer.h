@@ -1,8 +1,9 @@
-// The host reference backend: the chapter's scan-line rasterizer and the
-// double-precision illumination equation. A backend of the tool (`--backend
+// The host reference backend: the chapter's scan-line rasterizer, the
+// double-precision illumination equation and the chapter's scan-line shadows. A backend of the tool (`--backend
 // host`), and the yardstick for the kernels.
 #pragma once
 #include <cstdint>
+#include <string>
 #include <vector>
 #include "backend/frame.h"
 #include "geometry/scene_geometry.h"
@@ -18,8 +19,29 @@ struct ReferenceFrame {
   // at which the equation was evaluated there; bit 31 is set when the point is
   // beyond the depth-cue front plane. Neighbours that differ mark a discontinuity.
   std::vector<uint32_t> region;
+  // Per pixel, SPEC §7: bit k is set where the visible point is in shadow
+  // (S_L = 0) for the k-th light with "shadows" in scene order (at most 32,
+  // kMaxShadowedLights), whether or not that light reaches the point at all.
+  // Empty when the scene has no shadowed light. Neighbours that differ mark a
+  // discontinuity, like `region`.
+  std::vector<uint32_t> shadow;
+  // How S_L was decided: "scanline" (the chapter's scan-line shadows, up to
+  // ref::kScanlineShadowLimit casting triangles), "raycast" (the exact ray
+  // test above that), "" without shadowed lights. Its time is the pass
+  // "shadows".
+  std::string shadow_method;
 };
 
-ReferenceFrame render_reference(const Scene& scene, const SceneGeometry& geometry);
+namespace ref {
+class ShadowCasters;
+}
+
+// `casters`: the scene's casting triangles (reference/shadow_rays.h), built
+// once per scene and reused across frames; null builds them for this frame
+// when a light has shadows (timed as the pass "shadow_bvh").
+// `force_ray_test`: decide S_L with the exact ray test at any size (tests and
+// measurements compare the two methods with it); otherwise SPEC §7's choice.
+ReferenceFrame render_reference(const Scene& scene, const SceneGeometry& geometry,
+                                const ref::ShadowCasters* casters = nullptr, bool force_ray_test = false);
 
 }  // namespace clshade

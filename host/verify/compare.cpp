@@ -1,7 +1,8 @@
 // `clshade check`: how far a backend's image is from the reference, over all
 // pixels and over the smooth ones. Near a discontinuity (a silhouette, a flat
-// polygon's border, a spot cone's rim, a depth-cue step) a sub-pixel shift of
-// the edge changes a pixel completely, so those pixels are reported apart.
+// polygon's border, a spot cone's rim, a depth-cue step, a shadow's edge) a
+// sub-pixel shift of the edge changes a pixel completely, so those pixels are
+// reported apart.
 #include "verify/compare.h"
 
 #include <algorithm>
@@ -17,13 +18,15 @@ namespace clshade {
 namespace {
 
 // What a pixel shows, as far as discontinuities go: the object (or the
-// background), the polygon where the object is flat shaded, the region bits.
+// background), the polygon where the object is flat shaded, the region bits,
+// the shadow bits.
 struct PixelClass {
   int64_t object = -1;
   int64_t polygon = -1;
   uint32_t region = 0;
+  uint32_t shadow = 0;
   bool operator!=(const PixelClass& o) const {
-    return object != o.object || polygon != o.polygon || region != o.region;
+    return object != o.object || polygon != o.polygon || region != o.region || shadow != o.shadow;
   }
 };
 
@@ -35,6 +38,7 @@ PixelClass classify(const DiscontinuityInputs& in, size_t p) {
     if (in.object_flat[size_t(c.object)]) c.polygon = in.triangle_polygon[size_t(t)];
   }
   if (in.region) c.region = (*in.region)[p];
+  if (in.shadow && !in.shadow->empty()) c.shadow = (*in.shadow)[p];
   return c;
 }
 
@@ -120,7 +124,8 @@ bool one_surface(const DiscontinuityInputs& in, const VertexNeighbours* nb, int3
 
 std::vector<uint8_t> discontinuity_mask(const DiscontinuityInputs& in) {
   const size_t pixels = size_t(in.width) * in.height;
-  if (!in.triangle || in.triangle->size() != pixels || (in.region && in.region->size() != pixels))
+  if (!in.triangle || in.triangle->size() != pixels || (in.region && in.region->size() != pixels) ||
+      (in.shadow && !in.shadow->empty() && in.shadow->size() != pixels))
     throw RenderError("discontinuity_mask: buffers do not match the image size");
   std::vector<PixelClass> classes(pixels);
   for (size_t p = 0; p < pixels; ++p) classes[p] = classify(in, p);

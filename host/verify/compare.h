@@ -27,12 +27,14 @@ struct Comparison {
 // a flat-shaded object, a triangle of the same object more than two rings
 // from p's in the mesh (no vertex of one is a vertex of the other or shares a
 // triangle with one: one surface occludes another, an inner silhouette, or a
-// crease, which splits vertices), or another region value (spot cone/flap,
-// depth-cue step).
+// crease, which splits vertices), another region value (spot cone/flap,
+// depth-cue step), or other shadow bits (a shadow boundary, SPEC §7: S_L of
+// some shadowed light changes).
 struct DiscontinuityInputs {
   int width = 0, height = 0;
   const std::vector<int32_t>* triangle = nullptr;   // -1 background
   const std::vector<uint32_t>* region = nullptr;
+  const std::vector<uint32_t>* shadow = nullptr;    // ReferenceFrame::shadow; null or empty: no shadows
   std::vector<uint32_t> triangle_object;            // per triangle
   std::vector<uint32_t> triangle_polygon;           // per triangle
   std::vector<std::array<uint32_t, 3>> triangle_vertices;  // per triangle; optional

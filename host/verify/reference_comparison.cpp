@@ -14,6 +14,7 @@ ReferenceComparison compare_with_reference(const Scene& scene, const SceneGeomet
   in.height = scene.image.height;
   in.triangle = &reference.triangle;
   in.region = &reference.region;
+  in.shadow = &reference.shadow;
   for (const auto& t : geometry.triangles) {
     in.triangle_object.push_back(t.object);
     in.triangle_polygon.push_back(t.polygon);
