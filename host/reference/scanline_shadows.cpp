@@ -25,6 +25,15 @@ struct Polygon3 {
 
 double cross2(const glm::dvec2& a, const glm::dvec2& b) { return a.x * b.y - a.y * b.x; }
 
+// The edge function of a → b at q, positive to the left, computed from the
+// lexicographically smaller end: two polygons sharing the edge (in opposite
+// directions) get exactly negated values, so a point on it lies in at least
+// one of them — no cracks between a mesh's shadow polygons.
+double edge_value(const glm::dvec2& a, const glm::dvec2& b, const glm::dvec2& q) {
+  if (a.x < b.x || (a.x == b.x && a.y < b.y)) return cross2(b - a, q - a);
+  return -cross2(a - b, q - b);
+}
+
 // Sutherland–Hodgman against h ≥ floor (keep_above) or h ≤ ceiling.
 Polygon3 clip_height(const Polygon3& in, double bound, bool keep_above) {
   Polygon3 out;
@@ -105,7 +114,7 @@ struct ScanlineShadows::Receiver {
     for (uint32_t k = 0; k < poly.count; ++k) {
       const glm::dvec2& a = v[k];
       const glm::dvec2& b = v[(k + 1) % poly.count];
-      if (cross2(b - a, q - a) < 0) return false;
+      if (edge_value(a, b, q) < 0) return false;
     }
     return true;
   }
@@ -168,7 +177,21 @@ std::unique_ptr<ScanlineShadows::Receiver> ScanlineShadows::build(uint32_t trian
   const double plane = glm::dot(n, R[0]);
   region.push_back({n, plane});
   if (!directional) region.push_back({-n, -(plane + s - eps)});
-  const std::vector<uint32_t> candidates = casters_.in_region(region);
+  // The cone's box: the light and the receiver, widened by ε; for a
+  // directional light the receiver's box swept toward the light.
+  glm::dvec3 box_lo = glm::min(R[0], glm::min(R[1], R[2])) - eps;
+  glm::dvec3 box_hi = glm::max(R[0], glm::max(R[1], R[2])) + eps;
+  for (int a = 0; a < 3; ++a) {
+    if (!directional) {
+      box_lo[a] = std::min(box_lo[a], Lp[a] - eps);
+      box_hi[a] = std::max(box_hi[a], Lp[a] + eps);
+    } else if (L[a] > 0) {
+      box_hi[a] = HUGE_VAL;
+    } else if (L[a] < 0) {
+      box_lo[a] = -HUGE_VAL;
+    }
+  }
+  const std::vector<uint32_t> candidates = casters_.in_region(region, box_lo, box_hi);
   stats_.candidates += candidates.size();
 
   // Project each candidate (step 2 of the header).
@@ -274,11 +297,11 @@ bool ScanlineShadows::shadowed(uint32_t triangle, const glm::dvec3& P) {
     if (!poly.near) return true;
     // The exact definition's distance window, along the segment to the light.
     const CasterTriangle& caster = casters_.caster(poly.caster);
-    const glm::dvec3 nc = glm::cross(caster.e1, caster.e2);
+    const glm::dvec3 nc = glm::cross(caster.p[1] - caster.p[0], caster.p[2] - caster.p[0]);
     const ShadowSegment seg = shadow_segment(light_, P, eps);
     const double along = glm::dot(nc, seg.u);
     if (!seg.valid || along == 0) continue;
-    const double t = (glm::dot(nc, caster.p0) - glm::dot(nc, P)) / along;
+    const double t = glm::dot(nc, caster.p[0] - P) / along;
     if (t > eps && t < seg.t_max) return true;
   }
   return false;

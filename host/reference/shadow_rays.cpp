@@ -13,7 +13,7 @@ namespace {
 constexpr uint32_t kLeafSize = 4;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-glm::dvec3 centroid(const CasterTriangle& t) { return t.p0 + (t.e1 + t.e2) / 3.0; }
+glm::dvec3 centroid(const CasterTriangle& t) { return (t.p[0] + t.p[1] + t.p[2]) / 3.0; }
 
 }  // namespace
 
@@ -46,17 +46,30 @@ ShadowSegment shadow_segment(const Light& light, const glm::dvec3& P, double eps
 }
 
 bool intersect(const CasterTriangle& tri, const glm::dvec3& o, const glm::dvec3& u, double* t) {
-  const glm::dvec3 pvec = glm::cross(u, tri.e2);
-  const double det = glm::dot(tri.e1, pvec);
+  // The ray's dominant axis becomes z; swapping x and y keeps the winding.
+  const glm::dvec3 a = glm::abs(u);
+  const int kz = a.x >= a.y && a.x >= a.z ? 0 : a.y >= a.z ? 1 : 2;
+  int kx = (kz + 1) % 3, ky = (kx + 1) % 3;
+  if (u[kz] < 0) std::swap(kx, ky);
+  const double Sx = u[kx] / u[kz], Sy = u[ky] / u[kz], Sz = 1.0 / u[kz];
+  // Vertices relative to the origin, sheared so the ray runs along +z.
+  glm::dvec3 A = tri.p[0] - o, B = tri.p[1] - o, C = tri.p[2] - o;
+  const double Ax = A[kx] - Sx * A[kz], Ay = A[ky] - Sy * A[kz];
+  const double Bx = B[kx] - Sx * B[kz], By = B[ky] - Sy * B[kz];
+  const double Cx = C[kx] - Sx * C[kz], Cy = C[ky] - Sy * C[kz];
+  double U = Cx * By - Cy * Bx, V = Ax * Cy - Ay * Cx, W = Bx * Ay - By * Ax;
+  if (U == 0 || V == 0 || W == 0) {
+    using ld = long double;
+    U = double(ld(Cx) * ld(By) - ld(Cy) * ld(Bx));
+    V = double(ld(Ax) * ld(Cy) - ld(Ay) * ld(Cx));
+    W = double(ld(Bx) * ld(Ay) - ld(By) * ld(Ax));
+  }
+  // Inside (edges inclusive) when no edge value has the other's sign.
+  if ((U < 0 || V < 0 || W < 0) && (U > 0 || V > 0 || W > 0)) return false;
+  const double det = U + V + W;
   if (det == 0) return false;
-  const double inv = 1.0 / det;
-  const glm::dvec3 tvec = o - tri.p0;
-  const double a = glm::dot(tvec, pvec) * inv;
-  if (!(a >= 0 && a <= 1)) return false;
-  const glm::dvec3 qvec = glm::cross(tvec, tri.e1);
-  const double b = glm::dot(u, qvec) * inv;
-  if (!(b >= 0 && a + b <= 1)) return false;
-  *t = glm::dot(tri.e2, qvec) * inv;
+  const double T = U * (Sz * A[kz]) + V * (Sz * B[kz]) + W * (Sz * C[kz]);
+  *t = T / det;
   return true;
 }
 
@@ -65,10 +78,10 @@ ShadowCasters::ShadowCasters(const Scene& scene, const SceneGeometry& geometry)
   for (size_t t = 0; t < geometry.triangles.size(); ++t) {
     const DrawTriangle& tri = geometry.triangles[t];
     if (!scene.objects[tri.object].casts_shadows) continue;
-    const glm::dvec3 a = geometry.vertices[tri.v[0]].position;
-    const glm::dvec3 b = geometry.vertices[tri.v[1]].position;
-    const glm::dvec3 c = geometry.vertices[tri.v[2]].position;
-    triangles_.push_back({a, b - a, c - a, uint32_t(t)});
+    CasterTriangle c;
+    for (int k = 0; k < 3; ++k) c.p[k] = geometry.vertices[tri.v[k]].position;
+    c.triangle = uint32_t(t);
+    triangles_.push_back(c);
   }
   if (!triangles_.empty()) {
     nodes_.reserve(2 * triangles_.size() / kLeafSize + 2);
@@ -182,11 +195,13 @@ size_t ShadowCasters::crossings(const Light& light, const glm::dvec3& P) const {
   return s.valid ? count_hits(P, s.u, epsilon_, s.t_max) : 0;
 }
 
-std::vector<uint32_t> ShadowCasters::in_region(const std::vector<HalfSpace>& region) const {
+std::vector<uint32_t> ShadowCasters::in_region(const std::vector<HalfSpace>& region, const glm::dvec3& lo,
+                                               const glm::dvec3& hi) const {
   std::vector<uint32_t> out;
   if (nodes_.empty()) return out;
   // A box is outside m·x ≥ c when its corner farthest along m is.
   auto box_outside = [&](const Node& n) {
+    if (glm::any(glm::lessThan(n.hi, lo)) || glm::any(glm::greaterThan(n.lo, hi))) return true;
     for (const HalfSpace& h : region) {
       const glm::dvec3 far(h.m.x >= 0 ? n.hi.x : n.lo.x, h.m.y >= 0 ? n.hi.y : n.lo.y,
                            h.m.z >= 0 ? n.hi.z : n.lo.z);
@@ -195,6 +210,10 @@ std::vector<uint32_t> ShadowCasters::in_region(const std::vector<HalfSpace>& reg
     return false;
   };
   auto triangle_outside = [&](const CasterTriangle& t) {
+    const glm::dvec3 a = t.vertex(0), b = t.vertex(1), c = t.vertex(2);
+    if (glm::any(glm::lessThan(glm::max(a, glm::max(b, c)), lo)) ||
+        glm::any(glm::greaterThan(glm::min(a, glm::min(b, c)), hi)))
+      return true;
     for (const HalfSpace& h : region)
       if (h.at(t.vertex(0)) < 0 && h.at(t.vertex(1)) < 0 && h.at(t.vertex(2)) < 0) return true;
     return false;

@@ -20,12 +20,13 @@ namespace clshade::ref {
 // 0 for a scene without triangles.
 double shadow_epsilon(const SceneGeometry& geometry);
 
-// One casting triangle: its vertices, Möller–Trumbore's edges and its global
-// index in SceneGeometry::triangles.
+// One casting triangle: its vertices exactly as drawn (so that triangles
+// sharing an edge share its coordinates bit for bit) and its global index in
+// SceneGeometry::triangles.
 struct CasterTriangle {
-  glm::dvec3 p0, e1, e2;  // vertices p0, p0 + e1, p0 + e2
+  glm::dvec3 p[3];
   uint32_t triangle = 0;
-  glm::dvec3 vertex(int k) const { return k == 0 ? p0 : k == 1 ? p0 + e1 : p0 + e2; }
+  const glm::dvec3& vertex(int k) const { return p[k]; }
 };
 
 // A closed half-space m·x ≥ c; a region is the intersection of a few.
@@ -61,10 +62,11 @@ class ShadowCasters {
   size_t count_hits(const glm::dvec3& o, const glm::dvec3& u, double t_min, double t_max) const;
 
   // Indices (into caster()) of the casting triangles not wholly outside any
-  // of the half-spaces: a node's box or a triangle with every point on the
-  // outside of one of them is skipped. Conservative (box tests), exact for
-  // the triangles.
-  std::vector<uint32_t> in_region(const std::vector<HalfSpace>& region) const;
+  // of the half-spaces nor wholly outside the box [lo, hi]: a node's box or a
+  // triangle with every point on the outside of one of them is skipped.
+  // Conservative (box tests), exact for the triangles against the planes.
+  std::vector<uint32_t> in_region(const std::vector<HalfSpace>& region, const glm::dvec3& lo,
+                                  const glm::dvec3& hi) const;
 
  private:
   struct Node {
@@ -90,10 +92,15 @@ struct ShadowSegment {
 };
 ShadowSegment shadow_segment(const Light& light, const glm::dvec3& P, double epsilon);
 
-// Double-precision Möller–Trumbore with inclusive edges (u ≥ 0, v ≥ 0,
-// u + v ≤ 1): a ray through a shared edge or vertex hits every triangle that
-// has it. A ray in the triangle's plane (determinant exactly 0) misses. Sets
-// *t to the hit distance.
+// The watertight ray/triangle test of Woop, Benthin and Wald (JCGT 2013) in
+// double, with inclusive edges: the vertices are sheared into the ray's frame
+// and the three edge functions are computed from the shared vertices alone,
+// so a ray through an edge shared by two triangles gets the same edge value,
+// negated, from both — it can never slip between them — and an edge value of
+// exactly 0 counts as inside (the ray hits every triangle that has the edge or
+// vertex). Edge values of 0 are recomputed in long double, as the paper
+// recomputes in higher precision. A ray in the triangle's plane (determinant
+// 0) misses. Sets *t to the hit distance along the unit direction u.
 bool intersect(const CasterTriangle& tri, const glm::dvec3& o, const glm::dvec3& u, double* t);
 
 }  // namespace clshade::ref

@@ -13,6 +13,7 @@
 #include <random>
 
 #include "backend/backend.h"
+#include "base/timing.h"
 #include "geometry/scene_geometry.h"
 #include "reference/renderer.h"
 #include "reference/scanline_shadows.h"
@@ -251,8 +252,8 @@ Agreement compare_methods(const World& w, const Light& light, size_t points, uin
       double best = HUGE_VAL;
       for (uint32_t k = 0; k < w.g.triangles.size(); ++k) {
         const DrawTriangle& r = w.g.triangles[k];
-        const dvec3 R0 = w.g.vertices[r.v[0]].position;
-        const ref::CasterTriangle rt{R0, w.g.vertices[r.v[1]].position - R0, w.g.vertices[r.v[2]].position - R0, k};
+        const ref::CasterTriangle rt{
+            {w.g.vertices[r.v[0]].position, w.g.vertices[r.v[1]].position, w.g.vertices[r.v[2]].position}, k};
         double hit;
         if (k != c.triangle && ref::intersect(rt, X, dir, &hit) && hit > 1e-3 && hit < best) {
           best = hit;
@@ -535,6 +536,66 @@ TEST(ShadowCasters, NonManifoldFan) {
   EXPECT_GT(multiple, 100);
 }
 
+// Watertight: a tilted sheet of 2·16² triangles over the floor; floor points
+// on the projections of its inner edges (random points of those edges seen
+// from the light) all lie inside the sheet's shadow, and both methods must
+// say so — no segment slips between two triangles sharing an edge.
+TEST(ShadowCasters, NoCracksBetweenTrianglesSharingAnEdge) {
+  World w;
+  w.add_square(-4, 4, -4, 4, 0, /*casts=*/false);
+  std::vector<dvec3> v;
+  std::vector<Tri> t;
+  const int n = 16;
+  const dvec3 origin(-0.37, -0.41, 1.13), du(0.83 / n, 0.11 / n, 0.07 / n), dv(-0.09 / n, 0.79 / n, 0.13 / n);
+  for (int r = 0; r <= n; ++r)
+    for (int c = 0; c <= n; ++c) v.push_back(origin + double(c) * du + double(r) * dv);
+  for (int r = 0; r < n; ++r)
+    for (int c = 0; c < n; ++c) {
+      const uint32_t a = r * (n + 1) + c, b = a + 1, d = a + n + 1, e = d + 1;
+      t.push_back({a, b, e});
+      t.push_back({a, e, d});
+    }
+  w.add(v, t);
+  const ref::ShadowCasters casters(w.scene, w.g);
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> unit(0, 1);
+  for (const Light& light : {point_light({0.1, 0.05, 2.9}), directional_light({0.3, -0.2, -1})}) {
+    ref::ScanlineShadows scan(casters, w.g, light);
+    int blocked = 0, scanned = 0, mt_cracks = 0;
+    const int points = 4000;
+    for (int k = 0; k < points; ++k) {
+      // An inner edge: between grid points (c, r) and (c + 1, r + 1) (a
+      // diagonal), (c + 1, r) or (c, r + 1), with 1 ≤ c, r ≤ n − 2.
+      const int c = 1 + int(rng() % (n - 2)), r = 1 + int(rng() % (n - 2)), kind = int(rng() % 3);
+      const dvec3 a = v[r * (n + 1) + c];
+      const dvec3 b = kind == 0 ? v[(r + 1) * (n + 1) + c + 1] : kind == 1 ? v[r * (n + 1) + c + 1] : v[(r + 1) * (n + 1) + c];
+      const dvec3 X = a + unit(rng) * (b - a);
+      const dvec3 dir = light.type == LightType::Directional ? light.direction : X - light.position;
+      const dvec3 P = X + dir * (-X.z / dir.z);
+      blocked += casters.blocked(light, P);
+      scanned += scan.shadowed(P.x - P.y > 0 ? 0 : 1, dvec3(P.x, P.y, 0));
+      // For comparison: plain Möller–Trumbore (edges from p0) over the same
+      // triangles, inclusive edges, no BVH.
+      const ref::ShadowSegment seg = ref::shadow_segment(light, P, casters.epsilon());
+      bool mt = false;
+      for (size_t q = 0; q < casters.size() && !mt; ++q) {
+        const ref::CasterTriangle& tri = casters.caster(q);
+        const dvec3 e1 = tri.p[1] - tri.p[0], e2 = tri.p[2] - tri.p[0], pv = glm::cross(seg.u, e2);
+        const double det = glm::dot(e1, pv);
+        if (det == 0) continue;
+        const dvec3 tv = P - tri.p[0], qv = glm::cross(tv, e1);
+        const double bu = glm::dot(tv, pv) / det, bv = glm::dot(seg.u, qv) / det, tt = glm::dot(e2, qv) / det;
+        mt = bu >= 0 && bv >= 0 && bu + bv <= 1 && tt > casters.epsilon() && tt < seg.t_max;
+      }
+      mt_cracks += !mt;
+    }
+    std::printf("light %d: %d points on projected inner edges; plain Moller-Trumbore slips through %d\n",
+                int(light.type), points, mt_cracks);
+    EXPECT_EQ(blocked, points) << int(light.type);
+    EXPECT_EQ(scanned, points) << int(light.type);
+  }
+}
+
 // ================================================== scan-line against the rays ==
 
 // Random triangle soups (triangles crossing each other, every size), each
@@ -738,4 +799,40 @@ TEST(ShadowFrame, MaskMarksShadowBoundaries) {
   std::vector<uint32_t> none;
   in.shadow = &none;  // a frame without shadowed lights
   EXPECT_EQ(discontinuity_mask(in), (std::vector<uint8_t>(6, 0)));
+}
+
+// SPEC §7's switch: the scan-line method up to 100 000 casting triangles, the
+// ray test above. A grid of small casting triangles over a floor that does not
+// cast; the scan-line frame's shadow bits are the ray test's.
+TEST(ShadowFrame, RayTestAboveOneHundredThousandCasters) {
+  for (const size_t target : {ref::kScanlineShadowLimit, ref::kScanlineShadowLimit + 1}) {
+    World w;
+    w.add_square(-4, 4, -4, 4, 0, /*casts=*/false);
+    std::vector<dvec3> v;
+    std::vector<Tri> t;
+    const int side = 224;  // 2·224² = 100 352 triangles, trimmed to the target
+    for (int r = 0; r <= side; ++r)
+      for (int c = 0; c <= side; ++c) v.push_back({-0.5 + double(c) / side, -0.5 + double(r) / side, 1});
+    for (int r = 0; r < side; ++r)
+      for (int c = 0; c < side; ++c) {
+        const uint32_t a = r * (side + 1) + c, b = a + 1, d = a + side + 1, e = d + 1;
+        if (t.size() < target) t.push_back({a, b, e});
+        if (t.size() < target) t.push_back({a, e, d});
+      }
+    w.add(v, t);
+    top_view(w, 40, 3);
+    w.scene.lights = {point_light({0, 0, 3})};
+    const auto start = Clock::now();
+    const ref::ShadowCasters casters(w.scene, w.g);
+    std::printf("%zu casting triangles: BVH built in %.1f ms\n", casters.size(), ms_since(start));
+    ASSERT_EQ(casters.size(), target);
+    const ReferenceFrame f = render_reference(w.scene, w.g, &casters);
+    EXPECT_EQ(f.shadow_method, target <= ref::kScanlineShadowLimit ? "scanline" : "raycast");
+    const ReferenceFrame rays = render_reference(w.scene, w.g, &casters, /*force_ray_test=*/true);
+    EXPECT_EQ(rays.shadow_method, "raycast");
+    EXPECT_EQ(f.shadow, rays.shadow);
+    size_t shadowed = 0;
+    for (uint32_t bits : f.shadow) shadowed += bits != 0;
+    EXPECT_GT(shadowed, 100u);
+  }
 }
