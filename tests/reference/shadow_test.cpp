@@ -395,6 +395,21 @@ TEST(ShadowCasters, CastersNearerThanEpsilonIgnored) {
   }
 }
 
+// A caster in the receiver's own plane (a decal) never shadows it, under any
+// light on either side.
+TEST(ShadowCasters, CoplanarCasterAndReceiver) {
+  World w;
+  w.add_square(-1, 1, -1, 1, 0, /*casts=*/false);
+  w.add_square(-0.5, 0.7, -0.6, 0.4, 0);
+  const ref::ShadowCasters casters(w.scene, w.g);
+  for (const Light& light : {point_light({0.1, 0.2, 1}), point_light({0.3, -0.2, -2}), directional_light({1, 1, -1})}) {
+    ref::ScanlineShadows scan(casters, w.g, light);
+    EXPECT_FALSE(both(casters, scan, light, 0, {0.2, -0.1, 0}));
+    EXPECT_FALSE(both(casters, scan, light, 1, {-0.2, 0.1, 0}));
+    EXPECT_FALSE(both(casters, scan, light, 3, {-0.2, 0.1, 0}));  // on the caster itself
+  }
+}
+
 // Back faces block: the occluder wound away from the light shadows the same.
 TEST(ShadowCasters, BackFacingCastersBlock) {
   World w = floor_and_occluder(true, /*flipped=*/true);
@@ -649,6 +664,70 @@ TEST(ScanlineVersusRays, ClosedIcosphereOverAFloor) {
                 int(light.type), a.points, a.on_edges, a.shadowed, a.disagreements, a.worst_boundary_distance / D);
     EXPECT_LE(a.worst_boundary_distance, 1e-9 * D);
     EXPECT_GT(a.shadowed, a.points / 4);  // about half the sphere faces away
+  }
+}
+
+// The stress positions of the light, each scan-line against the rays
+// (compare_methods asserts nothing; the bound is checked here) and a closed
+// form: a point light 1e6 away shadows like a directional light; a light
+// inside a closed sphere lights the sphere's inside and leaves the floor
+// dark; a light on the occluder's own plane (at its centre) is not blocked by
+// it (the window ends ε before the light); a grazing light (N·L = 0.01).
+TEST(ScanlineVersusRays, StressPositionsOfTheLight) {
+  struct Case {
+    const char* name;
+    Light light;
+    bool sphere;
+    double occluder_height = 1;
+  };
+  const Case cases[] = {
+      {"point light at 1e6", point_light(1e6 * glm::normalize(dvec3(-1, 0, 2))), false},
+      {"inside a closed sphere", point_light({0.05, 0.02, 1.2}), true},
+      {"on the occluder's plane", point_light({0, 0, 1}), false},
+      {"on the floor", point_light({2, 1, 0}), false},
+      {"grazing", directional_light({1, 0.3, -0.01}), false, 0.02},
+  };
+  for (const Case& c : cases) {
+    World w;
+    w.add_square(-4, 4, -4, 4, 0);
+    if (c.sphere) {
+      std::vector<dvec3> v;
+      std::vector<Tri> t;
+      icosphere(2, 0.5, {0, 0, 1.2}, v, t);
+      w.add(v, t);
+    } else {
+      w.add_square(-0.5, 0.5, -0.5, 0.5, c.occluder_height);
+    }
+    const double D = ref::shadow_epsilon(w.g) / 1e-6;
+    const Agreement a = compare_methods(w, c.light, 6000, 23);
+    std::printf("%s: %zu points (%zu on shadow edges), %zu shadowed, %zu disagreements (worst %.3g D)\n", c.name,
+                a.points, a.on_edges, a.shadowed, a.disagreements, a.worst_boundary_distance / D);
+    EXPECT_LE(a.worst_boundary_distance, 1e-9 * D) << c.name;
+    const ref::ShadowCasters casters(w.scene, w.g);
+    ref::ScanlineShadows scan(casters, w.g, c.light);
+    if (c.light.type == LightType::Point && c.light.position.z > 1e5) {
+      // Nearly parallel rays along (1, 0, −2)/√5·(−1): the shadow is the
+      // square moved by half its height along x, to within 1e-6.
+      EXPECT_TRUE(both(casters, scan, c.light, 0, {0.5, 0.1, 0}));
+      EXPECT_FALSE(both(casters, scan, c.light, 0, {1.01, 0, 0}));
+      EXPECT_FALSE(both(casters, scan, c.light, 1, {-0.01, 0.2, 0}));
+    } else if (c.sphere) {
+      EXPECT_TRUE(both(casters, scan, c.light, 0, {1, -0.5, 0}));
+      EXPECT_EQ(casters.crossings(c.light, {1, -0.5, 0}), 1u);
+      const DrawTriangle& tri = w.g.triangles[100];
+      const dvec3 P = (w.g.vertices[tri.v[0]].position + w.g.vertices[tri.v[1]].position +
+                       w.g.vertices[tri.v[2]].position) / 3.0;
+      EXPECT_FALSE(both(casters, scan, c.light, 100, P));
+    } else if (c.light.position == dvec3(0, 0, 1)) {
+      EXPECT_FALSE(both(casters, scan, c.light, 0, {0.3, 0.1, 0}));
+    } else if (c.light.type == LightType::Directional) {
+      // The occluder 0.02 over the floor, the light climbing 0.01 per unit:
+      // the shadow is the square moved by (2, 0.6).
+      EXPECT_TRUE(both(casters, scan, c.light, 0, {2, 0.6, 0}));
+      EXPECT_TRUE(both(casters, scan, c.light, 0, {1.6, 1.0, 0}));
+      EXPECT_FALSE(both(casters, scan, c.light, 0, {2.6, 0.6, 0}));
+      EXPECT_FALSE(both(casters, scan, c.light, 0, {1.4, 0.6, 0}));
+    }
   }
 }
 
