@@ -56,9 +56,22 @@ class HostBackend : public Backend {
     const CameraMatrices cm = camera_matrices(scene.camera, scene.image.width, scene.image.height);
     const glm::dvec3 forward = glm::normalize(scene.camera.target - scene.camera.eye);
     std::vector<glm::vec3> out(vertices.size());
+    const bool shadows = shadowed_light_count(scene) > 0;
+    std::vector<bool> lit(scene.lights.size(), true);
     for (size_t v = 0; v < out.size(); ++v) {
       const glm::dvec3 P = vertices.position(v), N = vertices.normal(v);
-      glm::dvec3 I = ref::illuminate(scene, setup.material, P, N, ref::view_vector(cm, P, N));
+      glm::dvec3 I;
+      if (shadows) {  // S_L per light from the vertex's mask bits
+        const uint32_t mask = vertices.shadow(v);
+        for (size_t l = 0, bit = 0; l < scene.lights.size(); ++l)
+          if (scene.lights[l].shadows) lit[l] = !((mask >> bit++) & 1u);
+        ref::Surface s;
+        s.P = P, s.N = N, s.V = ref::view_vector(cm, P, N);
+        s.material = ref::material_inputs(setup.material);
+        I = ref::illuminate(scene, s, lit);
+      } else {
+        I = ref::illuminate(scene, setup.material, P, N, ref::view_vector(cm, P, N));
+      }
       if (scene.depth_cue) I = ref::apply_depth_cue(*scene.depth_cue, I, glm::dot(P - cm.eye, forward));
       out[v] = glm::vec3(I);
     }

@@ -5,6 +5,7 @@
 // orthographic camera); each vertex is lit on the side its normal faces.
 #pragma once
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <glm/glm.hpp>
 
@@ -31,6 +32,9 @@ class VertexSource {
   virtual size_t size() const = 0;
   virtual glm::dvec3 position(size_t v) const = 0;
   virtual glm::dvec3 normal(size_t v) const = 0;  // unit
+  // Bit k: the vertex is in shadow for the k-th shadowed light of the
+  // setup's scene (S_L = 0, SPEC §7); found by the caller.
+  virtual uint32_t shadow(size_t) const { return 0; }
 };
 
 struct VertexShadingInfo {

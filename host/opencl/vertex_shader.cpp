@@ -28,6 +28,10 @@ Scene kernel_scene(const ShadingSetup& setup) {
   o.shading = Shading::Gouraud;
   o.cull = Cull::Back;
   s.objects = {o};
+  // The caller found S_L with the exact ray test on the host (the mesh
+  // tool): name it so in the variant.
+  for (Light& l : s.lights)
+    if (l.shadows) l.shadow_method = ShadowMethod::Raycast;
   return s;
 }
 
@@ -78,9 +82,12 @@ struct VertexLighter {
     if (info) info->build_ms = ms_since(t0);
   }
 
+  size_t stride = 4;  // float4 per vertex in lit: D, Sp front and back, then each shadowed light's
+
   void build(const Scene& scene, VertexShadingInfo* info) {
     const KernelOptions options;  // specialised, pow poly: as `render` builds it
     const SceneFeatures features = scene_features(scene);
+    stride = 4 * (1 + size_t(features.shadowed_lights));
     const std::string src =
         assemble_program(program_defines(features, options, false), {"lighting.cl", "vertex_stage.cl"});
     BuildInfo build;
@@ -92,7 +99,8 @@ struct VertexLighter {
 
   void upload_records(const Scene& scene) {
     std::vector<ClsLight> lts;
-    for (const Light& l : scene.lights) lts.push_back(make_light(l));
+    const SceneFeatures features = scene_features(scene);  // the flags hold each shadowed light's mask bit
+    for (size_t i = 0; i < scene.lights.size(); ++i) lts.push_back(make_light(scene.lights[i], features.light_flags[i]));
     cl::Context& ctx = rt.context;
     objects = upload(ctx, std::vector<ClsObject>{make_object(scene.objects[0])});
     materials = upload(ctx, std::vector<ClsMaterial>{make_material(scene.materials[0])});
@@ -107,7 +115,7 @@ struct VertexLighter {
     const cl_mem_flags mapped = CL_MEM_READ_WRITE | CL_MEM_ALLOC_HOST_PTR;  // zero-copy on a CPU device
     positions = cl::Buffer(ctx, mapped, sizeof(cls_float4) * capacity);
     normals = cl::Buffer(ctx, mapped, sizeof(cls_float4) * capacity);
-    lit = cl::Buffer(ctx, mapped, 4 * sizeof(cls_float4) * capacity);  // D, Sp front; back unused (one-sided)
+    lit = cl::Buffer(ctx, mapped, stride * sizeof(cls_float4) * capacity);  // back sides unused (one-sided)
     const cl::Buffer* args[] = {&positions, &normals, &vertex_object, &objects, &materials, &lights, &frame, &lit};
     for (cl_uint i = 0; i < 8; ++i) kernel.setArg(i, *args[i]);
   }
@@ -139,9 +147,20 @@ struct VertexLighter {
     kernel.setArg(8, uint32_t(count));
     cl::Event ev;
     q.enqueueNDRangeKernel(kernel, cl::NullRange, cl::NDRange(grid(count)), cl::NDRange(kLocal), nullptr, &ev);
-    auto* lt = static_cast<const cls_float4*>(q.enqueueMapBuffer(lit, CL_TRUE, CL_MAP_READ, 0, 4 * bytes));
-    for (size_t i = 0; i < count; ++i)
-      out[first + i] = combine(lt[4 * i], lt[4 * i + 1], [&] { return vertices.position(first + i); });
+    auto* lt = static_cast<const cls_float4*>(q.enqueueMapBuffer(lit, CL_TRUE, CL_MAP_READ, 0, stride * bytes));
+    for (size_t i = 0; i < count; ++i) {
+      const cls_float4* v = lt + stride * i;
+      cls_float4 D = v[0], Sp = v[1];
+      // the lit shadowed lights' own D_L, Sp_L, added as shade.cl adds them
+      const uint32_t mask = stride > 4 ? vertices.shadow(first + i) : 0u;
+      for (size_t k = 0; 4 * (1 + k) < stride; ++k)
+        if (!((mask >> k) & 1u)) {
+          const cls_float4 &d = v[4 * (1 + k)], &s = v[4 * (1 + k) + 1];
+          D = cls_float4{D.x + d.x, D.y + d.y, D.z + d.z, 0};
+          Sp = cls_float4{Sp.x + s.x, Sp.y + s.y, Sp.z + s.z, 0};
+        }
+      out[first + i] = combine(D, Sp, [&] { return vertices.position(first + i); });
+    }
     q.enqueueUnmapMemObject(lit, const_cast<cls_float4*>(lt));
     q.finish();
     return event_ms(ev);

@@ -26,6 +26,7 @@
 #include "base/errors.h"
 #include "geometry/mesh_loader.h"
 #include "app/meshtool/shading.h"
+#include "app/meshtool/vertex_shadows.h"
 #include "app/meshtool/tool.h"
 #include "app/meshtool/writer.h"
 #include "geometry/primitives.h"
@@ -220,6 +221,52 @@ TEST(MeshShading, DeviceMatchesReferenceOnRealMeshes) {
     expect_device_matches_reference(name + " busy phong crease 40", busy_setup(lo, hi, SpecularModel::Phong), m,
                                     creased);
   }
+}
+
+// S_L per vertex (SPEC §7, the exact ray test): a 3×3 grid of floor
+// vertices under a light straight above, a small roof triangle between the
+// light and the centre vertex only. The centre gets the ambient term alone,
+// every other vertex the full light, in both backends; a second, unshadowed
+// light lights them all.
+TEST(MeshShading, ShadowedLightsAreBakedPerVertex) {
+  const std::string path = write_file("roofed.off",
+                                      "OFF\n12 9 0\n"
+                                      "-1 0 -1\n0 0 -1\n1 0 -1\n-1 0 0\n0 0 0\n1 0 0\n-1 0 1\n0 0 1\n1 0 1\n"
+                                      "-0.2 1 -0.2\n0.2 1 -0.2\n0 1 0.3\n"
+                                      "4 0 3 4 1\n4 1 4 5 2\n4 3 6 7 4\n4 4 7 8 5\n3 9 11 10\n"
+                                      "3 0 1 2\n3 2 5 8\n3 8 7 6\n3 6 3 0\n");
+  const LoadedMesh m = load_mesh_file(path);
+  const VertexLayout layout = build_vertex_layout(m, NormalOptions{});
+  ShadingSetup s = default_setup({-1, 0, -1}, {1, 1, 1});
+  s.scene.lights.clear();
+  Light above;
+  above.position = {0, 5, 0};
+  above.shadows = true;
+  Light fill = above;
+  fill.position = {3, 4, 3};
+  fill.shadows = false;
+  fill.intensity = {0.2, 0.2, 0.2};
+  s.scene.lights = {above, fill};
+  s.scene.ambient = {1, 1, 1};
+  s.material = Material{};
+  s.material.ka = 0.1, s.material.kd = 0.8, s.material.ks = 0;
+  const std::vector<uint32_t> masks = vertex_shadow_masks(s.scene, m.mesh, layout);
+  ASSERT_EQ(masks.size(), layout.size());
+  for (size_t v = 0; v < 9; ++v) EXPECT_EQ(masks[v], v == 4 ? 1u : 0u) << "floor vertex " << v;
+  const auto ref = shade_vertices_reference(s, m.mesh, layout, masks);
+  const auto dev = shade_vertices(clshade::testing::opencl_backend(), s, m.mesh, layout, nullptr, masks);
+  Scene no_shadow = s.scene;
+  no_shadow.lights = {fill};
+  ShadingSetup fill_only = s;
+  fill_only.scene = no_shadow;
+  const auto fill_ref = shade_vertices_reference(fill_only, m.mesh, layout);
+  // The centre vertex: ambient and the fill light only; its neighbours get the light above too.
+  EXPECT_NEAR(ref[4].x, fill_ref[4].x, 1e-12);
+  EXPECT_NEAR(dev[4].x, fill_ref[4].x, 1e-6);
+  EXPECT_GT(ref[1].x, fill_ref[1].x + 0.1);
+  EXPECT_NEAR(dev[1].x, ref[1].x, 1e-6);
+  const VertexComparison c = compare_vertex_colours(dev, ref, s.scene.image);
+  EXPECT_LE(c.max_abs, kTolerance);
 }
 
 TEST(MeshShading, DeviceMatchesReferenceWithCueOrthographicAndMappings) {

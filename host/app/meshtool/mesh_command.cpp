@@ -112,6 +112,10 @@ void print_summary(const MeshToolOptions& o, const MeshToolReport& r) {
   std::printf("  vertices %zu in the mesh%s; %zu split into %zu copies (differing corner normals); %zu without a "
               "normal (ambient only)\n",
               r.mesh_vertices, origin.c_str(), r.split_vertices, r.vertex_copies, r.unlit_vertices);
+  if (r.shadowed_lights > 0)
+    std::printf("  shadows  %zu shadowed light%s: %zu of %zu vertices in a shadow (exact ray test, %.1f ms)\n",
+                r.shadowed_lights, r.shadowed_lights == 1 ? "" : "s", r.shadowed_vertices, r.vertices_lit,
+                r.times.shadows_ms);
   std::printf("  lit      %zu vertices on %s%s%s\n", r.vertices_lit, r.device.c_str(),
               r.variant.empty() ? "" : ", ", r.variant.c_str());
   if (r.check) print_check(*r.check, o.tolerance, r.check_passed);

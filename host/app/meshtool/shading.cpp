@@ -35,13 +35,14 @@ class VertexMapper {
 }  // namespace
 
 std::vector<glm::vec3> shade_vertices(Backend& backend, const ShadingSetup& setup, const PolyMesh& mesh,
-                                      const VertexLayout& layout, VertexShadingInfo* info) {
-  return backend.shade_vertices(setup, LayoutVertices(mesh, layout), info);
+                                      const VertexLayout& layout, VertexShadingInfo* info,
+                                      const std::vector<uint32_t>& shadows) {
+  return backend.shade_vertices(setup, LayoutVertices(mesh, layout, &shadows), info);
 }
 
 std::vector<glm::vec3> shade_vertices_reference(const ShadingSetup& setup, const PolyMesh& mesh,
-                                                const VertexLayout& layout) {
-  return shade_vertices(*open_backend("host"), setup, mesh, layout);
+                                                const VertexLayout& layout, const std::vector<uint32_t>& shadows) {
+  return shade_vertices(*open_backend("host"), setup, mesh, layout, nullptr, shadows);
 }
 
 std::vector<uint8_t> encode_vertex_colours(const std::vector<glm::vec3>& linear, const ImageSettings& image) {

@@ -14,6 +14,7 @@
 #include "backend/backend.h"
 #include "scene/loader.h"
 #include "app/meshtool/vertex_layout.h"
+#include "app/meshtool/vertex_shadows.h"
 #include "base/timing.h"
 
 namespace clshade {
@@ -219,6 +220,7 @@ class MeshToolRun {
     {
       LoadedMesh mesh = load();
       const VertexLayout layout = lay_out(mesh);
+      shadows_ = find_shadows(mesh.mesh, layout);
       const std::vector<uint8_t> rgb = light(mesh.mesh, layout);
       if (rep_.check_passed) write(mesh.mesh, layout, rgb);
     }  // the mesh, layout and colours are freed before the preview
@@ -260,6 +262,16 @@ class MeshToolRun {
     return layout;
   }
 
+  // S_L per vertex and shadowed light, by the exact ray test (vertex_shadows.h).
+  std::vector<uint32_t> find_shadows(const PolyMesh& mesh, const VertexLayout& layout) {
+    const auto t0 = Clock::now();
+    std::vector<uint32_t> masks = vertex_shadow_masks(setup_.scene, mesh, layout);
+    rep_.times.shadows_ms = ms_since(t0);
+    rep_.shadowed_lights = size_t(shadowed_light_count(setup_.scene));
+    for (uint32_t m : masks) rep_.shadowed_vertices += m != 0;
+    return masks;
+  }
+
   // The chosen backend's colours, mapped and encoded; with --check the other
   // backend's too, compared.
   std::vector<uint8_t> light(const PolyMesh& mesh, const VertexLayout& layout) {
@@ -269,7 +281,7 @@ class MeshToolRun {
       device = light_on_device(mesh, layout, device_first ? rep_.times.shade_ms : rep_.times.check_ms);
     if (!device_first || o_.check) {
       const auto t0 = Clock::now();
-      reference = shade_vertices_reference(setup_, mesh, layout);
+      reference = shade_vertices_reference(setup_, mesh, layout, shadows_);
       (device_first ? rep_.times.check_ms : rep_.times.shade_ms) = ms_since(t0);
       if (!device_first) rep_.device = "host reference (double precision, 1 thread)";
     }
@@ -288,7 +300,7 @@ class MeshToolRun {
     backend_ = open_backend("opencl", o_.device);
     rep_.times.device_ms = ms_since(t0);
     VertexShadingInfo info;
-    std::vector<glm::vec3> lit = shade_vertices(*backend_, setup_, mesh, layout, &info);
+    std::vector<glm::vec3> lit = shade_vertices(*backend_, setup_, mesh, layout, &info, shadows_);
     rep_.device = backend_->device();
     rep_.variant = info.variant;
     rep_.program_cache = info.program_cache;
@@ -319,6 +331,7 @@ class MeshToolRun {
   std::optional<SceneChoice> chosen_;
   ShadingSetup setup_;
   NormalOptions normals_;
+  std::vector<uint32_t> shadows_;     // per vertex, its shadow bits (empty without shadowed lights)
   std::unique_ptr<Backend> backend_;  // the one --check or the preview opened
   MeshToolReport rep_;
 };

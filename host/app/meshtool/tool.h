@@ -49,6 +49,7 @@ struct MeshToolOptions {
 struct StageTimes {
   double load_ms = 0, layout_ms = 0, device_ms = 0, build_ms = 0, shade_ms = 0, check_ms = 0, encode_ms = 0,
          write_ms = 0, preview_ms = 0, total_ms = 0;
+  double shadows_ms = 0;  // S_L at every vertex, for shadowed lights (vertex_shadows.h)
 };
 
 struct MeshToolReport {
@@ -57,6 +58,8 @@ struct MeshToolReport {
   size_t vertex_copies = 0;    // output vertices added for creases (app/meshtool/vertex_layout.h)
   size_t split_vertices = 0, unlit_vertices = 0;
   size_t vertices_lit = 0;     // the layout's vertices, lit by the backend
+  size_t shadowed_lights = 0;  // the scene's lights with shadows (SPEC §7)
+  size_t shadowed_vertices = 0;  // vertices in the shadow of at least one of them
   size_t vertices_written = 0, faces_written = 0;
   std::string format;          // "binary PLY", ...
   std::string backend, device, variant, program_cache;
