@@ -1,5 +1,7 @@
 # The host libraries, one per folder, in the order a frame flows through them:
 #   base → scene → geometry → image → reference → opencl → backend → verify → app
+# (geometry links image for the height maps of displacement; image needs
+# nothing of geometry)
 # (docs/architecture.md). Includes are written from host/ ("scene/scene.h"),
 # so every #include names the stage it reaches into.
 function(clshade_library name)
@@ -21,13 +23,15 @@ target_compile_definitions(clshade_scene PUBLIC GLM_FORCE_XYZW_ONLY)
 # Meshes → draw geometry: loading, primitives, normals, triangulation (SPEC §3, §4).
 clshade_library(clshade_geometry geometry/mesh_loader.cpp geometry/mesh_importer.cpp geometry/off_reader.cpp
   geometry/prescan.cpp geometry/prescan_ply.cpp geometry/primitives.cpp geometry/normals.cpp
-  geometry/triangulate.cpp geometry/scene_geometry.cpp)
-target_link_libraries(clshade_geometry PUBLIC clshade_scene OpenMeshCore OpenMeshTools)
+  geometry/triangulate.cpp geometry/uv_mapping.cpp geometry/displacement.cpp geometry/scene_geometry.cpp)
+# Displacement (SPEC §6) reads its height map through image/texture_file.h.
+target_link_libraries(clshade_geometry PUBLIC clshade_scene clshade_image OpenMeshCore OpenMeshTools)
 # OpenMesh's headers need M_PI and friends.
 target_compile_definitions(clshade_geometry PUBLIC _USE_MATH_DEFINES)
 
 # Linear images, the output mapping and encoding (SPEC §2), image files.
-clshade_library(clshade_image image/image.cpp image/image_io.cpp)
+# Texture and height-map files and their level-0 sampler (SPEC §5, §6).
+clshade_library(clshade_image image/image.cpp image/image_io.cpp image/texture_file.cpp image/texel_sampler.cpp)
 target_link_libraries(clshade_image PUBLIC clshade_scene PkgConfig::OIIO)
 
 # The host reference backend: scan lines and the equation in double.

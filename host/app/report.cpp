@@ -66,10 +66,17 @@ std::string report_json(const RenderReport& r) {
   for (const auto& [name, ms] : r.passes) passes[name] = ms;
   j["passes"] = passes;
   nlohmann::ordered_json meshes = nlohmann::ordered_json::array();
-  for (const auto& m : r.meshes)
-    meshes.push_back({{"source", m.source}, {"file_vertices", m.file_vertices}, {"file_faces", m.file_faces},
-                      {"faces_kept", m.faces_kept}, {"faces_split", m.faces_split},
-                      {"faces_dropped", m.faces_dropped}, {"zero_area_faces", m.zero_area_faces}});
+  for (const auto& m : r.meshes) {
+    nlohmann::ordered_json entry = {{"source", m.source}, {"file_vertices", m.file_vertices},
+                                    {"file_faces", m.file_faces}, {"faces_kept", m.faces_kept},
+                                    {"faces_split", m.faces_split}, {"faces_dropped", m.faces_dropped},
+                                    {"zero_area_faces", m.zero_area_faces}};
+    // Only displaced objects have it, so every other report stays as it was.
+    if (const auto& d = m.displacement)
+      entry["displacement"] = {{"triangles_before", d->triangles_before}, {"triangles_after", d->triangles_after},
+                               {"zero_area_after", d->zero_area_after}, {"ms", d->ms}};
+    meshes.push_back(entry);
+  }
   j["meshes"] = meshes;
   return j.dump(2) + "\n";
 }

@@ -124,6 +124,13 @@ void check_counts(const std::string& path, const FileInventory& inv, const MeshI
 
 }  // namespace
 
+glm::dvec2 corner_uv(const LoadedMesh& m, OpenMesh::FaceHandle f, OpenMesh::HalfedgeHandle h) {
+  PolyMesh::TexCoord2D t(0, 0);
+  if (m.uv == AttributeSource::PerCorner && m.face_has_uv[f.idx()]) t = m.mesh.texcoord2D(h);
+  if (m.uv == AttributeSource::PerVertex) t = m.mesh.texcoord2D(m.mesh.to_vertex_handle(h));
+  return {t[0], t[1]};
+}
+
 LoadedMesh load_mesh_file(const std::string& path) {
   const std::string ext = extension_of(path);
   if (ext != "obj" && ext != "off" && ext != "ply" && ext != "stl")

@@ -65,6 +65,10 @@ struct LoadedMesh {
   MeshLoadReport report;
 };
 
+// The texture coordinates of the corner of face f at to_vertex(h): the
+// file's per-corner or per-vertex value, (0, 0) when it gives none there.
+glm::dvec2 corner_uv(const LoadedMesh& m, OpenMesh::FaceHandle f, OpenMesh::HalfedgeHandle h);
+
 // Reads a mesh file; the format comes from the extension (case-insensitive).
 // Throws InputError(path, place, problem) for a missing or unreadable file,
 // an unknown extension, malformed content, NaN/Inf coordinates, indices out

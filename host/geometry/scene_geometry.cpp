@@ -9,6 +9,8 @@
 #include <unordered_map>
 #include <fmt/format.h>
 #include "base/errors.h"
+#include "base/timing.h"
+#include "geometry/displacement.h"
 #include "geometry/mesh_loader.h"
 #include "geometry/polygon.h"
 #include "geometry/primitives.h"
@@ -60,13 +62,6 @@ CornerKey corner_key(uint32_t vertex, const glm::dvec3& n, const glm::dvec2& uv)
   return k;
 }
 
-glm::dvec2 corner_uv(const LoadedMesh& m, OpenMesh::FaceHandle f, OpenMesh::HalfedgeHandle h) {
-  PolyMesh::TexCoord2D t(0, 0);
-  if (m.uv == AttributeSource::PerCorner && m.face_has_uv[f.idx()]) t = m.mesh.texcoord2D(h);
-  if (m.uv == AttributeSource::PerVertex) t = m.mesh.texcoord2D(m.mesh.to_vertex_handle(h));
-  return {t[0], t[1]};
-}
-
 class LocalBuilder {
  public:
   LocalBuilder(const LoadedMesh& m, const NormalOptions& options)
@@ -114,6 +109,40 @@ class LocalBuilder {
   std::unordered_map<CornerKey, uint32_t, CornerKeyHash> index_;
   LocalGeometry out_;
 };
+
+// A displaced object (geometry/displacement.h): the moved triangles, each
+// its own polygon (a split polygon is no longer planar), with the corners
+// equal in position, normal and uv made one vertex as above.
+LocalGeometry displaced_local(const Scene& scene, size_t object, const LoadedMesh& mesh) {
+  const Clock::time_point start = Clock::now();
+  MovedFaces faces;
+  const CornerMesh moved = displaced_corner_mesh(scene, object, mesh, faces);
+  LocalGeometry out;
+  out.report = mesh.report;
+  DisplacementReport d;
+  std::unordered_map<CornerKey, uint32_t, CornerKeyHash> index;
+  auto vertex = [&](const CornerMesh::Corner& c) {
+    const auto [it, added] = index.try_emplace(corner_key(c.position, c.normal, c.uv), uint32_t(out.vertices.size()));
+    if (added) out.vertices.push_back({moved.positions[c.position], c.normal, c.uv});
+    return it->second;
+  };
+  for (size_t t = 0; t < moved.triangles.size(); ++t) {
+    const CornerMesh::Triangle& tri = moved.triangles[t];
+    out.polygon_normals.push_back(faces.unit[t]);
+    for (const CornerMesh::Corner& c : tri) out.ring_points.push_back(moved.positions[c.position]);
+    out.ring_start.push_back(uint32_t(out.ring_points.size()));
+    if (faces.zero_area[t]) {
+      ++d.zero_area_after;
+      continue;
+    }
+    out.triangles.push_back({{vertex(tri[0]), vertex(tri[1]), vertex(tri[2])}, uint32_t(t)});
+  }
+  d.triangles_after = moved.triangles.size();
+  d.triangles_before = d.triangles_after >> (2 * scene.objects[object].displacement->subdivide);
+  d.ms = ms_since(start);
+  out.report.displacement = d;
+  return out;
+}
 
 // MeshFile::path is already resolved against the scene's folder (by the
 // scene loader); it is used as it is.
@@ -199,12 +228,14 @@ SceneGeometry build_scene_geometry(const Scene& scene) {
   for (size_t i = 0; i < scene.objects.size(); ++i) {
     const Object& object = scene.objects[i];
     const std::string source = source_key(object.mesh);
-    const std::string key = source + "|" + options_key(object.normals);
+    const std::string key = source + "|" + options_key(object.normals) + "|" + displacement_key(object.displacement);
     auto local = locals.find(key);
     if (local == locals.end()) {
       auto mesh = meshes.find(source);
       if (mesh == meshes.end()) mesh = meshes.emplace(source, load(scene, i)).first;
-      local = locals.emplace(key, LocalBuilder(mesh->second, object.normals).build()).first;
+      local = locals.emplace(key, object.displacement ? displaced_local(scene, i, mesh->second)
+                                                      : LocalBuilder(mesh->second, object.normals).build())
+                  .first;
     }
     append(g, local->second, Placement(scene, i), uint32_t(i));
   }

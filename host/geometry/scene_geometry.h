@@ -4,6 +4,7 @@
 #pragma once
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 #include <glm/glm.hpp>
@@ -38,6 +39,14 @@ struct ObjectRange {
   uint32_t first_polygon = 0, polygon_count = 0;
 };
 
+// What displacement (SPEC §6) did to an object's mesh.
+struct DisplacementReport {
+  size_t triangles_before = 0;    // the mesh's triangles as drawn without displacement
+  size_t triangles_after = 0;     // after subdivision
+  size_t zero_area_after = 0;     // of those, left of zero area by the move (not drawn)
+  double ms = 0;                  // height map read, split, move and normals, wall clock
+};
+
 // What loading did to a mesh, so nothing is lost silently.
 struct MeshLoadReport {
   std::string source;             // path or primitive name
@@ -46,6 +55,7 @@ struct MeshLoadReport {
   size_t faces_split = 0;         // non-manifold faces kept by duplicating vertices
   size_t faces_dropped = 0;       // faces with fewer than 3 distinct vertices
   size_t zero_area_faces = 0;     // kept as polygons, not drawn
+  std::optional<DisplacementReport> displacement;  // objects with "displacement" only
 };
 
 struct SceneGeometry {
@@ -57,7 +67,10 @@ struct SceneGeometry {
 };
 
 // Loads every object's mesh (meshes used by several objects are read once),
-// computes normals and triangulates. Throws InputError for bad meshes.
+// computes normals and triangulates; a displaced object's mesh is split and
+// moved here (geometry/displacement.h), once per distinct displacement, so
+// that both backends draw the same triangles. Throws InputError for bad
+// meshes and height maps.
 SceneGeometry build_scene_geometry(const Scene& scene);
 
 }  // namespace clshade

@@ -294,6 +294,58 @@ NormalOptions read_normals(const Field& n, bool from_file) {
   return o;
 }
 
+// ---- displacement (SPEC §6, coordinates as in §5)
+
+// A path is resolved like a mesh path; the height map is opened where the
+// geometry is built (geometry/scene_geometry.cpp), which names the file.
+std::string read_resolved_path(const Field& n, const std::string& base_dir, const char* what) {
+  const std::string s = n.text(true);
+  n.check(!s.empty(), fmt::format("{} path is empty", what));
+  fs::path p(s);
+  if (!p.is_absolute() && !base_dir.empty()) p = fs::path(base_dir) / p;
+  return p.lexically_normal().string();
+}
+
+// mapping, axis, scale_uv and offset: the keys every texture-like section
+// shares. "axis" belongs to the planar mapping alone.
+TextureCoordinates read_texture_coordinates(const Field& n) {
+  TextureCoordinates c;
+  if (auto v = n.get("mapping"))
+    c.mapping = v->choice<UvMapping>({{"uv", UvMapping::Uv},
+                                      {"planar", UvMapping::Planar},
+                                      {"cylindrical", UvMapping::Cylindrical},
+                                      {"spherical", UvMapping::Spherical}});
+  if (auto v = n.get("axis")) {
+    v->check(c.mapping == UvMapping::Planar, "\"axis\" applies only to \"mapping\": \"planar\"");
+    c.axis = v->choice<PlanarAxis>(
+        {{"auto", PlanarAxis::Auto}, {"x", PlanarAxis::X}, {"y", PlanarAxis::Y}, {"z", PlanarAxis::Z}});
+  }
+  if (auto v = n.get("scale_uv")) {
+    const auto r = v->numbers(2);
+    c.scale_uv = {r[0], r[1]};
+  }
+  if (auto v = n.get("offset")) {
+    const auto r = v->numbers(2);
+    c.offset = {r[0], r[1]};
+  }
+  return c;
+}
+
+Wrap read_wrap(const Field& n) {
+  return n.choice<Wrap>({{"repeat", Wrap::Repeat}, {"clamp", Wrap::Clamp}, {"mirror", Wrap::Mirror}});
+}
+
+Displacement read_displacement(const Field& n, const std::string& base_dir) {
+  n.object({"file", "scale", "subdivide", "mapping", "axis", "wrap", "scale_uv", "offset"});
+  Displacement d;
+  d.file = read_resolved_path(n.at("file"), base_dir, "height map");
+  if (auto v = n.get("scale")) d.scale = v->number();
+  if (auto v = n.get("subdivide")) d.subdivide = v->integer(0, 8);
+  if (auto v = n.get("wrap")) d.wrap = read_wrap(*v);
+  d.coordinates = read_texture_coordinates(n);
+  return d;
+}
+
 // ---- objects
 
 // Material names → indices; objects without "material" use the one named
@@ -329,7 +381,6 @@ class MaterialTable {
 Object read_object(const Field& n, MaterialTable& materials, const std::string& base_dir) {
   n.object({"mesh", "material", "transform", "shading", "interpolation", "normals", "cull",
             "casts_shadows", "displacement", "details"});
-  reject_unsupported(n, "displacement", "§6");
   reject_unsupported(n, "details", "§6");
   Object o;
   o.mesh = read_mesh(n.at("mesh"), base_dir);
@@ -343,6 +394,7 @@ Object read_object(const Field& n, MaterialTable& materials, const std::string& 
   if (auto v = n.get("normals")) o.normals = read_normals(*v, std::holds_alternative<MeshFile>(o.mesh));
   if (auto v = n.get("cull")) o.cull = v->choice<Cull>({{"back", Cull::Back}, {"none", Cull::None}});
   if (auto v = n.get("casts_shadows")) o.casts_shadows = v->boolean();
+  if (auto v = n.get("displacement")) o.displacement = read_displacement(*v, base_dir);
   return o;
 }
 

@@ -86,6 +86,31 @@ struct Primitive {
 };
 using MeshSource = std::variant<MeshFile, Primitive>;
 
+// Texture coordinates (SPEC §5), shared by displacement and, later, textures
+// and bump maps: the mesh's own per-corner uv, or one computed from the
+// object-space point on the mesh's bounding box; then scale_uv and offset.
+enum class UvMapping { Uv, Planar, Cylindrical, Spherical };
+enum class PlanarAxis { Auto, X, Y, Z };  // planar only: the direction projected along
+// How an integer texel index outside [0, W−1] is brought inside (SPEC §5).
+enum class Wrap { Repeat, Clamp, Mirror };
+
+struct TextureCoordinates {
+  UvMapping mapping = UvMapping::Uv;
+  PlanarAxis axis = PlanarAxis::Auto;
+  glm::dvec2 scale_uv{1, 1};
+  glm::dvec2 offset{0, 0};
+};
+
+// object.displacement (SPEC §6): the mesh split `subdivide` times, then each
+// vertex moved along its normal by scale × the height map's first channel.
+struct Displacement {
+  std::string file;       // resolved against the scene's folder, not opened by the loader
+  double scale = 1;
+  int subdivide = 0;      // 0 … 8
+  Wrap wrap = Wrap::Repeat;
+  TextureCoordinates coordinates;
+};
+
 struct Transform {
   glm::dvec3 translate{0};
   glm::dvec3 rotate_axis{0, 1, 0};
@@ -102,6 +127,7 @@ struct Object {
   NormalOptions normals;
   Cull cull = Cull::Back;
   bool casts_shadows = true;
+  std::optional<Displacement> displacement;
   Transform transform;
 };
 

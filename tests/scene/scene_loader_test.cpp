@@ -789,10 +789,10 @@ TEST(BadInput, UnsupportedFeatures) {
   expect_error(material_with("bump", {{"map", "b.png"}}), {"/materials/m/bump", "not supported yet", "§6"});
   expect_error(material_with("solid", "marble"), {"/materials/m/solid", "not supported yet", "§6"});
   expect_error(material_with("kt", 0.5), {"/materials/m/kt", "not supported yet", "§8"});
-  for (const char* key : {"displacement", "details"}) {
+  {
     json j = minimal();
-    j["objects"][0][key] = json::object();
-    expect_error(j, {std::string("/objects/0/") + key, "not supported yet", "§6"});
+    j["objects"][0]["details"] = json::object();
+    expect_error(j, {"/objects/0/details", "not supported yet", "§6"});
   }
   json j = minimal();
   // What is accepted and stored for later.
@@ -805,6 +805,71 @@ TEST(BadInput, UnsupportedFeatures) {
   EXPECT_EQ(s.lights[0].shadow_method, ShadowMethod::ZPass);
   EXPECT_EQ(s.materials[0].transparency, TransparencyMode::ScreenDoor);
   EXPECT_FALSE(s.objects[0].casts_shadows);
+}
+
+// object.displacement (SPEC §6, coordinates as in §5).
+TEST(SceneLoader, DisplacementKeys) {
+  json j = minimal();
+  j["objects"][0]["displacement"] = {{"file", "textures/h.png"}};
+  Scene s = parse(j, "/scenes/here");
+  ASSERT_TRUE(s.objects[0].displacement);
+  const Displacement& d = *s.objects[0].displacement;
+  EXPECT_EQ(d.file, "/scenes/here/textures/h.png");  // resolved against the scene's folder
+  EXPECT_EQ(d.scale, 1);
+  EXPECT_EQ(d.subdivide, 0);
+  EXPECT_EQ(d.wrap, Wrap::Repeat);
+  EXPECT_EQ(d.coordinates.mapping, UvMapping::Uv);
+  EXPECT_EQ(d.coordinates.axis, PlanarAxis::Auto);
+  EXPECT_EQ(d.coordinates.scale_uv, glm::dvec2(1, 1));
+  EXPECT_EQ(d.coordinates.offset, glm::dvec2(0, 0));
+  EXPECT_FALSE(parse(minimal()).objects[0].displacement);
+
+  j["objects"][0]["displacement"] = {{"file", "/abs/h.exr"}, {"scale", -0.25}, {"subdivide", 8},
+                                     {"mapping", "planar"}, {"axis", "x"}, {"wrap", "mirror"},
+                                     {"scale_uv", {2, 3}}, {"offset", {0.5, -1}}};
+  s = parse(j, "/scenes/here");
+  const Displacement& e = *s.objects[0].displacement;
+  EXPECT_EQ(e.file, "/abs/h.exr");
+  EXPECT_EQ(e.scale, -0.25);
+  EXPECT_EQ(e.subdivide, 8);
+  EXPECT_EQ(e.wrap, Wrap::Mirror);
+  EXPECT_EQ(e.coordinates.mapping, UvMapping::Planar);
+  EXPECT_EQ(e.coordinates.axis, PlanarAxis::X);
+  EXPECT_EQ(e.coordinates.scale_uv, glm::dvec2(2, 3));
+  EXPECT_EQ(e.coordinates.offset, glm::dvec2(0.5, -1));
+  for (const auto& [name, mapping] : std::vector<std::pair<std::string, UvMapping>>{
+           {"uv", UvMapping::Uv}, {"cylindrical", UvMapping::Cylindrical}, {"spherical", UvMapping::Spherical}}) {
+    json k = minimal();
+    k["objects"][0]["displacement"] = {{"file", "h.png"}, {"mapping", name}};
+    EXPECT_EQ(parse(k).objects[0].displacement->coordinates.mapping, mapping) << name;
+  }
+}
+
+TEST(BadInput, DisplacementKeys) {
+  const auto with = [](json d) {
+    json j = minimal();
+    j["objects"][0]["displacement"] = std::move(d);
+    return j;
+  };
+  const std::string at = "/objects/0/displacement";
+  expect_error(with(json::object()), {"test.json", at + "/file", "missing"});
+  expect_error(with({{"file", ""}}), {at + "/file", "path is empty"});
+  expect_error(with({{"file", 3}}), {at + "/file", "string"});
+  expect_error(with({{"file", "h.png"}, {"scael", 1}}), {at + "/scael", "did you mean \"scale\""});
+  expect_error(with({{"file", "h.png"}, {"subdivisions", 1}}), {at + "/subdivisions", "did you mean \"subdivide\""});
+  expect_error(with({{"file", "h.png"}, {"colorspace", "linear"}}), {at + "/colorspace", "unknown key"});
+  expect_error(with({{"file", "h.png"}, {"subdivide", 9}}), {at + "/subdivide", "out of range [0, 8]"});
+  expect_error(with({{"file", "h.png"}, {"subdivide", -1}}), {at + "/subdivide", "out of range"});
+  expect_error(with({{"file", "h.png"}, {"subdivide", 1.5}}), {at + "/subdivide", "integer"});
+  expect_error(with({{"file", "h.png"}, {"scale", "big"}}), {at + "/scale", "number"});
+  expect_error(with({{"file", "h.png"}, {"mapping", "sphere"}}), {at + "/mapping", "spherical"});
+  expect_error(with({{"file", "h.png"}, {"wrap", "mirrored"}}), {at + "/wrap", "mirror"});
+  expect_error(with({{"file", "h.png"}, {"mapping", "planar"}, {"axis", "w"}}), {at + "/axis", "expected one of"});
+  expect_error(with({{"file", "h.png"}, {"axis", "z"}}), {at + "/axis", "applies only to", "planar"});
+  expect_error(with({{"file", "h.png"}, {"mapping", "spherical"}, {"axis", "z"}}), {at + "/axis", "planar"});
+  expect_error(with({{"file", "h.png"}, {"scale_uv", {1, 2, 3}}}), {at + "/scale_uv", "2 numbers"});
+  expect_error(with({{"file", "h.png"}, {"offset", 1}}), {at + "/offset", "2 numbers"});
+  expect_error(with("h.png"), {at, "expected an object"});
 }
 
 TEST(SceneLoader, ShadowKeys) {

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 #include <variant>
 
+#include "geometry/displacement.h"
 #include "geometry/primitives.h"
 
 namespace clshade {
@@ -16,8 +17,9 @@ std::string object_key(const Object& o) {
   std::string mesh = std::holds_alternative<MeshFile>(o.mesh) ? "file:" + std::get<MeshFile>(o.mesh).path
                                                               : "primitive:" + primitive_name(std::get<Primitive>(o.mesh));
   const Transform& t = o.transform;
-  return fmt::format("{}|{}/{}/{:a}|{};{};{:a};{}", mesh, int(o.normals.source), int(o.normals.weighting),
-                     o.normals.crease_angle, vec(t.translate), vec(t.rotate_axis), t.rotate_degrees, vec(t.scale));
+  return fmt::format("{}|{}/{}/{:a}|{};{};{:a};{}|{}", mesh, int(o.normals.source), int(o.normals.weighting),
+                     o.normals.crease_angle, vec(t.translate), vec(t.rotate_axis), t.rotate_degrees, vec(t.scale),
+                     displacement_key(o.displacement));
 }
 
 }  // namespace

@@ -17,7 +17,8 @@
 namespace clshade {
 
 // Everything build_scene_geometry reads: per object the mesh source, normal
-// options and transform (bit-exact), and the scene's name (its errors name it).
+// options, displacement and transform (bit-exact), and the scene's name (its
+// errors name it).
 std::string geometry_key(const Scene& scene);
 
 class GeometryCache {

@@ -1,0 +1,79 @@
+#include "image/texture_file.h"
+
+#include <cmath>
+#include <filesystem>
+#include <memory>
+#include <fmt/format.h>
+#include <OpenImageIO/imageio.h>
+#include "base/errors.h"
+
+namespace clshade {
+namespace {
+
+namespace fs = std::filesystem;
+
+// OpenImageIO's messages can run over several lines; the first says what failed.
+std::string first_line(const std::string& message) {
+  const std::string line = message.substr(0, message.find('\n'));
+  return line.empty() ? std::string("no reason given") : line;
+}
+
+std::unique_ptr<OIIO::ImageInput> open_checked(const std::string& path, TextureHeader& header) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw InputError(path, "", "no such file");
+  if (!fs::is_regular_file(path, ec)) throw InputError(path, "", "not a regular file");
+  if (fs::file_size(path, ec) == 0) throw InputError(path, "", "the file is empty");
+  auto in = OIIO::ImageInput::open(path);
+  if (!in) throw InputError(path, "", "cannot read the image: " + first_line(OIIO::geterror()));
+  const OIIO::ImageSpec& spec = in->spec();
+  if (spec.width <= 0 || spec.height <= 0)
+    throw InputError(path, "", fmt::format("the image is empty ({}×{} texels)", spec.width, spec.height));
+  if (spec.depth > 1) throw InputError(path, "", fmt::format("a volume image ({} deep); expected 2D", spec.depth));
+  const uint64_t texels = uint64_t(spec.width) * uint64_t(spec.height);
+  if (texels > kMaxTextureTexels)
+    throw InputError(path, "",
+                     fmt::format("the image is {}×{} texels, over the budget of {} texels (8192×8192)", spec.width,
+                                 spec.height, kMaxTextureTexels));
+  if (spec.nchannels < 1) throw InputError(path, "", "the image has no channels");
+  header.width = spec.width;
+  header.height = spec.height;
+  header.channels = spec.nchannels;
+  header.format = in->format_name();
+  return in;
+}
+
+}  // namespace
+
+TextureHeader read_texture_header(const std::string& path) {
+  TextureHeader header;
+  open_checked(path, header);
+  return header;
+}
+
+HeightMap read_height_map(const std::string& path) {
+  TextureHeader header;
+  auto in = open_checked(path, header);
+  const size_t w = size_t(header.width), h = size_t(header.height);
+  std::vector<float> top_down(w * h);
+  // Subimage 0, level 0, channel 0 only, converted to float: integer
+  // formats come out as value / max, in [0, 1].
+  if (!in->read_image(0, 0, 0, 1, OIIO::TypeDesc::FLOAT, top_down.data()))
+    throw InputError(path, "", "cannot read the pixels: " + first_line(in->geterror()));
+  in->close();
+  HeightMap map;
+  map.width = header.width;
+  map.height = header.height;
+  map.texels.resize(w * h);
+  for (size_t row = 0; row < h; ++row) {  // file rows run top down; ours bottom up
+    const float* src = &top_down[row * w];
+    float* dst = &map.texels[(h - 1 - row) * w];
+    for (size_t i = 0; i < w; ++i) {
+      if (!std::isfinite(src[i]))
+        throw InputError(path, fmt::format("texel ({}, {}) from the top left", i, row), "the value is not finite");
+      dst[i] = src[i];
+    }
+  }
+  return map;
+}
+
+}  // namespace clshade
