@@ -19,6 +19,7 @@ set(CLSHADE_TEST_LIBS clshade_scene)
 clshade_test(scene/scene_loader_test unit)
 set(CLSHADE_TEST_LIBS clshade_geometry)
 clshade_test(geometry/mesh_test unit)
+clshade_test(geometry/displacement_test unit)
 set(CLSHADE_TEST_LIBS clshade_image)
 clshade_test(image/image_test unit)
 set(CLSHADE_TEST_LIBS clshade_verify)
@@ -40,6 +41,7 @@ clshade_test(app/bench_suite_test unit)
 clshade_test(app/bench_test kernel)
 add_dependencies(bench_test clshade)
 clshade_test(stress/stress_test stress)
+clshade_test(geometry/displacement_stress_test stress)
 
 # The llvmpipe peer (tools/peer/): its test where the peer is built, on the
 # same condition (EGL and libOpenGL found).

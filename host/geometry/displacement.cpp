@@ -1,6 +1,7 @@
 // Displacement mapping; geometry/displacement.h states each step exactly.
 #include "geometry/displacement.h"
 
+#include <limits>
 #include <unordered_map>
 #include <fmt/format.h>
 #include "base/errors.h"
@@ -188,12 +189,15 @@ CornerMesh displaced_corner_mesh(const Scene& scene, size_t object, const Loaded
   displace(cm, [&](const glm::dvec3& p, const Corner& corner) {
     return d.scale * sample_bilinear_uv(map, mapper.at(p, corner.uv), d.wrap);
   });
+  // The kernels draw in float, and normals of points near double's limit
+  // would overflow: a move beyond float range is refused (NaN fails too).
   for (size_t i = 0; i < cm.positions.size(); ++i) {
     const glm::dvec3& p = cm.positions[i];
-    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+    const double limit = std::numeric_limits<float>::max();
+    if (!(std::abs(p.x) <= limit && std::abs(p.y) <= limit && std::abs(p.z) <= limit))
       throw InputError(scene.path, fmt::format("/objects/{}/displacement/scale", object),
-                       fmt::format("the displacement moves vertex {} of {} to a non-finite position", i,
-                                   mesh.report.source));
+                       fmt::format("the displacement moves vertex {} of {} beyond float range (to ({}, {}, {}))", i,
+                                   mesh.report.source, p.x, p.y, p.z));
   }
   faces = recompute_normals(cm, o.normals, mesh.report.source);
   return cm;

@@ -96,7 +96,7 @@ std::string displacement_key(const std::optional<Displacement>& d);
 // bilinear(u·W, v·H) with the object's wrap (image/texel_sampler.h) at the
 // mapping of each vertex (on the box of the mesh as loaded).
 // Runs check_displacement first; throws InputError for a bad height map or
-// a move to a non-finite position (a huge scale).
+// a move beyond float range (a huge scale).
 CornerMesh displaced_corner_mesh(const Scene& scene, size_t object, const LoadedMesh& mesh, MovedFaces& faces);
 
 }  // namespace clshade

@@ -1,7 +1,10 @@
 #include "image/texture_file.h"
 
 #include <cmath>
+#include <cstdio>
+#include <fcntl.h>
 #include <filesystem>
+#include <unistd.h>
 #include <memory>
 #include <fmt/format.h>
 #include <OpenImageIO/imageio.h>
@@ -11,6 +14,34 @@ namespace clshade {
 namespace {
 
 namespace fs = std::filesystem;
+
+// libpng's default error handler, which OpenImageIO's PNG reader keeps,
+// prints "libpng error: ..." to stderr before OpenImageIO reports the same
+// failure; the InputError already says it, with the file. So stderr is sent
+// to /dev/null while a file is opened and read (a few milliseconds, on the
+// thread that builds the geometry), and restored after.
+class QuietStderr {
+ public:
+  QuietStderr() {
+    std::fflush(stderr);
+    saved_ = ::dup(2);
+    const int null = ::open("/dev/null", O_WRONLY);
+    if (saved_ >= 0 && null >= 0) ::dup2(null, 2);
+    if (null >= 0) ::close(null);
+  }
+  ~QuietStderr() {
+    std::fflush(stderr);
+    if (saved_ >= 0) {
+      ::dup2(saved_, 2);
+      ::close(saved_);
+    }
+  }
+  QuietStderr(const QuietStderr&) = delete;
+  QuietStderr& operator=(const QuietStderr&) = delete;
+
+ private:
+  int saved_ = -1;
+};
 
 // OpenImageIO's messages can run over several lines; the first says what failed.
 std::string first_line(const std::string& message) {
@@ -45,12 +76,14 @@ std::unique_ptr<OIIO::ImageInput> open_checked(const std::string& path, TextureH
 }  // namespace
 
 TextureHeader read_texture_header(const std::string& path) {
+  const QuietStderr quiet;
   TextureHeader header;
   open_checked(path, header);
   return header;
 }
 
 HeightMap read_height_map(const std::string& path) {
+  const QuietStderr quiet;
   TextureHeader header;
   auto in = open_checked(path, header);
   const size_t w = size_t(header.width), h = size_t(header.height);
@@ -58,7 +91,7 @@ HeightMap read_height_map(const std::string& path) {
   // Subimage 0, level 0, channel 0 only, converted to float: integer
   // formats come out as value / max, in [0, 1].
   if (!in->read_image(0, 0, 0, 1, OIIO::TypeDesc::FLOAT, top_down.data()))
-    throw InputError(path, "", "cannot read the pixels: " + first_line(in->geterror()));
+    throw InputError(path, "", "cannot read the pixels (truncated or corrupt?): " + first_line(in->geterror()));
   in->close();
   HeightMap map;
   map.width = header.width;

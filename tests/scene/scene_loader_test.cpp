@@ -856,7 +856,8 @@ TEST(BadInput, DisplacementKeys) {
   expect_error(with({{"file", ""}}), {at + "/file", "path is empty"});
   expect_error(with({{"file", 3}}), {at + "/file", "string"});
   expect_error(with({{"file", "h.png"}, {"scael", 1}}), {at + "/scael", "did you mean \"scale\""});
-  expect_error(with({{"file", "h.png"}, {"subdivisions", 1}}), {at + "/subdivisions", "did you mean \"subdivide\""});
+  expect_error(with({{"file", "h.png"}, {"subdivde", 1}}), {at + "/subdivde", "did you mean \"subdivide\""});
+  expect_error(with({{"file", "h.png"}, {"subdivisions", 1}}), {at + "/subdivisions", "unknown key", "subdivide"});
   expect_error(with({{"file", "h.png"}, {"colorspace", "linear"}}), {at + "/colorspace", "unknown key"});
   expect_error(with({{"file", "h.png"}, {"subdivide", 9}}), {at + "/subdivide", "out of range [0, 8]"});
   expect_error(with({{"file", "h.png"}, {"subdivide", -1}}), {at + "/subdivide", "out of range"});
