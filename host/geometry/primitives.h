@@ -20,8 +20,9 @@
 //
 // plane(s) — the square of side s in the plane y = 0, centred at 0, normal
 //   +y: vertices 0 (−s/2, 0, s/2), 1 (s/2, 0, s/2), 2 (s/2, 0, −s/2),
-//   3 (−s/2, 0, −s/2) with uv (0,0), (1,0), (1,1), (0,1) (u along +x, v
-//   along −z); triangles (0 1 2), (0 2 3).
+//   3 (−s/2, 0, −s/2) with uv (0,0), (1,0), (1,1), (0,1): SPEC §9's
+//   u = x/s + ½, v = ½ − z/s (u along +x, v along −z, the image upright seen
+//   from +y); triangles (0 1 2), (0 2 3).
 //
 // uv_sphere(segments S ≥ 3, rings R ≥ 2) — radius 1, centre 0, axis y. A
 //   point at polar angle θ from +y and longitude λ is

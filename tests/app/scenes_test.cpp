@@ -123,6 +123,38 @@ INSTANTIATE_TEST_SUITE_P(Scenes, ShippedScene, ::testing::ValuesIn(shipped_scene
   return n;
 });
 
+// scenes/displacement.json: the displaced sphere beside the plain one. Its
+// silhouette grows by up to scale × the map's largest height (0.15 × 1),
+// never shrinks (the heights are ≥ 0), and the split is counted.
+TEST(DisplacementScene, DisplacedSphereBesideThePlainOne) {
+  const Scene scene = load_scene_file(CLSHADE_SOURCE_DIR "/scenes/displacement.json");
+  const SceneGeometry g = build_scene_geometry(scene);
+  ASSERT_EQ(g.objects.size(), 2u);
+  EXPECT_FALSE(g.reports[0].displacement);
+  ASSERT_TRUE(g.reports[1].displacement);
+  const DisplacementReport& d = *g.reports[1].displacement;
+  EXPECT_EQ(d.triangles_after, 16 * d.triangles_before);
+  EXPECT_EQ(g.objects[1].triangle_count, d.triangles_after);
+  EXPECT_EQ(g.objects[0].triangle_count, d.triangles_before);
+  const auto radii = [&](int o, const glm::dvec3& centre) {
+    double lo = 1e9, hi = 0;
+    for (uint32_t i = 0; i < g.objects[o].vertex_count; ++i) {
+      const double r = glm::length(g.vertices[g.objects[o].first_vertex + i].position - centre);
+      lo = std::min(lo, r);
+      hi = std::max(hi, r);
+    }
+    return std::make_pair(lo, hi);
+  };
+  const auto [plain_lo, plain_hi] = radii(0, {-1.35, 0, 0});
+  const auto [bumpy_lo, bumpy_hi] = radii(1, {1.35, 0, 0});
+  std::printf("[displacement.json] %zu -> %zu triangles in %.1f ms; radii plain [%.4f, %.4f], displaced [%.4f, %.4f]\n",
+              d.triangles_before, d.triangles_after, d.ms, plain_lo, plain_hi, bumpy_lo, bumpy_hi);
+  EXPECT_NEAR(plain_hi, 1, 1e-12);
+  EXPECT_GT(bumpy_hi, 1.14);
+  EXPECT_LE(bumpy_hi, 1.15 + 1e-12);
+  EXPECT_GT(bumpy_lo, 0.98);  // midpoints of chords start a little inside the sphere
+}
+
 // A real mesh: CGAL's armadillo (52k triangles, extracted from Debian's
 // libcgal-demo into the build tree), at a quarter of the bench's pixels.
 TEST(RealMesh, ArmadilloMatchesReference) {
