@@ -312,6 +312,13 @@ TEST(BatchPlan, SweepsAndOrbitExpandInOrder) {
   Scene moved = plan.jobs[0].scene;
   moved.objects[0].transform.translate.x += 1e-12;
   EXPECT_NE(geometry_key(plan.jobs[0].scene), geometry_key(moved));
+  // Nor does a displacement (SPEC §6), or the same one at another scale.
+  Scene displaced = plan.jobs[0].scene;
+  displaced.objects[0].displacement = Displacement{"h.png"};
+  EXPECT_NE(geometry_key(plan.jobs[0].scene), geometry_key(displaced));
+  Scene rescaled = displaced;
+  rescaled.objects[0].displacement->scale = 0.5;
+  EXPECT_NE(geometry_key(displaced), geometry_key(rescaled));
 }
 
 TEST(BatchPlan, RangesSetAndSizeOverride) {
