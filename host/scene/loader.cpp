@@ -240,13 +240,18 @@ Primitive read_primitive(const Field& n) {
 }
 
 // A path is kept as given when absolute, else resolved against the scene's
-// folder; it is not opened here (the mesh loader reports a missing file).
-MeshFile read_mesh_path(const Field& n, const std::string& base_dir) {
+// folder; it is not opened here (the reader that opens it reports a missing
+// file: the mesh loader, or for a height map the geometry builder).
+std::string read_resolved_path(const Field& n, const std::string& base_dir, const char* what) {
   const std::string s = n.text(true);
-  n.check(!s.empty(), "mesh path is empty");
+  n.check(!s.empty(), fmt::format("{} path is empty", what));
   fs::path p(s);
   if (!p.is_absolute() && !base_dir.empty()) p = fs::path(base_dir) / p;
-  return MeshFile{p.lexically_normal().string()};
+  return p.lexically_normal().string();
+}
+
+MeshFile read_mesh_path(const Field& n, const std::string& base_dir) {
+  return MeshFile{read_resolved_path(n, base_dir, "mesh")};
 }
 
 MeshSource read_mesh(const Field& n, const std::string& base_dir) {
@@ -295,16 +300,6 @@ NormalOptions read_normals(const Field& n, bool from_file) {
 }
 
 // ---- displacement (SPEC §6, coordinates as in §5)
-
-// A path is resolved like a mesh path; the height map is opened where the
-// geometry is built (geometry/scene_geometry.cpp), which names the file.
-std::string read_resolved_path(const Field& n, const std::string& base_dir, const char* what) {
-  const std::string s = n.text(true);
-  n.check(!s.empty(), fmt::format("{} path is empty", what));
-  fs::path p(s);
-  if (!p.is_absolute() && !base_dir.empty()) p = fs::path(base_dir) / p;
-  return p.lexically_normal().string();
-}
 
 // mapping, axis, scale_uv and offset: the keys every texture-like section
 // shares. "axis" belongs to the planar mapping alone.
