@@ -523,7 +523,7 @@ TEST(Displacement, NoCrackAtTheUvSeamOrCreases) {
   const std::string map = write_image("noise.exr", 32, 16, noise);
   struct Case {
     const char* name;
-    Primitive mesh;
+    MeshSource mesh;
     double crease;
     UvMapping mapping;
   };
@@ -533,7 +533,10 @@ TEST(Displacement, NoCrackAtTheUvSeamOrCreases) {
   const Case cases[] = {{"uv sphere, uv", uvs, 180, UvMapping::Uv},
                         {"cube, crease 45, uv", primitive("cube"), 45, UvMapping::Uv},
                         {"cube, crease 45, planar", primitive("cube"), 45, UvMapping::Planar},
-                        {"torus, uv", primitive("torus"), 180, UvMapping::Uv}};
+                        {"torus, uv", primitive("torus"), 180, UvMapping::Uv},
+                        // OBJ vt per corner, a seam down the side and caps creased at 45°
+                        {"cylinder_uv.obj, crease 45, uv", MeshFile{CLSHADE_SOURCE_DIR "/meshes/cylinder_uv.obj"}, 45,
+                         UvMapping::Uv}};
   for (const Case& c : cases) {
     for (int k : {0, 1, 2}) {
       Displacement d;
