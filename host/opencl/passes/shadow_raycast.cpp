@@ -1,0 +1,41 @@
+#include "opencl/passes/shadow_raycast.h"
+
+#include "opencl/device_scene.h"
+
+namespace clshade::cl_runtime {
+
+DeviceShadowRays::DeviceShadowRays(cl::Context& context, const Scene& scene, const SceneGeometry& geometry,
+                                   const Features& features, const ShadowBvhOptions& options)
+    : bvh(build_shadow_bvh(scene, geometry, options)) {
+  std::vector<uint32_t> indices;
+  for (size_t i = 0; i < scene.lights.size(); ++i) {
+    const unsigned flags = features.uses.light_flags[i];
+    if (!(flags & CLS_LF_SHADOW) || scene.lights[i].shadow_method != ShadowMethod::Raycast) continue;
+    indices.push_back(uint32_t(i));
+    bits |= 1u << CLS_LIGHT_SHADOW_BIT(flags);
+  }
+  nodes = upload(context, bvh.nodes);
+  casters = upload(context, bvh.triangles);
+  lights = upload(context, indices);
+  node_count = uint32_t(bvh.nodes.size());
+  light_count = uint32_t(indices.size());
+  epsilon = float(shadow_epsilon(geometry));
+}
+
+ShadowRaycastPass::ShadowRaycastPass(const cl::Program& program, const DeviceScene& scene, FrameBuffers& buffers,
+                                     const RasterStream& stream, const DeviceShadowRays& rays,
+                                     ShadowTraversal traversal)
+    : ScenePass(program, traversal == ShadowTraversal::NearerFirst ? "shadow_raycast_ordered" : "shadow_raycast",
+                scene, buffers),
+      stream_(stream),
+      rays_(rays) {}
+
+void ShadowRaycastPass::enqueue(FrameContext& frame) {
+  const DeviceScene& s = scene_;
+  const DeviceShadowRays& r = rays_;
+  set_args(kernel_, buffers_.vis, s.positions, s.triangles_buffer, stream_.setup(), s.lights, s.frame, r.nodes,
+           r.node_count, r.casters, r.lights, r.light_count, r.bits, r.epsilon, buffers_.shadow_mask);
+  frame.launch("shadow_raycast", kernel_, s.pixels());
+}
+
+}  // namespace clshade::cl_runtime

@@ -1,0 +1,44 @@
+// kernels/shadow_raycast.cl: the "raycast" shadow method's per-pixel mask
+// bits, from a BVH of the casting triangles built on the host once per scene.
+#pragma once
+#include <cstdint>
+
+#include "opencl/passes/pass.h"
+#include "opencl/raster_stream.h"
+#include "opencl/shadow_bvh.h"
+
+namespace clshade::cl_runtime {
+
+// What the pass reads besides the frame: the BVH (uploaded once), the lights
+// whose shadow_method is raycast, their mask bits, ε. Built by the renderer
+// when Features::casts_shadow_rays().
+struct DeviceShadowRays {
+  ShadowBvh bvh;  // host copy: the tests check it, build_ms is its cost
+  cl::Buffer nodes, casters, lights;
+  uint32_t node_count = 0, light_count = 0;
+  uint32_t bits = 0;  // CLS_LIGHT_SHADOW_BIT of each raycast light
+  float epsilon = 0;  // SPEC §7's 1e-6·D
+
+  DeviceShadowRays(cl::Context& context, const Scene& scene, const SceneGeometry& geometry,
+                   const Features& features, const ShadowBvhOptions& options = {});
+};
+
+enum class ShadowTraversal { LeftFirst, NearerFirst };
+
+// "shadow_raycast": vis, positions, triangles, setup, lights, frame and the
+// BVH → shadow_mask (this pass's bits replaced, a volume pass's kept).
+// Runs after raster (and any shadow-volume pass), before shade.
+class ShadowRaycastPass : public ScenePass {
+ public:
+  static bool enabled(const Features& f) { return f.casts_shadow_rays(); }
+  ShadowRaycastPass(const cl::Program& program, const DeviceScene& scene, FrameBuffers& buffers,
+                    const RasterStream& stream, const DeviceShadowRays& rays,
+                    ShadowTraversal traversal = ShadowTraversal::LeftFirst);
+  void enqueue(FrameContext& frame) override;
+
+ private:
+  const RasterStream& stream_;
+  const DeviceShadowRays& rays_;
+};
+
+}  // namespace clshade::cl_runtime
