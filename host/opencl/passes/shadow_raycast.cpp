@@ -4,6 +4,19 @@
 
 namespace clshade::cl_runtime {
 
+namespace {
+
+const char* kernel_name(ShadowTraversal t) {
+  switch (t) {
+    case ShadowTraversal::LeftFirst: return "shadow_raycast";
+    case ShadowTraversal::NearerFirst: return "shadow_raycast_ordered";
+    case ShadowTraversal::Packet8: break;
+  }
+  return "shadow_raycast_x8";
+}
+
+}  // namespace
+
 DeviceShadowRays::DeviceShadowRays(cl::Context& context, const Scene& scene, const SceneGeometry& geometry,
                                    const Features& features, const ShadowBvhOptions& options)
     : bvh(build_shadow_bvh(scene, geometry, options)) {
@@ -25,8 +38,8 @@ DeviceShadowRays::DeviceShadowRays(cl::Context& context, const Scene& scene, con
 ShadowRaycastPass::ShadowRaycastPass(const cl::Program& program, const DeviceScene& scene, FrameBuffers& buffers,
                                      const RasterStream& stream, const DeviceShadowRays& rays,
                                      ShadowTraversal traversal)
-    : ScenePass(program, traversal == ShadowTraversal::NearerFirst ? "shadow_raycast_ordered" : "shadow_raycast",
-                scene, buffers),
+    : ScenePass(program, kernel_name(traversal), scene, buffers),
+      packet_(traversal == ShadowTraversal::Packet8),
       stream_(stream),
       rays_(rays) {}
 
@@ -35,7 +48,10 @@ void ShadowRaycastPass::enqueue(FrameContext& frame) {
   const DeviceShadowRays& r = rays_;
   set_args(kernel_, buffers_.vis, s.positions, s.triangles_buffer, stream_.setup(), s.lights, s.frame, r.nodes,
            r.node_count, r.casters, r.lights, r.light_count, r.bits, r.epsilon, buffers_.shadow_mask);
-  frame.launch("shadow_raycast", kernel_, s.pixels());
+  if (packet_)  // 8 pixels of a row per work-item
+    frame.launch("shadow_raycast", kernel_, size_t((s.width + 7) / 8) * s.height);
+  else
+    frame.launch("shadow_raycast", kernel_, s.pixels());
 }
 
 }  // namespace clshade::cl_runtime

@@ -23,7 +23,11 @@ struct DeviceShadowRays {
                    const Features& features, const ShadowBvhOptions& options = {});
 };
 
-enum class ShadowTraversal { LeftFirst, NearerFirst };
+// The kernels measured against each other (docs/performance.md, "Shadows:
+// ray casting"): one pixel per work-item, left child first or nearer child
+// first; or 8 pixels of a row per work-item, their rays walking the tree
+// together (float8 lanes).
+enum class ShadowTraversal { LeftFirst, NearerFirst, Packet8 };
 
 // "shadow_raycast": vis, positions, triangles, setup, lights, frame and the
 // BVH → shadow_mask (this pass's bits replaced, a volume pass's kept).
@@ -33,10 +37,11 @@ class ShadowRaycastPass : public ScenePass {
   static bool enabled(const Features& f) { return f.casts_shadow_rays(); }
   ShadowRaycastPass(const cl::Program& program, const DeviceScene& scene, FrameBuffers& buffers,
                     const RasterStream& stream, const DeviceShadowRays& rays,
-                    ShadowTraversal traversal = ShadowTraversal::LeftFirst);
+                    ShadowTraversal traversal = ShadowTraversal::Packet8);
   void enqueue(FrameContext& frame) override;
 
  private:
+  const bool packet_;
   const RasterStream& stream_;
   const DeviceShadowRays& rays_;
 };
