@@ -53,6 +53,7 @@ set(CLSHADE_KERNELS
   kernels/output.cl
   kernels/shadow_bvh_types.h
   kernels/ray_triangle.h
+  kernels/shadow_packet.h
   kernels/shadow_raycast.cl
   kernels/probes.cl
 )

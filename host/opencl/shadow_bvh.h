@@ -13,7 +13,7 @@
 namespace clshade::cl_runtime {
 
 struct ShadowBvhOptions {
-  int max_leaf = 4;  // a node with this many triangles or fewer is a leaf
+  int max_leaf = 8;  // a node with this many triangles or fewer is a leaf (8: measured best with packets)
   int bins = 16;     // SAH bins per axis (all three axes are binned)
 };
 

@@ -33,7 +33,7 @@ using namespace clshade::testing;
 
 namespace {
 
-constexpr int kRounds = 5;
+constexpr int kRounds = 3;
 
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
@@ -80,7 +80,9 @@ struct Raster {
 
   Raster(const Scene& s, const SceneGeometry& g)
       : features(Features::of(s, g, KernelOptions{}, FrameOutput::Linear)),
-        program(get_program(runtime(), assemble_program(features.defines(), render_program_files()),
+        program(get_program(runtime(),
+                            assemble_program("#define SHADOW_RAYCAST_VARIANTS 1\n" + features.defines(),
+                                             render_program_files()),
                             features.build_options())),
         scene(runtime().context, s, g, features),
         buffers(runtime().context, scene, features),
@@ -121,12 +123,11 @@ struct Variant {
 }  // namespace
 
 TEST(ShadowRaycastBench, ArmadilloOverAFloor) {
-  const Variant variants[] = {{"8 per item, leaf 4", ShadowTraversal::Packet8, 4},
-                              {"8 per item, leaf 8", ShadowTraversal::Packet8, 8},
-                              {"left first, leaf 4", ShadowTraversal::LeftFirst, 4},
-                              {"nearer first, leaf 4", ShadowTraversal::NearerFirst, 4},
-                              {"left first, leaf 2", ShadowTraversal::LeftFirst, 2},
-                              {"left first, leaf 8", ShadowTraversal::LeftFirst, 8}};
+  const Variant variants[] = {{"8 per item, leaf 8", ShadowTraversal::Packet8, 8},  // the renderer's
+                              {"8 per item, leaf 4", ShadowTraversal::Packet8, 4},
+                              {"16 per item, leaf 8", ShadowTraversal::Packet16, 8},
+                              {"1 per item, left first", ShadowTraversal::LeftFirst, 8},
+                              {"1 per item, nearer first", ShadowTraversal::NearerFirst, 8}};
   for (int lights : {1, 2, 4}) {
     const Scene s = armadillo_scene(lights);
     const SceneGeometry g = build_scene_geometry(s);

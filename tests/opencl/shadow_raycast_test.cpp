@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -23,6 +24,9 @@
 #include <vector>
 
 #include "geometry/scene_geometry.h"
+#include "opencl/kernel_source.h"
+#include "opencl/passes/pass.h"
+#include "opencl/program_cache.h"
 #include "opencl/renderer.h"
 #include "opencl/shadow_bvh.h"
 #include "scene/camera.h"
@@ -255,6 +259,96 @@ TEST(ShadowRaycast, OpenMeshCastsFromEitherSide) {
     const DeviceResult dev = render(s, g);
     expect_agreement(("open square at " + std::to_string(int(degrees)) + "°").c_str(), s, g, dev);
   }
+}
+
+// ---- the float ray/triangle test: watertight ------------------------------
+
+namespace {
+
+// Counts, per ray, the triangles cls_ray_triangle (kernels/ray_triangle.h) hits.
+const char* kWatertightProbe = R"CL(
+kernel void probe_ray_triangle_hits(global const float4* o, global const float4* d, global const float* tmax,
+                                    global const float4* tri, uint triangles, global uint* hits) {
+  uint i = get_global_id(0);
+  ClsShadowRay r = cls_shadow_ray(o[i].xyz, d[i].xyz, 0.0f, tmax[i]);
+  uint n = 0;
+  for (uint t = 0; t < triangles; ++t) n += cls_ray_triangle(&r, tri[3 * t].xyz, tri[3 * t + 1].xyz, tri[3 * t + 2].xyz);
+  hits[i] = n;
+}
+)CL";
+
+}  // namespace
+
+TEST(ShadowRaycast, RayTriangleTestIsWatertight) {
+  // A bumpy 16×16 grid of quads, two triangles each, and rays aimed at points
+  // on its interior edges and at its interior vertices — where a test that
+  // is not watertight lets a ray through between two triangles. Every ray
+  // must hit at least one triangle.
+  const int n = 16;
+  auto vertex = [&](int a, int b) {
+    return dvec3(a / double(n) * 2 - 1, 0.05 * std::sin(1.7 * a) * std::cos(2.3 * b), b / double(n) * 2 - 1);
+  };
+  std::vector<cls_float4> tris;
+  auto put = [&](dvec3 p) { tris.push_back(cls_float4{float(p.x), float(p.y), float(p.z), 0}); };
+  for (int a = 0; a < n; ++a)
+    for (int b = 0; b < n; ++b) {
+      put(vertex(a, b)), put(vertex(a + 1, b)), put(vertex(a + 1, b + 1));
+      put(vertex(a, b)), put(vertex(a + 1, b + 1)), put(vertex(a, b + 1));
+    }
+  auto fv = [&](int a, int b) {  // the float vertex, as the triangles hold it
+    const dvec3 p = vertex(a, b);
+    return dvec3(float(p.x), float(p.y), float(p.z));
+  };
+  std::mt19937 rng(5);
+  std::uniform_int_distribution<int> cell(1, n - 1);
+  std::uniform_real_distribution<double> u(0, 1);
+  // Each ray runs from one side of the surface (|y| ≥ 0.5) through the target
+  // to the other side (|y| = 0.2, past every bump), over the grid's interior:
+  // it must cross the surface somewhere. (A ray that only touched a ridge at
+  // its target could miss once its direction is rounded: not a gap.)
+  std::vector<cls_float4> origins, dirs;
+  std::vector<float> tmax;
+  int kind = 0;
+  while (origins.size() < 30000) {
+    const int a = cell(rng), b = cell(rng);
+    dvec3 target;
+    switch (kind) {
+      case 0: target = fv(a, b); break;                                       // a vertex
+      case 1: target = glm::mix(fv(a, b), fv(a + 1, b), u(rng)); break;       // an edge along a
+      case 2: target = glm::mix(fv(a, b), fv(a, b + 1), u(rng)); break;       // an edge along b
+      default: target = glm::mix(fv(a, b), fv(a + 1, b + 1), u(rng)); break;  // a diagonal
+    }
+    const double side = origins.size() % 2 ? 1 : -1;  // from above and from below
+    const dvec3 o(4 * u(rng) - 2, side * (0.5 + 3 * u(rng)), 4 * u(rng) - 2);
+    const dvec3 d = dvec3(glm::vec3(target - o));  // as the kernel gets it
+    const double t_end = (o.y + side * 0.2) / -d.y;
+    const dvec3 end = o + t_end * d;
+    if (!(std::fabs(end.x) < 0.95 && std::fabs(end.z) < 0.95 && std::fabs(target.x) < 0.95 && std::fabs(target.z) < 0.95))
+      continue;
+    kind = (kind + 1) % 4;
+    origins.push_back(cls_float4{float(o.x), float(o.y), float(o.z), 0});
+    dirs.push_back(cls_float4{float(d.x), float(d.y), float(d.z), 0});
+    tmax.push_back(float(t_end));
+  }
+  const std::string src = cl_runtime::assemble_program("", {}) + cl_runtime::kernel_file("ray_triangle.h") +
+                          kWatertightProbe;
+  cl::Program program = cl_runtime::get_program(clshade::testing::runtime(), src, "-cl-std=CL1.2");
+  cl::Kernel k(program, "probe_ray_triangle_hits");
+  cl::Buffer hits = clshade::testing::output_buffer<cl_uint>(origins.size());
+  const cl::Buffer o = clshade::testing::buffer_of(origins), d = clshade::testing::buffer_of(dirs),
+                   te = clshade::testing::buffer_of(tmax), t = clshade::testing::buffer_of(tris);  // alive until run
+  cl_runtime::set_args(k, o, d, te, t, cl_uint(tris.size() / 3), hits);
+  clshade::testing::run_1d(k, origins.size());
+  const std::vector<cl_uint> h = clshade::testing::read_back<cl_uint>(hits, origins.size());
+  size_t missed = 0, twice = 0;
+  for (size_t r = 0; r < h.size(); ++r) {
+    missed += h[r] == 0;
+    twice += h[r] > 1;
+    if (h[r] == 0 && missed <= 5) ADD_FAILURE() << "ray " << r << " (kind " << r % 4 << ") passes through the grid";
+  }
+  std::printf("%zu rays at edges and vertices: %zu missed, %zu hit more than one triangle\n", h.size(), missed, twice);
+  EXPECT_EQ(missed, 0u);
+  EXPECT_GT(twice, h.size() / 20) << "rays at shared vertices and edges hit their neighbours too";
 }
 
 // ---- the definition's edge cases ------------------------------------------

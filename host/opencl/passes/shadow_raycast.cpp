@@ -10,9 +10,10 @@ const char* kernel_name(ShadowTraversal t) {
   switch (t) {
     case ShadowTraversal::LeftFirst: return "shadow_raycast";
     case ShadowTraversal::NearerFirst: return "shadow_raycast_ordered";
-    case ShadowTraversal::Packet8: break;
+    case ShadowTraversal::Packet8: return "shadow_raycast_x8";
+    case ShadowTraversal::Packet16: break;
   }
-  return "shadow_raycast_x8";
+  return "shadow_raycast_x16";
 }
 
 }  // namespace
@@ -39,7 +40,7 @@ ShadowRaycastPass::ShadowRaycastPass(const cl::Program& program, const DeviceSce
                                      const RasterStream& stream, const DeviceShadowRays& rays,
                                      ShadowTraversal traversal)
     : ScenePass(program, kernel_name(traversal), scene, buffers),
-      packet_(traversal == ShadowTraversal::Packet8),
+      pixels_per_item_(traversal == ShadowTraversal::Packet8 ? 8 : traversal == ShadowTraversal::Packet16 ? 16 : 1),
       stream_(stream),
       rays_(rays) {}
 
@@ -48,10 +49,8 @@ void ShadowRaycastPass::enqueue(FrameContext& frame) {
   const DeviceShadowRays& r = rays_;
   set_args(kernel_, buffers_.vis, s.positions, s.triangles_buffer, stream_.setup(), s.lights, s.frame, r.nodes,
            r.node_count, r.casters, r.lights, r.light_count, r.bits, r.epsilon, buffers_.shadow_mask);
-  if (packet_)  // 8 pixels of a row per work-item
-    frame.launch("shadow_raycast", kernel_, size_t((s.width + 7) / 8) * s.height);
-  else
-    frame.launch("shadow_raycast", kernel_, s.pixels());
+  const unsigned n = pixels_per_item_;  // of a row
+  frame.launch("shadow_raycast", kernel_, size_t((s.width + n - 1) / n) * s.height);
 }
 
 }  // namespace clshade::cl_runtime

@@ -24,10 +24,11 @@ struct DeviceShadowRays {
 };
 
 // The kernels measured against each other (docs/performance.md, "Shadows:
-// ray casting"): one pixel per work-item, left child first or nearer child
-// first; or 8 pixels of a row per work-item, their rays walking the tree
-// together (float8 lanes).
-enum class ShadowTraversal { LeftFirst, NearerFirst, Packet8 };
+// ray casting"): 8 pixels of a row per work-item, their rays walking the
+// tree together in float8 lanes (the render program's); and, in a program
+// built with SHADOW_RAYCAST_VARIANTS, one pixel per work-item (left child
+// first or nearer child first) or 16 pixels per work-item.
+enum class ShadowTraversal { LeftFirst, NearerFirst, Packet8, Packet16 };
 
 // "shadow_raycast": vis, positions, triangles, setup, lights, frame and the
 // BVH → shadow_mask (this pass's bits replaced, a volume pass's kept).
@@ -41,7 +42,7 @@ class ShadowRaycastPass : public ScenePass {
   void enqueue(FrameContext& frame) override;
 
  private:
-  const bool packet_;
+  const unsigned pixels_per_item_;
   const RasterStream& stream_;
   const DeviceShadowRays& rays_;
 };
