@@ -35,7 +35,8 @@ enum class ShadowTraversal { LeftFirst, NearerFirst, Packet8, Packet16 };
 // Runs after raster (and any shadow-volume pass), before shade.
 class ShadowRaycastPass : public ScenePass {
  public:
-  static bool enabled(const Features& f) { return f.casts_shadow_rays(); }
+  // Not in a coverage-count frame (a raster test's): vis holds no keys there.
+  static bool enabled(const Features& f) { return f.casts_shadow_rays() && !f.options.coverage_count; }
   ShadowRaycastPass(const cl::Program& program, const DeviceScene& scene, FrameBuffers& buffers,
                     const RasterStream& stream, const DeviceShadowRays& rays,
                     ShadowTraversal traversal = ShadowTraversal::Packet8);
