@@ -20,7 +20,8 @@ GlRenderbuffer make_renderbuffer(GLenum format, int w, int h) {
 }
 
 GlFramebuffer make_framebuffer(const std::vector<std::pair<GLenum, GLuint>>& colour_renderbuffers,
-                               GLuint colour_texture, GLuint depth, const char* what) {
+                               GLuint colour_texture, GLuint depth, const char* what,
+                               GLenum depth_attachment = GL_DEPTH_ATTACHMENT) {
   GLuint id = 0;
   glCreateFramebuffers(1, &id);
   GlFramebuffer fb(id);
@@ -33,7 +34,7 @@ GlFramebuffer make_framebuffer(const std::vector<std::pair<GLenum, GLuint>>& col
     glNamedFramebufferRenderbuffer(id, attachment, GL_RENDERBUFFER, rb);
     draw_buffers.push_back(attachment);
   }
-  glNamedFramebufferRenderbuffer(id, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth);
+  glNamedFramebufferRenderbuffer(id, depth_attachment, GL_RENDERBUFFER, depth);
   glNamedFramebufferDrawBuffers(id, GLsizei(draw_buffers.size()), draw_buffers.data());
   glNamedFramebufferReadBuffer(id, GL_COLOR_ATTACHMENT0);
   const GLenum status = glCheckNamedFramebufferStatus(id, GL_FRAMEBUFFER);
@@ -51,7 +52,7 @@ std::array<float, 4> mapped_background(const Scene& scene) {
   return {b[0] / 255.0f, b[1] / 255.0f, b[2] / 255.0f, 1.0f};
 }
 
-void add_pass(std::vector<PassTime>* passes, const char* name, Clock::time_point& t) {
+void add_pass(std::vector<PassTime>* passes, const std::string& name, Clock::time_point& t) {
   if (!passes) return;
   glFinish();
   passes->push_back({name, ms_since(t)});
@@ -83,9 +84,15 @@ GlRenderer::GlRenderer(const Scene& scene, const SceneGeometry& geometry)
   glCreateVertexArrays(1, &vao);
   empty_vao_ = GlVertexArray(vao);
 
-  // The frame's programs: 8-bit output, or linear + the scale_image passes.
-  for (const Draw& d : gl_scene_.draws()) program_for(variant_of(scene, scene.objects[d.object], !scale_image_));
-  if (scale_image_) {
+  for (size_t i = 0; i < scene.lights.size(); ++i)
+    if (scene.lights[i].shadows) shadowed_lights_.push_back(int(i));
+  const bool shadowed = !shadowed_lights_.empty();
+
+  // The frame's programs: 8-bit output, or linear + the scale_image passes;
+  // with shadows, linear passes per light + the mapping pass.
+  if (!shadowed)
+    for (const Draw& d : gl_scene_.draws()) program_for(variant_of(scene, scene.objects[d.object], !scale_image_));
+  if (scale_image_ || shadowed) {
     make_linear_target();
     image_max_ = build_program(image_max_program(scene), "image_max.comp");
     map_encode_ = build_program(map_encode_program(scene), "map_encode.frag");
@@ -94,6 +101,26 @@ GlRenderer::GlRenderer(const Scene& scene, const SceneGeometry& geometry)
     peak_ = GlBuffer(id);
     glNamedBufferStorage(id, sizeof(uint32_t), nullptr, GL_DYNAMIC_STORAGE_BIT);
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 2, id);
+    const uint32_t zero = 0;  // without scale_image the mapping ignores it
+    glClearNamedBufferData(id, GL_R32UI, GL_RED_INTEGER, GL_UNSIGNED_INT, &zero);
+  }
+  if (shadowed) {
+    for (const Draw& d : gl_scene_.draws()) {
+      SurfaceVariant v = variant_of(scene, scene.objects[d.object], false);
+      v.pass = LightPass::Unshadowed;
+      program_for(v);
+      v.pass = LightPass::OneLight;
+      for (int l : shadowed_lights_) {
+        v.light = l;
+        program_for(v);
+      }
+    }
+    casters_ = std::make_unique<ShadowCasters>(scene, geometry);
+    volumes_.resize(shadowed_lights_.size());
+    volume_buffers_.resize(shadowed_lights_.size());
+    volume_program_ = build_program(shadow_volume_program(scene), "shadow_volume.vert");
+    depth_stencil_ = make_renderbuffer(GL_DEPTH32F_STENCIL8, width_, height_);
+    shadow_target_ = make_framebuffer({}, linear_.get(), depth_stencil_.get(), "shadow", GL_DEPTH_STENCIL_ATTACHMENT);
   }
 
   glViewport(0, 0, width_, height_);
@@ -124,9 +151,12 @@ GlRenderer::Program& GlRenderer::program_for(const SurfaceVariant& v) {
   if (it != programs_.end()) return it->second;
   const char* shading[] = {"flat", "gouraud", "phong"};
   const char* specular[] = {"no specular", "phong specular", "blinn specular"};
-  const std::string what = fmt::format("surface program ({}, {}{}, {})", shading[int(v.shading)],
+  const std::string pass = v.pass == LightPass::All          ? ""
+                           : v.pass == LightPass::Unshadowed ? ", unshadowed lights"
+                                                             : fmt::format(", light {} alone", v.light);
+  const std::string what = fmt::format("surface program ({}, {}{}, {}{})", shading[int(v.shading)],
                                        specular[int(v.specular)], v.screen ? ", screen interpolation" : "",
-                                       v.ldr ? "8-bit" : "linear");
+                                       v.ldr ? "8-bit" : "linear", pass);
   return programs_.emplace(v, make_program(peer::surface_program(scene_, v), what)).first->second;
 }
 
@@ -141,9 +171,12 @@ void GlRenderer::make_linear_target() {
   linear_target_ = make_framebuffer({}, id, depth_.get(), "linear");
 }
 
-void GlRenderer::draw_surfaces(bool ldr, Program* only) {
+void GlRenderer::draw_surfaces(bool ldr, Program* only, LightPass pass, int light) {
   for (const Draw& d : gl_scene_.draws()) {
-    Program& p = only ? *only : program_for(variant_of(scene_, scene_.objects[d.object], ldr));
+    SurfaceVariant v = variant_of(scene_, scene_.objects[d.object], ldr);
+    v.pass = pass;
+    v.light = light;
+    Program& p = only ? *only : program_for(v);
     glUseProgram(p.program.get());
     glUniform3fv(p.Od, 1, d.Od.data());
     glUniform3fv(p.Os, 1, d.Os.data());
@@ -163,8 +196,151 @@ void GlRenderer::read_rgba8(GLuint framebuffer, std::vector<uint8_t>& rgba) {
   glReadPixels(0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, rgba.data());
 }
 
+void GlRenderer::base_pass() {
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, shadow_target_.get());
+  glClearColor(background_linear_[0], background_linear_[1], background_linear_[2], 1.0f);
+  glClearStencil(0);
+  glStencilMask(0xff);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
+  draw_surfaces(false, nullptr, LightPass::Unshadowed);
+}
+
+// Shadowed light k's volume into the stencil: z-fail, two-sided. A volume
+// face behind the visible point (depth test fails) counts +1 seen from
+// inside (back-facing), -1 seen from outside (front-facing); the count is
+// then the number of casting triangles between the point and the light.
+void GlRenderer::build_volume(size_t k) {
+  const auto t0 = Clock::now();
+  ShadowVolume& vol = volumes_[k];
+  casters_->build(scene_.lights[size_t(shadowed_lights_[k])], vol);
+  VolumeBuffer& vb = volume_buffers_[k];
+  if (vol.vertices.size() > vb.capacity) {  // grows, then is reused frame to frame
+    vb.capacity = std::max<size_t>(vol.vertices.size() + vol.vertices.size() / 4, 3);
+    GLuint id = 0;
+    glCreateBuffers(1, &id);
+    vb.buffer = GlBuffer(id);
+    glNamedBufferStorage(id, GLsizeiptr(vb.capacity * sizeof(glm::vec4)), nullptr, GL_DYNAMIC_STORAGE_BIT);
+    GLuint vao = 0;
+    glCreateVertexArrays(1, &vao);
+    vb.vao = GlVertexArray(vao);
+    glVertexArrayVertexBuffer(vao, 0, id, 0, sizeof(glm::vec4));
+    glEnableVertexArrayAttrib(vao, 0);
+    glVertexArrayAttribFormat(vao, 0, 4, GL_FLOAT, GL_FALSE, 0);
+    glVertexArrayAttribBinding(vao, 0, 0);
+  }
+  if (!vol.vertices.empty())
+    glNamedBufferSubData(vb.buffer.get(), 0, GLsizeiptr(vol.vertices.size() * sizeof(glm::vec4)), vol.vertices.data());
+  last_volume_ms_ += ms_since(t0);
+}
+
+void GlRenderer::stencil_pass(size_t k) {
+  const ShadowVolume& vol = volumes_[k];
+  const VolumeBuffer& vb = volume_buffers_[k];
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, shadow_target_.get());
+  if (k > 0) glClear(GL_STENCIL_BUFFER_BIT);  // the base pass cleared it for the first light
+  glEnable(GL_STENCIL_TEST);
+  glStencilFunc(GL_ALWAYS, 0, 0xff);
+  glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+  glDepthMask(GL_FALSE);
+  glDisable(GL_CULL_FACE);
+  glEnable(GL_DEPTH_CLAMP);  // the far plane at infinity: vertices at w = 0 land on depth 1, unclipped
+  glUseProgram(volume_program_.get());
+  glBindVertexArray(vb.vao.get());
+  auto zfail = [](GLenum front, GLenum back) {
+    glStencilOpSeparate(GL_FRONT, GL_KEEP, front, GL_KEEP);
+    glStencilOpSeparate(GL_BACK, GL_KEEP, back, GL_KEEP);
+  };
+  const GLint facing = GLint(3 * vol.facing_caps), flipped = GLint(3 * vol.flipped_caps);
+  zfail(GL_DECR_WRAP, GL_INCR_WRAP);
+  if (facing) glDrawArrays(GL_TRIANGLES, 0, facing);
+  zfail(GL_INCR_WRAP, GL_DECR_WRAP);  // flipped caps keep their own winding: the opposite of their orientation
+  if (flipped) glDrawArrays(GL_TRIANGLES, facing, flipped);
+  zfail(GL_DECR_WRAP, GL_INCR_WRAP);
+  if (vol.sides_and_far_caps) glDrawArrays(GL_TRIANGLES, facing + flipped, GLsizei(3 * vol.sides_and_far_caps));
+  glDisable(GL_DEPTH_CLAMP);
+  glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+  glDepthMask(GL_TRUE);
+  glDisable(GL_STENCIL_TEST);
+}
+
+// Light k added where its count is 0, on the visible surfaces only.
+void GlRenderer::light_pass(size_t k) {
+  glEnable(GL_STENCIL_TEST);
+  glStencilFunc(GL_EQUAL, 0, 0xff);
+  glStencilOp(GL_KEEP, GL_KEEP, GL_KEEP);
+  glDepthFunc(GL_EQUAL);
+  glDepthMask(GL_FALSE);
+  glEnable(GL_BLEND);
+  glBlendFunc(GL_ONE, GL_ONE);
+  draw_surfaces(false, nullptr, LightPass::OneLight, shadowed_lights_[k]);
+  glDisable(GL_BLEND);
+  glDepthFunc(GL_LESS);
+  glDepthMask(GL_TRUE);
+  glDisable(GL_STENCIL_TEST);
+}
+
+void GlRenderer::shadowed_linear(std::vector<PassTime>* passes, Clock::time_point& t) {
+  last_volume_ms_ = 0;
+  base_pass();
+  add_pass(passes, "base", t);
+  for (size_t k = 0; k < shadowed_lights_.size(); ++k) {
+    const int l = shadowed_lights_[k];
+    build_volume(k);
+    add_pass(passes, fmt::format("shadow_volumes_light{}", l), t);
+    stencil_pass(k);
+    add_pass(passes, fmt::format("stencil_light{}", l), t);
+    light_pass(k);
+    add_pass(passes, fmt::format("lit_light{}", l), t);
+  }
+}
+
+std::vector<uint8_t> GlRenderer::stencil_counts(size_t k) {
+  gl_scene_.upload_uniforms();
+  base_pass();
+  build_volume(k);
+  stencil_pass(k);
+  std::vector<uint8_t> counts(size_t(width_) * height_);
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, shadow_target_.get());
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadPixels(0, 0, width_, height_, GL_STENCIL_INDEX, GL_UNSIGNED_BYTE, counts.data());
+  glPixelStorei(GL_PACK_ALIGNMENT, 4);
+  check_gl("reading the stencil counts");
+  return counts;
+}
+
+void GlRenderer::map_encode_pass(std::vector<PassTime>* passes, Clock::time_point& t) {
+  if (scale_image_) {
+    const uint32_t zero = 0;
+    glClearNamedBufferData(peak_.get(), GL_R32UI, GL_RED_INTEGER, GL_UNSIGNED_INT, &zero);
+    glUseProgram(image_max_.get());
+    glBindTextureUnit(0, linear_.get());
+    glDispatchCompute(GLuint((width_ + 63) / 64), GLuint((height_ + 63) / 64), 1);
+    glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
+    add_pass(passes, "image_max", t);
+  }
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, ldr_target_.get());
+  glDisable(GL_DEPTH_TEST);
+  glDisable(GL_CULL_FACE);
+  glUseProgram(map_encode_.get());
+  glBindTextureUnit(0, linear_.get());
+  glBindVertexArray(empty_vao_.get());
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+  glEnable(GL_DEPTH_TEST);
+  add_pass(passes, "map_encode", t);
+}
+
 void GlRenderer::frame(std::vector<uint8_t>& rgba, std::vector<PassTime>* passes) {
   auto t = Clock::now();
+  if (!shadowed_lights_.empty()) {
+    gl_scene_.upload_uniforms();
+    shadowed_linear(passes, t);
+    map_encode_pass(passes, t);
+    read_rgba8(ldr_target_.get(), rgba);
+    glFinish();
+    add_pass(passes, "readback", t);
+    check_gl("rendering a shadowed frame");
+    return;
+  }
   gl_scene_.upload_uniforms();
   glBindFramebuffer(GL_DRAW_FRAMEBUFFER, scale_image_ ? linear_target_.get() : ldr_target_.get());
   const std::array<float, 4>& bg = scale_image_ ? background_linear_ : background_ldr_;
@@ -199,12 +375,17 @@ void GlRenderer::frame(std::vector<uint8_t>& rgba, std::vector<PassTime>* passes
 Image GlRenderer::linear_frame() {
   make_linear_target();
   gl_scene_.upload_uniforms();
-  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, linear_target_.get());
-  glClearColor(background_linear_[0], background_linear_[1], background_linear_[2], 1.0f);
-  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  draw_surfaces(false);
+  if (!shadowed_lights_.empty()) {
+    auto t = Clock::now();
+    shadowed_linear(nullptr, t);
+  } else {
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, linear_target_.get());
+    glClearColor(background_linear_[0], background_linear_[1], background_linear_[2], 1.0f);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    draw_surfaces(false);
+  }
   std::vector<float> rgba(size_t(width_) * height_ * 4);
-  glBindFramebuffer(GL_READ_FRAMEBUFFER, linear_target_.get());
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, shadow_target_.get() ? shadow_target_.get() : linear_target_.get());
   glReadPixels(0, 0, width_, height_, GL_RGBA, GL_FLOAT, rgba.data());
   check_gl("rendering the linear frame");
   Image image(width_, height_);

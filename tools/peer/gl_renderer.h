@@ -4,7 +4,17 @@
 // shader) and the mapping pass, glReadPixels of the final RGBA8 image into
 // host memory, glFinish. No other synchronisation, unless per-pass times are
 // asked for (a separate diagnostics frame with glFinish after each pass).
+//
+// With shadowed lights (SPEC §7) a frame is multi-pass, as GL programs draw
+// stencil shadow volumes: a first pass of the ambient term and the unshadowed
+// lights (which also lays down the depth), then per shadowed light its volume
+// built on the CPU (shadow_volumes.h) and counted into the stencil, z-fail
+// (Carmack's reverse) with near and far caps, depth clamp standing in for an
+// infinite far plane, then that light added where its count is 0 (additive
+// blending, depth test GL_EQUAL). The passes sum in a linear RGBA32F target;
+// a full-screen pass maps and encodes it.
 #pragma once
+#include <memory>
 #include <cstdint>
 #include <map>
 #include <vector>
@@ -17,7 +27,9 @@
 #include "gl_scene.h"
 #include "image/image.h"
 #include "scene/scene.h"
+#include "base/timing.h"
 #include "shader_source.h"
+#include "shadow_volumes.h"
 
 namespace clshade::peer {
 
@@ -37,6 +49,16 @@ class GlRenderer {
   // visible point in world space (--reference: the discontinuity data).
   void visibility(std::vector<int32_t>& triangle, std::vector<glm::vec3>& position);
 
+  // The lights with shadows, in scene order, and what the frames cost them.
+  const std::vector<int>& shadowed_lights() const { return shadowed_lights_; }
+  // CPU time building and uploading every shadowed light's volume in the last frame.
+  double last_volume_ms() const { return last_volume_ms_; }
+  const ShadowCasters* casters() const { return casters_.get(); }
+  const std::vector<ShadowVolume>& volumes() const { return volumes_; }
+  // Untimed: the stencil count of shadowed light k (an index into
+  // shadowed_lights()) per pixel, row 0 the top row; 0 = lit.
+  std::vector<uint8_t> stencil_counts(size_t k);
+
  private:
   struct Program {
     GlProgram program;
@@ -44,7 +66,14 @@ class GlRenderer {
   };
   Program& program_for(const SurfaceVariant& v);  // built on first use
   Program make_program(const std::vector<StageSource>& stages, const std::string& what);
-  void draw_surfaces(bool ldr, Program* only = nullptr);
+  void draw_surfaces(bool ldr, Program* only = nullptr, LightPass pass = LightPass::All, int light = -1);
+  // The shadowed frame's passes into shadow_target_ (the linear image).
+  void base_pass();
+  void build_volume(size_t k);  // CPU: shadow_volumes.h, then the upload
+  void stencil_pass(size_t k);
+  void light_pass(size_t k);
+  void shadowed_linear(std::vector<PassTime>* passes, Clock::time_point& t);
+  void map_encode_pass(std::vector<PassTime>* passes, Clock::time_point& t);
   void make_linear_target();
   void read_rgba8(GLuint framebuffer, std::vector<uint8_t>& rgba);
 
@@ -60,6 +89,21 @@ class GlRenderer {
   GlFramebuffer ldr_target_, linear_target_;
   GlBuffer peak_;
   GlVertexArray empty_vao_;  // the full-screen pass has no vertex data; core GL still wants a VAO
+
+  // Shadowed lights only.
+  std::vector<int> shadowed_lights_;
+  std::unique_ptr<ShadowCasters> casters_;
+  std::vector<ShadowVolume> volumes_;  // one per shadowed light, storage kept frame to frame
+  GlRenderbuffer depth_stencil_;
+  GlFramebuffer shadow_target_;        // linear_ + depth_stencil_
+  GlProgram volume_program_;
+  struct VolumeBuffer {
+    GlBuffer buffer;
+    GlVertexArray vao;
+    size_t capacity = 0;               // vertices the buffer holds
+  };
+  std::vector<VolumeBuffer> volume_buffers_;  // one per shadowed light: no light waits for another's draw
+  double last_volume_ms_ = 0;
 };
 
 }  // namespace clshade::peer

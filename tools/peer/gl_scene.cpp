@@ -33,6 +33,7 @@ LightStd140 light_block(const Light& l) {
   if (l.type != LightType::Directional && l.attenuates()) flags |= 1;
   if (l.type == LightType::Spot && l.cutoff) flags |= 2;
   if (l.type == LightType::Spot && l.flaps.any()) flags |= 4;
+  if (l.shadows) flags |= 8;  // LF_SHADOWED: the first pass's run-time loop skips it
   b.params = {float(l.type == LightType::Spot ? l.exponent : 0.0),
               l.cutoff ? float(std::cos(glm::radians(*l.cutoff))) : -2.0f, float(kind), float(flags)};
   return b;

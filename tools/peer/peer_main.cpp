@@ -27,6 +27,7 @@
 namespace {
 
 using namespace clshade;
+using peer::ShadowReport;
 
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
@@ -37,7 +38,7 @@ double median(std::vector<double> v) {
 struct Options {
   std::string scene_path, output, report, reference;
   int width = 0, height = 0, repeat = 16;
-  bool no_check = false;
+  bool no_check = false, no_reference = false;
 };
 
 // Outputs go into existing folders: checked before anything renders.
@@ -57,7 +58,7 @@ int run(const Options& o) {
   if (o.height) scene.image.height = o.height;
   const bool float_output = !o.output.empty() && is_float_format(o.output);  // validates the extension
   std::optional<Image> reference_image;
-  if (!o.reference.empty() && !o.no_check) reference_image = peer::read_reference_image(o.reference, scene);
+  if (!o.reference.empty() && !o.no_check && !o.no_reference) reference_image = peer::read_reference_image(o.reference, scene);
   const SceneGeometry geometry = build_scene_geometry(scene);
 
   peer::PeerReport rep;
@@ -79,14 +80,29 @@ int run(const Options& o) {
   peer::GlRenderer renderer(scene, geometry);
   rep.setup_ms = ms_since(t_setup);
 
+  const bool shadowed = !renderer.shadowed_lights().empty();
+  if (shadowed) rep.shadows.emplace();
   std::vector<uint8_t> rgba;
   for (int r = 0; r < o.repeat; ++r) {
     auto t0 = Clock::now();
     renderer.frame(rgba);
     rep.frame_times_ms.push_back(ms_since(t0));
+    if (shadowed) rep.shadows->volume_times_ms.push_back(renderer.last_volume_ms());
   }
+  const size_t warm = o.repeat > 1 ? 1 : 0;
   rep.first_frame_ms = rep.setup_ms + rep.frame_times_ms.front();
-  rep.frame_ms = median(std::vector<double>(rep.frame_times_ms.begin() + (o.repeat > 1 ? 1 : 0), rep.frame_times_ms.end()));
+  rep.frame_ms = median(std::vector<double>(rep.frame_times_ms.begin() + long(warm), rep.frame_times_ms.end()));
+  if (shadowed) {
+    ShadowReport& s = *rep.shadows;
+    s.volume_ms = median(std::vector<double>(s.volume_times_ms.begin() + long(warm), s.volume_times_ms.end()));
+    s.casting_triangles = renderer.casters()->triangle_count();
+    s.edges = renderer.casters()->edge_count();
+    for (size_t k = 0; k < renderer.shadowed_lights().size(); ++k) {
+      const peer::ShadowVolume& v = renderer.volumes()[k];
+      s.lights.push_back({renderer.shadowed_lights()[k], v.facing_caps, v.flipped_caps, v.sides_and_far_caps,
+                          v.silhouette_edges, v.silhouette_quads, std::nullopt});
+    }
+  }
   std::vector<uint8_t> diagnostics;
   renderer.frame(diagnostics, &rep.passes);
 
@@ -105,7 +121,23 @@ int run(const Options& o) {
     rep.frame_vs_linear_worst = worst;
     rep.frame_vs_linear_count = count;
   }
-  if (!o.no_check) {
+  // Shadows: the stencil against the exact definition's ray test, at the
+  // peer's own visible points (needs no reference).
+  std::vector<peer::ShadowTruth> truths;
+  if (shadowed && !o.no_check) {
+    std::vector<int32_t> triangle;
+    std::vector<glm::vec3> position;
+    renderer.visibility(triangle, position);
+    const peer::ShadowRayTest ray_test(scene, geometry);
+    for (size_t k = 0; k < renderer.shadowed_lights().size(); ++k) {
+      const int l = renderer.shadowed_lights()[k];
+      truths.push_back(peer::ray_test_truth(ray_test, scene.lights[size_t(l)], scene.image.width,
+                                            scene.image.height, triangle, position));
+      rep.shadows->lights[k].check =
+          peer::check_stencil(scene, geometry, l, truths.back(), renderer.stencil_counts(k), triangle, position);
+    }
+  }
+  if (!o.no_check && !o.no_reference) {
     ReferenceFrame reference;
     if (reference_image) {
       std::vector<int32_t> triangle;
@@ -115,11 +147,13 @@ int run(const Options& o) {
       rep.reference = o.reference;
     } else {
       auto t0 = Clock::now();
-      reference = render_reference(scene, geometry);
+      // With shadows: the reference (which draws none yet) recombined with the ray test's S_L.
+      reference = shadowed ? peer::shadowed_reference(scene, geometry, truths) : render_reference(scene, geometry);
       rep.reference_ms = ms_since(t0);
-      rep.reference = "rendered";
+      rep.reference = shadowed ? "rendered, shadowed lights added where the ray test finds them lit" : "rendered";
     }
-    rep.error = compare_with_reference(scene, geometry, reference, *linear);
+    rep.error = shadowed ? peer::compare_with_shadowed_reference(scene, geometry, reference, *linear, truths)
+                         : compare_with_reference(scene, geometry, reference, *linear);
   }
 
   if (!o.output.empty()) {
@@ -148,6 +182,9 @@ int main(int argc, char** argv) {
                                           "the linear frame), atomically");
   app.add_option("--report", o.report, "Write the JSON report");
   app.add_flag("--no-check", o.no_check, "Skip the comparison with the reference");
+  app.add_flag("--no-reference", o.no_reference,
+               "Skip the comparison with the reference but keep the shadowed lights' self-check (stencil against "
+               "the ray test)");
   app.add_option("--reference", o.reference, "Compare with this float image of the reference frame (.exr .hdr, e.g. "
                                              "from clshade render --backend host) instead of rendering it");
   try {

@@ -62,6 +62,34 @@ std::string report_json(const PeerReport& r) {
     j["frame_vs_linear_8bit"] = {{"worst", *r.frame_vs_linear_worst}, {"count_off", *r.frame_vs_linear_count}};
   else
     j["frame_vs_linear_8bit"] = nullptr;
+  if (r.shadows) {
+    const ShadowReport& s = *r.shadows;
+    j["shadow_volumes_ms"] = s.volume_ms;
+    json lights = json::array();
+    for (const ShadowLightReport& l : s.lights) {
+      json e = {{"light", l.light},
+                {"near_caps", l.facing_caps + l.flipped_caps},
+                {"flipped_caps", l.flipped_caps},
+                {"sides_and_far_caps", l.sides_and_far_caps},
+                {"silhouette_edges", l.silhouette_edges},
+                {"silhouette_quads", l.silhouette_quads}};
+      if (l.check) {
+        const ShadowCheck& c = *l.check;
+        e["self_check"] = {{"visible", c.visible},   {"unlit_side", c.unlit_side}, {"boundary", c.boundary},
+                           {"compared", c.compared}, {"in_shadow", c.in_shadow},   {"disagree", c.disagree},
+                           {"disagree_share", c.compared ? double(c.disagree) / double(c.compared) : 0.0}};
+      } else {
+        e["self_check"] = nullptr;
+      }
+      lights.push_back(e);
+    }
+    j["shadows"] = {{"method", "stencil shadow volumes, z-fail with near and far caps, depth clamp for the far plane at "
+                               "infinity; volumes built on the CPU per light and frame"},
+                    {"casting_triangles", s.casting_triangles},
+                    {"edges", s.edges},
+                    {"volume_times_ms", s.volume_times_ms},
+                    {"lights", lights}};
+  }
   return j.dump(2) + "\n";
 }
 
@@ -81,6 +109,20 @@ std::string summary(const PeerReport& r) {
     s += "    all pixels:                " + stats_line(r.error->comparison.all) + "\n";
     s += "    away from discontinuities: " + stats_line(r.error->comparison.smooth) + "\n";
     s += fmt::format("    largest 8-bit difference away from discontinuities: {}\n", r.error->worst_smooth_8bit);
+  }
+  if (r.shadows) {
+    s += fmt::format("  shadows: {} casting triangles, {} edges; volumes built {:.2f} ms per frame (median, in the frame)\n",
+                     r.shadows->casting_triangles, r.shadows->edges, r.shadows->volume_ms);
+    for (const ShadowLightReport& l : r.shadows->lights) {
+      s += fmt::format("    light {}: {} near caps, {} sides and far caps, {} silhouette edges ({} quads)", l.light,
+                       l.facing_caps + l.flipped_caps, l.sides_and_far_caps, l.silhouette_edges, l.silhouette_quads);
+      if (l.check)
+        s += fmt::format("; stencil vs ray test: {} of {} compared pixels disagree ({} in shadow; {} at boundaries, {} "
+                         "unlit side, not compared)",
+                         l.check->disagree, l.check->compared, l.check->in_shadow, l.check->boundary,
+                         l.check->unlit_side);
+      s += "\n";
+    }
   }
   if (r.frame_vs_linear_worst)
     s += fmt::format("  frame's 8-bit image vs host mapping of its linear frame: largest difference {}, {} values "

@@ -6,9 +6,24 @@
 #include <vector>
 
 #include "backend/frame.h"
+#include "shadow_check.h"
 #include "verify/reference_comparison.h"
 
 namespace clshade::peer {
+
+// Shadowed lights (SPEC §7): the volumes the frames drew and the self-check.
+struct ShadowLightReport {
+  int light = 0;                           // scene index
+  size_t facing_caps = 0, flipped_caps = 0, sides_and_far_caps = 0;  // triangles drawn into the stencil
+  size_t silhouette_edges = 0, silhouette_quads = 0;
+  std::optional<ShadowCheck> check;        // stencil against the ray test (none with --no-check)
+};
+struct ShadowReport {
+  size_t casting_triangles = 0, edges = 0;
+  std::vector<ShadowLightReport> lights;
+  std::vector<double> volume_times_ms;     // per frame: every light's volume built and uploaded (CPU)
+  double volume_ms = 0;                    // median of frames 2..N, part of frame_ms
+};
 
 struct PeerReport {
   std::string scene;                        // path, or "(built-in default scene)"
@@ -29,6 +44,7 @@ struct PeerReport {
   // the peer's own linear frame: the GL mapping passes, checked.
   std::optional<int> frame_vs_linear_worst;
   std::optional<size_t> frame_vs_linear_count;
+  std::optional<ShadowReport> shadows;      // scenes with shadowed lights
 };
 
 std::string report_json(const PeerReport& r);

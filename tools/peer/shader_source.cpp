@@ -38,13 +38,20 @@ int light_flags(const Light& l) {
   return f;
 }
 
-std::string scene_defines(const Scene& scene) {
+// The pass's lights (LightPass): all, the unshadowed ones, or one, unrolled
+// up to kMaxUnrolledLights (one light always is).
+std::string scene_defines(const Scene& scene, LightPass pass = LightPass::All, int one = -1) {
   const size_t n = scene.lights.size();
   std::string d = fmt::format("#define NUM_LIGHTS {}\n#define LIGHT_ARRAY_SIZE {}\n", n, std::max<size_t>(n, 1));
-  if (n <= kMaxUnrolledLights) {
+  if (pass != LightPass::All) d += fmt::format("#define LIGHT_PASS {}\n", int(pass));
+  auto in_pass = [&](size_t i) {
+    return pass == LightPass::All || (pass == LightPass::Unshadowed ? !scene.lights[i].shadows : int(i) == one);
+  };
+  if (n <= kMaxUnrolledLights || pass == LightPass::OneLight) {
     std::string each;
     for (size_t i = 0; i < n; ++i)
-      each += fmt::format(" X({}, {}, {})", i, light_kind(scene.lights[i].type), light_flags(scene.lights[i]));
+      if (in_pass(i))
+        each += fmt::format(" X({}, {}, {})", i, light_kind(scene.lights[i].type), light_flags(scene.lights[i]));
     d += "#define SPECIALISED_LIGHTS 1\n#define FOR_EACH_LIGHT(X)" + each + "\n";
   } else {
     d += "#define SPECIALISED_LIGHTS 0\n";
@@ -88,7 +95,9 @@ SurfaceVariant variant_of(const Scene& scene, const Object& object, bool ldr) {
 std::vector<StageSource> surface_program(const Scene& scene, const SurfaceVariant& v) {
   static_assert(int(Shading::Flat) == 0 && int(Shading::Gouraud) == 1 && int(Shading::Phong) == 2,
                 "SHADE_* in frame.glsl");
-  const std::string d = scene_defines(scene) + variant_defines(v);
+  static_assert(int(LightPass::All) == 0 && int(LightPass::Unshadowed) == 1 && int(LightPass::OneLight) == 2,
+                "PASS_* in frame.glsl");
+  const std::string d = scene_defines(scene, v.pass, v.light) + variant_defines(v);
   std::vector<StageSource> stages{stage(GL_VERTEX_SHADER, d, {"frame.glsl", "lighting.glsl", "surface.vert"})};
   if (v.screen) stages.push_back(stage(GL_GEOMETRY_SHADER, d, {"surface.geom"}));
   stages.push_back(stage(GL_FRAGMENT_SHADER, d, {"frame.glsl", "lighting.glsl", "output.glsl", "surface.frag"}));
@@ -111,6 +120,12 @@ std::vector<StageSource> map_encode_program(const Scene& scene) {
 
 std::vector<StageSource> image_max_program(const Scene& scene) {
   return {stage(GL_COMPUTE_SHADER, scene_defines(scene), {"image_max.comp"})};
+}
+
+std::vector<StageSource> shadow_volume_program(const Scene& scene) {
+  const std::string d = scene_defines(scene);
+  return {stage(GL_VERTEX_SHADER, d, {"frame.glsl", "shadow_volume.vert"}),
+          stage(GL_FRAGMENT_SHADER, d, {"shadow_volume.frag"})};
 }
 
 }  // namespace clshade::peer

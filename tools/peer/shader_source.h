@@ -14,14 +14,24 @@ namespace clshade::peer {
 
 enum class SpecularTerm { None, Phong, Blinn };
 
+// Which lights a surface program sums (LIGHT_PASS in shaders/frame.glsl):
+// every light and the ambient term (the one pass of a scene without shadowed
+// lights), or with shadowed lights the ambient term and the unshadowed lights
+// (the first pass), or one shadowed light alone (its pass, where its
+// stencil is 0).
+enum class LightPass { All, Unshadowed, OneLight };
+
 // What distinguishes the surface programs of one scene.
 struct SurfaceVariant {
   Shading shading = Shading::Phong;
   SpecularTerm specular = SpecularTerm::None;
   bool screen = false;  // Gouraud with "interpolation": "screen"
   bool ldr = true;      // mapped, encoded 8-bit values; else linear
+  LightPass pass = LightPass::All;
+  int light = -1;       // LightPass::OneLight: the light's index
   bool operator<(const SurfaceVariant& o) const {
-    return std::tie(shading, specular, screen, ldr) < std::tie(o.shading, o.specular, o.screen, o.ldr);
+    return std::tie(shading, specular, screen, ldr, pass, light) <
+           std::tie(o.shading, o.specular, o.screen, o.ldr, o.pass, o.light);
   }
 };
 
@@ -34,5 +44,7 @@ std::vector<StageSource> surface_program(const Scene& scene, const SurfaceVarian
 std::vector<StageSource> surface_id_program(const Scene& scene);
 std::vector<StageSource> map_encode_program(const Scene& scene);
 std::vector<StageSource> image_max_program(const Scene& scene);
+// The stencil pass's volumes (shaders/shadow_volume.vert, .frag).
+std::vector<StageSource> shadow_volume_program(const Scene& scene);
 
 }  // namespace clshade::peer

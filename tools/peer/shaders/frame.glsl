@@ -6,13 +6,23 @@
  *
  * Compile-time switches come from tools/peer/shader_source.cpp: NUM_LIGHTS,
  * LIGHT_ARRAY_SIZE, SPECIALISED_LIGHTS + FOR_EACH_LIGHT, SHADING, SPECULAR,
- * SCREEN_INTERP, ORTHOGRAPHIC, DEPTH_CUE, OUTPUT_LDR, MAPPING, ENCODING. */
+ * SCREEN_INTERP, ORTHOGRAPHIC, DEPTH_CUE, OUTPUT_LDR, MAPPING, ENCODING, and
+ * LIGHT_PASS in scenes with shadowed lights. */
 #define LIGHT_POINT 0
 #define LIGHT_DIRECTIONAL 1
 #define LIGHT_SPOT 2
 #define LF_ATTENUATION 1
 #define LF_CUTOFF 2
 #define LF_FLAPS 4
+#define LF_SHADOWED 8 /* set only in scenes with shadowed lights */
+
+/* LIGHT_PASS: which lights a surface program sums (lighting.glsl). */
+#define PASS_ALL 0
+#define PASS_UNSHADOWED 1
+#define PASS_ONE_LIGHT 2
+#ifndef LIGHT_PASS
+#define LIGHT_PASS PASS_ALL
+#endif
 
 #define SHADE_FLAT 0
 #define SHADE_GOURAUD 1

@@ -77,14 +77,28 @@ void accumulate_light(inout LightSum acc, int i, int kind, int flags, vec3 P, ve
 #endif
 }
 
+/* The lights of this program's pass (LIGHT_PASS, frame.glsl): all of them
+ * and the ambient term (scenes without shadows, one pass); or, with shadowed
+ * lights, the ambient term and the unshadowed lights (the first pass), or
+ * one shadowed light alone (its pass, drawn where its stencil is 0).
+ * FOR_EACH_LIGHT lists the pass's lights; the run-time loop skips the
+ * shadowed ones in the first pass. */
 LightSum illuminate(vec3 P, vec3 N, vec3 V) {
+#if LIGHT_PASS == PASS_ONE_LIGHT
+  LightSum acc = LightSum(vec3(0.0), vec3(0.0));
+#else
   LightSum acc = LightSum(ambient.xyz * u_ka, vec3(0.0));
+#endif
 #if SPECIALISED_LIGHTS
 #define ACCUMULATE(i, kind, flags) accumulate_light(acc, i, kind, flags, P, N, V);
   FOR_EACH_LIGHT(ACCUMULATE)
 #else
-  for (int i = 0; i < NUM_LIGHTS; ++i)
+  for (int i = 0; i < NUM_LIGHTS; ++i) {
+#if LIGHT_PASS == PASS_UNSHADOWED
+    if ((int(lights[i].params.w) & LF_SHADOWED) != 0) continue;
+#endif
     accumulate_light(acc, i, int(lights[i].params.z), int(lights[i].params.w), P, N, V);
+  }
 #endif
   return acc;
 }
@@ -107,7 +121,13 @@ float depth_cue_factor(float dist) {
   return cue.z + (dist - cue.x) * (cue.w - cue.z) / (cue.y - cue.x);
 }
 
+/* A shadowed light's pass adds s·I_L only: the cue colour's share comes once,
+ * with the first pass, so the passes sum to s·I + (1 - s)·Idc. */
 vec3 apply_depth_cue(vec3 I, float dist) {
   float s = depth_cue_factor(dist);
+#if LIGHT_PASS == PASS_ONE_LIGHT
+  return s * I;
+#else
   return s * I + (1.0 - s) * cue_color.xyz;
+#endif
 }

@@ -1,0 +1,133 @@
+#include "shadow_volumes.h"
+
+#include <cstring>
+#include <unordered_map>
+
+#include "shadow_ray_test.h"
+
+namespace clshade::peer {
+
+namespace {
+
+struct PositionKey {
+  uint32_t x, y, z;
+  bool operator==(const PositionKey& o) const { return x == o.x && y == o.y && z == o.z; }
+};
+struct PositionHash {
+  size_t operator()(const PositionKey& k) const {
+    return (size_t(k.x) * 0x9E3779B97F4A7C15ull) ^ (size_t(k.y) * 0xC2B2AE3D27D4EB4Full) ^ (size_t(k.z) * 0x165667B19E3779F9ull);
+  }
+};
+
+// Welding compares the float positions the GL draws, bit for bit (−0 and +0 as one).
+uint32_t float_bits(float f) {
+  if (f == 0.0f) f = 0.0f;
+  uint32_t b;
+  std::memcpy(&b, &f, 4);
+  return b;
+}
+
+}  // namespace
+
+ShadowCasters::ShadowCasters(const Scene& scene, const SceneGeometry& g)
+    : orthographic_(scene.camera.projection == Projection::Orthographic) {
+  const Bounds box = drawn_bounds(g);
+  box_centre_ = 0.5 * (box.lo + box.hi);
+  box_diagonal_ = box.diagonal();
+  std::unordered_map<PositionKey, uint32_t, PositionHash> welded;
+  std::vector<uint32_t> vertex_id(g.vertices.size(), UINT32_MAX);
+  auto weld = [&](uint32_t v) {
+    if (vertex_id[v] != UINT32_MAX) return vertex_id[v];
+    const glm::vec3 p(g.vertices[v].position);
+    const PositionKey k{float_bits(p.x), float_bits(p.y), float_bits(p.z)};
+    auto [it, added] = welded.emplace(k, uint32_t(positions_.size()));
+    if (added) positions_.push_back(p);
+    return vertex_id[v] = it->second;
+  };
+  std::unordered_map<uint64_t, uint32_t> edge_ids;
+  for (const DrawTriangle& t : g.triangles) {
+    if (!scene.objects[t.object].casts_shadows) continue;
+    Triangle tri;
+    for (int k = 0; k < 3; ++k) tri.v[size_t(k)] = weld(t.v[size_t(k)]);
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t a = tri.v[size_t(k)], b = tri.v[size_t((k + 1) % 3)];
+      const uint32_t lo = std::min(a, b), hi = std::max(a, b);
+      auto [it, added] = edge_ids.emplace((uint64_t(lo) << 32) | hi, uint32_t(edges_.size()));
+      if (added) edges_.push_back({lo, hi});
+      tri.edge[size_t(k)] = it->second;
+      tri.sign[size_t(k)] = a < b ? 1 : -1;  // a == b (a collapsed edge) extrudes to nothing either way
+    }
+    triangles_.push_back(tri);
+  }
+}
+
+void ShadowCasters::build(const Light& light, ShadowVolume& out) const {
+  const bool directional = light.type == LightType::Directional;
+  const glm::vec3 Lp(light.position), d(glm::normalize(light.direction));
+  // Orthographic cameras: a finite extrusion past the whole bounding box (see the header).
+  const float reach = directional ? float(2 * box_diagonal_)
+                                  : float(glm::length(light.position - box_centre_) + box_diagonal_);
+  auto extruded = [&](const glm::vec3& p) -> glm::vec4 {
+    const glm::vec3 away = directional ? d : p - Lp;
+    if (!orthographic_) return glm::vec4(away, 0.0f);
+    const float len = glm::length(away);
+    return glm::vec4(len > 0 ? p + away * (reach / len) : p, 1.0f);
+  };
+
+  facing_.resize(triangles_.size());
+  multiplicity_.assign(edges_.size(), 0);
+  size_t facing_count = 0;
+  for (size_t i = 0; i < triangles_.size(); ++i) {
+    const Triangle& t = triangles_[i];
+    const glm::vec3 &a = positions_[t.v[0]], &b = positions_[t.v[1]], &c = positions_[t.v[2]];
+    const glm::vec3 n = glm::cross(b - a, c - a);
+    const glm::vec3 to_light = directional ? -d : Lp - a;
+    // The one facing decision, used for the caps and for the edges alike.
+    const int8_t f = glm::dot(n, to_light) > 0 ? 1 : -1;
+    facing_[i] = f;
+    facing_count += f > 0;
+    for (int k = 0; k < 3; ++k) multiplicity_[t.edge[size_t(k)]] += f * t.sign[size_t(k)];
+  }
+
+  std::vector<glm::vec4>& v = out.vertices;
+  v.clear();
+  // Near caps: light-facing first, then flipped, each in its own vertex order.
+  for (int pass = 0; pass < 2; ++pass)
+    for (size_t i = 0; i < triangles_.size(); ++i)
+      if ((facing_[i] > 0) == (pass == 0))
+        for (uint32_t id : triangles_[i].v) v.emplace_back(positions_[id], 1.0f);
+  out.facing_caps = facing_count;
+  out.flipped_caps = triangles_.size() - facing_count;
+  const size_t sides_start = v.size();
+  // Far caps: the oriented triangle seen from beyond, i.e. reversed (a, c, b)
+  // for a light-facing one, (a, b, c) for a flipped one. A directional light
+  // sends a whole cap to one point at infinity: nothing to draw.
+  if (!directional || orthographic_)
+    for (size_t i = 0; i < triangles_.size(); ++i) {
+      const Triangle& t = triangles_[i];
+      const glm::vec3 &a = positions_[t.v[0]], &b = positions_[t.v[1]], &c = positions_[t.v[2]];
+      v.push_back(extruded(a));
+      v.push_back(extruded(facing_[i] > 0 ? c : b));
+      v.push_back(extruded(facing_[i] > 0 ? b : c));
+    }
+  // Silhouette quads: an oriented edge u → v (the volume on its left as seen
+  // from the light) bounds the volume with the outward quad (v, u, u∞, v∞),
+  // drawn |m| times.
+  out.silhouette_edges = out.silhouette_quads = 0;
+  for (size_t e = 0; e < edges_.size(); ++e) {
+    const int m = multiplicity_[e];
+    if (m == 0) continue;
+    ++out.silhouette_edges;
+    out.silhouette_quads += size_t(std::abs(m));
+    const glm::vec3& p = positions_[m > 0 ? edges_[e].lo : edges_[e].hi];  // u
+    const glm::vec3& q = positions_[m > 0 ? edges_[e].hi : edges_[e].lo];  // v
+    const glm::vec4 P(p, 1.0f), Q(q, 1.0f), Pinf = extruded(p), Qinf = extruded(q);
+    for (int k = 0; k < std::abs(m); ++k) {
+      v.insert(v.end(), {Q, P, Pinf});
+      if (!directional || orthographic_) v.insert(v.end(), {Q, Pinf, Qinf});  // else Pinf = Qinf
+    }
+  }
+  out.sides_and_far_caps = (v.size() - sides_start) / 3;
+}
+
+}  // namespace clshade::peer

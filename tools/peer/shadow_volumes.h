@@ -1,0 +1,78 @@
+// Stencil shadow volumes as a GL program builds them on the CPU, once per
+// shadowed light and frame (SPEC §7): every casting triangle oriented to face
+// the light (a back-facing one is flipped: back faces block light too), its
+// edges extruded away from the light with multiplicity — the sum of their
+// orientations in the oriented triangles, over vertices welded by position,
+// so edges inside a light-facing patch cancel, silhouettes of closed meshes
+// count twice, open boundaries once, and soups and non-manifold edges come
+// out right — the triangles as near caps and their projections as far caps.
+//
+// The adjacency (welded vertices, undirected edges, each triangle's edges and
+// their directions) depends only on the static geometry: it is built once at
+// set-up, as an application precomputes its adjacency. Per light and frame:
+// each triangle's facing, each edge's multiplicity, and the vertices written.
+//
+// Output vertices are homogeneous world positions. A perspective camera takes
+// the extruded vertices at w = 0 (points at infinity; the peer draws the
+// volumes with GL_DEPTH_CLAMP, so they land on the far plane at depth 1
+// instead of being clipped, and the scene's own projection is unchanged). An
+// orthographic camera cannot project points at infinity (their clip w is 0),
+// so there the vertices are extruded to a finite distance past every point of
+// the scene's bounding box, which closes the same volumes where a visible
+// point can lie.
+#pragma once
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "geometry/scene_geometry.h"
+#include "scene/scene.h"
+
+namespace clshade::peer {
+
+struct ShadowVolume {
+  std::vector<glm::vec4> vertices;  // triangles: the three batches below, in this order
+  // Near caps in the triangles' own vertex order (so their depth equals the
+  // surface's bit for bit and a visible point's own cap counts as crossed in
+  // z-fail): light-facing ones, then back-facing ones, which are drawn with
+  // the stencil's front and back operations swapped (their oriented cap has
+  // the opposite winding).
+  size_t facing_caps = 0, flipped_caps = 0;
+  size_t sides_and_far_caps = 0;     // triangles: silhouette quads (two each, one for a directional light), far caps
+  size_t silhouette_edges = 0;       // edges with multiplicity ≠ 0
+  size_t silhouette_quads = 0;       // Σ |multiplicity| over those edges
+};
+
+class ShadowCasters {
+ public:
+  // The casting triangles (objects with casts_shadows), welded by position.
+  ShadowCasters(const Scene& scene, const SceneGeometry& geometry);
+
+  size_t triangle_count() const { return triangles_.size(); }
+  size_t edge_count() const { return edges_.size(); }
+
+  // The volume of `light` into `out` (its storage reused frame to frame).
+  void build(const Light& light, ShadowVolume& out) const;
+
+ private:
+  struct Edge {
+    uint32_t lo, hi;  // welded vertex ids, lo < hi
+  };
+  struct Triangle {
+    std::array<uint32_t, 3> v;       // welded vertex ids in the triangle's own order
+    std::array<uint32_t, 3> edge;    // edge k runs v[k] → v[(k+1) % 3]
+    std::array<int8_t, 3> sign;      // +1 where that is lo → hi
+  };
+  std::vector<glm::vec3> positions_;  // welded
+  std::vector<Triangle> triangles_;
+  std::vector<Edge> edges_;
+  bool orthographic_ = false;
+  glm::dvec3 box_centre_{0};
+  double box_diagonal_ = 0;
+  mutable std::vector<int8_t> facing_;    // per triangle, per build
+  mutable std::vector<int32_t> multiplicity_;  // per edge, per build
+};
+
+}  // namespace clshade::peer
