@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <unistd.h>
 
@@ -219,5 +220,129 @@ TEST(Peer, BadInput) {
     EXPECT_EQ(r.code, 2) << args << ": " << r.output;
     EXPECT_NE(r.output.find(expect), std::string::npos) << args << ": " << r.output;
     EXPECT_FALSE(fs::exists(out)) << args;
+  }
+}
+
+// Shadows (SPEC §7) as GL programs draw them: stencil shadow volumes, z-fail
+// with caps (tools/peer/README.md). tools/peer/scenes/shadow_sphere.json is a
+// sphere over a floor under one shadowed point light (and an unshadowed
+// directional fill light). The peer's self-check reads back each shadowed
+// light's stencil and compares it, pixel by pixel at its visible points,
+// with a ray test of the exact definition (ε = 1e-6·D); away from shadow
+// boundaries (where a neighbour's ray-test answer differs) and where the eye
+// sees the lit side, at most kShadowPixels pixels may disagree (measured: 0
+// to 2 of ~44 000 per light). The image also passes the check rule against
+// the reference recombined with the ray test's S_L. Variants: Gouraud and
+// flat shading, the eye inside the shadow volume (what z-fail is for), an
+// orthographic camera with a shadowed directional light (finite extrusion), an
+// open mesh (a single plane) casting, and four shadowed lights.
+namespace {
+
+constexpr size_t kShadowPixels = 10;
+
+void write_scene(const fs::path& path, const json& scene) {
+  std::ofstream out(path);
+  out << scene.dump(1);
+  ASSERT_TRUE(out.good()) << path;
+}
+
+json shadow_scene() {
+  return json::parse(read_bytes(kSource + "/tools/peer/scenes/shadow_sphere.json"));
+}
+
+struct ShadowVariant {
+  std::string name;
+  void (*edit)(json&);
+  size_t min_in_shadow;  // compared pixels the ray test puts in shadow, per light: the shadow is really there
+};
+
+const ShadowVariant kShadowVariants[] = {
+    {"sphere", [](json&) {}, 1000},
+    {"gouraud_flat", [](json& s) {
+       s["objects"][0]["shading"] = "flat";
+       s["objects"][1]["shading"] = "gouraud";
+     }, 1000},
+    {"eye_inside_volume", [](json& s) {
+       s["camera"] = {{"eye", {-0.6, -0.7, -0.6}}, {"target", {-2, -1, -2}}, {"fovy", 70}, {"near", 0.05}, {"far", 50}};
+     }, 20000},
+    {"orthographic_directional", [](json& s) {
+       s["camera"] = {{"eye", {0, 4, 9}}, {"target", {0, 0, 0}}, {"projection", "orthographic"}, {"height", 8},
+                      {"near", 0.5}, {"far", 50}};
+       s["lights"][1]["shadows"] = true;
+     }, 200},
+    {"open_mesh", [](json& s) {
+       s["objects"][1] = {{"mesh", {{"primitive", "plane"}, {"size", 2}}}, {"material", "ball"}, {"cull", "none"},
+                          {"transform", {{"translate", {0, 0.5, 0}}, {"rotate", {1, 0, 0, 20}}}}};
+     }, 1000},
+    {"four_lights", [](json& s) {
+       s["lights"] = json::array();
+       for (double x : {-3.0, -1.0, 1.0, 3.0})
+         s["lights"].push_back({{"type", "point"}, {"position", {x, 5, 2}}, {"intensity", {0.3, 0.3, 0.3}},
+                                {"shadows", true}});
+     }, 1000},
+};
+
+class PeerShadows : public ::testing::TestWithParam<ShadowVariant> {};
+
+}  // namespace
+
+TEST_P(PeerShadows, StencilMatchesTheRayTest) {
+  const ShadowVariant& v = GetParam();
+  json scene = shadow_scene();
+  v.edit(scene);
+  const fs::path path = temp_dir() / ("scene_shadow_" + v.name + ".json");
+  write_scene(path, scene);
+  const json j = run_with_report(path.string() + " --repeat 3", "shadow_" + v.name, "LP_NUM_THREADS=2");
+  ASSERT_FALSE(j.is_null());
+  ASSERT_TRUE(j["shadows"].is_object()) << j.dump();
+  size_t shadowed = 0;
+  for (const auto& l : scene["lights"]) shadowed += l.value("shadows", false);
+  ASSERT_EQ(j["shadows"]["lights"].size(), shadowed);
+  for (const json& l : j["shadows"]["lights"]) {
+    const json& c = l["self_check"];
+    std::printf("[peer shadows %s] light %d: %zu of %zu compared pixels disagree (%zu in shadow, %zu at boundaries, "
+                "%zu unlit side); %zu near caps, %zu silhouette quads\n",
+                v.name.c_str(), l["light"].get<int>(), c["disagree"].get<size_t>(), c["compared"].get<size_t>(),
+                c["in_shadow"].get<size_t>(), c["boundary"].get<size_t>(), c["unlit_side"].get<size_t>(),
+                l["near_caps"].get<size_t>(), l["silhouette_quads"].get<size_t>());
+    EXPECT_LE(c["disagree"].get<size_t>(), kShadowPixels) << v.name << " light " << l["light"];
+    EXPECT_GE(c["in_shadow"].get<size_t>(), v.min_in_shadow) << v.name << " light " << l["light"];
+    EXPECT_GT(c["compared"].get<size_t>(), c["visible"].get<size_t>() / 2) << v.name;
+    EXPECT_GT(l["silhouette_quads"].get<size_t>(), 0u);
+  }
+  const json& e = j["error"];
+  EXPECT_TRUE(passes_rule(e)) << v.name << ": " << e.dump();
+  EXPECT_GE(j["shadow_volumes_ms"].get<double>(), 0.0);
+  EXPECT_EQ(j["shadows"]["volume_times_ms"].size(), 3u);
+}
+
+INSTANTIATE_TEST_SUITE_P(Shadows, PeerShadows, ::testing::ValuesIn(kShadowVariants),
+                         [](const ::testing::TestParamInfo<ShadowVariant>& i) { return i.param.name; });
+
+// The self-check can fail, and z-fail is there for a reason: with the eye
+// inside the shadow volume, z-pass ("shadow_method": "zpass", the chapter's
+// counting) misses the volume faces behind the eye and gets most shadowed
+// pixels wrong, which the self-check counts; with the eye outside every
+// volume z-pass is right too.
+TEST(PeerShadows, ZPassFailsWithTheEyeInsideAVolume) {
+  for (const bool inside : {true, false}) {
+    json scene = shadow_scene();
+    if (inside) kShadowVariants[2].edit(scene);
+    scene["lights"][0]["shadow_method"] = "zpass";
+    const std::string tag = inside ? "zpass_inside" : "zpass_outside";
+    const fs::path path = temp_dir() / ("scene_" + tag + ".json");  // the report takes tag.json
+    write_scene(path, scene);
+    const json j = run_with_report(path.string() + " --repeat 1 --no-reference", tag);
+    ASSERT_FALSE(j.is_null());
+    const json& l = j["shadows"]["lights"][0];
+    EXPECT_EQ(l["counting"], "zpass");
+    const json& c = l["self_check"];
+    std::printf("[peer shadows %s] %zu of %zu compared pixels disagree (%zu in shadow)\n", tag.c_str(),
+                c["disagree"].get<size_t>(), c["compared"].get<size_t>(), c["in_shadow"].get<size_t>());
+    if (inside)
+      EXPECT_GT(c["disagree"].get<size_t>(), c["in_shadow"].get<size_t>() / 2);
+    else
+      EXPECT_LE(c["disagree"].get<size_t>(), kShadowPixels);
+    EXPECT_TRUE(j["error"].is_null());
   }
 }

@@ -246,16 +246,24 @@ void GlRenderer::stencil_pass(size_t k) {
   glEnable(GL_DEPTH_CLAMP);  // the far plane at infinity: vertices at w = 0 land on depth 1, unclipped
   glUseProgram(volume_program_.get());
   glBindVertexArray(vb.vao.get());
-  auto zfail = [](GLenum front, GLenum back) {
-    glStencilOpSeparate(GL_FRONT, GL_KEEP, front, GL_KEEP);
-    glStencilOpSeparate(GL_BACK, GL_KEEP, back, GL_KEEP);
+  // z-fail: faces behind the visible point (depth test fails), +1 back-facing,
+  // -1 front-facing. z-pass ("shadow_method": "zpass", the chapter's; wrong
+  // where the eye is inside a volume): faces in front, +1 front-facing, -1
+  // back-facing. Flipped caps keep their own winding, the opposite of their
+  // orientation, so their signs are swapped.
+  const bool zpass = scene_.lights[size_t(shadowed_lights_[k])].shadow_method == ShadowMethod::ZPass;
+  auto count = [zpass](bool swapped) {
+    GLenum front = zpass ? GL_INCR_WRAP : GL_DECR_WRAP, back = zpass ? GL_DECR_WRAP : GL_INCR_WRAP;
+    if (swapped) std::swap(front, back);
+    glStencilOpSeparate(GL_FRONT, GL_KEEP, zpass ? GL_KEEP : front, zpass ? front : GL_KEEP);
+    glStencilOpSeparate(GL_BACK, GL_KEEP, zpass ? GL_KEEP : back, zpass ? back : GL_KEEP);
   };
   const GLint facing = GLint(3 * vol.facing_caps), flipped = GLint(3 * vol.flipped_caps);
-  zfail(GL_DECR_WRAP, GL_INCR_WRAP);
+  count(false);
   if (facing) glDrawArrays(GL_TRIANGLES, 0, facing);
-  zfail(GL_INCR_WRAP, GL_DECR_WRAP);  // flipped caps keep their own winding: the opposite of their orientation
+  count(true);
   if (flipped) glDrawArrays(GL_TRIANGLES, facing, flipped);
-  zfail(GL_DECR_WRAP, GL_INCR_WRAP);
+  count(false);
   if (vol.sides_and_far_caps) glDrawArrays(GL_TRIANGLES, facing + flipped, GLsizei(3 * vol.sides_and_far_caps));
   glDisable(GL_DEPTH_CLAMP);
   glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);

@@ -99,7 +99,8 @@ int run(const Options& o) {
     s.edges = renderer.casters()->edge_count();
     for (size_t k = 0; k < renderer.shadowed_lights().size(); ++k) {
       const peer::ShadowVolume& v = renderer.volumes()[k];
-      s.lights.push_back({renderer.shadowed_lights()[k], v.facing_caps, v.flipped_caps, v.sides_and_far_caps,
+      const int l = renderer.shadowed_lights()[k];
+      s.lights.push_back({l, scene.lights[size_t(l)].shadow_method == ShadowMethod::ZPass, v.facing_caps, v.flipped_caps, v.sides_and_far_caps,
                           v.silhouette_edges, v.silhouette_quads, std::nullopt});
     }
   }

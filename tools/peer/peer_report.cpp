@@ -68,6 +68,7 @@ std::string report_json(const PeerReport& r) {
     json lights = json::array();
     for (const ShadowLightReport& l : s.lights) {
       json e = {{"light", l.light},
+                {"counting", l.zpass ? "zpass" : "zfail"},
                 {"near_caps", l.facing_caps + l.flipped_caps},
                 {"flipped_caps", l.flipped_caps},
                 {"sides_and_far_caps", l.sides_and_far_caps},
@@ -114,8 +115,8 @@ std::string summary(const PeerReport& r) {
     s += fmt::format("  shadows: {} casting triangles, {} edges; volumes built {:.2f} ms per frame (median, in the frame)\n",
                      r.shadows->casting_triangles, r.shadows->edges, r.shadows->volume_ms);
     for (const ShadowLightReport& l : r.shadows->lights) {
-      s += fmt::format("    light {}: {} near caps, {} sides and far caps, {} silhouette edges ({} quads)", l.light,
-                       l.facing_caps + l.flipped_caps, l.sides_and_far_caps, l.silhouette_edges, l.silhouette_quads);
+      s += fmt::format("    light {} ({}): {} near caps, {} sides and far caps, {} silhouette edges ({} quads)", l.light,
+                       l.zpass ? "z-pass" : "z-fail", l.facing_caps + l.flipped_caps, l.sides_and_far_caps, l.silhouette_edges, l.silhouette_quads);
       if (l.check)
         s += fmt::format("; stencil vs ray test: {} of {} compared pixels disagree ({} in shadow; {} at boundaries, {} "
                          "unlit side, not compared)",

@@ -14,6 +14,7 @@ namespace clshade::peer {
 // Shadowed lights (SPEC §7): the volumes the frames drew and the self-check.
 struct ShadowLightReport {
   int light = 0;                           // scene index
+  bool zpass = false;                      // "shadow_method": "zpass"; every other method is counted z-fail
   size_t facing_caps = 0, flipped_caps = 0, sides_and_far_caps = 0;  // triangles drawn into the stencil
   size_t silhouette_edges = 0, silhouette_quads = 0;
   std::optional<ShadowCheck> check;        // stencil against the ray test (none with --no-check)
