@@ -119,6 +119,18 @@ GlRenderer::GlRenderer(const Scene& scene, const SceneGeometry& geometry)
     volumes_.resize(shadowed_lights_.size());
     volume_buffers_.resize(shadowed_lights_.size());
     volume_program_ = build_program(shadow_volume_program(scene), "shadow_volume.vert");
+    volume_light_ = glGetUniformLocation(volume_program_.get(), "u_light");
+    volume_directional_ = glGetUniformLocation(volume_program_.get(), "u_directional");
+    volume_reach_ = glGetUniformLocation(volume_program_.get(), "u_reach");
+    std::vector<glm::vec4> twice;  // static: (p, 1) then (p, 0), extruded by the vertex shader
+    for (float w : {1.0f, 0.0f})
+      for (const glm::vec3& p : casters_->positions()) twice.emplace_back(p, w);
+    GLuint id = 0;
+    glCreateBuffers(1, &id);
+    volume_vertices_ = GlBuffer(id);
+    glNamedBufferStorage(id, GLsizeiptr(std::max<size_t>(twice.size(), 1) * sizeof(glm::vec4)), nullptr,
+                         GL_DYNAMIC_STORAGE_BIT);
+    if (!twice.empty()) glNamedBufferSubData(id, 0, GLsizeiptr(twice.size() * sizeof(glm::vec4)), twice.data());
     depth_stencil_ = make_renderbuffer(GL_DEPTH32F_STENCIL8, width_, height_);
     shadow_target_ = make_framebuffer({}, linear_.get(), depth_stencil_.get(), "shadow", GL_DEPTH_STENCIL_ATTACHMENT);
   }
@@ -214,28 +226,30 @@ void GlRenderer::build_volume(size_t k) {
   ShadowVolume& vol = volumes_[k];
   casters_->build(scene_.lights[size_t(shadowed_lights_[k])], vol);
   VolumeBuffer& vb = volume_buffers_[k];
-  if (vol.vertices.size() > vb.capacity) {  // grows, then is reused frame to frame
-    vb.capacity = std::max<size_t>(vol.vertices.size() + vol.vertices.size() / 4, 3);
+  if (vol.indices.size() > vb.capacity) {  // grows, then is reused frame to frame
+    vb.capacity = std::max<size_t>(vol.indices.size() + vol.indices.size() / 4, 3);
     GLuint id = 0;
     glCreateBuffers(1, &id);
-    vb.buffer = GlBuffer(id);
-    glNamedBufferStorage(id, GLsizeiptr(vb.capacity * sizeof(glm::vec4)), nullptr, GL_DYNAMIC_STORAGE_BIT);
+    vb.indices = GlBuffer(id);
+    glNamedBufferStorage(id, GLsizeiptr(vb.capacity * sizeof(uint32_t)), nullptr, GL_DYNAMIC_STORAGE_BIT);
     GLuint vao = 0;
     glCreateVertexArrays(1, &vao);
     vb.vao = GlVertexArray(vao);
-    glVertexArrayVertexBuffer(vao, 0, id, 0, sizeof(glm::vec4));
+    glVertexArrayVertexBuffer(vao, 0, volume_vertices_.get(), 0, sizeof(glm::vec4));
     glEnableVertexArrayAttrib(vao, 0);
     glVertexArrayAttribFormat(vao, 0, 4, GL_FLOAT, GL_FALSE, 0);
     glVertexArrayAttribBinding(vao, 0, 0);
+    glVertexArrayElementBuffer(vao, id);
   }
-  if (!vol.vertices.empty())
-    glNamedBufferSubData(vb.buffer.get(), 0, GLsizeiptr(vol.vertices.size() * sizeof(glm::vec4)), vol.vertices.data());
+  if (!vol.indices.empty())
+    glNamedBufferSubData(vb.indices.get(), 0, GLsizeiptr(vol.indices.size() * sizeof(uint32_t)), vol.indices.data());
   last_volume_ms_ += ms_since(t0);
 }
 
 void GlRenderer::stencil_pass(size_t k) {
   const ShadowVolume& vol = volumes_[k];
   const VolumeBuffer& vb = volume_buffers_[k];
+  if (!vb.vao.get()) return;  // nothing casts
   glBindFramebuffer(GL_DRAW_FRAMEBUFFER, shadow_target_.get());
   if (k > 0) glClear(GL_STENCIL_BUFFER_BIT);  // the base pass cleared it for the first light
   glEnable(GL_STENCIL_TEST);
@@ -244,7 +258,13 @@ void GlRenderer::stencil_pass(size_t k) {
   glDepthMask(GL_FALSE);
   glDisable(GL_CULL_FACE);
   glEnable(GL_DEPTH_CLAMP);  // the far plane at infinity: vertices at w = 0 land on depth 1, unclipped
+  const Light& light = scene_.lights[size_t(shadowed_lights_[k])];
+  const bool directional = light.type == LightType::Directional;
+  const glm::vec3 at(directional ? glm::normalize(light.direction) : light.position);
   glUseProgram(volume_program_.get());
+  glUniform3fv(volume_light_, 1, &at.x);
+  glUniform1i(volume_directional_, directional ? 1 : 0);
+  glUniform1f(volume_reach_, casters_->orthographic_reach(light));
   glBindVertexArray(vb.vao.get());
   // z-fail: faces behind the visible point (depth test fails), +1 back-facing,
   // -1 front-facing. z-pass ("shadow_method": "zpass", the chapter's; wrong
@@ -258,13 +278,18 @@ void GlRenderer::stencil_pass(size_t k) {
     glStencilOpSeparate(GL_FRONT, GL_KEEP, zpass ? GL_KEEP : front, zpass ? front : GL_KEEP);
     glStencilOpSeparate(GL_BACK, GL_KEEP, zpass ? GL_KEEP : back, zpass ? back : GL_KEEP);
   };
-  const GLint facing = GLint(3 * vol.facing_caps), flipped = GLint(3 * vol.flipped_caps);
+  auto draw = [](size_t first, size_t count) {
+    if (count)
+      glDrawElements(GL_TRIANGLES, GLsizei(count), GL_UNSIGNED_INT,
+                     reinterpret_cast<const void*>(first * sizeof(uint32_t)));
+  };
+  const size_t facing = 3 * vol.facing_caps, flipped = 3 * vol.flipped_caps;
   count(false);
-  if (facing) glDrawArrays(GL_TRIANGLES, 0, facing);
+  draw(0, facing);
   count(true);
-  if (flipped) glDrawArrays(GL_TRIANGLES, facing, flipped);
+  draw(facing, flipped);
   count(false);
-  if (vol.sides_and_far_caps) glDrawArrays(GL_TRIANGLES, facing + flipped, GLsizei(3 * vol.sides_and_far_caps));
+  draw(facing + flipped, 3 * vol.sides_and_far_caps);
   glDisable(GL_DEPTH_CLAMP);
   glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
   glDepthMask(GL_TRUE);
@@ -314,6 +339,26 @@ std::vector<uint8_t> GlRenderer::stencil_counts(size_t k) {
   glPixelStorei(GL_PACK_ALIGNMENT, 4);
   check_gl("reading the stencil counts");
   return counts;
+}
+
+uint64_t GlRenderer::volume_fragments(size_t k) {
+  gl_scene_.upload_uniforms();
+  build_volume(k);
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, shadow_target_.get());
+  GLuint q = 0;
+  glGenQueries(1, &q);
+  glDisable(GL_DEPTH_TEST);  // every fragment the volume rasterizes, whatever the depth
+  glStencilMask(0);
+  glBeginQuery(GL_SAMPLES_PASSED, q);
+  stencil_pass(k);
+  glEndQuery(GL_SAMPLES_PASSED);
+  GLuint64 n = 0;
+  glGetQueryObjectui64v(q, GL_QUERY_RESULT, &n);
+  glDeleteQueries(1, &q);
+  glStencilMask(0xff);
+  glEnable(GL_DEPTH_TEST);
+  check_gl("counting the volume's fragments");
+  return n;
 }
 
 void GlRenderer::map_encode_pass(std::vector<PassTime>* passes, Clock::time_point& t) {

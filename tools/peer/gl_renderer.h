@@ -58,6 +58,8 @@ class GlRenderer {
   // Untimed: the stencil count of shadowed light k (an index into
   // shadowed_lights()) per pixel, row 0 the top row; 0 = lit.
   std::vector<uint8_t> stencil_counts(size_t k);
+  // Untimed: the fragments light k's volume rasterizes (its fill, depth test off).
+  uint64_t volume_fragments(size_t k);
 
  private:
   struct Program {
@@ -97,12 +99,14 @@ class GlRenderer {
   GlRenderbuffer depth_stencil_;
   GlFramebuffer shadow_target_;        // linear_ + depth_stencil_
   GlProgram volume_program_;
+  GLint volume_light_ = -1, volume_directional_ = -1, volume_reach_ = -1;
+  GlBuffer volume_vertices_;           // static: the welded casting vertices, w = 1 then w = 0
   struct VolumeBuffer {
-    GlBuffer buffer;
+    GlBuffer indices;                  // per frame: ShadowVolume::indices
     GlVertexArray vao;
-    size_t capacity = 0;               // vertices the buffer holds
+    size_t capacity = 0;               // indices the buffer holds
   };
-  std::vector<VolumeBuffer> volume_buffers_;  // one per shadowed light: no light waits for another's draw
+  std::vector<VolumeBuffer> volume_buffers_;  // one per shadowed light: no light's upload waits for another's draw
   double last_volume_ms_ = 0;
 };
 

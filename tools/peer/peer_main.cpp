@@ -101,11 +101,13 @@ int run(const Options& o) {
       const peer::ShadowVolume& v = renderer.volumes()[k];
       const int l = renderer.shadowed_lights()[k];
       s.lights.push_back({l, scene.lights[size_t(l)].shadow_method == ShadowMethod::ZPass, v.facing_caps, v.flipped_caps, v.sides_and_far_caps,
-                          v.silhouette_edges, v.silhouette_quads, std::nullopt});
+                          v.silhouette_edges, v.silhouette_quads, 0, std::nullopt});
     }
   }
   std::vector<uint8_t> diagnostics;
   renderer.frame(diagnostics, &rep.passes);
+  for (size_t k = 0; shadowed && k < rep.shadows->lights.size(); ++k)
+    rep.shadows->lights[k].volume_fragments = renderer.volume_fragments(k);
 
   // Untimed from here on.
   std::optional<Image> linear;

@@ -73,7 +73,8 @@ std::string report_json(const PeerReport& r) {
                 {"flipped_caps", l.flipped_caps},
                 {"sides_and_far_caps", l.sides_and_far_caps},
                 {"silhouette_edges", l.silhouette_edges},
-                {"silhouette_quads", l.silhouette_quads}};
+                {"silhouette_quads", l.silhouette_quads},
+                {"volume_fragments", l.volume_fragments}};
       if (l.check) {
         const ShadowCheck& c = *l.check;
         e["self_check"] = {{"visible", c.visible},   {"unlit_side", c.unlit_side}, {"boundary", c.boundary},
@@ -115,8 +116,9 @@ std::string summary(const PeerReport& r) {
     s += fmt::format("  shadows: {} casting triangles, {} edges; volumes built {:.2f} ms per frame (median, in the frame)\n",
                      r.shadows->casting_triangles, r.shadows->edges, r.shadows->volume_ms);
     for (const ShadowLightReport& l : r.shadows->lights) {
-      s += fmt::format("    light {} ({}): {} near caps, {} sides and far caps, {} silhouette edges ({} quads)", l.light,
-                       l.zpass ? "z-pass" : "z-fail", l.facing_caps + l.flipped_caps, l.sides_and_far_caps, l.silhouette_edges, l.silhouette_quads);
+      s += fmt::format("    light {} ({}): {} near caps, {} sides and far caps, {} silhouette edges ({} quads), {:.1f}M fragments", l.light,
+                       l.zpass ? "z-pass" : "z-fail", l.facing_caps + l.flipped_caps, l.sides_and_far_caps, l.silhouette_edges, l.silhouette_quads,
+                       double(l.volume_fragments) * 1e-6);
       if (l.check)
         s += fmt::format("; stencil vs ray test: {} of {} compared pixels disagree ({} in shadow; {} at boundaries, {} "
                          "unlit side, not compared)",

@@ -61,18 +61,15 @@ ShadowCasters::ShadowCasters(const Scene& scene, const SceneGeometry& g)
   }
 }
 
+float ShadowCasters::orthographic_reach(const Light& light) const {
+  return light.type == LightType::Directional ? float(2 * box_diagonal_)
+                                              : float(glm::length(light.position - box_centre_) + box_diagonal_);
+}
+
 void ShadowCasters::build(const Light& light, ShadowVolume& out) const {
   const bool directional = light.type == LightType::Directional;
   const glm::vec3 Lp(light.position), d(glm::normalize(light.direction));
-  // Orthographic cameras: a finite extrusion past the whole bounding box (see the header).
-  const float reach = directional ? float(2 * box_diagonal_)
-                                  : float(glm::length(light.position - box_centre_) + box_diagonal_);
-  auto extruded = [&](const glm::vec3& p) -> glm::vec4 {
-    const glm::vec3 away = directional ? d : p - Lp;
-    if (!orthographic_) return glm::vec4(away, 0.0f);
-    const float len = glm::length(away);
-    return glm::vec4(len > 0 ? p + away * (reach / len) : p, 1.0f);
-  };
+  const uint32_t N = uint32_t(positions_.size());  // vertex N + i: vertex i extruded
 
   facing_.resize(triangles_.size());
   multiplicity_.assign(edges_.size(), 0);
@@ -89,26 +86,25 @@ void ShadowCasters::build(const Light& light, ShadowVolume& out) const {
     for (int k = 0; k < 3; ++k) multiplicity_[t.edge[size_t(k)]] += f * t.sign[size_t(k)];
   }
 
-  std::vector<glm::vec4>& v = out.vertices;
-  v.clear();
+  std::vector<uint32_t>& x = out.indices;
+  x.clear();
   // Near caps: light-facing first, then flipped, each in its own vertex order.
   for (int pass = 0; pass < 2; ++pass)
     for (size_t i = 0; i < triangles_.size(); ++i)
-      if ((facing_[i] > 0) == (pass == 0))
-        for (uint32_t id : triangles_[i].v) v.emplace_back(positions_[id], 1.0f);
+      if ((facing_[i] > 0) == (pass == 0)) x.insert(x.end(), triangles_[i].v.begin(), triangles_[i].v.end());
   out.facing_caps = facing_count;
   out.flipped_caps = triangles_.size() - facing_count;
-  const size_t sides_start = v.size();
+  const size_t sides_start = x.size();
   // Far caps: the oriented triangle seen from beyond, i.e. reversed (a, c, b)
   // for a light-facing one, (a, b, c) for a flipped one. A directional light
   // sends a whole cap to one point at infinity: nothing to draw.
-  if (!directional || orthographic_)
+  const bool finite = !directional || orthographic_;
+  if (finite)
     for (size_t i = 0; i < triangles_.size(); ++i) {
       const Triangle& t = triangles_[i];
-      const glm::vec3 &a = positions_[t.v[0]], &b = positions_[t.v[1]], &c = positions_[t.v[2]];
-      v.push_back(extruded(a));
-      v.push_back(extruded(facing_[i] > 0 ? c : b));
-      v.push_back(extruded(facing_[i] > 0 ? b : c));
+      x.push_back(N + t.v[0]);
+      x.push_back(N + (facing_[i] > 0 ? t.v[2] : t.v[1]));
+      x.push_back(N + (facing_[i] > 0 ? t.v[1] : t.v[2]));
     }
   // Silhouette quads: an oriented edge u → v (the volume on its left as seen
   // from the light) bounds the volume with the outward quad (v, u, u∞, v∞),
@@ -119,15 +115,13 @@ void ShadowCasters::build(const Light& light, ShadowVolume& out) const {
     if (m == 0) continue;
     ++out.silhouette_edges;
     out.silhouette_quads += size_t(std::abs(m));
-    const glm::vec3& p = positions_[m > 0 ? edges_[e].lo : edges_[e].hi];  // u
-    const glm::vec3& q = positions_[m > 0 ? edges_[e].hi : edges_[e].lo];  // v
-    const glm::vec4 P(p, 1.0f), Q(q, 1.0f), Pinf = extruded(p), Qinf = extruded(q);
+    const uint32_t u = m > 0 ? edges_[e].lo : edges_[e].hi, v = m > 0 ? edges_[e].hi : edges_[e].lo;
     for (int k = 0; k < std::abs(m); ++k) {
-      v.insert(v.end(), {Q, P, Pinf});
-      if (!directional || orthographic_) v.insert(v.end(), {Q, Pinf, Qinf});  // else Pinf = Qinf
+      x.insert(x.end(), {v, u, N + u});
+      if (finite) x.insert(x.end(), {v, N + u, N + v});  // else u∞ = v∞
     }
   }
-  out.sides_and_far_caps = (v.size() - sides_start) / 3;
+  out.sides_and_far_caps = (x.size() - sides_start) / 3;
 }
 
 }  // namespace clshade::peer

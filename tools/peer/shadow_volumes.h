@@ -12,14 +12,17 @@
 // set-up, as an application precomputes its adjacency. Per light and frame:
 // each triangle's facing, each edge's multiplicity, and the vertices written.
 //
-// Output vertices are homogeneous world positions. A perspective camera takes
-// the extruded vertices at w = 0 (points at infinity; the peer draws the
-// volumes with GL_DEPTH_CLAMP, so they land on the far plane at depth 1
-// instead of being clipped, and the scene's own projection is unchanged). An
-// orthographic camera cannot project points at infinity (their clip w is 0),
-// so there the vertices are extruded to a finite distance past every point of
-// the scene's bounding box, which closes the same volumes where a visible
-// point can lie.
+// Output: indices into a static vertex buffer of the welded positions, each
+// twice: vertex i < N is (p, 1), vertex N + i is p's extrusion, which the
+// vertex shader (shaders/shadow_volume.vert) computes from the light: with a
+// perspective camera the point at infinity (p - light, 0), or (direction, 0)
+// for a directional light, drawn with GL_DEPTH_CLAMP so that it lands on the
+// far plane at depth 1 instead of being clipped (the scene's own projection
+// is unchanged). An orthographic camera cannot project points at infinity
+// (their clip w is 0), so there the vertices are extruded to a finite
+// distance past every point of the scene's bounding box, which closes the
+// same volumes where a visible point can lie. So the CPU writes only indices
+// per light and frame, as GL programs with vertex-shader extrusion do.
 #pragma once
 #include <array>
 #include <cstdint>
@@ -33,7 +36,7 @@
 namespace clshade::peer {
 
 struct ShadowVolume {
-  std::vector<glm::vec4> vertices;  // triangles: the three batches below, in this order
+  std::vector<uint32_t> indices;  // triangles: the three batches below, in this order
   // Near caps in the triangles' own vertex order (so their depth equals the
   // surface's bit for bit and a visible point's own cap counts as crossed in
   // z-fail): light-facing ones, then back-facing ones, which are drawn with
@@ -51,6 +54,10 @@ class ShadowCasters {
   ShadowCasters(const Scene& scene, const SceneGeometry& geometry);
 
   size_t triangle_count() const { return triangles_.size(); }
+  // The static vertex buffer's first half (the second is the same with w = 0).
+  const std::vector<glm::vec3>& positions() const { return positions_; }
+  // Orthographic cameras: how far past a vertex its extrusion goes (the header).
+  float orthographic_reach(const Light& light) const;
   size_t edge_count() const { return edges_.size(); }
 
   // The volume of `light` into `out` (its storage reused frame to frame).
@@ -68,7 +75,7 @@ class ShadowCasters {
   std::vector<glm::vec3> positions_;  // welded
   std::vector<Triangle> triangles_;
   std::vector<Edge> edges_;
-  bool orthographic_ = false;
+  bool orthographic_ = false;  // far caps of a directional light are drawn only then
   glm::dvec3 box_centre_{0};
   double box_diagonal_ = 0;
   mutable std::vector<int8_t> facing_;    // per triangle, per build
