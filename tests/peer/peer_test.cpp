@@ -233,7 +233,7 @@ TEST(Peer, BadInput) {
 // sees the lit side, at most kShadowPixels pixels may disagree (measured: 0
 // to 2 of ~44 000 per light). The image also passes the check rule against
 // the reference recombined with the ray test's S_L. Variants: Gouraud and
-// flat shading, the eye inside the shadow volume (what z-fail is for), an
+// flat shading, Gouraud "screen" (drawn through a geometry stage), the eye inside the shadow volume (what z-fail is for), an
 // orthographic camera with a shadowed directional light (finite extrusion), an
 // open mesh (a single plane) casting, and four shadowed lights.
 namespace {
@@ -261,6 +261,10 @@ const ShadowVariant kShadowVariants[] = {
     {"gouraud_flat", [](json& s) {
        s["objects"][0]["shading"] = "flat";
        s["objects"][1]["shading"] = "gouraud";
+     }, 1000},
+    {"gouraud_screen", [](json& s) {  // the sphere's surfaces and near caps go through a geometry stage
+       s["objects"][1]["shading"] = "gouraud";
+       s["objects"][1]["interpolation"] = "screen";
      }, 1000},
     {"eye_inside_volume", [](json& s) {
        s["camera"] = {{"eye", {-0.6, -0.7, -0.6}}, {"target", {-2, -1, -2}}, {"fovy", 70}, {"near", 0.05}, {"far", 50}};
@@ -327,7 +331,7 @@ INSTANTIATE_TEST_SUITE_P(Shadows, PeerShadows, ::testing::ValuesIn(kShadowVarian
 TEST(PeerShadows, ZPassFailsWithTheEyeInsideAVolume) {
   for (const bool inside : {true, false}) {
     json scene = shadow_scene();
-    if (inside) kShadowVariants[2].edit(scene);
+    if (inside) kShadowVariants[3].edit(scene);
     scene["lights"][0]["shadow_method"] = "zpass";
     const std::string tag = inside ? "zpass_inside" : "zpass_outside";
     const fs::path path = temp_dir() / ("scene_" + tag + ".json");  // the report takes tag.json

@@ -14,7 +14,7 @@ set(CLSHADE_PEER_SHADERS
   shaders/frame.glsl shaders/lighting.glsl shaders/output.glsl
   shaders/surface.vert shaders/surface.geom shaders/surface.frag shaders/surface_id.frag
   shaders/fullscreen.vert shaders/map_encode.frag shaders/image_max.comp
-  shaders/shadow_volume.vert shaders/shadow_volume.frag)
+  shaders/shadow_volume.vert shaders/shadow_volume.geom shaders/shadow_volume.frag)
 set(peer_embedded ${CMAKE_CURRENT_BINARY_DIR}/embedded_shaders.cpp)
 list(TRANSFORM CLSHADE_PEER_SHADERS PREPEND tools/peer/ OUTPUT_VARIABLE peer_shader_paths)
 string(REPLACE ";" "|" peer_shader_arg "${peer_shader_paths}")

@@ -119,6 +119,8 @@ GlRenderer::GlRenderer(const Scene& scene, const SceneGeometry& geometry)
     volumes_.resize(shadowed_lights_.size());
     volume_buffers_.resize(shadowed_lights_.size());
     volume_program_ = build_program(shadow_volume_program(scene), "shadow_volume.vert");
+    if (casters_->any_geometry_stage())
+      volume_program_geom_ = build_program(shadow_volume_program(scene, true), "shadow_volume.geom");
     volume_light_ = glGetUniformLocation(volume_program_.get(), "u_light");
     volume_directional_ = glGetUniformLocation(volume_program_.get(), "u_directional");
     volume_reach_ = glGetUniformLocation(volume_program_.get(), "u_reach");
@@ -283,13 +285,23 @@ void GlRenderer::stencil_pass(size_t k) {
       glDrawElements(GL_TRIANGLES, GLsizei(count), GL_UNSIGNED_INT,
                      reinterpret_cast<const void*>(first * sizeof(uint32_t)));
   };
-  const size_t facing = 3 * vol.facing_caps, flipped = 3 * vol.flipped_caps;
+  const size_t facing = 3 * (vol.facing_caps - vol.facing_caps_geom),
+               flipped = 3 * (vol.flipped_caps - vol.flipped_caps_geom), facing_geom = 3 * vol.facing_caps_geom,
+               flipped_geom = 3 * vol.flipped_caps_geom, caps = facing + flipped + facing_geom + flipped_geom;
   count(false);
   draw(0, facing);
   count(true);
   draw(facing, flipped);
+  if (facing_geom + flipped_geom) {
+    glUseProgram(volume_program_geom_.get());
+    count(false);
+    draw(facing + flipped, facing_geom);
+    count(true);
+    draw(facing + flipped + facing_geom, flipped_geom);
+    glUseProgram(volume_program_.get());
+  }
   count(false);
-  draw(facing + flipped, 3 * vol.sides_and_far_caps);
+  draw(caps, 3 * vol.sides_and_far_caps);
   glDisable(GL_DEPTH_CLAMP);
   glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
   glDepthMask(GL_TRUE);

@@ -99,6 +99,7 @@ class GlRenderer {
   GlRenderbuffer depth_stencil_;
   GlFramebuffer shadow_target_;        // linear_ + depth_stencil_
   GlProgram volume_program_;
+  GlProgram volume_program_geom_;      // near caps of Gouraud "screen" objects (w = 1 only: no uniforms needed)
   GLint volume_light_ = -1, volume_directional_ = -1, volume_reach_ = -1;
   GlBuffer volume_vertices_;           // static: the welded casting vertices, w = 1 then w = 0
   struct VolumeBuffer {

@@ -122,10 +122,12 @@ std::vector<StageSource> image_max_program(const Scene& scene) {
   return {stage(GL_COMPUTE_SHADER, scene_defines(scene), {"image_max.comp"})};
 }
 
-std::vector<StageSource> shadow_volume_program(const Scene& scene) {
+std::vector<StageSource> shadow_volume_program(const Scene& scene, bool geometry_stage) {
   const std::string d = scene_defines(scene);
-  return {stage(GL_VERTEX_SHADER, d, {"frame.glsl", "shadow_volume.vert"}),
-          stage(GL_FRAGMENT_SHADER, d, {"shadow_volume.frag"})};
+  std::vector<StageSource> stages{stage(GL_VERTEX_SHADER, d, {"frame.glsl", "shadow_volume.vert"})};
+  if (geometry_stage) stages.push_back(stage(GL_GEOMETRY_SHADER, d, {"shadow_volume.geom"}));
+  stages.push_back(stage(GL_FRAGMENT_SHADER, d, {"shadow_volume.frag"}));
+  return stages;
 }
 
 }  // namespace clshade::peer

@@ -44,7 +44,9 @@ std::vector<StageSource> surface_program(const Scene& scene, const SurfaceVarian
 std::vector<StageSource> surface_id_program(const Scene& scene);
 std::vector<StageSource> map_encode_program(const Scene& scene);
 std::vector<StageSource> image_max_program(const Scene& scene);
-// The stencil pass's volumes (shaders/shadow_volume.vert, .frag).
-std::vector<StageSource> shadow_volume_program(const Scene& scene);
+// The stencil pass's volumes (shaders/shadow_volume.vert, .frag); with
+// geometry_stage, a pass-through geometry stage as surface.geom has (the near
+// caps of Gouraud "screen" objects).
+std::vector<StageSource> shadow_volume_program(const Scene& scene, bool geometry_stage = false);
 
 }  // namespace clshade::peer

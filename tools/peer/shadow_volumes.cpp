@@ -48,6 +48,9 @@ ShadowCasters::ShadowCasters(const Scene& scene, const SceneGeometry& g)
   for (const DrawTriangle& t : g.triangles) {
     if (!scene.objects[t.object].casts_shadows) continue;
     Triangle tri;
+    const Object& object = scene.objects[t.object];
+    tri.geometry_stage = object.shading == Shading::Gouraud && object.interpolation == Interpolation::Screen;
+    any_geometry_stage_ |= tri.geometry_stage;
     for (int k = 0; k < 3; ++k) tri.v[size_t(k)] = weld(t.v[size_t(k)]);
     for (int k = 0; k < 3; ++k) {
       const uint32_t a = tri.v[size_t(k)], b = tri.v[size_t((k + 1) % 3)];
@@ -88,12 +91,20 @@ void ShadowCasters::build(const Light& light, ShadowVolume& out) const {
 
   std::vector<uint32_t>& x = out.indices;
   x.clear();
-  // Near caps: light-facing first, then flipped, each in its own vertex order.
-  for (int pass = 0; pass < 2; ++pass)
-    for (size_t i = 0; i < triangles_.size(); ++i)
-      if ((facing_[i] > 0) == (pass == 0)) x.insert(x.end(), triangles_[i].v.begin(), triangles_[i].v.end());
+  // Near caps: light-facing first, then flipped, each in its own vertex
+  // order; those drawn through the geometry stage after the others.
+  size_t batch[2][2] = {{0, 0}, {0, 0}};  // [geometry stage][flipped]
+  for (int geom = 0; geom < 2; ++geom)
+    for (int flipped = 0; flipped < 2; ++flipped)
+      for (size_t i = 0; i < triangles_.size(); ++i)
+        if ((facing_[i] < 0) == bool(flipped) && triangles_[i].geometry_stage == bool(geom)) {
+          x.insert(x.end(), triangles_[i].v.begin(), triangles_[i].v.end());
+          ++batch[geom][flipped];
+        }
   out.facing_caps = facing_count;
   out.flipped_caps = triangles_.size() - facing_count;
+  out.facing_caps_geom = batch[1][0];
+  out.flipped_caps_geom = batch[1][1];
   const size_t sides_start = x.size();
   // Far caps: the oriented triangle seen from beyond, i.e. reversed (a, c, b)
   // for a light-facing one, (a, b, c) for a flipped one. A directional light

@@ -41,8 +41,11 @@ struct ShadowVolume {
   // surface's bit for bit and a visible point's own cap counts as crossed in
   // z-fail): light-facing ones, then back-facing ones, which are drawn with
   // the stencil's front and back operations swapped (their oriented cap has
-  // the opposite winding).
-  size_t facing_caps = 0, flipped_caps = 0;
+  // the opposite winding); first those of objects drawn without a geometry
+  // stage, then those of Gouraud "screen" objects, whose surfaces go through
+  // one (shaders/surface.geom) and whose caps must too, to get the same depth.
+  size_t facing_caps = 0, flipped_caps = 0;          // all of them
+  size_t facing_caps_geom = 0, flipped_caps_geom = 0;  // of which Gouraud "screen" objects' (drawn last)
   size_t sides_and_far_caps = 0;     // triangles: silhouette quads (two each, one for a directional light), far caps
   size_t silhouette_edges = 0;       // edges with multiplicity ≠ 0
   size_t silhouette_quads = 0;       // Σ |multiplicity| over those edges
@@ -59,6 +62,7 @@ class ShadowCasters {
   // Orthographic cameras: how far past a vertex its extrusion goes (the header).
   float orthographic_reach(const Light& light) const;
   size_t edge_count() const { return edges_.size(); }
+  bool any_geometry_stage() const { return any_geometry_stage_; }
 
   // The volume of `light` into `out` (its storage reused frame to frame).
   void build(const Light& light, ShadowVolume& out) const;
@@ -71,10 +75,12 @@ class ShadowCasters {
     std::array<uint32_t, 3> v;       // welded vertex ids in the triangle's own order
     std::array<uint32_t, 3> edge;    // edge k runs v[k] → v[(k+1) % 3]
     std::array<int8_t, 3> sign;      // +1 where that is lo → hi
+    bool geometry_stage;             // its object is Gouraud "screen": drawn through surface.geom
   };
   std::vector<glm::vec3> positions_;  // welded
   std::vector<Triangle> triangles_;
   std::vector<Edge> edges_;
+  bool any_geometry_stage_ = false;
   bool orthographic_ = false;  // far caps of a directional light are drawn only then
   glm::dvec3 box_centre_{0};
   double box_diagonal_ = 0;
