@@ -235,7 +235,9 @@ TEST(Peer, BadInput) {
 // the reference recombined with the ray test's S_L. Variants: Gouraud and
 // flat shading, Gouraud "screen" (drawn through a geometry stage), the eye inside the shadow volume (what z-fail is for), an
 // orthographic camera with a shadowed directional light (finite extrusion), an
-// open mesh (a single plane) casting, and four shadowed lights.
+// open mesh (a single plane) casting, --closed-volumes (the closed sphere's
+// volume halved as GL programs draw closed meshes, the open floor's full),
+// and four shadowed lights.
 namespace {
 
 constexpr size_t kShadowPixels = 10;
@@ -254,6 +256,7 @@ struct ShadowVariant {
   std::string name;
   void (*edit)(json&);
   size_t min_in_shadow;  // compared pixels the ray test puts in shadow, per light: the shadow is really there
+  std::string args = "";
 };
 
 const ShadowVariant kShadowVariants[] = {
@@ -278,6 +281,7 @@ const ShadowVariant kShadowVariants[] = {
        s["objects"][1] = {{"mesh", {{"primitive", "plane"}, {"size", 2}}}, {"material", "ball"}, {"cull", "none"},
                           {"transform", {{"translate", {0, 0.5, 0}}, {"rotate", {1, 0, 0, 20}}}}};
      }, 1000},
+    {"closed_volumes", [](json&) {}, 1000, "--closed-volumes"},  // the sphere closed, the floor open
     {"four_lights", [](json& s) {
        s["lights"] = json::array();
        for (double x : {-3.0, -1.0, 1.0, 3.0})
@@ -296,7 +300,7 @@ TEST_P(PeerShadows, StencilMatchesTheRayTest) {
   v.edit(scene);
   const fs::path path = temp_dir() / ("scene_shadow_" + v.name + ".json");
   write_scene(path, scene);
-  const json j = run_with_report(path.string() + " --repeat 3", "shadow_" + v.name, "LP_NUM_THREADS=2");
+  const json j = run_with_report(path.string() + " --repeat 3 " + v.args, "shadow_" + v.name, "LP_NUM_THREADS=2");
   ASSERT_FALSE(j.is_null());
   ASSERT_TRUE(j["shadows"].is_object()) << j.dump();
   size_t shadowed = 0;
@@ -314,6 +318,7 @@ TEST_P(PeerShadows, StencilMatchesTheRayTest) {
     EXPECT_GT(c["compared"].get<size_t>(), c["visible"].get<size_t>() / 2) << v.name;
     EXPECT_GT(l["silhouette_quads"].get<size_t>(), 0u);
   }
+  EXPECT_EQ(j["shadows"]["closed_objects"].get<size_t>(), v.args.empty() ? 0u : 1u);
   const json& e = j["error"];
   EXPECT_TRUE(passes_rule(e)) << v.name << ": " << e.dump();
   EXPECT_GE(j["shadow_volumes_ms"].get<double>(), 0.0);

@@ -61,7 +61,7 @@ void add_pass(std::vector<PassTime>* passes, const std::string& name, Clock::tim
 
 }  // namespace
 
-GlRenderer::GlRenderer(const Scene& scene, const SceneGeometry& geometry)
+GlRenderer::GlRenderer(const Scene& scene, const SceneGeometry& geometry, bool closed_volumes)
     : scene_(scene),
       gl_scene_(scene, geometry),
       width_(scene.image.width),
@@ -115,7 +115,7 @@ GlRenderer::GlRenderer(const Scene& scene, const SceneGeometry& geometry)
         program_for(v);
       }
     }
-    casters_ = std::make_unique<ShadowCasters>(scene, geometry);
+    casters_ = std::make_unique<ShadowCasters>(scene, geometry, closed_volumes);
     volumes_.resize(shadowed_lights_.size());
     volume_buffers_.resize(shadowed_lights_.size());
     volume_program_ = build_program(shadow_volume_program(scene), "shadow_volume.vert");

@@ -36,7 +36,8 @@ namespace clshade::peer {
 class GlRenderer {
  public:
   // Set-up: uploads, the frame's programs, render targets. Throws RenderError.
-  GlRenderer(const Scene& scene, const SceneGeometry& geometry);
+  // closed_volumes: ShadowCasters' closed form for closed meshes.
+  GlRenderer(const Scene& scene, const SceneGeometry& geometry, bool closed_volumes = false);
 
   // One frame; rgba gets W·H·4 bytes, row 0 the top row. With `passes`, a
   // diagnostics frame: glFinish after each pass, whose times are appended.

@@ -38,7 +38,7 @@ double median(std::vector<double> v) {
 struct Options {
   std::string scene_path, output, report, reference;
   int width = 0, height = 0, repeat = 16;
-  bool no_check = false, no_reference = false;
+  bool no_check = false, no_reference = false, closed_volumes = false;
 };
 
 // Outputs go into existing folders: checked before anything renders.
@@ -77,7 +77,7 @@ int run(const Options& o) {
   rep.glsl_version = context.glsl_version();
   if (rep.renderer.find("llvmpipe") == std::string::npos)
     std::fprintf(stderr, "llvmpipe_peer: warning: the GL renderer is \"%s\", not llvmpipe\n", rep.renderer.c_str());
-  peer::GlRenderer renderer(scene, geometry);
+  peer::GlRenderer renderer(scene, geometry, o.closed_volumes);
   rep.setup_ms = ms_since(t_setup);
 
   const bool shadowed = !renderer.shadowed_lights().empty();
@@ -97,6 +97,8 @@ int run(const Options& o) {
     s.volume_ms = median(std::vector<double>(s.volume_times_ms.begin() + long(warm), s.volume_times_ms.end()));
     s.casting_triangles = renderer.casters()->triangle_count();
     s.edges = renderer.casters()->edge_count();
+    s.closed_form = o.closed_volumes;
+    s.closed_objects = renderer.casters()->closed_objects();
     for (size_t k = 0; k < renderer.shadowed_lights().size(); ++k) {
       const peer::ShadowVolume& v = renderer.volumes()[k];
       const int l = renderer.shadowed_lights()[k];
@@ -188,6 +190,9 @@ int main(int argc, char** argv) {
   app.add_flag("--no-reference", o.no_reference,
                "Skip the comparison with the reference but keep the shadowed lights' self-check (stencil against "
                "the ray test)");
+  app.add_flag("--closed-volumes", o.closed_volumes,
+               "Shadow volumes of closed meshes as GL programs draw them (light-facing near caps, back-facing far "
+               "caps, silhouettes once: half the count and fill); other objects keep SPEC §7's full form");
   app.add_option("--reference", o.reference, "Compare with this float image of the reference frame (.exr .hdr, e.g. "
                                              "from clshade render --backend host) instead of rendering it");
   try {

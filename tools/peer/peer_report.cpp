@@ -87,6 +87,11 @@ std::string report_json(const PeerReport& r) {
     }
     j["shadows"] = {{"method", "stencil shadow volumes, z-fail with near and far caps, depth clamp for the far plane at "
                                "infinity; volumes built on the CPU per light and frame"},
+                    {"volume_form", s.closed_form ? "closed meshes: light-facing near caps, back-facing far caps, "
+                                                    "silhouettes once; other objects full"
+                                                  : "full: every triangle oriented to the light, edges with "
+                                                    "multiplicity (SPEC 7)"},
+                    {"closed_objects", s.closed_objects},
                     {"casting_triangles", s.casting_triangles},
                     {"edges", s.edges},
                     {"volume_times_ms", s.volume_times_ms},
@@ -113,8 +118,8 @@ std::string summary(const PeerReport& r) {
     s += fmt::format("    largest 8-bit difference away from discontinuities: {}\n", r.error->worst_smooth_8bit);
   }
   if (r.shadows) {
-    s += fmt::format("  shadows: {} casting triangles, {} edges; volumes built {:.2f} ms per frame (median, in the frame)\n",
-                     r.shadows->casting_triangles, r.shadows->edges, r.shadows->volume_ms);
+    s += fmt::format("  shadows: {} casting triangles, {} edges, closed-form objects: {}; volumes built {:.2f} ms per frame (median, in the frame)\n",
+                     r.shadows->casting_triangles, r.shadows->edges, r.shadows->closed_objects, r.shadows->volume_ms);
     for (const ShadowLightReport& l : r.shadows->lights) {
       s += fmt::format("    light {} ({}): {} near caps, {} sides and far caps, {} silhouette edges ({} quads), {:.1f}M fragments", l.light,
                        l.zpass ? "z-pass" : "z-fail", l.facing_caps + l.flipped_caps, l.sides_and_far_caps, l.silhouette_edges, l.silhouette_quads,

@@ -22,6 +22,8 @@ struct ShadowLightReport {
 };
 struct ShadowReport {
   size_t casting_triangles = 0, edges = 0;
+  bool closed_form = false;                // --closed-volumes
+  size_t closed_objects = 0;               // objects drawn in the closed form
   std::vector<ShadowLightReport> lights;
   std::vector<double> volume_times_ms;     // per frame: every light's volume built and uploaded (CPU)
   double volume_ms = 0;                    // median of frames 2..N, part of frame_ms

@@ -29,7 +29,7 @@ uint32_t float_bits(float f) {
 
 }  // namespace
 
-ShadowCasters::ShadowCasters(const Scene& scene, const SceneGeometry& g)
+ShadowCasters::ShadowCasters(const Scene& scene, const SceneGeometry& g, bool closed_form)
     : orthographic_(scene.camera.projection == Projection::Orthographic) {
   const Bounds box = drawn_bounds(g);
   box_centre_ = 0.5 * (box.lo + box.hi);
@@ -45,6 +45,7 @@ ShadowCasters::ShadowCasters(const Scene& scene, const SceneGeometry& g)
     return vertex_id[v] = it->second;
   };
   std::unordered_map<uint64_t, uint32_t> edge_ids;
+  std::vector<uint32_t> triangle_object;
   for (const DrawTriangle& t : g.triangles) {
     if (!scene.objects[t.object].casts_shadows) continue;
     Triangle tri;
@@ -60,8 +61,30 @@ ShadowCasters::ShadowCasters(const Scene& scene, const SceneGeometry& g)
       tri.edge[size_t(k)] = it->second;
       tri.sign[size_t(k)] = a < b ? 1 : -1;  // a == b (a collapsed edge) extrudes to nothing either way
     }
+    tri.closed = false;
     triangles_.push_back(tri);
+    triangle_object.push_back(t.object);
   }
+  if (!closed_form) return;
+  // Closed objects: every edge used exactly twice, in opposite directions, by one object.
+  std::vector<int> uses(edges_.size(), 0), direction(edges_.size(), 0);
+  std::vector<uint32_t> owner(edges_.size(), UINT32_MAX);
+  std::vector<uint8_t> open(scene.objects.size(), 0), casts(scene.objects.size(), 0);
+  for (size_t i = 0; i < triangles_.size(); ++i) {
+    casts[triangle_object[i]] = 1;
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t e = triangles_[i].edge[size_t(k)];
+      ++uses[e];
+      direction[e] += triangles_[i].sign[size_t(k)];
+      if (owner[e] != UINT32_MAX && owner[e] != triangle_object[i]) open[owner[e]] = open[triangle_object[i]] = 1;
+      owner[e] = triangle_object[i];
+    }
+  }
+  for (size_t e = 0; e < edges_.size(); ++e)
+    if (uses[e] != 2 || direction[e] != 0 || edges_[e].lo == edges_[e].hi) open[owner[e]] = 1;
+  for (size_t o = 0; o < scene.objects.size(); ++o) closed_objects_ += casts[o] && !open[o];
+  for (size_t i = 0; i < triangles_.size(); ++i) triangles_[i].closed = !open[triangle_object[i]];
+  for (size_t e = 0; e < edges_.size(); ++e) edges_[e].closed = !open[owner[e]];
 }
 
 float ShadowCasters::orthographic_reach(const Light& light) const {
@@ -76,7 +99,6 @@ void ShadowCasters::build(const Light& light, ShadowVolume& out) const {
 
   facing_.resize(triangles_.size());
   multiplicity_.assign(edges_.size(), 0);
-  size_t facing_count = 0;
   for (size_t i = 0; i < triangles_.size(); ++i) {
     const Triangle& t = triangles_[i];
     const glm::vec3 &a = positions_[t.v[0]], &b = positions_[t.v[1]], &c = positions_[t.v[2]];
@@ -85,7 +107,6 @@ void ShadowCasters::build(const Light& light, ShadowVolume& out) const {
     // The one facing decision, used for the caps and for the edges alike.
     const int8_t f = glm::dot(n, to_light) > 0 ? 1 : -1;
     facing_[i] = f;
-    facing_count += f > 0;
     for (int k = 0; k < 3; ++k) multiplicity_[t.edge[size_t(k)]] += f * t.sign[size_t(k)];
   }
 
@@ -97,12 +118,13 @@ void ShadowCasters::build(const Light& light, ShadowVolume& out) const {
   for (int geom = 0; geom < 2; ++geom)
     for (int flipped = 0; flipped < 2; ++flipped)
       for (size_t i = 0; i < triangles_.size(); ++i)
-        if ((facing_[i] < 0) == bool(flipped) && triangles_[i].geometry_stage == bool(geom)) {
+        if ((facing_[i] < 0) == bool(flipped) && triangles_[i].geometry_stage == bool(geom) &&
+            !(flipped && triangles_[i].closed)) {  // closed form: no near caps for back-facing triangles
           x.insert(x.end(), triangles_[i].v.begin(), triangles_[i].v.end());
           ++batch[geom][flipped];
         }
-  out.facing_caps = facing_count;
-  out.flipped_caps = triangles_.size() - facing_count;
+  out.facing_caps = batch[0][0] + batch[1][0];
+  out.flipped_caps = batch[0][1] + batch[1][1];
   out.facing_caps_geom = batch[1][0];
   out.flipped_caps_geom = batch[1][1];
   const size_t sides_start = x.size();
@@ -113,6 +135,7 @@ void ShadowCasters::build(const Light& light, ShadowVolume& out) const {
   if (finite)
     for (size_t i = 0; i < triangles_.size(); ++i) {
       const Triangle& t = triangles_[i];
+      if (t.closed && facing_[i] > 0) continue;  // closed form: far caps of back-facing triangles only
       x.push_back(N + t.v[0]);
       x.push_back(N + (facing_[i] > 0 ? t.v[2] : t.v[1]));
       x.push_back(N + (facing_[i] > 0 ? t.v[1] : t.v[2]));
@@ -122,7 +145,7 @@ void ShadowCasters::build(const Light& light, ShadowVolume& out) const {
   // drawn |m| times.
   out.silhouette_edges = out.silhouette_quads = 0;
   for (size_t e = 0; e < edges_.size(); ++e) {
-    const int m = multiplicity_[e];
+    const int m = edges_[e].closed ? multiplicity_[e] / 2 : multiplicity_[e];  // closed: 0 or ±2
     if (m == 0) continue;
     ++out.silhouette_edges;
     out.silhouette_quads += size_t(std::abs(m));

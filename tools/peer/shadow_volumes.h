@@ -54,7 +54,13 @@ struct ShadowVolume {
 class ShadowCasters {
  public:
   // The casting triangles (objects with casts_shadows), welded by position.
-  ShadowCasters(const Scene& scene, const SceneGeometry& geometry);
+  // closed_form: objects that are closed, consistently oriented meshes (each
+  // welded edge joins exactly two of the object's triangles, in opposite
+  // directions) are drawn as GL programs with closed meshes draw them — the
+  // light-facing triangles as near caps, the back-facing ones as far caps,
+  // each silhouette once — which halves their count (still positive exactly
+  // where the full form's is) and their fill; other objects keep the full form.
+  ShadowCasters(const Scene& scene, const SceneGeometry& geometry, bool closed_form = false);
 
   size_t triangle_count() const { return triangles_.size(); }
   // The static vertex buffer's first half (the second is the same with w = 0).
@@ -63,6 +69,7 @@ class ShadowCasters {
   float orthographic_reach(const Light& light) const;
   size_t edge_count() const { return edges_.size(); }
   bool any_geometry_stage() const { return any_geometry_stage_; }
+  size_t closed_objects() const { return closed_objects_; }  // drawn in the closed form
 
   // The volume of `light` into `out` (its storage reused frame to frame).
   void build(const Light& light, ShadowVolume& out) const;
@@ -70,17 +77,20 @@ class ShadowCasters {
  private:
   struct Edge {
     uint32_t lo, hi;  // welded vertex ids, lo < hi
+    bool closed = false;  // an edge of a closed object drawn in the closed form: its multiplicity is halved
   };
   struct Triangle {
     std::array<uint32_t, 3> v;       // welded vertex ids in the triangle's own order
     std::array<uint32_t, 3> edge;    // edge k runs v[k] → v[(k+1) % 3]
     std::array<int8_t, 3> sign;      // +1 where that is lo → hi
     bool geometry_stage;             // its object is Gouraud "screen": drawn through surface.geom
+    bool closed;                     // closed_form and its object is closed
   };
   std::vector<glm::vec3> positions_;  // welded
   std::vector<Triangle> triangles_;
   std::vector<Edge> edges_;
   bool any_geometry_stage_ = false;
+  size_t closed_objects_ = 0;
   bool orthographic_ = false;  // far caps of a directional light are drawn only then
   glm::dvec3 box_centre_{0};
   double box_diagonal_ = 0;
