@@ -317,6 +317,7 @@ TEST_P(PeerShadows, StencilMatchesTheRayTest) {
     EXPECT_GE(c["in_shadow"].get<size_t>(), v.min_in_shadow) << v.name << " light " << l["light"];
     EXPECT_GT(c["compared"].get<size_t>(), c["visible"].get<size_t>() / 2) << v.name;
     EXPECT_GT(l["silhouette_quads"].get<size_t>(), 0u);
+    EXPECT_EQ(l["volume_closed"], true) << v.name << ": each directed edge as often one way as the other";
   }
   EXPECT_EQ(j["shadows"]["closed_objects"].get<size_t>(), v.args.empty() ? 0u : 1u);
   const json& e = j["error"];

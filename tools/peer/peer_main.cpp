@@ -101,9 +101,15 @@ int run(const Options& o) {
     s.closed_objects = renderer.casters()->closed_objects();
     for (size_t k = 0; k < renderer.shadowed_lights().size(); ++k) {
       const peer::ShadowVolume& v = renderer.volumes()[k];
-      const int l = renderer.shadowed_lights()[k];
-      s.lights.push_back({l, scene.lights[size_t(l)].shadow_method == ShadowMethod::ZPass, v.facing_caps, v.flipped_caps, v.sides_and_far_caps,
-                          v.silhouette_edges, v.silhouette_quads, 0, std::nullopt});
+      peer::ShadowLightReport l;
+      l.light = renderer.shadowed_lights()[k];
+      l.zpass = scene.lights[size_t(l.light)].shadow_method == ShadowMethod::ZPass;
+      l.facing_caps = v.facing_caps;
+      l.flipped_caps = v.flipped_caps;
+      l.sides_and_far_caps = v.sides_and_far_caps;
+      l.silhouette_edges = v.silhouette_edges;
+      l.silhouette_quads = v.silhouette_quads;
+      s.lights.push_back(l);
     }
   }
   std::vector<uint8_t> diagnostics;
@@ -138,6 +144,7 @@ int run(const Options& o) {
       const int l = renderer.shadowed_lights()[k];
       truths.push_back(peer::ray_test_truth(ray_test, scene.lights[size_t(l)], scene.image.width,
                                             scene.image.height, triangle, position));
+      rep.shadows->lights[k].volume_closed = renderer.casters()->is_closed(scene.lights[size_t(l)], renderer.volumes()[k]);
       rep.shadows->lights[k].check =
           peer::check_stencil(scene, geometry, l, truths.back(), renderer.stencil_counts(k), triangle, position);
     }

@@ -74,7 +74,8 @@ std::string report_json(const PeerReport& r) {
                 {"sides_and_far_caps", l.sides_and_far_caps},
                 {"silhouette_edges", l.silhouette_edges},
                 {"silhouette_quads", l.silhouette_quads},
-                {"volume_fragments", l.volume_fragments}};
+                {"volume_fragments", l.volume_fragments},
+                {"volume_closed", l.volume_closed ? json(*l.volume_closed) : json(nullptr)}};
       if (l.check) {
         const ShadowCheck& c = *l.check;
         e["self_check"] = {{"visible", c.visible},   {"unlit_side", c.unlit_side}, {"boundary", c.boundary},

@@ -17,7 +17,8 @@ struct ShadowLightReport {
   bool zpass = false;                      // "shadow_method": "zpass"; every other method is counted z-fail
   size_t facing_caps = 0, flipped_caps = 0, sides_and_far_caps = 0;  // triangles drawn into the stencil
   size_t silhouette_edges = 0, silhouette_quads = 0;
-  uint64_t volume_fragments = 0;           // the stencil pass's fill (untimed count, depth test off)
+  uint64_t volume_fragments = 0;
+  std::optional<bool> volume_closed;       // ShadowCasters::is_closed (none with --no-check)           // the stencil pass's fill (untimed count, depth test off)
   std::optional<ShadowCheck> check;        // stencil against the ray test (none with --no-check)
 };
 struct ShadowReport {

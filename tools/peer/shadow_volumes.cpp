@@ -158,4 +158,38 @@ void ShadowCasters::build(const Light& light, ShadowVolume& out) const {
   out.sides_and_far_caps = (x.size() - sides_start) / 3;
 }
 
+bool ShadowCasters::is_closed(const Light& light, const ShadowVolume& vol) const {
+  const uint32_t N = uint32_t(positions_.size());
+  const bool apex = light.type == LightType::Directional && !orthographic_;
+  auto id = [&](uint32_t i) { return apex && i >= N ? N : i; };
+  std::unordered_map<uint64_t, int> balance;  // directed edge a → b: +1, b → a: -1, keyed by (min, max)
+  auto add = [&](uint32_t a, uint32_t b) {
+    a = id(a);
+    b = id(b);
+    if (a == b) return;
+    balance[(uint64_t(std::min(a, b)) << 32) | std::max(a, b)] += a < b ? 1 : -1;
+  };
+  const size_t facing = vol.facing_caps - vol.facing_caps_geom, flipped = vol.flipped_caps - vol.flipped_caps_geom;
+  // Batches in order: facing, flipped, facing (geometry stage), flipped (geometry stage), the rest.
+  const size_t ends[5] = {facing, facing + flipped, facing + flipped + vol.facing_caps_geom,
+                          vol.facing_caps + vol.flipped_caps, vol.indices.size() / 3};
+  for (size_t t = 0, batch = 0; t < vol.indices.size() / 3; ++t) {
+    while (t >= ends[batch]) ++batch;
+    const uint32_t* v = &vol.indices[3 * t];
+    const bool reverse = batch == 1 || batch == 3;  // flipped caps: drawn in their own winding
+    if (reverse) {
+      add(v[0], v[2]);
+      add(v[2], v[1]);
+      add(v[1], v[0]);
+    } else {
+      add(v[0], v[1]);
+      add(v[1], v[2]);
+      add(v[2], v[0]);
+    }
+  }
+  for (const auto& [edge, b] : balance)
+    if (b != 0) return false;
+  return true;
+}
+
 }  // namespace clshade::peer

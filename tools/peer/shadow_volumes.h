@@ -74,6 +74,12 @@ class ShadowCasters {
   // The volume of `light` into `out` (its storage reused frame to frame).
   void build(const Light& light, ShadowVolume& out) const;
 
+  // The invariant of a correct volume: a closed oriented surface, each
+  // directed edge as often one way as the other (flipped caps taken in their
+  // oriented winding; a directional light's extruded vertices, one point at
+  // infinity under a perspective camera, as one vertex).
+  bool is_closed(const Light& light, const ShadowVolume& volume) const;
+
  private:
   struct Edge {
     uint32_t lo, hi;  // welded vertex ids, lo < hi
