@@ -288,16 +288,32 @@ void GlRenderer::stencil_pass(size_t k) {
   const size_t facing = 3 * (vol.facing_caps - vol.facing_caps_geom),
                flipped = 3 * (vol.flipped_caps - vol.flipped_caps_geom), facing_geom = 3 * vol.facing_caps_geom,
                flipped_geom = 3 * vol.flipped_caps_geom, caps = facing + flipped + facing_geom + flipped_geom;
-  count(false);
-  draw(0, facing);
-  count(true);
-  draw(facing, flipped);
+  // Near caps, each batch twice. Seen from the light's side (oriented
+  // front-facing), a cap tied in depth with the visible point is its own
+  // triangle: it counts as crossed in z-fail, not in z-pass (depth test
+  // "less"). Seen from the other side, the eye sees the point's unlit side
+  // and SPEC §7 discounts the point's own volume too: "less or equal" counts
+  // the tie the other way. Flipped caps are drawn in their own winding, so
+  // their oriented front is GL's back.
+  auto near_caps = [&](size_t first, size_t n, bool flipped) {
+    if (!n) return;
+    count(flipped);
+    glEnable(GL_CULL_FACE);
+    glCullFace(flipped ? GL_FRONT : GL_BACK);
+    draw(first, n);
+    glCullFace(flipped ? GL_BACK : GL_FRONT);
+    glDepthFunc(GL_LEQUAL);
+    draw(first, n);
+    glDepthFunc(GL_LESS);
+    glCullFace(GL_BACK);
+    glDisable(GL_CULL_FACE);
+  };
+  near_caps(0, facing, false);
+  near_caps(facing, flipped, true);
   if (facing_geom + flipped_geom) {
     glUseProgram(volume_program_geom_.get());
-    count(false);
-    draw(facing + flipped, facing_geom);
-    count(true);
-    draw(facing + flipped + facing_geom, flipped_geom);
+    near_caps(facing + flipped, facing_geom, false);
+    near_caps(facing + flipped + facing_geom, flipped_geom, true);
     glUseProgram(volume_program_.get());
   }
   count(false);

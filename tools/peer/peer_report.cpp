@@ -126,8 +126,8 @@ std::string summary(const PeerReport& r) {
                        l.zpass ? "z-pass" : "z-fail", l.facing_caps + l.flipped_caps, l.sides_and_far_caps, l.silhouette_edges, l.silhouette_quads,
                        double(l.volume_fragments) * 1e-6);
       if (l.check)
-        s += fmt::format("; stencil vs ray test: {} of {} compared pixels disagree ({} in shadow; {} at boundaries, {} "
-                         "unlit side, not compared)",
+        s += fmt::format("; stencil vs ray test: {} of {} compared pixels disagree ({} in shadow; {} at boundaries, not "
+                         "compared; {} seen from the unlit side)",
                          l.check->disagree, l.check->compared, l.check->in_shadow, l.check->boundary,
                          l.check->unlit_side);
       s += "\n";

@@ -19,7 +19,7 @@ ShadowTruth ray_test_truth(const ShadowRayTest& test, const Light& light, int wi
     pool.emplace_back([&, w] {
       for (size_t row = w; row < size_t(height); row += workers)
         for (size_t p = row * width; p < (row + 1) * width; ++p)
-          if (triangle[p] >= 0) t.blocked[p] = test.blocked(light, glm::dvec3(position[p])) ? 1 : 0;
+          if (triangle[p] >= 0) t.blocked[p] = test.blocked(light, glm::dvec3(position[p]), triangle[p]) ? 1 : 0;
     });
   for (auto& th : pool) th.join();
   t.boundary.assign(pixels, 0);
@@ -54,10 +54,10 @@ ShadowCheck check_stencil(const Scene& scene, const SceneGeometry& g, int light_
     const glm::dvec3 n = glm::cross(b - a, cc - a), P(position[p]);
     const glm::dvec3 to_eye = cm.orthographic ? cm.ortho_view : scene.camera.eye - P;
     const glm::dvec3 to_light = light.type == LightType::Directional ? -light.direction : light.position - P;
-    if (!(glm::dot(n, to_eye) * glm::dot(n, to_light) > 0)) {
-      ++c.unlit_side;
-      continue;
-    }
+    // The eye sees the side facing away from the light: z-fail counts the
+    // point's own volume there unless its cap's tie is taken the other way
+    // (gl_renderer.cpp), which these pixels check.
+    c.unlit_side += !(glm::dot(n, to_eye) * glm::dot(n, to_light) > 0);
     if (truth.boundary[p]) {
       ++c.boundary;
       continue;

@@ -28,7 +28,8 @@ ShadowTruth ray_test_truth(const ShadowRayTest& test, const Light& light, int wi
 struct ShadowCheck {
   int light = 0;                  // scene index
   size_t visible = 0;             // pixels showing a surface
-  size_t unlit_side = 0;          // the eye sees the side facing away from the light: S_L multiplies 0 there
+  size_t unlit_side = 0;          // the eye sees the side of the visible triangle facing away from the light
+                                  // (Phong's and Gouraud's normals may still see it): compared too
   size_t boundary = 0;            // at a shadow boundary of the exact answer (not compared)
   size_t compared = 0;
   size_t in_shadow = 0;           // of the compared, by the ray test

@@ -21,8 +21,9 @@ Bounds drawn_bounds(const SceneGeometry& g) {
 ShadowRayTest::ShadowRayTest(const Scene& scene, const SceneGeometry& g)
     : epsilon_(1e-6 * drawn_bounds(g).diagonal()) {
   // The triangles as the GL draws them: float positions, widened exactly.
-  for (const DrawTriangle& t : g.triangles)
-    if (scene.objects[t.object].casts_shadows) {
+  for (size_t i = 0; i < g.triangles.size(); ++i)
+    if (const DrawTriangle& t = g.triangles[i]; scene.objects[t.object].casts_shadows) {
+      global_.push_back(int32_t(i));
       std::array<glm::dvec3, 3> tri;
       for (int k = 0; k < 3; ++k) tri[size_t(k)] = glm::dvec3(glm::vec3(g.vertices[t.v[size_t(k)]].position));
       triangles_.push_back(tri);
@@ -102,7 +103,7 @@ bool hits_triangle(const std::array<glm::dvec3, 3>& t, const glm::dvec3& o, cons
 
 }  // namespace
 
-bool ShadowRayTest::any_hit(const glm::dvec3& o, const glm::dvec3& d, double t0, double t1) const {
+bool ShadowRayTest::any_hit(const glm::dvec3& o, const glm::dvec3& d, double t0, double t1, int32_t own) const {
   if (nodes_.empty() || !(t0 < t1)) return false;
   const glm::dvec3 inv = 1.0 / d;
   uint32_t stack[128];
@@ -113,7 +114,7 @@ bool ShadowRayTest::any_hit(const glm::dvec3& o, const glm::dvec3& d, double t0,
     if (!hits_box(n.lo, n.hi, o, inv, t0, t1)) continue;
     if (n.count > 0) {
       for (uint32_t k = n.first; k < n.first + n.count; ++k)
-        if (hits_triangle(triangles_[order_[k]], o, d, t0, t1)) return true;
+        if (global_[order_[k]] != own && hits_triangle(triangles_[order_[k]], o, d, t0, t1)) return true;
     } else {
       stack[top++] = n.left;
       stack[top++] = n.right;
@@ -122,12 +123,13 @@ bool ShadowRayTest::any_hit(const glm::dvec3& o, const glm::dvec3& d, double t0,
   return false;
 }
 
-bool ShadowRayTest::blocked(const Light& light, const glm::dvec3& P) const {
-  if (light.type == LightType::Directional) return any_hit(P, -glm::normalize(light.direction), epsilon_, DBL_MAX);
+bool ShadowRayTest::blocked(const Light& light, const glm::dvec3& P, int32_t own) const {
+  if (light.type == LightType::Directional)
+    return any_hit(P, -glm::normalize(light.direction), epsilon_, DBL_MAX, own);
   const glm::dvec3 to_light = light.position - P;
   const double d = glm::length(to_light);
   if (!(d > 0)) return false;
-  return any_hit(P, to_light / d, epsilon_, d - epsilon_);
+  return any_hit(P, to_light / d, epsilon_, d - epsilon_, own);
 }
 
 }  // namespace clshade::peer

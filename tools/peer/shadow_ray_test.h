@@ -27,8 +27,12 @@ class ShadowRayTest {
  public:
   ShadowRayTest(const Scene& scene, const SceneGeometry& geometry);
   double epsilon() const { return epsilon_; }
-  // True where `light` is blocked at P.
-  bool blocked(const Light& light, const glm::dvec3& P) const;
+  // True where `light` is blocked at P, a point of global triangle `own`
+  // (-1: none). The definition's ε keeps the own triangle out for an exact
+  // P; P read back from the GL is a float, off the plane by up to ~1e-7 of
+  // its coordinates, which at grazing light (N·L → 0) puts the own triangle
+  // farther than ε along the ray. So it is left out by name.
+  bool blocked(const Light& light, const glm::dvec3& P, int32_t own = -1) const;
 
  private:
   struct Node {
@@ -36,12 +40,13 @@ class ShadowRayTest {
     uint32_t first = 0, count = 0;  // leaf: triangles [first, first + count)
     uint32_t left = 0, right = 0;   // inner (count 0): the children
   };
-  bool any_hit(const glm::dvec3& o, const glm::dvec3& dir, double t_min, double t_max) const;
+  bool any_hit(const glm::dvec3& o, const glm::dvec3& dir, double t_min, double t_max, int32_t own) const;
   uint32_t build(uint32_t first, uint32_t count, const std::vector<glm::dvec3>& centroids);
 
   std::vector<uint32_t> order_;  // triangle indices, grouped by leaf
 
   std::vector<std::array<glm::dvec3, 3>> triangles_;
+  std::vector<int32_t> global_;  // each one's global triangle index
   std::vector<Node> nodes_;
   double epsilon_ = 0;
 };
