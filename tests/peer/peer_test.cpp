@@ -229,9 +229,9 @@ TEST(Peer, BadInput) {
 // directional fill light). The peer's self-check reads back each shadowed
 // light's stencil and compares it, pixel by pixel at its visible points,
 // with a ray test of the exact definition (ε = 1e-6·D); away from shadow
-// boundaries (where a neighbour's ray-test answer differs) and where the eye
-// sees the lit side, at most kShadowPixels pixels may disagree (measured: 0
-// to 2 of ~44 000 per light). The image also passes the check rule against
+// boundaries (where a neighbour's ray-test answer differs) at most
+// kShadowPixels pixels may disagree (measured: 0 of ~44 000 per light in
+// every variant; on the 1080p armadillo ~50 of 1.2 million, tools/peer/README.md). The image also passes the check rule against
 // the reference recombined with the ray test's S_L. Variants: Gouraud and
 // flat shading, Gouraud "screen" (drawn through a geometry stage), the eye inside the shadow volume (what z-fail is for), an
 // orthographic camera with a shadowed directional light (finite extrusion), an
@@ -308,8 +308,8 @@ TEST_P(PeerShadows, StencilMatchesTheRayTest) {
   ASSERT_EQ(j["shadows"]["lights"].size(), shadowed);
   for (const json& l : j["shadows"]["lights"]) {
     const json& c = l["self_check"];
-    std::printf("[peer shadows %s] light %d: %zu of %zu compared pixels disagree (%zu in shadow, %zu at boundaries, "
-                "%zu unlit side); %zu near caps, %zu silhouette quads\n",
+    std::printf("[peer shadows %s] light %d: %zu of %zu compared pixels disagree (%zu in shadow, %zu at boundaries "
+                "not compared, %zu compared seen from the unlit side); %zu near caps, %zu silhouette quads\n",
                 v.name.c_str(), l["light"].get<int>(), c["disagree"].get<size_t>(), c["compared"].get<size_t>(),
                 c["in_shadow"].get<size_t>(), c["boundary"].get<size_t>(), c["unlit_side"].get<size_t>(),
                 l["near_caps"].get<size_t>(), l["silhouette_quads"].get<size_t>());
