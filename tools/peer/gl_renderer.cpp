@@ -219,10 +219,8 @@ void GlRenderer::base_pass() {
   draw_surfaces(false, nullptr, LightPass::Unshadowed);
 }
 
-// Shadowed light k's volume into the stencil: z-fail, two-sided. A volume
-// face behind the visible point (depth test fails) counts +1 seen from
-// inside (back-facing), -1 seen from outside (front-facing); the count is
-// then the number of casting triangles between the point and the light.
+// Shadowed light k's volume on the CPU (shadow_volumes.h), then its index
+// list uploaded: the part of the frame timed as shadow_volumes_ms.
 void GlRenderer::build_volume(size_t k) {
   const auto t0 = Clock::now();
   ShadowVolume& vol = volumes_[k];
@@ -251,9 +249,9 @@ void GlRenderer::build_volume(size_t k) {
 void GlRenderer::stencil_pass(size_t k) {
   const ShadowVolume& vol = volumes_[k];
   const VolumeBuffer& vb = volume_buffers_[k];
-  if (!vb.vao.get()) return;  // nothing casts
   glBindFramebuffer(GL_DRAW_FRAMEBUFFER, shadow_target_.get());
   if (k > 0) glClear(GL_STENCIL_BUFFER_BIT);  // the base pass cleared it for the first light
+  if (!vb.vao.get()) return;                  // nothing casts: the light is everywhere unblocked
   glEnable(GL_STENCIL_TEST);
   glStencilFunc(GL_ALWAYS, 0, 0xff);
   glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
