@@ -20,7 +20,8 @@ GlRenderbuffer make_renderbuffer(GLenum format, int w, int h) {
 }
 
 GlFramebuffer make_framebuffer(const std::vector<std::pair<GLenum, GLuint>>& colour_renderbuffers,
-                               GLuint colour_texture, GLuint depth, const char* what) {
+                               GLuint colour_texture, GLuint depth, const char* what,
+                               GLenum depth_attachment = GL_DEPTH_ATTACHMENT) {
   GLuint id = 0;
   glCreateFramebuffers(1, &id);
   GlFramebuffer fb(id);
@@ -33,7 +34,7 @@ GlFramebuffer make_framebuffer(const std::vector<std::pair<GLenum, GLuint>>& col
     glNamedFramebufferRenderbuffer(id, attachment, GL_RENDERBUFFER, rb);
     draw_buffers.push_back(attachment);
   }
-  glNamedFramebufferRenderbuffer(id, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth);
+  glNamedFramebufferRenderbuffer(id, depth_attachment, GL_RENDERBUFFER, depth);
   glNamedFramebufferDrawBuffers(id, GLsizei(draw_buffers.size()), draw_buffers.data());
   glNamedFramebufferReadBuffer(id, GL_COLOR_ATTACHMENT0);
   const GLenum status = glCheckNamedFramebufferStatus(id, GL_FRAMEBUFFER);
@@ -51,7 +52,7 @@ std::array<float, 4> mapped_background(const Scene& scene) {
   return {b[0] / 255.0f, b[1] / 255.0f, b[2] / 255.0f, 1.0f};
 }
 
-void add_pass(std::vector<PassTime>* passes, const char* name, Clock::time_point& t) {
+void add_pass(std::vector<PassTime>* passes, const std::string& name, Clock::time_point& t) {
   if (!passes) return;
   glFinish();
   passes->push_back({name, ms_since(t)});
@@ -60,7 +61,7 @@ void add_pass(std::vector<PassTime>* passes, const char* name, Clock::time_point
 
 }  // namespace
 
-GlRenderer::GlRenderer(const Scene& scene, const SceneGeometry& geometry)
+GlRenderer::GlRenderer(const Scene& scene, const SceneGeometry& geometry, bool closed_volumes)
     : scene_(scene),
       gl_scene_(scene, geometry),
       width_(scene.image.width),
@@ -83,9 +84,15 @@ GlRenderer::GlRenderer(const Scene& scene, const SceneGeometry& geometry)
   glCreateVertexArrays(1, &vao);
   empty_vao_ = GlVertexArray(vao);
 
-  // The frame's programs: 8-bit output, or linear + the scale_image passes.
-  for (const Draw& d : gl_scene_.draws()) program_for(variant_of(scene, scene.objects[d.object], !scale_image_));
-  if (scale_image_) {
+  for (size_t i = 0; i < scene.lights.size(); ++i)
+    if (scene.lights[i].shadows) shadowed_lights_.push_back(int(i));
+  const bool shadowed = !shadowed_lights_.empty();
+
+  // The frame's programs: 8-bit output, or linear + the scale_image passes;
+  // with shadows, linear passes per light + the mapping pass.
+  if (!shadowed)
+    for (const Draw& d : gl_scene_.draws()) program_for(variant_of(scene, scene.objects[d.object], !scale_image_));
+  if (scale_image_ || shadowed) {
     make_linear_target();
     image_max_ = build_program(image_max_program(scene), "image_max.comp");
     map_encode_ = build_program(map_encode_program(scene), "map_encode.frag");
@@ -94,6 +101,40 @@ GlRenderer::GlRenderer(const Scene& scene, const SceneGeometry& geometry)
     peak_ = GlBuffer(id);
     glNamedBufferStorage(id, sizeof(uint32_t), nullptr, GL_DYNAMIC_STORAGE_BIT);
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 2, id);
+    const uint32_t zero = 0;  // without scale_image the mapping ignores it
+    glClearNamedBufferData(id, GL_R32UI, GL_RED_INTEGER, GL_UNSIGNED_INT, &zero);
+  }
+  if (shadowed) {
+    for (const Draw& d : gl_scene_.draws()) {
+      SurfaceVariant v = variant_of(scene, scene.objects[d.object], false);
+      v.pass = LightPass::Unshadowed;
+      program_for(v);
+      v.pass = LightPass::OneLight;
+      for (int l : shadowed_lights_) {
+        v.light = l;
+        program_for(v);
+      }
+    }
+    casters_ = std::make_unique<ShadowCasters>(scene, geometry, closed_volumes);
+    volumes_.resize(shadowed_lights_.size());
+    volume_buffers_.resize(shadowed_lights_.size());
+    volume_program_ = build_program(shadow_volume_program(scene), "shadow_volume.vert");
+    if (casters_->any_geometry_stage())
+      volume_program_geom_ = build_program(shadow_volume_program(scene, true), "shadow_volume.geom");
+    volume_light_ = glGetUniformLocation(volume_program_.get(), "u_light");
+    volume_directional_ = glGetUniformLocation(volume_program_.get(), "u_directional");
+    volume_reach_ = glGetUniformLocation(volume_program_.get(), "u_reach");
+    std::vector<glm::vec4> twice;  // static: (p, 1) then (p, 0), extruded by the vertex shader
+    for (float w : {1.0f, 0.0f})
+      for (const glm::vec3& p : casters_->positions()) twice.emplace_back(p, w);
+    GLuint id = 0;
+    glCreateBuffers(1, &id);
+    volume_vertices_ = GlBuffer(id);
+    glNamedBufferStorage(id, GLsizeiptr(std::max<size_t>(twice.size(), 1) * sizeof(glm::vec4)), nullptr,
+                         GL_DYNAMIC_STORAGE_BIT);
+    if (!twice.empty()) glNamedBufferSubData(id, 0, GLsizeiptr(twice.size() * sizeof(glm::vec4)), twice.data());
+    depth_stencil_ = make_renderbuffer(GL_DEPTH32F_STENCIL8, width_, height_);
+    shadow_target_ = make_framebuffer({}, linear_.get(), depth_stencil_.get(), "shadow", GL_DEPTH_STENCIL_ATTACHMENT);
   }
 
   glViewport(0, 0, width_, height_);
@@ -124,9 +165,12 @@ GlRenderer::Program& GlRenderer::program_for(const SurfaceVariant& v) {
   if (it != programs_.end()) return it->second;
   const char* shading[] = {"flat", "gouraud", "phong"};
   const char* specular[] = {"no specular", "phong specular", "blinn specular"};
-  const std::string what = fmt::format("surface program ({}, {}{}, {})", shading[int(v.shading)],
+  const std::string pass = v.pass == LightPass::All          ? ""
+                           : v.pass == LightPass::Unshadowed ? ", unshadowed lights"
+                                                             : fmt::format(", light {} alone", v.light);
+  const std::string what = fmt::format("surface program ({}, {}{}, {}{})", shading[int(v.shading)],
                                        specular[int(v.specular)], v.screen ? ", screen interpolation" : "",
-                                       v.ldr ? "8-bit" : "linear");
+                                       v.ldr ? "8-bit" : "linear", pass);
   return programs_.emplace(v, make_program(peer::surface_program(scene_, v), what)).first->second;
 }
 
@@ -141,9 +185,12 @@ void GlRenderer::make_linear_target() {
   linear_target_ = make_framebuffer({}, id, depth_.get(), "linear");
 }
 
-void GlRenderer::draw_surfaces(bool ldr, Program* only) {
+void GlRenderer::draw_surfaces(bool ldr, Program* only, LightPass pass, int light) {
   for (const Draw& d : gl_scene_.draws()) {
-    Program& p = only ? *only : program_for(variant_of(scene_, scene_.objects[d.object], ldr));
+    SurfaceVariant v = variant_of(scene_, scene_.objects[d.object], ldr);
+    v.pass = pass;
+    v.light = light;
+    Program& p = only ? *only : program_for(v);
     glUseProgram(p.program.get());
     glUniform3fv(p.Od, 1, d.Od.data());
     glUniform3fv(p.Os, 1, d.Os.data());
@@ -163,8 +210,216 @@ void GlRenderer::read_rgba8(GLuint framebuffer, std::vector<uint8_t>& rgba) {
   glReadPixels(0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, rgba.data());
 }
 
+void GlRenderer::base_pass() {
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, shadow_target_.get());
+  glClearColor(background_linear_[0], background_linear_[1], background_linear_[2], 1.0f);
+  glClearStencil(0);
+  glStencilMask(0xff);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
+  draw_surfaces(false, nullptr, LightPass::Unshadowed);
+}
+
+// Shadowed light k's volume on the CPU (shadow_volumes.h), then its index
+// list uploaded: the part of the frame timed as shadow_volumes_ms.
+void GlRenderer::build_volume(size_t k) {
+  const auto t0 = Clock::now();
+  ShadowVolume& vol = volumes_[k];
+  casters_->build(scene_.lights[size_t(shadowed_lights_[k])], vol);
+  VolumeBuffer& vb = volume_buffers_[k];
+  if (vol.indices.size() > vb.capacity) {  // grows, then is reused frame to frame
+    vb.capacity = std::max<size_t>(vol.indices.size() + vol.indices.size() / 4, 3);
+    GLuint id = 0;
+    glCreateBuffers(1, &id);
+    vb.indices = GlBuffer(id);
+    glNamedBufferStorage(id, GLsizeiptr(vb.capacity * sizeof(uint32_t)), nullptr, GL_DYNAMIC_STORAGE_BIT);
+    GLuint vao = 0;
+    glCreateVertexArrays(1, &vao);
+    vb.vao = GlVertexArray(vao);
+    glVertexArrayVertexBuffer(vao, 0, volume_vertices_.get(), 0, sizeof(glm::vec4));
+    glEnableVertexArrayAttrib(vao, 0);
+    glVertexArrayAttribFormat(vao, 0, 4, GL_FLOAT, GL_FALSE, 0);
+    glVertexArrayAttribBinding(vao, 0, 0);
+    glVertexArrayElementBuffer(vao, id);
+  }
+  if (!vol.indices.empty())
+    glNamedBufferSubData(vb.indices.get(), 0, GLsizeiptr(vol.indices.size() * sizeof(uint32_t)), vol.indices.data());
+  last_volume_ms_ += ms_since(t0);
+}
+
+void GlRenderer::stencil_pass(size_t k) {
+  const ShadowVolume& vol = volumes_[k];
+  const VolumeBuffer& vb = volume_buffers_[k];
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, shadow_target_.get());
+  if (k > 0) glClear(GL_STENCIL_BUFFER_BIT);  // the base pass cleared it for the first light
+  if (!vb.vao.get()) return;                  // nothing casts: the light is everywhere unblocked
+  glEnable(GL_STENCIL_TEST);
+  glStencilFunc(GL_ALWAYS, 0, 0xff);
+  glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+  glDepthMask(GL_FALSE);
+  glDisable(GL_CULL_FACE);
+  glEnable(GL_DEPTH_CLAMP);  // the far plane at infinity: vertices at w = 0 land on depth 1, unclipped
+  const Light& light = scene_.lights[size_t(shadowed_lights_[k])];
+  const bool directional = light.type == LightType::Directional;
+  const glm::vec3 at(directional ? glm::normalize(light.direction) : light.position);
+  glUseProgram(volume_program_.get());
+  glUniform3fv(volume_light_, 1, &at.x);
+  glUniform1i(volume_directional_, directional ? 1 : 0);
+  glUniform1f(volume_reach_, casters_->orthographic_reach(light));
+  glBindVertexArray(vb.vao.get());
+  // z-fail: faces behind the visible point (depth test fails), +1 back-facing,
+  // -1 front-facing. z-pass ("shadow_method": "zpass", the chapter's; wrong
+  // where the eye is inside a volume): faces in front, +1 front-facing, -1
+  // back-facing. Flipped caps keep their own winding, the opposite of their
+  // orientation, so their signs are swapped.
+  const bool zpass = scene_.lights[size_t(shadowed_lights_[k])].shadow_method == ShadowMethod::ZPass;
+  auto count = [zpass](bool swapped) {
+    GLenum front = zpass ? GL_INCR_WRAP : GL_DECR_WRAP, back = zpass ? GL_DECR_WRAP : GL_INCR_WRAP;
+    if (swapped) std::swap(front, back);
+    glStencilOpSeparate(GL_FRONT, GL_KEEP, zpass ? GL_KEEP : front, zpass ? front : GL_KEEP);
+    glStencilOpSeparate(GL_BACK, GL_KEEP, zpass ? GL_KEEP : back, zpass ? back : GL_KEEP);
+  };
+  auto draw = [](size_t first, size_t count) {
+    if (count)
+      glDrawElements(GL_TRIANGLES, GLsizei(count), GL_UNSIGNED_INT,
+                     reinterpret_cast<const void*>(first * sizeof(uint32_t)));
+  };
+  const size_t facing = 3 * (vol.facing_caps - vol.facing_caps_geom),
+               flipped = 3 * (vol.flipped_caps - vol.flipped_caps_geom), facing_geom = 3 * vol.facing_caps_geom,
+               flipped_geom = 3 * vol.flipped_caps_geom, caps = facing + flipped + facing_geom + flipped_geom;
+  // Near caps, each batch twice. Seen from the light's side (oriented
+  // front-facing), a cap tied in depth with the visible point is its own
+  // triangle: it counts as crossed in z-fail, not in z-pass (depth test
+  // "less"). Seen from the other side, the eye sees the point's unlit side
+  // and SPEC §7 discounts the point's own volume too: "less or equal" counts
+  // the tie the other way. Flipped caps are drawn in their own winding, so
+  // their oriented front is GL's back.
+  auto near_caps = [&](size_t first, size_t n, bool flipped) {
+    if (!n) return;
+    count(flipped);
+    glEnable(GL_CULL_FACE);
+    glCullFace(flipped ? GL_FRONT : GL_BACK);
+    draw(first, n);
+    glCullFace(flipped ? GL_BACK : GL_FRONT);
+    glDepthFunc(GL_LEQUAL);
+    draw(first, n);
+    glDepthFunc(GL_LESS);
+    glCullFace(GL_BACK);
+    glDisable(GL_CULL_FACE);
+  };
+  near_caps(0, facing, false);
+  near_caps(facing, flipped, true);
+  if (facing_geom + flipped_geom) {
+    glUseProgram(volume_program_geom_.get());
+    near_caps(facing + flipped, facing_geom, false);
+    near_caps(facing + flipped + facing_geom, flipped_geom, true);
+    glUseProgram(volume_program_.get());
+  }
+  count(false);
+  draw(caps, 3 * vol.sides_and_far_caps);
+  glDisable(GL_DEPTH_CLAMP);
+  glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+  glDepthMask(GL_TRUE);
+  glDisable(GL_STENCIL_TEST);
+}
+
+// Light k added where its count is 0, on the visible surfaces only.
+void GlRenderer::light_pass(size_t k) {
+  glEnable(GL_STENCIL_TEST);
+  glStencilFunc(GL_EQUAL, 0, 0xff);
+  glStencilOp(GL_KEEP, GL_KEEP, GL_KEEP);
+  glDepthFunc(GL_EQUAL);
+  glDepthMask(GL_FALSE);
+  glEnable(GL_BLEND);
+  glBlendFunc(GL_ONE, GL_ONE);
+  draw_surfaces(false, nullptr, LightPass::OneLight, shadowed_lights_[k]);
+  glDisable(GL_BLEND);
+  glDepthFunc(GL_LESS);
+  glDepthMask(GL_TRUE);
+  glDisable(GL_STENCIL_TEST);
+}
+
+void GlRenderer::shadowed_linear(std::vector<PassTime>* passes, Clock::time_point& t) {
+  last_volume_ms_ = 0;
+  base_pass();
+  add_pass(passes, "base", t);
+  for (size_t k = 0; k < shadowed_lights_.size(); ++k) {
+    const int l = shadowed_lights_[k];
+    build_volume(k);
+    add_pass(passes, fmt::format("shadow_volumes_light{}", l), t);
+    stencil_pass(k);
+    add_pass(passes, fmt::format("stencil_light{}", l), t);
+    light_pass(k);
+    add_pass(passes, fmt::format("lit_light{}", l), t);
+  }
+}
+
+std::vector<uint8_t> GlRenderer::stencil_counts(size_t k) {
+  gl_scene_.upload_uniforms();
+  base_pass();
+  build_volume(k);
+  stencil_pass(k);
+  std::vector<uint8_t> counts(size_t(width_) * height_);
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, shadow_target_.get());
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadPixels(0, 0, width_, height_, GL_STENCIL_INDEX, GL_UNSIGNED_BYTE, counts.data());
+  glPixelStorei(GL_PACK_ALIGNMENT, 4);
+  check_gl("reading the stencil counts");
+  return counts;
+}
+
+uint64_t GlRenderer::volume_fragments(size_t k) {
+  gl_scene_.upload_uniforms();
+  build_volume(k);
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, shadow_target_.get());
+  GLuint q = 0;
+  glGenQueries(1, &q);
+  glDisable(GL_DEPTH_TEST);  // every fragment the volume rasterizes, whatever the depth
+  glStencilMask(0);
+  glBeginQuery(GL_SAMPLES_PASSED, q);
+  stencil_pass(k);
+  glEndQuery(GL_SAMPLES_PASSED);
+  GLuint64 n = 0;
+  glGetQueryObjectui64v(q, GL_QUERY_RESULT, &n);
+  glDeleteQueries(1, &q);
+  glStencilMask(0xff);
+  glEnable(GL_DEPTH_TEST);
+  check_gl("counting the volume's fragments");
+  return n;
+}
+
+void GlRenderer::map_encode_pass(std::vector<PassTime>* passes, Clock::time_point& t) {
+  if (scale_image_) {
+    const uint32_t zero = 0;
+    glClearNamedBufferData(peak_.get(), GL_R32UI, GL_RED_INTEGER, GL_UNSIGNED_INT, &zero);
+    glUseProgram(image_max_.get());
+    glBindTextureUnit(0, linear_.get());
+    glDispatchCompute(GLuint((width_ + 63) / 64), GLuint((height_ + 63) / 64), 1);
+    glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
+    add_pass(passes, "image_max", t);
+  }
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, ldr_target_.get());
+  glDisable(GL_DEPTH_TEST);
+  glDisable(GL_CULL_FACE);
+  glUseProgram(map_encode_.get());
+  glBindTextureUnit(0, linear_.get());
+  glBindVertexArray(empty_vao_.get());
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+  glEnable(GL_DEPTH_TEST);
+  add_pass(passes, "map_encode", t);
+}
+
 void GlRenderer::frame(std::vector<uint8_t>& rgba, std::vector<PassTime>* passes) {
   auto t = Clock::now();
+  if (!shadowed_lights_.empty()) {
+    gl_scene_.upload_uniforms();
+    shadowed_linear(passes, t);
+    map_encode_pass(passes, t);
+    read_rgba8(ldr_target_.get(), rgba);
+    glFinish();
+    add_pass(passes, "readback", t);
+    check_gl("rendering a shadowed frame");
+    return;
+  }
   gl_scene_.upload_uniforms();
   glBindFramebuffer(GL_DRAW_FRAMEBUFFER, scale_image_ ? linear_target_.get() : ldr_target_.get());
   const std::array<float, 4>& bg = scale_image_ ? background_linear_ : background_ldr_;
@@ -199,12 +454,17 @@ void GlRenderer::frame(std::vector<uint8_t>& rgba, std::vector<PassTime>* passes
 Image GlRenderer::linear_frame() {
   make_linear_target();
   gl_scene_.upload_uniforms();
-  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, linear_target_.get());
-  glClearColor(background_linear_[0], background_linear_[1], background_linear_[2], 1.0f);
-  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  draw_surfaces(false);
+  if (!shadowed_lights_.empty()) {
+    auto t = Clock::now();
+    shadowed_linear(nullptr, t);
+  } else {
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, linear_target_.get());
+    glClearColor(background_linear_[0], background_linear_[1], background_linear_[2], 1.0f);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    draw_surfaces(false);
+  }
   std::vector<float> rgba(size_t(width_) * height_ * 4);
-  glBindFramebuffer(GL_READ_FRAMEBUFFER, linear_target_.get());
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, shadow_target_.get() ? shadow_target_.get() : linear_target_.get());
   glReadPixels(0, 0, width_, height_, GL_RGBA, GL_FLOAT, rgba.data());
   check_gl("rendering the linear frame");
   Image image(width_, height_);
