@@ -185,9 +185,10 @@ class SuiteReader {
     if (mesh) {
       const std::string path = resolve(dir_, mesh->text());
       bool any = false;
+      // Mesh files only: a floor or other primitive stays as it is.
       for (auto& obj : doc["objects"])
-        if (obj.contains("mesh")) obj["mesh"] = path, any = true;
-      mesh->check(any, "the scene has no object with a \"mesh\" to replace");
+        if (obj.contains("mesh") && obj["mesh"].is_string()) obj["mesh"] = path, any = true;
+      mesh->check(any, "the scene has no object with a mesh file to replace");
       c.mesh = fs::path(path).stem().string();
       name_part(0, c.mesh);
     }
