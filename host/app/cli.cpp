@@ -132,6 +132,7 @@ int cmd_render(const CommonOptions& o, const std::string& out_path, const std::s
   std::vector<double> warm(rep.frame_times_ms.begin() + (repeat > 1 ? 1 : 0), rep.frame_times_ms.end());
   rep.frame_ms = median(warm);
   rep.passes = median_passes(std::vector<std::vector<PassTime>>(passes.begin() + (repeat > 1 ? 1 : 0), passes.end()));
+  rep.layers = last.layers;
   if (!last.rgba8.empty())
     write_image_8bit(out_path, last.width, last.height, rgb_from_rgba(last.rgba8));
   else

@@ -71,6 +71,14 @@ std::string report_json(const RenderReport& r) {
                       {"faces_kept", m.faces_kept}, {"faces_split", m.faces_split},
                       {"faces_dropped", m.faces_dropped}, {"zero_area_faces", m.zero_area_faces}});
   j["meshes"] = meshes;
+  // Only where the backend counted layers: reports of opaque scenes are unchanged.
+  if (r.layers)
+    j["layers"] = {{"max_layers", r.layers->max_layers},
+                   {"layered_pixels", r.layers->layered_pixels},
+                   {"layers", r.layers->layers},
+                   {"overflow_pixels", r.layers->overflow_pixels},
+                   {"overflow_fragments", r.layers->overflow_fragments},
+                   {"histogram", r.layers->histogram}};
   return j.dump(2) + "\n";
 }
 

@@ -2,6 +2,7 @@
 // and how long each pass took (median over the warm repeats).
 #pragma once
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,7 @@ struct RenderReport {
   std::vector<double> frame_times_ms;
   std::vector<std::pair<std::string, double>> passes;  // per-pass median over the warm repeats
   std::vector<MeshLoadReport> meshes;                  // what loading did to each object's mesh
+  std::optional<LayerStats> layers;                    // transparent layers of the last frame (SPEC §8)
 };
 
 // One line per mesh whose loading changed something (split non-manifold

@@ -36,6 +36,7 @@ class OpenCLBackend : public Backend {
   std::unique_ptr<SceneRenderer> load(const Scene& scene, const SceneGeometry& geometry,
                                       const KernelOptions& options) override {
     refuse_shadows_until_implemented(scene);
+    refuse_transparency_until_implemented(scene);
     return std::make_unique<OpenCLSceneRenderer>(rt_, scene, geometry, options);
   }
   std::vector<glm::vec3> shade_vertices(const ShadingSetup& setup, const VertexSource& vertices,

@@ -13,6 +13,14 @@
 //            once, with that fragment's weights: flat, Gouraud or Phong
 //            (SPEC §3), each shadowed light's terms times the pixel's S_L,
 //            then depth cued (SPEC §2).
+// With transparent materials (SPEC §8) raster keeps only opaque surfaces
+// (screen-door ones where their Bayer threshold lets them draw), and a
+// fourth pass, layers, gathers every fragment of the interpolated and
+// filtered triangles in front of each pixel's opaque surface, sorts them by
+// (depth, triangle), keeps the nearest max_layers, shades each with its own
+// model, S_L and depth cue, and composites them from the back over the
+// opaque colour (layer_lists.h, compositing.h). A scene without transparent
+// materials never enters it.
 // Scanning twice costs less than keeping every fragment's weights and keeps
 // each pass simple. Everything is double precision and single-threaded: this
 // is the yardstick, not the fast path.
@@ -24,8 +32,11 @@
 #include <optional>
 
 #include "scene/camera.h"
+#include "reference/compositing.h"
 #include "reference/illumination.h"
+#include "reference/layer_lists.h"
 #include "reference/scanline.h"
+#include "reference/screen_door.h"
 #include "reference/scanline_shadows.h"
 #include "reference/shadow_rays.h"
 #include "base/timing.h"
@@ -48,6 +59,7 @@ bool front_facing(const CameraMatrices& m, const glm::dvec3 P[3]) {
 struct TriangleSetup {
   glm::dvec4 clip[3];
   bool drawn = false;   // not culled
+  bool layer = false;   // its material makes layers (SPEC §8): never in raster's opaque visibility
   double side = 1;      // −1: a back face drawn two-sided, lit with negated normals
 };
 
@@ -62,7 +74,9 @@ std::vector<TriangleSetup> setup_triangles(const Scene& scene, const SceneGeomet
       setups[t].clip[k] = m.view_projection * glm::dvec4(P[k], 1.0);
     }
     const bool front = front_facing(m, P);
-    setups[t].drawn = front || scene.objects[tri.object].cull == Cull::None;
+    const Object& object = scene.objects[tri.object];
+    setups[t].drawn = front || object.cull == Cull::None;
+    setups[t].layer = makes_layers(scene.materials[size_t(object.material)]);
     setups[t].side = front ? 1.0 : -1.0;
   }
   return setups;
@@ -249,30 +263,45 @@ class Shader {
   std::vector<std::optional<SplitTerms>> vertex_;  // per vertex and side
 };
 
-// The shadows pass: S_L of every shadowed light at each pixel's visible point,
-// with the chapter's scan-line shadows (`scanline`) or the exact ray test.
-void decide_shadows(const Scene& scene, const SceneGeometry& geometry, const ref::ShadowCasters& casters,
+// S_L of every shadowed light at a point of a receiving triangle, as bits of
+// a shadow word: the chapter's scan-line shadows (`scanline`, receivers
+// built on first use and kept for every pass) or the exact ray test.
+class ShadowTest {
+ public:
+  ShadowTest(const Scene& scene, const SceneGeometry& geometry, const ref::ShadowCasters& casters, bool scanline)
+      : scene_(scene), casters_(casters), lights_(shadowed_lights(scene)), scanline_(scanline) {
+    if (scanline)
+      for (size_t k : lights_) methods_.push_back(std::make_unique<ref::ScanlineShadows>(casters, geometry, scene.lights[k]));
+  }
+  uint32_t bits(uint32_t triangle, const glm::dvec3& P) {
+    uint32_t out = 0;
+    for (size_t k = 0; k < lights_.size(); ++k) {
+      const bool dark = scanline_ ? methods_[k]->shadowed(triangle, P) : casters_.blocked(scene_.lights[lights_[k]], P);
+      if (dark) out |= 1u << k;
+    }
+    return out;
+  }
+
+ private:
+  const Scene& scene_;
+  const ref::ShadowCasters& casters_;
+  const std::vector<size_t> lights_;
+  const bool scanline_;
+  std::vector<std::unique_ptr<ref::ScanlineShadows>> methods_;
+};
+
+// The shadows pass: S_L of every shadowed light at each pixel's visible point.
+void decide_shadows(const Scene& scene, const SceneGeometry& geometry, ShadowTest& test,
                     const std::vector<TriangleSetup>& setups, const ref::DepthConvention& depth,
-                    bool scanline, ReferenceFrame& out) {
+                    ReferenceFrame& out) {
   const int W = scene.image.width, H = scene.image.height;
-  const std::vector<size_t> lights = shadowed_lights(scene);
-  out.shadow_method = scanline ? "scanline" : "raycast";
-  std::vector<std::unique_ptr<ref::ScanlineShadows>> methods;
-  if (scanline)
-    for (size_t k : lights) methods.push_back(std::make_unique<ref::ScanlineShadows>(casters, geometry, scene.lights[k]));
   for (size_t t = 0; t < setups.size(); ++t) {
     if (!setups[t].drawn) continue;
     const DrawTriangle& tri = geometry.triangles[t];
     ref::scan_triangle(setups[t].clip, W, H, [&](const ref::Fragment& f) {
       const size_t p = size_t(f.j) * W + f.i;
       if (out.triangle[p] != int32_t(t)) return;
-      const glm::dvec3 P = visible_point(geometry, tri, f);
-      uint32_t bits = 0;
-      for (size_t k = 0; k < lights.size(); ++k) {
-        const bool dark = scanline ? methods[k]->shadowed(uint32_t(t), P) : casters.blocked(scene.lights[lights[k]], P);
-        if (dark) bits |= 1u << k;
-      }
-      out.shadow[p] = bits;
+      out.shadow[p] = test.bits(uint32_t(t), visible_point(geometry, tri, f));
     }, depth);
   }
 }
@@ -281,6 +310,116 @@ void decide_shadows(const Scene& scene, const SceneGeometry& geometry, const ref
 uint32_t depth_cue_region(const Scene& scene, double dist) {
   const auto& dc = scene.depth_cue;
   return dc && dc->front == dc->back && dist > dc->front ? 1u << 31 : 0u;
+}
+
+
+// FNV-1a over 32-bit words: ReferenceFrame::layer_key.
+struct KeyHash {
+  uint32_t h = 2166136261u;
+  void add(uint32_t x) {
+    for (int b = 0; b < 4; ++b) h = (h ^ ((x >> (8 * b)) & 0xffu)) * 16777619u;
+  }
+};
+
+// What the discontinuity mask compares of one surface: its object, its
+// polygon where the object is flat shaded, its shadow and region bits.
+void add_surface(KeyHash& key, const Scene& scene, const SceneGeometry& g, int32_t triangle, uint32_t shadow,
+                 uint32_t region) {
+  if (triangle < 0) {
+    key.add(0xffffffffu);
+    return;
+  }
+  const DrawTriangle& tri = g.triangles[size_t(triangle)];
+  key.add(tri.object);
+  key.add(scene.objects[tri.object].shading == Shading::Flat ? tri.polygon : 0xffffffffu);
+  key.add(shadow);
+  key.add(region);
+}
+
+// The layers pass (SPEC §8): the fragments of the layer-making triangles in
+// front of each pixel's opaque surface (a tie with it goes by triangle
+// order, SPEC §1), sorted and cut to max_layers (LayerLists); each kept one
+// shaded with its own model, S_L at its own point and depth cue at its own
+// distance; composited from the back over `opaque`. Then each layered
+// pixel's triangle, region and shadow become the nearest layer's, and
+// layers, layer_key and frame.layers are filled.
+void composite_layers(const Scene& scene, const SceneGeometry& g, const std::vector<TriangleSetup>& setups,
+                      const ref::DepthConvention& depth, const std::vector<double>& nearest,
+                      const std::vector<double>& hole, const std::vector<glm::dvec3>& opaque, Shader& shader,
+                      ShadowTest* shadow_test, ReferenceFrame& out) {
+  const int W = scene.image.width, H = scene.image.height;
+  const size_t pixels = size_t(W) * H;
+  const int max_layers = scene.image.max_layers;
+  auto in_front = [&](const ref::Fragment& f, size_t p, size_t t) {
+    if (f.depth < scene.camera.near || f.depth > scene.camera.far) return false;
+    return f.depth < nearest[p] || (f.depth == nearest[p] && int32_t(t) < out.triangle[p]);
+  };
+  auto each_layer_fragment = [&](const auto& visit) {
+    for (size_t t = 0; t < setups.size(); ++t) {
+      if (!setups[t].drawn || !setups[t].layer) continue;
+      ref::scan_triangle(setups[t].clip, W, H, [&](const ref::Fragment& f) {
+        const size_t p = size_t(f.j) * W + f.i;
+        if (in_front(f, p, t)) visit(t, p, f);
+      }, depth);
+    }
+  };
+  ref::LayerLists lists(pixels);
+  each_layer_fragment([&](size_t, size_t p, const ref::Fragment&) { lists.count(p); });
+  lists.allocate();
+  each_layer_fragment([&](size_t t, size_t p, const ref::Fragment& f) { lists.add(p, f.depth, uint32_t(t)); });
+  lists.finish(max_layers);
+
+  // Shade each kept layer.
+  std::vector<ref::Layer> layer(lists.slots());
+  std::vector<uint32_t> layer_shadow(lists.slots(), 0), layer_region(lists.slots(), 0);
+  each_layer_fragment([&](size_t t, size_t p, const ref::Fragment& f) {
+    const std::ptrdiff_t slot = lists.find(p, uint32_t(t));
+    if (slot < 0) return;  // beyond max_layers
+    const DrawTriangle& tri = g.triangles[t];
+    const uint32_t shadow = shadow_test ? shadow_test->bits(uint32_t(t), visible_point(g, tri, f)) : 0u;
+    Shaded s = shader.shade(tri, setups[t], f, shadow);
+    if (scene.depth_cue) s.I = ref::apply_depth_cue(*scene.depth_cue, s.I, f.depth);
+    const Material& material = scene.materials[size_t(scene.objects[tri.object].material)];
+    layer[size_t(slot)] = {s.I, material.kt, material.Ot, material.transparency};
+    layer_shadow[size_t(slot)] = shadow;
+    layer_region[size_t(slot)] = s.region | depth_cue_region(scene, f.depth);
+  });
+
+  // Composite, and describe each pixel for the discontinuity mask.
+  LayerStats stats;
+  stats.max_layers = max_layers;
+  stats.histogram.assign(size_t(max_layers) + 1, 0);
+  stats.overflow_pixels = lists.overflow_pixels();
+  stats.overflow_fragments = lists.overflow_fragments();
+  out.layers.assign(pixels, 0);
+  out.layer_key.assign(pixels, 0);
+  Image& image = out.frame.linear;
+  for (size_t p = 0; p < pixels; ++p) {
+    const size_t n = lists.kept(p);
+    const uint32_t opaque_shadow = out.shadow.empty() ? 0u : out.shadow[p];
+    KeyHash key;
+    key.add(uint32_t(n));
+    for (size_t k = 0; k < n; ++k) {
+      const size_t slot = lists.slot(p, k);
+      add_surface(key, scene, g, int32_t(lists.layers(p)[k].triangle), layer_shadow[slot], layer_region[slot]);
+    }
+    add_surface(key, scene, g, out.triangle[p], opaque_shadow, out.region[p]);
+    key.add(hole[p] < nearest[p] ? 1u : 0u);
+    out.layer_key[p] = key.h;
+    out.layers[p] = uint8_t(n);
+    ++stats.histogram[n];
+    if (n == 0) continue;
+    ++stats.layered_pixels;
+    stats.layers += n;
+    const size_t first = lists.slot(p, 0);
+    const glm::dvec3 I = ref::composite(&layer[first], n, opaque[p]);
+    float* rgb = image.rgb.data() + 3 * p;
+    for (int c = 0; c < 3; ++c) rgb[c] = float(I[c]);
+    out.triangle[p] = int32_t(lists.layers(p)[0].triangle);
+    out.region[p] = layer_region[first];
+    if (!out.shadow.empty()) out.shadow[p] = layer_shadow[first];
+  }
+  out.frame.layers = std::move(stats);
 }
 
 }  // namespace
@@ -296,27 +435,52 @@ ReferenceFrame render_reference(const Scene& scene, const SceneGeometry& geometr
   out.triangle.assign(pixels, -1);
   out.region.assign(pixels, 0);
 
-  // Raster: visibility only.
+  // Raster: visibility only (opaque surfaces: every one without transparent
+  // materials, else also the screen-door ones where they draw).
   auto start = Clock::now();
   const std::vector<TriangleSetup> setups = setup_triangles(scene, geometry, m);
   std::vector<double> nearest(pixels, std::numeric_limits<double>::infinity());
-  for (size_t t = 0; t < setups.size(); ++t) {
-    if (!setups[t].drawn) continue;
-    ref::scan_triangle(setups[t].clip, W, H, [&](const ref::Fragment& f) {
-      const size_t p = size_t(f.j) * W + f.i;
-      // SPEC §1: depth test "less" among near ≤ dist ≤ far.
-      if (f.depth < scene.camera.near || f.depth > scene.camera.far) return;
-      if (f.depth < nearest[p]) {
-        nearest[p] = f.depth;
-        out.triangle[p] = int32_t(t);
-      }
-    }, depth);
+  const bool transparency = has_transparency(scene);
+  std::vector<double> hole;  // per pixel: the nearest screen-door fragment its pattern left out
+  if (!transparency) {
+    for (size_t t = 0; t < setups.size(); ++t) {
+      if (!setups[t].drawn) continue;
+      ref::scan_triangle(setups[t].clip, W, H, [&](const ref::Fragment& f) {
+        const size_t p = size_t(f.j) * W + f.i;
+        // SPEC §1: depth test "less" among near ≤ dist ≤ far.
+        if (f.depth < scene.camera.near || f.depth > scene.camera.far) return;
+        if (f.depth < nearest[p]) {
+          nearest[p] = f.depth;
+          out.triangle[p] = int32_t(t);
+        }
+      }, depth);
+    }
+  } else {
+    hole.assign(pixels, std::numeric_limits<double>::infinity());
+    for (size_t t = 0; t < setups.size(); ++t) {
+      if (!setups[t].drawn || setups[t].layer) continue;
+      const Material& material = scene.materials[size_t(scene.objects[geometry.triangles[t].object].material)];
+      const bool screen_door = is_transparent(material);  // the only transparent kind that is not a layer
+      ref::scan_triangle(setups[t].clip, W, H, [&](const ref::Fragment& f) {
+        const size_t p = size_t(f.j) * W + f.i;
+        if (f.depth < scene.camera.near || f.depth > scene.camera.far) return;
+        if (screen_door && !ref::screen_door_covers(f.i, f.j, material.kt)) {
+          hole[p] = std::min(hole[p], f.depth);
+          return;
+        }
+        if (f.depth < nearest[p]) {
+          nearest[p] = f.depth;
+          out.triangle[p] = int32_t(t);
+        }
+      }, depth);
+    }
   }
   out.frame.passes.push_back({"raster", ms_since(start)});
 
   // Shadows: S_L per pixel and shadowed light.
+  std::optional<ref::ShadowCasters> own;
+  std::optional<ShadowTest> shadow_test;
   if (shadowed_light_count(scene) > 0) {
-    std::optional<ref::ShadowCasters> own;
     if (!casters) {
       start = Clock::now();
       own.emplace(scene, geometry);
@@ -325,8 +489,10 @@ ReferenceFrame render_reference(const Scene& scene, const SceneGeometry& geometr
     }
     start = Clock::now();
     out.shadow.assign(pixels, 0);
-    decide_shadows(scene, geometry, *casters, setups, depth, !force_ray_test && ref::use_scanline_shadows(*casters),
-                   out);
+    const bool scanline = !force_ray_test && ref::use_scanline_shadows(*casters);
+    out.shadow_method = scanline ? "scanline" : "raycast";
+    shadow_test.emplace(scene, geometry, *casters, scanline);
+    decide_shadows(scene, geometry, *shadow_test, setups, depth, out);
     out.frame.passes.push_back({"shadows", ms_since(start)});
   }
 
@@ -337,8 +503,11 @@ ReferenceFrame render_reference(const Scene& scene, const SceneGeometry& geometr
   for (size_t p = 0; p < pixels; ++p)
     for (int c = 0; c < 3; ++c) image.rgb[3 * p + c] = float(scene.image.background[c]);
   Shader shader(scene, geometry, m);
+  // With layers, the opaque colour in double, for the composite.
+  std::vector<glm::dvec3> opaque;
+  if (transparency) opaque.assign(pixels, scene.image.background);
   for (size_t t = 0; t < setups.size(); ++t) {
-    if (!setups[t].drawn) continue;
+    if (!setups[t].drawn || setups[t].layer) continue;
     const DrawTriangle& tri = geometry.triangles[t];
     ref::scan_triangle(setups[t].clip, W, H, [&](const ref::Fragment& f) {
       const size_t p = size_t(f.j) * W + f.i;
@@ -348,9 +517,17 @@ ReferenceFrame render_reference(const Scene& scene, const SceneGeometry& geometr
       float* rgb = image.at(f.i, f.j);
       for (int c = 0; c < 3; ++c) rgb[c] = float(s.I[c]);
       out.region[p] = s.region | depth_cue_region(scene, f.depth);
+      if (transparency) opaque[p] = s.I;
     }, depth);
   }
   out.frame.passes.push_back({"shade", ms_since(start)});
+
+  if (transparency) {
+    start = Clock::now();
+    composite_layers(scene, geometry, setups, depth, nearest, hole, opaque, shader,
+                     shadow_test ? &*shadow_test : nullptr, out);
+    out.frame.passes.push_back({"layers", ms_since(start)});
+  }
   return out;
 }
 

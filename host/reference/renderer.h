@@ -1,5 +1,6 @@
 // The host reference backend: the chapter's scan-line rasterizer, the
-// double-precision illumination equation and the chapter's scan-line shadows. A backend of the tool (`--backend
+// double-precision illumination equation, the chapter's scan-line shadows and
+// SPEC §8's sorted transparent layers. A backend of the tool (`--backend
 // host`), and the yardstick for the kernels.
 #pragma once
 #include <cstdint>
@@ -30,6 +31,18 @@ struct ReferenceFrame {
   // test above that), "" without shadowed lights. Its time is the pass
   // "shadows".
   std::string shadow_method;
+  // Transparency (SPEC §8); both empty when no object's material is
+  // transparent. Per pixel: `layers`, the transparent layers composited
+  // (0 … max_layers; where it is not 0, `triangle`, `region` and `shadow`
+  // describe the nearest layer), and `layer_key`, a hash of everything the
+  // pixel's composite is made of — each layer's object (and polygon where
+  // flat shaded), shadow and region bits, the same of the opaque surface
+  // behind, and whether a screen-door pattern left a hole in front of that
+  // surface. Neighbours that differ in either mark a discontinuity (a layer
+  // begins or ends, a layer's shadow or spot edge, a screen-door pattern edge).
+  // The counts are in frame.layers.
+  std::vector<uint8_t> layers;
+  std::vector<uint32_t> layer_key;
 };
 
 namespace ref {

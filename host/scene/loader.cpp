@@ -41,7 +41,7 @@ ImageSettings read_image(const Field& n) {
         {{"clamp", Mapping::Clamp}, {"scale_pixel", Mapping::ScalePixel}, {"scale_image", Mapping::ScaleImage}});
   if (auto v = n.get("encoding"))
     im.encoding = v->choice<Encoding>({{"linear", Encoding::Linear}, {"srgb", Encoding::SRGB}});
-  if (auto v = n.get("max_layers")) im.max_layers = v->integer(1, 256);
+  if (auto v = n.get("max_layers")) im.max_layers = v->integer(1, kMaxLayers);
   return im;
 }
 
@@ -201,10 +201,7 @@ Material read_material(const std::string& name, const Field& n) {
     m.transparency = v->choice<TransparencyMode>({{"interpolated", TransparencyMode::Interpolated},
                                                   {"filtered", TransparencyMode::Filtered},
                                                   {"screen_door", TransparencyMode::ScreenDoor}});
-  if (auto v = n.get("kt")) {
-    m.kt = v->number(0, 1);
-    v->check(m.kt == 0, "transparent materials (kt > 0) are not supported yet (SPEC §8)");
-  }
+  if (auto v = n.get("kt")) m.kt = v->number(0, 1);
   return m;
 }
 
@@ -341,8 +338,14 @@ Object read_object(const Field& n, MaterialTable& materials, const std::string& 
     o.interpolation = v->choice<Interpolation>(
         {{"perspective", Interpolation::Perspective}, {"screen", Interpolation::Screen}});
   if (auto v = n.get("normals")) o.normals = read_normals(*v, std::holds_alternative<MeshFile>(o.mesh));
-  if (auto v = n.get("cull")) o.cull = v->choice<Cull>({{"back", Cull::Back}, {"none", Cull::None}});
-  if (auto v = n.get("casts_shadows")) o.casts_shadows = v->boolean();
+  if (auto v = n.get("cull")) {
+    o.cull = v->choice<Cull>({{"back", Cull::Back}, {"none", Cull::None}});
+    o.cull_given = true;
+  }
+  if (auto v = n.get("casts_shadows")) {
+    o.casts_shadows = v->boolean();
+    o.casts_shadows_given = true;
+  }
   return o;
 }
 
@@ -399,6 +402,7 @@ Scene read_scene(const ojson& root, const std::string& name, const std::string& 
   if (auto v = top.get("materials"))
     for (const auto& [mname, m] : materials_in_key_order(*v)) s.materials.push_back(read_material(mname, m));
   read_objects(top.at("objects"), s);
+  apply_material_defaults(s);
   return s;
 }
 

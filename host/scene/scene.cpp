@@ -1,5 +1,6 @@
-// The two pieces of scene math every backend shares: the object transform
-// (SPEC §1) and the depth-cue factor (SPEC §2).
+// The pieces of scene math every backend shares: the object transform
+// (SPEC §1), the depth-cue factor (SPEC §2), the defaults that follow a
+// material's transparency (SPEC §8).
 #include "scene/scene.h"
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -32,6 +33,26 @@ int shadowed_light_count(const Scene& scene) {
   int n = 0;
   for (const Light& l : scene.lights) n += l.shadows ? 1 : 0;
   return n;
+}
+
+void apply_material_defaults(Scene& scene) {
+  for (Object& o : scene.objects) {
+    const bool transparent = is_transparent(scene.materials[size_t(o.material)]);
+    if (!o.cull_given) o.cull = transparent ? Cull::None : Cull::Back;
+    if (!o.casts_shadows_given) o.casts_shadows = !transparent;
+  }
+}
+
+bool has_transparency(const Scene& scene) {
+  for (const Object& o : scene.objects)
+    if (is_transparent(scene.materials[size_t(o.material)])) return true;
+  return false;
+}
+
+bool has_layers(const Scene& scene) {
+  for (const Object& o : scene.objects)
+    if (makes_layers(scene.materials[size_t(o.material)])) return true;
+  return false;
 }
 
 }  // namespace clshade

@@ -60,6 +60,15 @@ struct Material {
   TransparencyMode transparency = TransparencyMode::Interpolated;
 };
 
+// SPEC §8: kt > 0 makes a material transparent (screen-door ones too: they
+// keep a transparent material's defaults, cull none and no shadows cast).
+inline bool is_transparent(const Material& m) { return m.kt > 0; }
+// A transparent material composited as a layer (interpolated or filtered);
+// a screen-door one is opaque where it draws.
+inline bool makes_layers(const Material& m) {
+  return is_transparent(m) && m.transparency != TransparencyMode::ScreenDoor;
+}
+
 enum class Shading { Flat, Gouraud, Phong };
 enum class Interpolation { Perspective, Screen };
 enum class Cull { Back, None };
@@ -100,8 +109,13 @@ struct Object {
   Shading shading = Shading::Phong;
   Interpolation interpolation = Interpolation::Perspective;
   NormalOptions normals;
+  // The defaults follow the material (SPEC §1, §7, §8): back and true for an
+  // opaque one, none and false for a transparent one. `cull_given` and
+  // `casts_shadows_given` say the scene file set them, so that
+  // apply_material_defaults leaves them alone.
   Cull cull = Cull::Back;
   bool casts_shadows = true;
+  bool cull_given = false, casts_shadows_given = false;
   Transform transform;
 };
 
@@ -119,8 +133,10 @@ struct ImageSettings {
   glm::dvec3 background{0};
   Mapping mapping = Mapping::Clamp;
   Encoding encoding = Encoding::Linear;
-  int max_layers = 16;
+  int max_layers = 16;  // SPEC §8: transparent layers kept per pixel, 1 to kMaxLayers
 };
+
+constexpr int kMaxLayers = 64;
 
 struct Scene {
   std::string path;        // the scene file, as given ("" for built-in scenes)
@@ -138,6 +154,15 @@ struct Scene {
 // one bit per shadowed light and pixel).
 constexpr int kMaxShadowedLights = 32;
 int shadowed_light_count(const Scene& scene);
+
+// Sets cull and casts_shadows of every object that did not give them from
+// its material's transparency (Object). The loader calls it once materials
+// and objects are read; scenes built in code call it after setting kt.
+void apply_material_defaults(Scene& scene);
+// Some object's material is transparent (kt > 0), screen door included.
+bool has_transparency(const Scene& scene);
+// Some object's material makes layers (interpolated or filtered, kt > 0).
+bool has_layers(const Scene& scene);
 
 // SPEC §2 depth-cue factor s at view distance dist (df = db is a step at df).
 double depth_cue_factor(const DepthCue& dc, double dist);

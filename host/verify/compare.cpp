@@ -1,6 +1,7 @@
 // `clshade check`: how far a backend's image is from the reference, over all
 // pixels and over the smooth ones. Near a discontinuity (a silhouette, a flat
-// polygon's border, a spot cone's rim, a depth-cue step, a shadow's edge) a
+// polygon's border, a spot cone's rim, a depth-cue step, a shadow's edge, a
+// transparent layer's edge, a screen-door pattern) a
 // sub-pixel shift of the edge changes a pixel completely, so those pixels are
 // reported apart.
 #include "verify/compare.h"
@@ -19,14 +20,16 @@ namespace {
 
 // What a pixel shows, as far as discontinuities go: the object (or the
 // background), the polygon where the object is flat shaded, the region bits,
-// the shadow bits.
+// the shadow bits, the transparent layers.
 struct PixelClass {
   int64_t object = -1;
   int64_t polygon = -1;
   uint32_t region = 0;
   uint32_t shadow = 0;
+  uint32_t layers = 0, layer_key = 0;
   bool operator!=(const PixelClass& o) const {
-    return object != o.object || polygon != o.polygon || region != o.region || shadow != o.shadow;
+    return object != o.object || polygon != o.polygon || region != o.region || shadow != o.shadow ||
+           layers != o.layers || layer_key != o.layer_key;
   }
 };
 
@@ -39,6 +42,8 @@ PixelClass classify(const DiscontinuityInputs& in, size_t p) {
   }
   if (in.region) c.region = (*in.region)[p];
   if (in.shadow && !in.shadow->empty()) c.shadow = (*in.shadow)[p];
+  if (in.layers && !in.layers->empty()) c.layers = (*in.layers)[p];
+  if (in.layer_key && !in.layer_key->empty()) c.layer_key = (*in.layer_key)[p];
   return c;
 }
 
@@ -125,7 +130,9 @@ bool one_surface(const DiscontinuityInputs& in, const VertexNeighbours* nb, int3
 std::vector<uint8_t> discontinuity_mask(const DiscontinuityInputs& in) {
   const size_t pixels = size_t(in.width) * in.height;
   if (!in.triangle || in.triangle->size() != pixels || (in.region && in.region->size() != pixels) ||
-      (in.shadow && !in.shadow->empty() && in.shadow->size() != pixels))
+      (in.shadow && !in.shadow->empty() && in.shadow->size() != pixels) ||
+      (in.layers && !in.layers->empty() && in.layers->size() != pixels) ||
+      (in.layer_key && !in.layer_key->empty() && in.layer_key->size() != pixels))
     throw RenderError("discontinuity_mask: buffers do not match the image size");
   std::vector<PixelClass> classes(pixels);
   for (size_t p = 0; p < pixels; ++p) classes[p] = classify(in, p);

@@ -29,12 +29,17 @@ struct Comparison {
 // triangle with one: one surface occludes another, an inner silhouette, or a
 // crease, which splits vertices), another region value (spot cone/flap,
 // depth-cue step), or other shadow bits (a shadow boundary, SPEC §7: S_L of
-// some shadowed light changes).
+// some shadowed light changes), another count of transparent layers or
+// another layer key (SPEC §8: a layer begins or ends, a layer's or the
+// surface behind's object, shadow or region changes, a screen-door pattern
+// edge — ReferenceFrame::layers and layer_key).
 struct DiscontinuityInputs {
   int width = 0, height = 0;
   const std::vector<int32_t>* triangle = nullptr;   // -1 background
   const std::vector<uint32_t>* region = nullptr;
   const std::vector<uint32_t>* shadow = nullptr;    // ReferenceFrame::shadow; null or empty: no shadows
+  const std::vector<uint8_t>* layers = nullptr;     // ReferenceFrame::layers; null or empty: no transparency
+  const std::vector<uint32_t>* layer_key = nullptr; // ReferenceFrame::layer_key; likewise
   std::vector<uint32_t> triangle_object;            // per triangle
   std::vector<uint32_t> triangle_polygon;           // per triangle
   std::vector<std::array<uint32_t, 3>> triangle_vertices;  // per triangle; optional

@@ -15,6 +15,8 @@ ReferenceComparison compare_with_reference(const Scene& scene, const SceneGeomet
   in.triangle = &reference.triangle;
   in.region = &reference.region;
   in.shadow = &reference.shadow;
+  in.layers = &reference.layers;
+  in.layer_key = &reference.layer_key;
   for (const auto& t : geometry.triangles) {
     in.triangle_object.push_back(t.object);
     in.triangle_polygon.push_back(t.polygon);

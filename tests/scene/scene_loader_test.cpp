@@ -645,8 +645,10 @@ TEST(BadInput, OutOfRange) {
   expect_error(with("/image/width", 0), {"/image/width", "[1, 16384]"});
   expect_error(with("/image/height", 16385), {"/image/height", "[1, 16384]"});
   expect_error(with("/image/width", 2.5), {"/image/width", "integer"});
-  expect_error(with("/image/max_layers", 0), {"/image/max_layers", "[1, 256]"});
-  expect_error(with("/image/max_layers", 257), {"/image/max_layers"});
+  expect_error(with("/image/max_layers", 0), {"/image/max_layers", "[1, 64]"});
+  expect_error(with("/image/max_layers", 65), {"/image/max_layers", "[1, 64]"});
+  expect_error(with("/image/max_layers", 256), {"/image/max_layers", "[1, 64]"});
+  expect_error(with("/image/max_layers", 8.5), {"/image/max_layers", "integer"});
   expect_error(with("/image/background", {0, -0.1, 0}), {"/image/background", ">= 0"});
   expect_error(with("/ambient", {-1, 0, 0}), {"/ambient", ">= 0"});
   expect_error(with("/camera/fovy", 180), {"/camera/fovy", "(0, 180)"});
@@ -788,7 +790,6 @@ TEST(BadInput, UnsupportedFeatures) {
   expect_error(material_with("texture", {{"image", "wood.png"}}), {"/materials/m/texture", "not supported yet", "§5"});
   expect_error(material_with("bump", {{"map", "b.png"}}), {"/materials/m/bump", "not supported yet", "§6"});
   expect_error(material_with("solid", "marble"), {"/materials/m/solid", "not supported yet", "§6"});
-  expect_error(material_with("kt", 0.5), {"/materials/m/kt", "not supported yet", "§8"});
   for (const char* key : {"displacement", "details"}) {
     json j = minimal();
     j["objects"][0][key] = json::object();
@@ -805,6 +806,105 @@ TEST(BadInput, UnsupportedFeatures) {
   EXPECT_EQ(s.lights[0].shadow_method, ShadowMethod::ZPass);
   EXPECT_EQ(s.materials[0].transparency, TransparencyMode::ScreenDoor);
   EXPECT_FALSE(s.objects[0].casts_shadows);
+}
+
+// SPEC §8: kt, Ot, transparency, max_layers, and the defaults a transparent
+// material gives the objects that use it.
+TEST(SceneLoader, TransparencyKeys) {
+  json j = minimal();
+  j["image"] = {{"max_layers", 64}};
+  j["materials"] = {{"glass", {{"kt", 0.5}, {"Ot", {0.2, 0.4, 1}}, {"transparency", "filtered"}}},
+                    {"door", {{"kt", 0.25}, {"transparency", "screen_door"}}},
+                    {"clear", {{"kt", 1}}},
+                    {"solid", {{"kt", 0}}}};
+  j["objects"] = json::array();
+  for (const char* m : {"glass", "door", "clear", "solid"})
+    j["objects"].push_back({{"mesh", {{"primitive", "sphere"}}}, {"material", m}});
+  j["objects"].push_back({{"mesh", {{"primitive", "sphere"}}}, {"material", "glass"}, {"cull", "back"},
+                          {"casts_shadows", true}});
+  j["objects"].push_back({{"mesh", {{"primitive", "sphere"}}}, {"material", "solid"}, {"cull", "none"},
+                          {"casts_shadows", false}});
+  const Scene s = parse(j);
+  EXPECT_EQ(s.image.max_layers, 64);
+  // Materials in key order: clear, door, glass, solid.
+  ASSERT_EQ(s.materials.size(), 4u);
+  const Material& clear = s.materials[0];
+  const Material& door = s.materials[1];
+  const Material& glass = s.materials[2];
+  const Material& solid = s.materials[3];
+  EXPECT_EQ(glass.kt, 0.5);
+  EXPECT_EQ(glass.Ot, glm::dvec3(0.2, 0.4, 1));
+  EXPECT_EQ(glass.transparency, TransparencyMode::Filtered);
+  EXPECT_EQ(door.transparency, TransparencyMode::ScreenDoor);
+  EXPECT_EQ(clear.kt, 1);
+  EXPECT_EQ(clear.transparency, TransparencyMode::Interpolated);  // the default
+  EXPECT_EQ(clear.Ot, glm::dvec3(1));                              // the default
+  EXPECT_TRUE(is_transparent(glass) && is_transparent(door) && is_transparent(clear));
+  EXPECT_FALSE(is_transparent(solid));
+  EXPECT_TRUE(makes_layers(glass) && makes_layers(clear));
+  EXPECT_FALSE(makes_layers(door) || makes_layers(solid));
+  // Transparent (screen door too): cull none, no shadows cast; opaque: back, true.
+  for (int k : {0, 1, 2}) {
+    EXPECT_EQ(s.objects[size_t(k)].cull, Cull::None) << k;
+    EXPECT_FALSE(s.objects[size_t(k)].casts_shadows) << k;
+  }
+  EXPECT_EQ(s.objects[3].cull, Cull::Back);
+  EXPECT_TRUE(s.objects[3].casts_shadows);
+  // Explicit keys win either way.
+  EXPECT_EQ(s.objects[4].cull, Cull::Back);
+  EXPECT_TRUE(s.objects[4].casts_shadows);
+  EXPECT_EQ(s.objects[5].cull, Cull::None);
+  EXPECT_FALSE(s.objects[5].casts_shadows);
+  EXPECT_TRUE(has_transparency(s));
+  EXPECT_TRUE(has_layers(s));
+
+  // A screen-door material alone: transparency but no layers.
+  json d = minimal();
+  d["materials"] = {{"door", {{"kt", 0.5}, {"transparency", "screen_door"}}}};
+  d["objects"][0]["material"] = "door";
+  const Scene sd = parse(d);
+  EXPECT_TRUE(has_transparency(sd));
+  EXPECT_FALSE(has_layers(sd));
+  // An unused transparent material changes nothing.
+  json u = minimal();
+  u["materials"] = {{"glass", {{"kt", 0.5}}}};
+  EXPECT_FALSE(has_transparency(parse(u)));
+  EXPECT_EQ(parse(u).objects[0].cull, Cull::Back);
+
+  // Refusals: kt out of [0, 1], NaN-free numbers, an unknown mode, Ot's shape.
+  const auto material_with = [](const char* key, json v) {
+    json m = minimal();
+    m["materials"] = {{"m", {{key, std::move(v)}}}};
+    return m;
+  };
+  expect_error(material_with("kt", -0.01), {"/materials/m/kt", "[0, 1]"});
+  expect_error(material_with("kt", 1.01), {"/materials/m/kt", "[0, 1]"});
+  expect_error(material_with("kt", "half"), {"/materials/m/kt", "expected a number"});
+  expect_error(material_with("transparency", "additive"), {"/materials/m/transparency", "unknown value"});
+  expect_error(material_with("transparency", "screendoor"), {"/materials/m/transparency", "did you mean \"screen_door\""});
+  expect_error(material_with("Ot", {1, 1}), {"/materials/m/Ot", "3 numbers"});
+  expect_error(material_with("Ot", {1, -1, 1}), {"/materials/m/Ot", ">= 0"});
+  expect_error(material_with("kT", 0.5), {"/materials/m/kT", "unknown key", "did you mean \"kt\""});
+  expect_text_error(R"({"camera": {"eye": [0,0,5], "target": [0,0,0]}, "materials": {"m": {"kt": 0.5, "kt": 0.2}},
+                        "objects": [{"mesh": {"primitive": "sphere"}}]})",
+                    {"/materials/m/kt", "duplicate"});
+}
+
+// apply_material_defaults on a scene built in code: follows kt, keeps given keys.
+TEST(SceneLoader, MaterialDefaultsFollowKt) {
+  Scene s = parse(minimal());
+  s.materials[0].kt = 0.3;
+  apply_material_defaults(s);
+  EXPECT_EQ(s.objects[0].cull, Cull::None);
+  EXPECT_FALSE(s.objects[0].casts_shadows);
+  s.materials[0].kt = 0;
+  apply_material_defaults(s);
+  EXPECT_EQ(s.objects[0].cull, Cull::Back);
+  EXPECT_TRUE(s.objects[0].casts_shadows);
+  s.objects[0].cull = Cull::None;
+  s.objects[0].cull_given = true;
+  apply_material_defaults(s);
+  EXPECT_EQ(s.objects[0].cull, Cull::None);
 }
 
 TEST(SceneLoader, ShadowKeys) {
