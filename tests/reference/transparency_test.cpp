@@ -17,6 +17,8 @@
 #include <numeric>
 #include <random>
 
+#include "backend/backend.h"
+#include "base/errors.h"
 #include "geometry/scene_geometry.h"
 #include "reference/compositing.h"
 #include "reference/layer_lists.h"
@@ -635,6 +637,84 @@ TEST(Transparency, ShadowsOnALayerAndOnTheFloorBehindIt) {
   EXPECT_GT(seen[std::make_pair(false, false)], 5u);
   EXPECT_GT(seen[std::make_pair(false, true)], 5u);
   EXPECT_GT(seen[std::make_pair(true, true)], 5u);
+}
+
+// ------------------------------------------- two-sided lighting, depth cue --
+
+// A transparent square seen from its back (wound clockwise on screen) is
+// drawn (cull none) and lit with its normal negated, in every shading model:
+// I = ka·Od + kd·Od·(−N·L) with the light on the eye's side.
+TEST(Transparency, BackFacesOfLayersAreLitTwoSided) {
+  for (Shading shading : {Shading::Flat, Shading::Gouraud, Shading::Phong}) {
+    World w;
+    Light sun;
+    sun.type = LightType::Directional;
+    sun.direction = glm::normalize(dvec3(0.3, 0, -1));  // toward −z: lights faces turned to +z
+    w.scene.lights.push_back(sun);
+    Material m;
+    m.name = "glass";
+    m.ka = 0.25;
+    m.kd = 0.5;
+    m.Od = dvec3(0.8, 0.4, 0.2);
+    m.kt = 0.5;
+    const int glass = w.material(m);
+    // Wound to face −z, away from the eye above.
+    w.add({{-1, -1, 1}, {1, -1, 1}, {1, 1, 1}, {-1, 1, 1}}, {{0, 2, 1}, {0, 3, 2}}, glass, shading);
+    const ReferenceFrame f = w.render();
+    const double NL = glm::dot(dvec3(0, 0, 1), -sun.direction);  // the negated normal is +z
+    const dvec3 I = m.Od * (0.25 + 0.5 * NL);
+    const dvec3 want = 0.5 * I + 0.5 * w.scene.image.background;
+    expect_colour(pixel(f, 20, 20), want, kFloat, "shading " + std::to_string(int(shading)));
+    EXPECT_EQ(int(f.layers[20 * 40 + 20]), 1);
+  }
+}
+
+// Each layer is cued at its own distance, the opaque surface at its own,
+// the background never (SPEC §2).
+TEST(Transparency, DepthCuePerLayer) {
+  World w;
+  DepthCue dc;
+  dc.front = 2;
+  dc.back = 10;
+  dc.s_front = 1;
+  dc.s_back = 0.2;
+  dc.color = dvec3(0.5, 0.5, 1);
+  w.scene.depth_cue = dc;
+  const dvec3 A(1, 0, 0), B(0, 1, 0), F(0.2, 0.2, 0.2);
+  w.add_rect(-2, 2, -2, 0, 1, w.material(ambient_material("floor", F)));  // dist 9, lower half
+  w.add_rect(-1, 1, -1, 1, 6, w.material(ambient_material("a", A, 0.3)));  // dist 4
+  w.add_rect(-1, 1, -1, 1, 4, w.material(ambient_material("b", B, 0.6, TransparencyMode::Filtered, dvec3(0.5, 1, 1))));  // dist 6
+  const ReferenceFrame f = w.render();
+  auto cue = [&](const dvec3& I, double dist) {
+    const double s = depth_cue_factor(dc, dist);
+    return s * I + (1 - s) * dc.color;
+  };
+  const dvec3 bg = w.scene.image.background;
+  // Upper half: the two layers over the background; lower half: over the floor.
+  const dvec3 upper = 0.7 * cue(A, 4) + 0.3 * (cue(B, 6) + 0.6 * dvec3(0.5, 1, 1) * bg);
+  const dvec3 lower = 0.7 * cue(A, 4) + 0.3 * (cue(B, 6) + 0.6 * dvec3(0.5, 1, 1) * cue(F, 9));
+  expect_colour(pixel(f, 20, 15), upper, kFloat, "upper");
+  expect_colour(pixel(f, 20, 25), lower, kFloat, "lower");
+}
+
+// ------------------------------------------------------------- the kernels --
+
+// Until the kernels composite layers, the OpenCL backend refuses a scene
+// whose objects use a transparent material, naming it (exit 2).
+TEST(Transparency, OpenCLRefusalNamesTheMaterial) {
+  World w;
+  w.scene.path = "glass.json";
+  w.add_rect(-1, 1, -1, 1, 1, w.material(ambient_material("solid", dvec3(1))));
+  EXPECT_NO_THROW(refuse_transparency_until_implemented(w.scene));
+  w.add_rect(-1, 1, -1, 1, 2, w.material(ambient_material("door", dvec3(1), 0.5, TransparencyMode::ScreenDoor)));
+  try {
+    refuse_transparency_until_implemented(w.scene);
+    ADD_FAILURE() << "no InputError";
+  } catch (const InputError& e) {
+    const std::string msg = e.what();
+    for (const char* piece : {"glass.json", "/materials/door/kt", "SPEC §8"})
+      EXPECT_NE(msg.find(piece), std::string::npos) << piece << " in " << msg;
+  }
 }
 
 // ------------------------------------------------------- discontinuity mask --
