@@ -25,6 +25,7 @@
 #include "reference/renderer.h"
 #include "reference/screen_door.h"
 #include "scene/camera.h"
+#include "scene/loader.h"
 #include "scene/scene.h"
 #include "verify/compare.h"
 
@@ -714,6 +715,47 @@ TEST(Transparency, OpenCLRefusalNamesTheMaterial) {
     const std::string msg = e.what();
     for (const char* piece : {"glass.json", "/materials/door/kt", "SPEC §8"})
       EXPECT_NE(msg.find(piece), std::string::npos) << piece << " in " << msg;
+  }
+}
+
+// --------------------------------------------------------- shipped scenes --
+
+// scenes/transparency/: each renders with the reference; the two polygons
+// give the values their description states, the nested spheres reach depth
+// complexity 6, the overflow scene overflows.
+TEST(Transparency, ShippedScenesRender) {
+  const std::string dir = std::string(CLSHADE_SOURCE_DIR) + "/scenes/transparency/";
+  {
+    const Scene s = load_scene_file(dir + "two_polygons.json");
+    const ReferenceFrame f = render_reference(s, build_scene_geometry(s));
+    size_t checked = 0;
+    for (int j = 125; j < s.image.height; ++j)
+      for (int i = 0; i < s.image.width; ++i) {
+        if (f.layers[size_t(j) * s.image.width + i] != 2) continue;
+        const dvec3 want = i < s.image.width / 2 ? dvec3(0.7, 0.4, 0.5) : dvec3(0.6052, 0.28624, 0.2372);
+        expect_colour(pixel(f, i, j), want, 1e-6, "two polygons " + std::to_string(i) + "," + std::to_string(j));
+        ++checked;
+      }
+    EXPECT_GT(checked, 1000u);
+  }
+  {
+    const Scene s = load_scene_file(dir + "nested_spheres.json");
+    const ReferenceFrame f = render_reference(s, build_scene_geometry(s));
+    EXPECT_EQ(f.frame.layers->histogram.size(), 17u);
+    EXPECT_GT(f.frame.layers->histogram[6], 1000u);
+    for (size_t k = 7; k < f.frame.layers->histogram.size(); ++k) EXPECT_EQ(f.frame.layers->histogram[k], 0u);
+  }
+  {
+    const Scene s = load_scene_file(dir + "overflow.json");
+    const ReferenceFrame f = render_reference(s, build_scene_geometry(s));
+    EXPECT_EQ(f.frame.layers->max_layers, 4);
+    EXPECT_GT(f.frame.layers->overflow_pixels, 1000u);
+    EXPECT_GT(f.frame.layers->overflow_fragments, f.frame.layers->overflow_pixels);
+  }
+  for (const char* name : {"screen_door.json", "shadowed_layer.json"}) {
+    const Scene s = load_scene_file(dir + name);
+    const ReferenceFrame f = render_reference(s, build_scene_geometry(s));
+    EXPECT_EQ(f.frame.linear.width, s.image.width) << name;
   }
 }
 
