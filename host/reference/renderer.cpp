@@ -503,22 +503,39 @@ ReferenceFrame render_reference(const Scene& scene, const SceneGeometry& geometr
   for (size_t p = 0; p < pixels; ++p)
     for (int c = 0; c < 3; ++c) image.rgb[3 * p + c] = float(scene.image.background[c]);
   Shader shader(scene, geometry, m);
-  // With layers, the opaque colour in double, for the composite.
+  // With transparency, the opaque colour is also kept in double for the
+  // composite; without, this is the loop as it was before §8, untouched.
   std::vector<glm::dvec3> opaque;
-  if (transparency) opaque.assign(pixels, scene.image.background);
-  for (size_t t = 0; t < setups.size(); ++t) {
-    if (!setups[t].drawn || setups[t].layer) continue;
-    const DrawTriangle& tri = geometry.triangles[t];
-    ref::scan_triangle(setups[t].clip, W, H, [&](const ref::Fragment& f) {
-      const size_t p = size_t(f.j) * W + f.i;
-      if (out.triangle[p] != int32_t(t)) return;
-      Shaded s = shader.shade(tri, setups[t], f, out.shadow.empty() ? 0u : out.shadow[p]);
-      if (scene.depth_cue) s.I = ref::apply_depth_cue(*scene.depth_cue, s.I, f.depth);
-      float* rgb = image.at(f.i, f.j);
-      for (int c = 0; c < 3; ++c) rgb[c] = float(s.I[c]);
-      out.region[p] = s.region | depth_cue_region(scene, f.depth);
-      if (transparency) opaque[p] = s.I;
-    }, depth);
+  if (!transparency) {
+    for (size_t t = 0; t < setups.size(); ++t) {
+      if (!setups[t].drawn) continue;
+      const DrawTriangle& tri = geometry.triangles[t];
+      ref::scan_triangle(setups[t].clip, W, H, [&](const ref::Fragment& f) {
+        const size_t p = size_t(f.j) * W + f.i;
+        if (out.triangle[p] != int32_t(t)) return;
+        Shaded s = shader.shade(tri, setups[t], f, out.shadow.empty() ? 0u : out.shadow[p]);
+        if (scene.depth_cue) s.I = ref::apply_depth_cue(*scene.depth_cue, s.I, f.depth);
+        float* rgb = image.at(f.i, f.j);
+        for (int c = 0; c < 3; ++c) rgb[c] = float(s.I[c]);
+        out.region[p] = s.region | depth_cue_region(scene, f.depth);
+      }, depth);
+    }
+  } else {
+    opaque.assign(pixels, scene.image.background);
+    for (size_t t = 0; t < setups.size(); ++t) {
+      if (!setups[t].drawn || setups[t].layer) continue;
+      const DrawTriangle& tri = geometry.triangles[t];
+      ref::scan_triangle(setups[t].clip, W, H, [&](const ref::Fragment& f) {
+        const size_t p = size_t(f.j) * W + f.i;
+        if (out.triangle[p] != int32_t(t)) return;
+        Shaded s = shader.shade(tri, setups[t], f, out.shadow.empty() ? 0u : out.shadow[p]);
+        if (scene.depth_cue) s.I = ref::apply_depth_cue(*scene.depth_cue, s.I, f.depth);
+        float* rgb = image.at(f.i, f.j);
+        for (int c = 0; c < 3; ++c) rgb[c] = float(s.I[c]);
+        out.region[p] = s.region | depth_cue_region(scene, f.depth);
+        opaque[p] = s.I;
+      }, depth);
+    }
   }
   out.frame.passes.push_back({"shade", ms_since(start)});
 
