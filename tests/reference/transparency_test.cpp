@@ -17,6 +17,9 @@
 #include <numeric>
 #include <random>
 
+#include <nlohmann/json.hpp>
+
+#include "app/report.h"
 #include "backend/backend.h"
 #include "base/errors.h"
 #include "geometry/scene_geometry.h"
@@ -757,6 +760,30 @@ TEST(Transparency, ShippedScenesRender) {
     const ReferenceFrame f = render_reference(s, build_scene_geometry(s));
     EXPECT_EQ(f.frame.linear.width, s.image.width) << name;
   }
+}
+
+// The host backend hands the counts on in its frames, and the render report
+// writes them under "layers"; a report of an opaque scene has none.
+TEST(Transparency, HostBackendReportsTheLayerCounts) {
+  const Scene s = load_scene_file(std::string(CLSHADE_SOURCE_DIR) + "/scenes/transparency/overflow.json");
+  const SceneGeometry g = build_scene_geometry(s);
+  const ReferenceFrame ref = render_reference(s, g);
+  const auto backend = open_backend("host");
+  const auto renderer = backend->load(s, g);
+  const Frame f = renderer->render(FrameOutput::Linear);
+  ASSERT_TRUE(f.layers.has_value());
+  EXPECT_EQ(f.layers->overflow_pixels, ref.frame.layers->overflow_pixels);
+  EXPECT_EQ(f.layers->overflow_fragments, ref.frame.layers->overflow_fragments);
+  EXPECT_EQ(f.linear.rgb, ref.frame.linear.rgb);
+  RenderReport r;
+  r.layers = f.layers;
+  const auto j = nlohmann::json::parse(report_json(r));
+  EXPECT_EQ(j["layers"]["max_layers"], 4);
+  EXPECT_EQ(j["layers"]["overflow_pixels"], ref.frame.layers->overflow_pixels);
+  EXPECT_EQ(j["layers"]["overflow_fragments"], ref.frame.layers->overflow_fragments);
+  EXPECT_EQ(j["layers"]["layered_pixels"], ref.frame.layers->layered_pixels);
+  EXPECT_EQ(j["layers"]["histogram"].size(), 5u);
+  EXPECT_FALSE(nlohmann::json::parse(report_json(RenderReport{})).contains("layers"));
 }
 
 // ------------------------------------------------------- discontinuity mask --
