@@ -296,7 +296,7 @@ void decide_shadows(const Scene& scene, const SceneGeometry& geometry, ShadowTes
                     ReferenceFrame& out) {
   const int W = scene.image.width, H = scene.image.height;
   for (size_t t = 0; t < setups.size(); ++t) {
-    if (!setups[t].drawn) continue;
+    if (!setups[t].drawn || setups[t].layer) continue;  // a layer never wins raster
     const DrawTriangle& tri = geometry.triangles[t];
     ref::scan_triangle(setups[t].clip, W, H, [&](const ref::Fragment& f) {
       const size_t p = size_t(f.j) * W + f.i;
