@@ -27,11 +27,13 @@ void LayerLists::finish(int max_layers) {
       overflow_fragments_ += n - size_t(max_layers);
     }
   }
+  kept_first_.assign(kept_.size() + 1, 0);
+  for (size_t p = 0; p < kept_.size(); ++p) kept_first_[p + 1] = kept_first_[p] + kept_[p];
 }
 
 std::ptrdiff_t LayerLists::find(size_t p, uint32_t triangle) const {
   for (size_t k = 0; k < kept_[p]; ++k)
-    if (entries_[first_[p] + k].triangle == triangle) return std::ptrdiff_t(first_[p] + k);
+    if (entries_[first_[p] + k].triangle == triangle) return std::ptrdiff_t(kept_first_[p] + k);
   return -1;
 }
 

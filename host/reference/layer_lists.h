@@ -28,11 +28,12 @@ class LayerLists {
   void finish(int max_layers);
 
   size_t kept(size_t p) const { return kept_[p]; }
-  // The pixel's kept layers, nearest first; entry k has the global slot
-  // slot(p, k) (for what callers keep per layer).
+  // The pixel's kept layers, nearest first; kept layer k has the slot
+  // slot(p, k) among all kept layers (for what callers keep per layer: at
+  // most max_layers per pixel, whatever the depth complexity).
   const Entry* layers(size_t p) const { return entries_.data() + first_[p]; }
-  size_t slot(size_t p, size_t k) const { return first_[p] + k; }
-  size_t slots() const { return entries_.size(); }
+  size_t slot(size_t p, size_t k) const { return kept_first_[p] + k; }
+  size_t slots() const { return kept_first_.back(); }
   // The slot of triangle t among pixel p's kept layers, or -1 (a triangle
   // covers a pixel centre at most once).
   std::ptrdiff_t find(size_t p, uint32_t triangle) const;
@@ -45,6 +46,7 @@ class LayerLists {
   std::vector<size_t> first_;     // compressed rows: pixel p's entries are [first_[p], first_[p + 1])
   std::vector<size_t> fill_;      // during the second scan
   std::vector<uint8_t> kept_;     // ≤ 64
+  std::vector<size_t> kept_first_;  // compressed rows of the kept layers' slots
   std::vector<Entry> entries_;
   size_t overflow_pixels_ = 0, overflow_fragments_ = 0;
 };
