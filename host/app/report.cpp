@@ -78,6 +78,14 @@ std::string report_json(const RenderReport& r) {
     meshes.push_back(entry);
   }
   j["meshes"] = meshes;
+  // Only where the backend counted layers: reports of opaque scenes are unchanged.
+  if (r.layers)
+    j["layers"] = {{"max_layers", r.layers->max_layers},
+                   {"layered_pixels", r.layers->layered_pixels},
+                   {"layers", r.layers->layers},
+                   {"overflow_pixels", r.layers->overflow_pixels},
+                   {"overflow_fragments", r.layers->overflow_fragments},
+                   {"histogram", r.layers->histogram}};
   return j.dump(2) + "\n";
 }
 
