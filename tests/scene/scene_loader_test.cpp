@@ -872,6 +872,8 @@ TEST(BadInput, DisplacementKeys) {
   expect_error(with({{"file", "h.png"}, {"scale_uv", {1, 2, 3}}}), {at + "/scale_uv", "2 numbers"});
   expect_error(with({{"file", "h.png"}, {"offset", 1}}), {at + "/offset", "2 numbers"});
   expect_error(with("h.png"), {at, "expected an object"});
+}
+
 // SPEC §8: kt, Ot, transparency, max_layers, and the defaults a transparent
 // material gives the objects that use it.
 TEST(SceneLoader, TransparencyKeys) {
