@@ -647,6 +647,11 @@ TEST(MeshCli, BadInputExitsTwoNamingTheProblemAndLeavesNothing) {
   const std::string out = (dir / "out.ply").string();
   const std::string good = src("meshes/star_prism.off");
   const std::string bad_scene = write_file("bad_scene.json", "{ \"format\": \"clshade-scene/1\", \"lights\": 3 ");
+  const std::string glass_scene =
+      write_file("glass_scene.json",
+                 R"({ "format": "clshade-scene/1", "camera": { "eye": [0, 0, 5], "target": [0, 0, 0] },
+                      "materials": { "glass": { "kt": 0.5 } },
+                      "objects": [ { "mesh": { "primitive": "sphere" }, "material": "glass" } ] })");
   struct Case {
     std::string args, expect;
   };
@@ -663,6 +668,7 @@ TEST(MeshCli, BadInputExitsTwoNamingTheProblemAndLeavesNothing) {
       {"mesh " + good + " -o " + out + " --scene " + (dir / "none.json").string(), "none.json"},
       {"mesh " + src("meshes/octahedron.stl") + " -o " + out + " --normals file", "normals"},
       {"mesh " + good + " -o " + out + " --material clay", "--material"},
+      {"mesh " + good + " -o " + out + " --scene " + glass_scene, "/materials/glass/kt: a transparent material"},
       {"mesh " + good + " -o " + out + " --crease 200", "crease"},
       {"mesh " + good + " -o " + out + " --kd -1", "kd"},
       {"mesh " + good, "output"},

@@ -72,6 +72,10 @@ SceneChoice from_scene(const MeshToolOptions& o) {
   SceneChoice c;
   Scene s = load_scene_file(o.scene_path);
   c.setup.material = pick_material(s, o.scene_path, o.material_name);
+  // A vertex colour has nothing behind it to show through (SPEC §8).
+  if (c.setup.material.kt > 0)
+    throw InputError(o.scene_path, "/materials/" + c.setup.material.name + "/kt",
+                     "a transparent material (kt > 0) cannot be baked into vertex colours");
   if (!s.objects.empty()) c.normals = s.objects[0].normals;
   c.setup.scene = std::move(s);
   return c;
