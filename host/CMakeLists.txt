@@ -51,6 +51,8 @@ set(CLSHADE_KERNELS
   kernels/shade.cl
   kernels/shade_x8.cl
   kernels/output.cl
+  kernels/shadow_types.h
+  kernels/shadow_volumes.cl
   kernels/probes.cl
 )
 set(EMBEDDED_KERNELS_CPP ${CMAKE_BINARY_DIR}/embedded_kernels.cpp)
@@ -68,10 +70,10 @@ add_custom_command(
 # one file per pass (named after its kernel file) and the renderer.
 clshade_library(clshade_opencl opencl/runtime.cpp opencl/program_cache.cpp
   opencl/kernel_source.cpp opencl/specialisation.cpp opencl/device_records.cpp opencl/device_scene.cpp
-  opencl/frame_buffers.cpp opencl/raster_stream.cpp
+  opencl/frame_buffers.cpp opencl/raster_stream.cpp opencl/shadow_geometry.cpp
   opencl/passes/pass.cpp opencl/passes/vertex_stage.cpp opencl/passes/polygon_stage.cpp opencl/passes/setup.cpp
   opencl/passes/tile_offsets.cpp opencl/passes/raster.cpp opencl/passes/shade.cpp opencl/passes/output.cpp
-  opencl/passes/readback.cpp
+  opencl/passes/readback.cpp opencl/passes/shadow_volumes.cpp
   opencl/renderer.cpp opencl/vertex_shader.cpp
   ${EMBEDDED_KERNELS_CPP})
 target_link_libraries(clshade_opencl PUBLIC clshade_geometry clshade_image OpenCL::OpenCL)

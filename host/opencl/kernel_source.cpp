@@ -70,7 +70,7 @@ std::string assemble_program(const std::string& defines, const std::vector<std::
 const std::vector<std::string>& render_program_files() {
   static const std::vector<std::string> files = {"lighting.cl", "vertex_stage.cl", "polygon_stage.cl",
                                                  "setup.cl",    "raster.cl",       "output.cl",
-                                                 "shade.cl",    "shade_x8.cl"};
+                                                 "shade.cl",    "shade_x8.cl",     "shadow_volumes.cl"};
   return files;
 }
 

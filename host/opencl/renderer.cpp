@@ -10,6 +10,7 @@
 #include "opencl/passes/raster.h"
 #include "opencl/passes/readback.h"
 #include "opencl/passes/shade.h"
+#include "opencl/passes/shadow_volumes.h"
 #include "opencl/passes/vertex_stage.h"
 #include "opencl/raster_stream.h"
 
@@ -23,6 +24,7 @@ struct OpenCLRenderer::Impl {
   DeviceScene scene;
   FrameBuffers buffers;
   RasterStream stream;  // the scene's triangles into buffers.vis
+  std::unique_ptr<ShadowVolumeScene> volumes;  // casters and edges, when some light counts shadow volumes
   // One program and pass list per FrameOutput, built on first use.
   struct Plan {
     bool ready = false;
@@ -39,7 +41,9 @@ struct OpenCLRenderer::Impl {
         stream(r.context,
                RasterInput{buffers.clip, scene.positions, scene.triangles_buffer, scene.objects, scene.frame,
                            scene.triangles},
-               buffers.vis) {}
+               buffers.vis) {
+    if (ShadowVolumesPass::enabled(features)) volumes = std::make_unique<ShadowVolumeScene>(r.context, s, g, features);
+  }
 
   Plan& plan_for(FrameOutput output, BuildInfo* info) {
     Plan& p = plans[int(output)];
@@ -55,6 +59,8 @@ struct OpenCLRenderer::Impl {
     if (LightPolygonsPass::enabled(f)) v.push_back(std::make_unique<LightPolygonsPass>(p.program, scene, buffers));
     v.push_back(std::make_unique<ClearPass>(p.program, scene, buffers));
     stream.append_passes(p.program, v);  // setup, tile_offsets, raster
+    if (ShadowVolumesPass::enabled(f))
+      v.push_back(std::make_unique<ShadowVolumesPass>(p.program, f, *volumes, scene, buffers, stream));
     v.push_back(std::make_unique<ShadePass>(p.program, f, scene, buffers, stream));
     if (ImageMaxPass::enabled(f)) {  // the three together: an 8-bit scale_image frame
       v.push_back(std::make_unique<ImageMaxPass>(p.program, scene, buffers));

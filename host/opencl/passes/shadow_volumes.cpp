@@ -1,0 +1,198 @@
+#include "opencl/passes/shadow_volumes.h"
+
+#include <algorithm>
+#include <map>
+#include <string>
+
+#include "base/errors.h"
+#include "opencl/device_scene.h"
+
+namespace clshade::cl_runtime {
+
+ShadowVolumeScene::ShadowVolumeScene(cl::Context& ctx, const Scene& scene, const SceneGeometry& g,
+                                     const Features& f)
+    : topology(build_shadow_topology(scene, g)) {
+  for (size_t i = 0; i < scene.lights.size(); ++i) {
+    const Light& l = scene.lights[i];
+    if (!l.shadows) continue;
+    if (l.shadow_method == ShadowMethod::Raycast) {
+      raycast_bits |= 1u << CLS_LIGHT_SHADOW_BIT(f.uses.light_flags[i]);
+      continue;
+    }
+    lights.push_back({l, shadow_light_vector(l), CLS_LIGHT_SHADOW_BIT(f.uses.light_flags[i])});
+  }
+  casters = upload(ctx, topology.casters);
+  edges = upload(ctx, topology.edges);
+  incidence = upload(ctx, topology.incidence);
+  positions = upload(ctx, topology.positions);
+}
+
+namespace {
+
+// Device passes timed under one name per frame, however many lights: their
+// events are summed once the queue has finished.
+struct NamedEvents {
+  std::map<std::string, std::vector<cl::Event>> events;
+  std::vector<const char*> order;  // string literals: PassTimes keeps the pointer
+  void add(const char* name, const cl::Event& e) {
+    if (!events.count(name)) order.push_back(name);
+    events[name].push_back(e);
+  }
+};
+
+size_t round_up(size_t n) { return std::max<size_t>(kLocal, (n + kLocal - 1) / kLocal * kLocal); }
+
+void launch(cl::CommandQueue& q, cl::Kernel& k, size_t items, NamedEvents& ev, const char* name) {
+  cl::Event e;
+  q.enqueueNDRangeKernel(k, cl::NullRange, cl::NDRange(round_up(items)), cl::NDRange(kLocal), nullptr, &e);
+  ev.add(name, e);
+}
+
+}  // namespace
+
+ShadowVolumesPass::ShadowVolumesPass(const cl::Program& program, const Features& features,
+                                     const ShadowVolumeScene& volumes, const DeviceScene& scene, FrameBuffers& buffers, const RasterStream& stream,
+                                     ShadowVolumeOptions options)
+    : volumes_(volumes),
+      scene_(scene),
+      buffers_(buffers),
+      stream_(stream),
+      options_(options),
+      orthographic_(features.uses.orthographic),
+      tile_(uint32_t(features.options.tile)),
+      facing_(program, "shadow_facing"),
+      edges_(program, "shadow_edges"),
+      planes_(program, "shadow_edge_planes"),
+      polygons_(program, "shadow_polygons"),
+      tile_depth_(program, "shadow_tile_depth"),
+      bin_(program, "shadow_bin"),
+      count_(program, "shadow_count") {
+  cl::Context& ctx = stream.context;
+  const ShadowTopology& t = volumes.topology;
+  const size_t C = t.casters.size(), E = t.edges.size(), V = t.positions.size();
+  tiles_ = uint32_t(scene.frame_host.tiles_x) * uint32_t(scene.frame_host.tiles_y);
+  auto buffer = [&](size_t bytes, cl_mem_flags extra = 0) {
+    return cl::Buffer(ctx, CL_MEM_READ_WRITE | extra, std::max<size_t>(bytes, 16));
+  };
+  facing_buf_ = buffer(sizeof(cl_int) * C);
+  multiplicity_ = buffer(sizeof(cl_int) * E);
+  plane_buf_ = buffer(sizeof(cls_float4) * (2 * E + V));
+  polygon_buf_ = buffer(sizeof(ClsShadowPolygon) * (2 * C + E));
+  depth_buf_ = buffer(sizeof(ClsTileDepth) * tiles_);
+  tile_count_ = buffer(sizeof(cl_uint) * tiles_, CL_MEM_ALLOC_HOST_PTR);
+  tile_offset_ = buffer(sizeof(cl_uint) * (tiles_ + 1), CL_MEM_ALLOC_HOST_PTR);
+  tile_fill_ = buffer(sizeof(cl_uint) * tiles_);
+  stats_buf_ = buffer(sizeof(cl_uint) * CLS_SVS_COUNT, CL_MEM_ALLOC_HOST_PTR);
+  list_capacity_ = 1;
+  tile_list_ = buffer(sizeof(cl_uint));
+}
+
+void ShadowVolumesPass::enqueue(FrameContext& frame) {
+  cl::CommandQueue& q = frame.queue;
+  const ShadowTopology& t = volumes_.topology;
+  const cl_uint C = cl_uint(t.casters.size()), E = cl_uint(t.edges.size()), V = cl_uint(t.positions.size());
+  const ClsFrame& fr = scene_.frame_host;
+  const float eps = float(t.epsilon);
+  NamedEvents ev;
+  double auto_ms = 0, offsets_ms = 0;
+  bool any_auto = false;
+  stats_.clear();
+  uint32_t keep = volumes_.raycast_bits;  // the bits this light's count leaves as they are
+
+  set_args(tile_depth_, buffers_.vis, scene_.frame, depth_buf_);
+  launch(q, tile_depth_, tiles_, ev, "shadow_tile_depth");
+
+  for (const ShadowVolumeScene::VolumeLight& vl : volumes_.lights) {
+    ShadowLightStats st;
+    st.bit = vl.bit;
+    switch (vl.light.shadow_method) {
+      case ShadowMethod::ZFail: st.zfail = true; break;
+      case ShadowMethod::ZPass: st.zfail = false; break;
+      default: {  // auto: z-fail where the eye lies inside a volume (docs/decisions.md)
+        any_auto = true;
+        const auto t0 = Clock::now();
+        st.zfail = orthographic_ ||
+                   volumes_containing(t, vl.light, glm::dvec3(fr.eye.x, fr.eye.y, fr.eye.z)) > 0;
+        auto_ms += ms_since(t0);
+      }
+    }
+    const cl_float4 light{{vl.vector.x, vl.vector.y, vl.vector.z, vl.vector.w}};
+    const cl_uint polygons = C + E + (st.zfail && vl.light.type != LightType::Directional ? C : 0);
+    if (C > 0) {
+      set_args(facing_, volumes_.casters, volumes_.positions, light, C, facing_buf_);
+      launch(q, facing_, C, ev, "shadow_geometry");
+      set_args(edges_, volumes_.edges, volumes_.incidence, facing_buf_, E, multiplicity_);
+      launch(q, edges_, E, ev, "shadow_geometry");
+      set_args(planes_, volumes_.edges, volumes_.positions, light, scene_.frame, E, V, plane_buf_);
+      launch(q, planes_, size_t(E) + V, ev, "shadow_geometry");
+      set_args(polygons_, volumes_.casters, facing_buf_, volumes_.edges, multiplicity_, volumes_.positions,
+               plane_buf_, light, scene_.frame, C, E, V, polygons, polygon_buf_);
+      launch(q, polygons_, polygons, ev, "shadow_geometry");
+    }
+    // binning: count, scan (host), fill
+    cl::Event e;
+    const cl_uint zero = 0;
+    q.enqueueFillBuffer(tile_count_, zero, 0, sizeof(cl_uint) * tiles_, nullptr, &e);
+    ev.add("shadow_bin", e);
+    q.enqueueFillBuffer(tile_fill_, zero, 0, sizeof(cl_uint) * tiles_, nullptr, &e);
+    ev.add("shadow_bin", e);
+    q.enqueueFillBuffer(stats_buf_, zero, 0, sizeof(cl_uint) * CLS_SVS_COUNT, nullptr, &e);
+    ev.add("shadow_bin", e);
+    const cl_uint zfail = st.zfail, cull = options_.depth_cull;
+    const cl_uint bin_items = C > 0 ? polygons : 0;
+    set_args(bin_, polygon_buf_, bin_items, depth_buf_, scene_.frame, zfail, cull, eps, cl_uint(0), tile_count_,
+             tile_offset_, tile_fill_, tile_list_, stats_buf_);
+    if (bin_items) launch(q, bin_, bin_items, ev, "shadow_bin");
+    q.finish();
+    const auto t0 = Clock::now();
+    auto* counts = static_cast<cl_uint*>(q.enqueueMapBuffer(tile_count_, CL_TRUE, CL_MAP_READ, 0, 4 * tiles_));
+    auto* offs = static_cast<cl_uint*>(
+        q.enqueueMapBuffer(tile_offset_, CL_TRUE, CL_MAP_WRITE_INVALIDATE_REGION, 0, 4 * (size_t(tiles_) + 1)));
+    uint64_t sum = 0;
+    for (uint32_t k = 0; k < tiles_; ++k) {
+      offs[k] = uint32_t(sum);
+      sum += counts[k];
+    }
+    if (sum >= 0xFFFFFFFFull) throw RenderError("too many shadow polygon-tile pairs in one frame");
+    offs[tiles_] = uint32_t(sum);
+    q.enqueueUnmapMemObject(tile_count_, counts);
+    q.enqueueUnmapMemObject(tile_offset_, offs);
+    auto* sv = static_cast<cl_uint*>(q.enqueueMapBuffer(stats_buf_, CL_TRUE, CL_MAP_READ, 0, 4 * CLS_SVS_COUNT));
+    st.pairs = sv[CLS_SVS_PAIRS];
+    st.kept = sv[CLS_SVS_KEPT];
+    st.polygons = sv[CLS_SVS_POLYGONS];
+    q.enqueueUnmapMemObject(stats_buf_, sv);
+    if (sum > list_capacity_) {
+      list_capacity_ = size_t(sum) + sum / 4;  // room for a moving camera
+      tile_list_ = cl::Buffer(stream_.context, CL_MEM_READ_WRITE, 4 * list_capacity_);
+    }
+    offsets_ms += ms_since(t0);
+    if (bin_items && sum) {
+      set_args(bin_, polygon_buf_, bin_items, depth_buf_, scene_.frame, zfail, cull, eps, cl_uint(1), tile_count_,
+               tile_offset_, tile_fill_, tile_list_, stats_buf_);
+      launch(q, bin_, bin_items, ev, "shadow_bin");
+    }
+    set_args(count_, buffers_.vis, scene_.positions, scene_.triangles_buffer, stream_.setup(), scene_.frame,
+             polygon_buf_, tile_offset_, tile_list_, zfail, eps, cl_uint(vl.bit), cl_uint(keep), buffers_.shadow_mask);
+    keep |= 1u << vl.bit;
+    launch(q, count_, size_t(tiles_) * tile_ * tile_, ev, "shadow_count");
+    last_count_ = C > 0 ? polygons : 0;
+    stats_.push_back(st);
+  }
+  q.finish();
+  if (any_auto) frame.times.host("shadow_auto", auto_ms);
+  for (const char* name : ev.order) {
+    double ms = 0;
+    for (const cl::Event& e : ev.events[name]) ms += event_ms(e);
+    frame.times.host(name, ms);
+    if (std::string(name) == "shadow_bin") frame.times.host("shadow_bin_offsets", offsets_ms);
+  }
+}
+
+std::vector<ClsShadowPolygon> ShadowVolumesPass::last_polygons(cl::CommandQueue& q) const {
+  std::vector<ClsShadowPolygon> v(last_count_);
+  if (!v.empty()) q.enqueueReadBuffer(polygon_buf_, CL_TRUE, 0, sizeof(ClsShadowPolygon) * v.size(), v.data());
+  return v;
+}
+
+}  // namespace clshade::cl_runtime

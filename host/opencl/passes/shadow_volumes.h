@@ -1,0 +1,78 @@
+// kernels/shadow_volumes.cl: SPEC §7's shadow volumes, counted per pixel and
+// light, between the raster stream and shade.
+#pragma once
+#include <memory>
+#include <vector>
+
+#include "opencl/passes/pass.h"
+#include "opencl/raster_stream.h"
+#include "opencl/shadow_geometry.h"
+
+namespace clshade::cl_runtime {
+
+// A scene's casters and edge table on the device (shadow_geometry.h), and
+// its lights that count shadow volumes (auto, zpass, zfail), uploaded once.
+struct ShadowVolumeScene {
+  struct VolumeLight {
+    Light light;
+    cls_float4 vector;  // shadow_light_vector
+    uint32_t bit;       // its bit in the shadow mask (CLS_LIGHT_SHADOW_BIT)
+  };
+  ShadowTopology topology;
+  std::vector<VolumeLight> lights;
+  uint32_t raycast_bits = 0;  // the mask bits of ray-cast lights: another pass writes them
+  cl::Buffer casters, edges, incidence, positions;
+  ShadowVolumeScene(cl::Context& context, const Scene& scene, const SceneGeometry& geometry, const Features& features);
+};
+
+struct ShadowVolumeOptions {
+  bool depth_cull = true;  // skip polygon-tile pairs by the tiles' depth bounds (tests and measurements turn it off)
+};
+
+// What one light's volumes cost in the last frame.
+struct ShadowLightStats {
+  uint32_t bit = 0;
+  bool zfail = false;      // the method counted (auto decides per frame)
+  uint32_t polygons = 0;   // near caps, sides left after cancellation, far caps (z-fail)
+  uint64_t pairs = 0;      // polygon-tile pairs over tiles that show something
+  uint64_t kept = 0;       // of those, the pairs depth culling kept (counted per pixel)
+};
+
+// The shadow-volume passes, timed under one name each however many lights:
+//   shadow_auto (host)    auto lights: whether the eye lies in a volume (z-fail then);
+//   shadow_geometry       shadow_facing, shadow_edges, shadow_edge_planes, shadow_polygons;
+//   shadow_tile_depth     each tile's visible depth range, once per frame;
+//   shadow_bin            shadow_bin counting, then filling the tiles' lists;
+//   shadow_bin_offsets    (host) the scan of the tiles' counts between them;
+//   shadow_count          shadow_count: the mask bit per pixel.
+// Reads vis, positions, triangles, the stream's setup and the frame; writes
+// the volume lights' bits of shadow_mask, keeps the ray-cast lights' bits and
+// clears the rest (no light's), so the word is defined once every pass ran.
+class ShadowVolumesPass : public Pass {
+ public:
+  static bool enabled(const Features& f) { return f.counts_shadow_volumes(); }
+  ShadowVolumesPass(const cl::Program& program, const Features& features, const ShadowVolumeScene& volumes, const DeviceScene& scene,
+                    FrameBuffers& buffers, const RasterStream& stream, ShadowVolumeOptions options = {});
+  void enqueue(FrameContext& frame) override;
+  const std::vector<ShadowLightStats>& stats() const { return stats_; }
+  // The last light's polygons of the last frame (tests: the closed-surface invariant).
+  std::vector<ClsShadowPolygon> last_polygons(cl::CommandQueue& queue) const;
+  uint32_t last_polygon_count() const { return last_count_; }
+
+ private:
+  const ShadowVolumeScene& volumes_;
+  const DeviceScene& scene_;
+  FrameBuffers& buffers_;
+  const RasterStream& stream_;
+  const ShadowVolumeOptions options_;
+  const bool orthographic_;
+  const uint32_t tile_;
+  cl::Kernel facing_, edges_, planes_, polygons_, tile_depth_, bin_, count_;
+  cl::Buffer facing_buf_, multiplicity_, plane_buf_, polygon_buf_, depth_buf_, tile_count_, tile_offset_, tile_fill_,
+      tile_list_, stats_buf_;
+  size_t list_capacity_ = 0;
+  uint32_t tiles_ = 0, last_count_ = 0;
+  std::vector<ShadowLightStats> stats_;
+};
+
+}  // namespace clshade::cl_runtime

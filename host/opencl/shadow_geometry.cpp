@@ -1,0 +1,149 @@
+#include "opencl/shadow_geometry.h"
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <unordered_map>
+
+#include "base/errors.h"
+
+namespace clshade::cl_runtime {
+
+namespace {
+
+struct PositionKey {
+  uint32_t x, y, z;
+  bool operator==(const PositionKey& o) const { return x == o.x && y == o.y && z == o.z; }
+};
+struct PositionHash {
+  size_t operator()(const PositionKey& k) const {
+    return (size_t(k.x) * 0x9E3779B97F4A7C15ull) ^ (size_t(k.y) * 0xC2B2AE3D27D4EB4Full) ^ (size_t(k.z) * 0x165667B1ull);
+  }
+};
+
+uint32_t float_bits(float f) {
+  if (f == 0.0f) f = 0.0f;  // -0 and +0 are one position
+  uint32_t b;
+  std::memcpy(&b, &f, 4);
+  return b;
+}
+
+glm::dvec3 dvec(const cls_float4& v) { return {v.x, v.y, v.z}; }
+
+// Möller–Trumbore: the parameter t of the line o + t·d on triangle abc, or NaN.
+double line_triangle(const glm::dvec3& o, const glm::dvec3& d, const glm::dvec3& a, const glm::dvec3& b,
+                     const glm::dvec3& c) {
+  const glm::dvec3 e1 = b - a, e2 = c - a, pv = glm::cross(d, e2);
+  const double det = glm::dot(e1, pv);
+  if (det == 0) return std::numeric_limits<double>::quiet_NaN();
+  const glm::dvec3 tv = o - a;
+  const double u = glm::dot(tv, pv) / det;
+  const glm::dvec3 qv = glm::cross(tv, e1);
+  const double v = glm::dot(d, qv) / det;
+  if (u < 0 || v < 0 || u + v > 1) return std::numeric_limits<double>::quiet_NaN();
+  return glm::dot(e2, qv) / det;
+}
+
+}  // namespace
+
+ShadowTopology build_shadow_topology(const Scene& scene, const SceneGeometry& g) {
+  ShadowTopology t;
+  std::unordered_map<PositionKey, uint32_t, PositionHash> welded;
+  std::vector<uint32_t> weld_of(g.vertices.size(), UINT32_MAX);
+  auto weld = [&](uint32_t v) {
+    if (weld_of[v] != UINT32_MAX) return weld_of[v];
+    const glm::dvec3& p = g.vertices[v].position;
+    const cls_float4 f{float(p.x), float(p.y), float(p.z), 1.0f};
+    auto [it, fresh] = welded.emplace(PositionKey{float_bits(f.x), float_bits(f.y), float_bits(f.z)},
+                                      uint32_t(t.positions.size()));
+    if (fresh) t.positions.push_back(f);
+    return weld_of[v] = it->second;
+  };
+  glm::dvec3 lo(std::numeric_limits<double>::infinity()), hi(-std::numeric_limits<double>::infinity());
+  std::unordered_map<uint64_t, uint32_t> edge_of;
+  std::vector<uint32_t> edge_uses;
+  for (size_t o = 0; o < g.objects.size(); ++o) {
+    const ObjectRange& r = g.objects[o];
+    for (uint32_t k = 0; k < r.triangle_count; ++k) {
+      const uint32_t tri = r.first_triangle + k;
+      const DrawTriangle& d = g.triangles[tri];
+      for (uint32_t v : d.v) {
+        lo = glm::min(lo, g.vertices[v].position);
+        hi = glm::max(hi, g.vertices[v].position);
+      }
+      if (!scene.objects[o].casts_shadows) continue;
+      const uint32_t w[3] = {weld(d.v[0]), weld(d.v[1]), weld(d.v[2])};
+      if (w[0] == w[1] || w[1] == w[2] || w[2] == w[0]) continue;  // no area: never faces a light
+      ClsCaster c{w[0], w[1], w[2], tri, {0, 0, 0}, 0};
+      for (int e = 0; e < 3; ++e) {
+        const uint32_t x = w[e], y = w[(e + 1) % 3], u = std::min(x, y), v = std::max(x, y);
+        auto [it, fresh] = edge_of.emplace((uint64_t(u) << 32) | v, uint32_t(t.edges.size()));
+        if (fresh) {
+          t.edges.push_back(ClsShadowEdge{u, v, 0, 0});
+          edge_uses.push_back(0);
+        }
+        ++t.edges[it->second].count;
+        c.edge[e] = int32_t(it->second + 1) * (x == u ? 1 : -1);
+      }
+      if (t.casters.size() >= uint32_t(INT32_MAX)) throw RenderError("too many casting triangles for the shadow volumes");
+      t.casters.push_back(c);
+    }
+  }
+  uint32_t first = 0;
+  for (ClsShadowEdge& e : t.edges) {
+    e.first = first;
+    first += e.count;
+  }
+  t.incidence.resize(first);
+  for (size_t i = 0; i < t.casters.size(); ++i)
+    for (int x : t.casters[i].edge) {
+      const uint32_t e = uint32_t(std::abs(x) - 1);
+      t.incidence[t.edges[e].first + edge_uses[e]++] = int32_t(i + 1) * (x > 0 ? 1 : -1);
+    }
+  t.epsilon = lo.x <= hi.x ? 1e-6 * glm::length(hi - lo) : 0.0;
+  return t;
+}
+
+cls_float4 shadow_light_vector(const Light& l) {
+  if (l.type == LightType::Directional)
+    return cls_float4{float(l.direction.x), float(l.direction.y), float(l.direction.z), 0.0f};
+  return cls_float4{float(l.position.x), float(l.position.y), float(l.position.z), 1.0f};
+}
+
+std::vector<int> caster_facing(const ShadowTopology& t, const Light& light) {
+  const cls_float4 lv = shadow_light_vector(light);
+  const glm::dvec3 L(lv.x, lv.y, lv.z);
+  std::vector<int> facing(t.casters.size());
+  for (size_t i = 0; i < t.casters.size(); ++i) {
+    const ClsCaster& c = t.casters[i];
+    const glm::dvec3 a = dvec(t.positions[c.a]), b = dvec(t.positions[c.b]), cc = dvec(t.positions[c.c]);
+    const glm::dvec3 toward = lv.w != 0 ? L - a : -L;
+    const double s = glm::dot(glm::cross(b - a, cc - a), toward);
+    facing[i] = s > 0 ? 1 : (s < 0 ? -1 : 0);
+  }
+  return facing;
+}
+
+std::vector<int> edge_multiplicity(const ShadowTopology& t, const std::vector<int>& facing) {
+  std::vector<int> m(t.edges.size(), 0);
+  for (size_t e = 0; e < t.edges.size(); ++e)
+    for (uint32_t k = 0; k < t.edges[e].count; ++k) {
+      const int x = t.incidence[t.edges[e].first + k];
+      m[e] += x > 0 ? facing[size_t(x - 1)] : -facing[size_t(-x - 1)];
+    }
+  return m;
+}
+
+int volumes_containing(const ShadowTopology& t, const Light& light, const glm::dvec3& point) {
+  const bool directional = light.type == LightType::Directional;
+  const glm::dvec3 d = directional ? -light.direction : light.position - point;
+  int n = 0;
+  for (const ClsCaster& c : t.casters) {
+    const double s =
+        line_triangle(point, d, dvec(t.positions[c.a]), dvec(t.positions[c.b]), dvec(t.positions[c.c]));
+    if (s > 0 && (directional || s < 1)) ++n;
+  }
+  return n;
+}
+
+}  // namespace clshade::cl_runtime

@@ -1,0 +1,485 @@
+/* Shadow volumes, counted per pixel and light (SPEC §7).
+ *
+ * Per light and frame (host/opencl/passes/shadow_volumes.cpp runs them in
+ * this order, after the raster stream and before shade):
+ *   shadow_facing      each casting triangle's facing, decided once: +1 when
+ *                      its winding faces the light, −1 (flipped), 0 (its plane
+ *                      holds the light: skipped, with its edges);
+ *   shadow_edges       each welded edge's multiplicity: the sum of its
+ *                      orientations in the oriented triangles (0: dropped);
+ *   shadow_edge_planes each canonical edge's plane through the eye, once per
+ *                      edge (finite u→v, at infinity u∞→v∞, and u→u∞ per vertex);
+ *   shadow_polygons    the volume: near caps, side quads (a triangle for a
+ *                      directional light) with their multiplicity, far caps
+ *                      (z-fail), each with its edge planes and screen tiles;
+ *   shadow_tile_depth  (once per frame) each tile's visible depth range;
+ *   shadow_bin         each polygon into the tiles it may change: counted,
+ *                      then (after the host's scan) filled; a tile is skipped
+ *                      when the polygon's plane lies beyond every visible
+ *                      point of the tile (z-pass) or before all of them
+ *                      (z-fail), from its depth at the tile's corner rays
+ *                      (Stich, Wächter & Keller, GPU Gems 3 ch. 11);
+ *   shadow_count       per pixel, the signed count over its tile's polygons;
+ *                      the light's bit of the shadow mask where it is > 0 (a
+ *                      light's pass keeps the bits of ray-cast lights and of
+ *                      the lights before it, and clears every other bit).
+ *
+ * The count is analytic along the pixel ray r(t) = o + t·d from its origin,
+ * so no near or far plane can cut a volume: the ray meets a polygon iff the
+ * signs of its edge planes agree (a plane through the eye and the edge, or,
+ * orthographic, containing the view direction). Each canonical edge's plane
+ * is computed once and a polygon that runs the edge the other way negates
+ * the value after evaluating it, so two polygons sharing an edge see exactly
+ * opposite values whatever the compiler fuses; a zero value is decided by
+ * the sign of the plane's normal taken lexicographically — the ray moved by
+ * (ε, ε², ε³) — so a ray on a shared edge or vertex is counted once. The
+ * crossing is in front of the query point P iff P and o lie on opposite
+ * sides of the polygon's plane; it counts −s·m, s the edge signs' common
+ * value and m the multiplicity: +m entering the volume, −m leaving it.
+ * z-pass sums the crossings in front of P, z-fail minus those behind it
+ * (far caps at t = +∞ included). A near cap within ε (SPEC §7) of P — its
+ * own triangle always — is P's own: in z-pass it is not crossed, in z-fail
+ * it is, and where the ray leaves its volume there (the eye sees its unlit
+ * side) that volume is discounted: the count then is the number of casters
+ * the segment from P to the light crosses.
+ *
+ * Counts are integer sums, so the mask does not depend on the order in
+ * which polygons were binned or work-items ran. Host twin:
+ * tests/opencl/shadow_volume_test.cpp (the exact segment test, in double).
+ */
+#if SHADOW_VOLUMES
+#include "shadow_types.h"
+#pragma OPENCL EXTENSION cl_khr_global_int32_base_atomics : enable
+
+/* --- per light: facing and multiplicity ------------------------------ */
+
+/* light: xyz the position (w = 1) or, directional (w = 0), the travel direction. */
+CLS_INLINE float3 away_from_light(float4 light, float3 A) {
+  return light.w != 0.0f ? A - light.xyz : light.xyz;
+}
+
+kernel void shadow_facing(global const ClsCaster* casters, global const float4* welded, float4 light, uint count,
+                          global int* facing) {
+  uint i = get_global_id(0);
+  if (i >= count) return;
+  ClsCaster c = casters[i];
+  float3 A = welded[c.a].xyz, B = welded[c.b].xyz, C = welded[c.c].xyz;
+  float toward = dot(cross(B - A, C - A), -away_from_light(light, A));
+  facing[i] = toward > 0.0f ? 1 : (toward < 0.0f ? -1 : 0);
+}
+
+kernel void shadow_edges(global const ClsShadowEdge* edges, global const int* incidence, global const int* facing,
+                         uint count, global int* multiplicity) {
+  uint e = get_global_id(0);
+  if (e >= count) return;
+  ClsShadowEdge ed = edges[e];
+  int m = 0;
+  for (uint k = 0; k < ed.count; ++k) {
+    int x = incidence[ed.first + k];
+    int f = facing[abs(x) - 1];
+    m += x > 0 ? f : -f;
+  }
+  multiplicity[e] = m;
+}
+
+/* --- per frame and light: the edge planes ----------------------------- */
+
+/* The plane of the edge A→B and the eye (perspective: eye-centred, value
+ * n·d; orthographic: containing the view direction F, value n·o − c). */
+CLS_INLINE float4 plane_finite(constant ClsFrame* frame, float3 A, float3 B) {
+#if ORTHOGRAPHIC
+  float3 n = cross(frame->ray_dir.xyz, B - A);
+  return (float4)(n, dot(n, A));
+#else
+  float3 e = frame->eye.xyz;
+  return (float4)(cross(A - e, B - e), 0.0f);
+#endif
+}
+
+/* A→A∞, A∞ the point at infinity in direction δ */
+CLS_INLINE float4 plane_to_infinity(constant ClsFrame* frame, float3 A, float3 delta) {
+#if ORTHOGRAPHIC
+  float3 n = cross(frame->ray_dir.xyz, delta);
+  return (float4)(n, dot(n, A));
+#else
+  return (float4)(cross(A - frame->eye.xyz, delta), 0.0f);
+#endif
+}
+
+/* A∞→B∞, the line at infinity */
+CLS_INLINE float4 plane_at_infinity(constant ClsFrame* frame, float3 da, float3 db) {
+#if ORTHOGRAPHIC
+  return (float4)(0.0f, 0.0f, 0.0f, -dot(cross(da, db), frame->ray_dir.xyz));
+#else
+  return (float4)(cross(da, db), 0.0f);
+#endif
+}
+
+/* planes[0, E): u→v of edge e; [E, 2E): u∞→v∞; [2E, 2E + V): vertex u → u∞. */
+kernel void shadow_edge_planes(global const ClsShadowEdge* edges, global const float4* welded, float4 light,
+                               constant ClsFrame* frame, uint num_edges, uint num_vertices, global float4* planes) {
+  uint g = get_global_id(0);
+  if (g < num_edges) {
+    ClsShadowEdge ed = edges[g];
+    float3 U = welded[ed.u].xyz, V = welded[ed.v].xyz;
+    planes[g] = plane_finite(frame, U, V);
+    planes[num_edges + g] = plane_at_infinity(frame, away_from_light(light, U), away_from_light(light, V));
+  } else if (g < num_edges + num_vertices) {
+    uint u = g - num_edges;
+    float3 U = welded[u].xyz;
+    planes[2 * num_edges + u] = plane_to_infinity(frame, U, away_from_light(light, U));
+  }
+}
+
+/* --- per frame and light: the polygons --------------------------------- */
+
+/* The tiles whose pixel centres the polygon's projection may cover, from its
+ * finite vertices p[0, np) and its directions to infinity q[0, nq):
+ * every tile when a vertex is not in front of the eye (a central projection
+ * then wraps), else the tiles of its bounding box with a pixel's margin. */
+CLS_INLINE void polygon_tiles(constant ClsFrame* frame, const float3* p, int np, const float3* q, int nq,
+                              ClsShadowPolygon* out) {
+  const float W = (float)frame->width, H = (float)frame->height;
+  float x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
+  bool all = false;
+  for (int k = 0; k < np + nq; ++k) {
+    float4 X = k < np ? (float4)(p[k], 1.0f) : (float4)(q[k - np], 0.0f);
+    float cx = dot(frame->vp_row0, X), cy = dot(frame->vp_row1, X), cw = dot(frame->vp_row3, X);
+#if ORTHOGRAPHIC
+    if (k >= np) { /* a direction: the projection runs off the screen its way */
+      float sx = cx * W, sy = -cy * H;
+      if (sx > 0.0f) x1 = INFINITY;
+      if (sx < 0.0f) x0 = -INFINITY;
+      if (sy > 0.0f) y1 = INFINITY;
+      if (sy < 0.0f) y0 = -INFINITY;
+      continue;
+    }
+#else
+    if (!(cw > 0.0f)) { all = true; break; }
+#endif
+    float sx = (cx / cw * 0.5f + 0.5f) * W, sy = (0.5f - cy / cw * 0.5f) * H;
+    x0 = fmin(x0, sx); x1 = fmax(x1, sx); y0 = fmin(y0, sy); y1 = fmax(y1, sy);
+  }
+  const int last_tx = frame->tiles_x - 1, last_ty = frame->tiles_y - 1;
+#if ORTHOGRAPHIC
+  if (np == 0) all = true; /* a far cap: seen along every ray or none */
+#endif
+  if (all) {
+    out->tx0 = 0; out->ty0 = 0; out->tx1 = last_tx; out->ty1 = last_ty;
+    return;
+  }
+  /* centres i + 0.5 in [x0, x1], a pixel of margin for rounding */
+  float i0 = floor(x0 - 0.5f) - 1.0f, i1 = ceil(x1 - 0.5f) + 1.0f;
+  float j0 = floor(y0 - 0.5f) - 1.0f, j1 = ceil(y1 - 0.5f) + 1.0f;
+  if (!(i0 <= W - 1.0f && i1 >= 0.0f && j0 <= H - 1.0f && j1 >= 0.0f)) { /* off screen (or NaN) */
+    out->tx0 = 1; out->tx1 = 0; out->ty0 = 1; out->ty1 = 0;
+    return;
+  }
+  out->tx0 = (int)fmax(i0, 0.0f) / TILE; out->tx1 = (int)fmin(i1, W - 1.0f) / TILE;
+  out->ty0 = (int)fmax(j0, 0.0f) / TILE; out->ty1 = (int)fmin(j1, H - 1.0f) / TILE;
+  out->tx1 = min(out->tx1, last_tx); out->ty1 = min(out->ty1, last_ty);
+}
+
+CLS_INLINE void no_polygon(global ClsShadowPolygon* out) {
+  out->weight = 0;
+  out->tx0 = 1; out->tx1 = 0; out->ty0 = 1; out->ty1 = 0;
+}
+
+/* The oriented cap's vertices x[3] (welded ids) and, per edge x_k → x_k+1,
+ * its edge index and whether it runs the canonical u→v. */
+CLS_INLINE void oriented_cap(ClsCaster c, int f, uint* x, uint* e, bool* runs_uv) {
+  if (f > 0) {
+    x[0] = c.a; x[1] = c.b; x[2] = c.c;
+    for (int k = 0; k < 3; ++k) { e[k] = (uint)abs(c.edge[k]) - 1; runs_uv[k] = c.edge[k] > 0; }
+  } else { /* a, c, b: a→c, c→b, b→a reverse the original edges 2, 1, 0 */
+    x[0] = c.a; x[1] = c.c; x[2] = c.b;
+    for (int k = 0; k < 3; ++k) { int o = c.edge[2 - k]; e[k] = (uint)abs(o) - 1; runs_uv[k] = !(o > 0); }
+  }
+}
+
+/* Slot s: near cap s < C; side of edge s − C < E; far cap s − C − E < C
+ * (launched for z-fail only). */
+kernel void shadow_polygons(global const ClsCaster* casters, global const int* facing,
+                            global const ClsShadowEdge* edges, global const int* multiplicity,
+                            global const float4* welded, global const float4* planes, float4 light,
+                            constant ClsFrame* frame, uint num_casters, uint num_edges, uint num_vertices,
+                            uint count, global ClsShadowPolygon* polygons) {
+  uint s = get_global_id(0);
+  if (s >= count) return;
+  global ClsShadowPolygon* out = polygons + s;
+  ClsShadowPolygon q;
+  float3 p[3], dirs[3];
+  const bool directional = light.w == 0.0f;
+  if (s < num_casters || s >= num_casters + num_edges) { /* a cap */
+    const bool far = s >= num_casters;
+    const uint i = far ? s - num_casters - num_edges : s;
+    ClsCaster c = casters[i];
+    int f = facing[i];
+    if (f == 0) { no_polygon(out); return; }
+    uint x[3], e[3];
+    bool runs[3];
+    oriented_cap(c, f, x, e, runs);
+    for (int k = 0; k < 3; ++k) p[k] = welded[x[k]].xyz;
+    q.triangle = c.triangle;
+    q.source = i;
+    q.weight = 1;
+    if (!far) {
+      uint flips = 0;
+      for (int k = 0; k < 3; ++k) {
+        q.edge[k] = planes[e[k]];
+        flips |= (runs[k] ? 0u : 1u) << (8 + k);
+      }
+      q.edge[3] = (float4)(0.0f);
+      float3 n = cross(p[1] - p[0], p[2] - p[0]);
+      q.normal = (float4)(n, length(n));
+      q.anchor = (float4)(p[0], 1.0f);
+      q.flags = CLS_SVP_NEAR | (3u << 2) | flips | (f < 0 ? CLS_SVP_FLIPPED : 0u);
+      polygon_tiles(frame, p, 3, dirs, 0, &q);
+    } else {
+      /* (x0∞, x2∞, x1∞): its edges reverse the cap's edges 2, 1, 0, at infinity */
+      for (int k = 0; k < 3; ++k) dirs[k] = away_from_light(light, p[k]);
+      float det = dot(dirs[0], cross(dirs[2], dirs[1]));
+      if (det == 0.0f) { no_polygon(out); return; }
+      uint flips = 0;
+      for (int k = 0; k < 3; ++k) {
+        q.edge[k] = planes[num_edges + e[2 - k]];
+        flips |= (runs[2 - k] ? 1u : 0u) << (8 + k);
+      }
+      q.edge[3] = (float4)(0.0f);
+      q.normal = (float4)(0.0f);
+      q.anchor = (float4)(0.0f);
+      q.flags = CLS_SVP_FAR | (3u << 2) | flips | (det > 0.0f ? CLS_SVP_FAR_POSITIVE : 0u) |
+                (f < 0 ? CLS_SVP_FLIPPED : 0u);
+      float3 d3[3] = {dirs[0], dirs[2], dirs[1]};
+      polygon_tiles(frame, p, 0, d3, 3, &q);
+    }
+  } else { /* the side of edge u < v, wound (v, u, u∞, v∞): it cancels u→v in the caps */
+    const uint e = s - num_casters;
+    int m = multiplicity[e];
+    if (m == 0) { no_polygon(out); return; }
+    ClsShadowEdge ed = edges[e];
+    float3 U = welded[ed.u].xyz, V = welded[ed.v].xyz;
+    float3 dU = away_from_light(light, U), dV = away_from_light(light, V);
+    q.edge[0] = planes[e];                        /* v→u */
+    q.edge[1] = planes[2 * num_edges + ed.u];     /* u→u∞ */
+    if (directional) {                            /* (v, u, δ∞) */
+      q.edge[2] = planes[2 * num_edges + ed.v];   /* δ∞→v: v→v∞ reversed */
+      q.edge[3] = (float4)(0.0f);
+      q.flags = CLS_SVP_SIDE | (3u << 2) | (1u << 8) | (1u << 10);
+    } else {
+      q.edge[2] = planes[num_edges + e];          /* u∞→v∞ */
+      q.edge[3] = planes[2 * num_edges + ed.v];   /* v∞→v */
+      q.flags = CLS_SVP_SIDE | (4u << 2) | (1u << 8) | (1u << 11);
+    }
+    float3 n = cross(U - V, dU);
+    q.normal = (float4)(n, length(n));
+    q.anchor = (float4)(U, 1.0f);
+    q.weight = m;
+    q.triangle = 0xFFFFFFFFu;
+    q.source = e;
+    p[0] = U; p[1] = V;
+    dirs[0] = dU; dirs[1] = dV;
+    polygon_tiles(frame, p, 2, dirs, directional ? 1 : 2, &q);
+  }
+  *out = q;
+}
+
+/* --- per frame: the tiles' depth ranges -------------------------------- */
+
+/* A raster key's depth (raster.cl depth_key_bits inverted). */
+CLS_INLINE float key_depth(ulong key) {
+  uint hi = (uint)(key >> 32);
+#if ORTHOGRAPHIC
+  return as_float(hi);
+#else
+  return as_float(0xFFFFFFFFu - hi);
+#endif
+}
+
+kernel void shadow_tile_depth(global const ulong* vis, constant ClsFrame* frame, global ClsTileDepth* depth) {
+  uint t = get_global_id(0);
+  const int tiles_x = frame->tiles_x, width = frame->width, height = frame->height;
+  if (t >= (uint)(tiles_x * frame->tiles_y)) return;
+  int x0 = (int)(t % (uint)tiles_x) * TILE, y0 = (int)(t / (uint)tiles_x) * TILE;
+  float lo = INFINITY, hi = -INFINITY;
+  for (int j = y0; j < min(height, y0 + TILE); ++j)
+    for (int i = x0; i < min(width, x0 + TILE); ++i) {
+      ulong key = vis[(size_t)j * width + i];
+      if (key == CLS_BACKGROUND_KEY) continue;
+      float z = key_depth(key);
+      lo = fmin(lo, z);
+      hi = fmax(hi, z);
+    }
+  depth[t].lo = lo;
+  depth[t].hi = hi;
+}
+
+/* --- per frame and light: binning -------------------------------------- */
+
+/* Whether the polygon's plane can change no count in the tile: beyond every
+ * visible point (z-pass) or before all of them (z-fail), judged at the four
+ * corner pixels' rays (depth along a ray is affine over the tile in key
+ * units: 1/dist in perspective, the distance in orthographic), with margins
+ * for rounding and for SPEC §7's ε. */
+CLS_INLINE bool tile_culls(constant ClsFrame* frame, float3 n, float3 A, int tx, int ty, ClsTileDepth td, uint zfail,
+                           float eps) {
+  float fi[2] = {(float)(tx * TILE), (float)min(frame->width - 1, tx * TILE + TILE - 1)};
+  float fj[2] = {(float)(ty * TILE), (float)min(frame->height - 1, ty * TILE + TILE - 1)};
+  float lo = INFINITY, hi = -INFINITY;
+#if ORTHOGRAPHIC
+  float nf = dot(n, frame->ray_dir.xyz);
+  if (nf == 0.0f) return false;
+  for (int a = 0; a < 2; ++a)
+    for (int b = 0; b < 2; ++b) {
+      float3 o = frame->ray_origin.xyz + fi[a] * frame->ray_dx.xyz + fj[b] * frame->ray_dy.xyz;
+      float t = dot(n, A - o) / nf;
+      lo = fmin(lo, t);
+      hi = fmax(hi, t);
+    }
+  if (!zfail) return lo > td.hi + 1e-4f * fabs(td.hi) + 2.0f * eps;
+  return hi < td.lo - 1e-4f * fabs(td.lo) - 2.0f * eps;
+#else
+  float g = dot(n, A - frame->eye.xyz);
+  if (g == 0.0f) return false;
+  for (int a = 0; a < 2; ++a)
+    for (int b = 0; b < 2; ++b) {
+      float3 d = frame->ray_dir.xyz + fi[a] * frame->ray_dx.xyz + fj[b] * frame->ray_dy.xyz;
+      float z = dot(n, d) / g; /* 1/dist of the plane along that ray; ≤ 0: behind the eye or never */
+      lo = fmin(lo, z);
+      hi = fmax(hi, z);
+    }
+  if (!zfail) return hi < td.lo * (1.0f - 1e-4f) - eps * td.lo * td.lo;
+  return lo > td.hi * (1.0f + 1e-4f) + eps * td.hi * td.hi;
+#endif
+}
+
+/* fill = 0: counts each tile's polygons (tile_count) and the light's pairs
+ * (stats: CLS_SVS_*); fill = 1: writes each polygon into its tiles' lists at
+ * tile_offset[tile] + a slot (tile_fill, zero before). The order within a
+ * list varies from run to run; the integer counts do not. */
+kernel void shadow_bin(global const ClsShadowPolygon* polygons, uint count, global const ClsTileDepth* tile_depth,
+                       constant ClsFrame* frame, uint zfail, uint cull, float eps, uint fill,
+                       global uint* tile_count, global const uint* tile_offset, global uint* tile_fill,
+                       global uint* tile_list, global uint* stats) {
+  uint s = get_global_id(0);
+  if (s >= count) return;
+  global const ClsShadowPolygon* q = polygons + s;
+  if (q->weight == 0) return;
+  if (!fill) atomic_inc(&stats[CLS_SVS_POLYGONS]);
+  const int tx0 = q->tx0, tx1 = q->tx1, ty0 = q->ty0, ty1 = q->ty1;
+  const bool plane = CLS_SVP_KIND(q->flags) != CLS_SVP_FAR && cull; /* far caps: t = ∞, never culled */
+  const float3 n = q->normal.xyz, A = q->anchor.xyz;
+  const int tiles_x = frame->tiles_x;
+  uint pairs = 0, kept = 0;
+  for (int ty = ty0; ty <= ty1; ++ty)
+    for (int tx = tx0; tx <= tx1; ++tx) {
+      uint t = (uint)(ty * tiles_x + tx);
+      ClsTileDepth td = tile_depth[t];
+      if (td.lo > td.hi) continue; /* background only */
+      ++pairs;
+      if (plane && tile_culls(frame, n, A, tx, ty, td, zfail, eps)) continue;
+      ++kept;
+      if (fill) tile_list[tile_offset[t] + atomic_inc(&tile_fill[t])] = s;
+      else atomic_inc(&tile_count[t]);
+    }
+  if (!fill && pairs) {
+    atomic_add(&stats[CLS_SVS_PAIRS], pairs);
+    atomic_add(&stats[CLS_SVS_KEPT], kept);
+  }
+}
+
+/* --- per pixel: the count ---------------------------------------------- */
+
+/* The sign of an edge plane's value at the ray (r, w), negated where the
+ * polygon runs the edge the other way; 0 only for a degenerate plane. */
+CLS_INLINE int edge_sign(float4 plane, uint flip, float3 r, float w) {
+  float v = dot(plane.xyz, r) - plane.w * w;
+  float3 n = plane.xyz;
+  if (flip) { v = -v; n = -n; }
+  if (v != 0.0f) return v > 0.0f ? 1 : -1;
+  /* on the plane: the ray moved by (ε, ε², ε³) */
+  if (n.x != 0.0f) return n.x > 0.0f ? 1 : -1;
+  if (n.y != 0.0f) return n.y > 0.0f ? 1 : -1;
+  if (n.z != 0.0f) return n.z > 0.0f ? 1 : -1;
+  return 0;
+}
+
+/* SPEC §7's count along the ray o + t·d for the query point P on draw
+ * triangle `own`, over the polygons list[first, last): z-pass (zfail = 0)
+ * sums the crossings in front of P, z-fail minus those behind it. P in
+ * shadow where it is > 0. A function of the ray, the point and its
+ * triangle only, so a transparent layer (§8) calls it once with its own
+ * point and triangle over the same lists. */
+CLS_INLINE int shadow_volume_count(float3 o, float3 d, float3 P, uint own, global const ClsShadowPolygon* polygons,
+                                   global const uint* list, uint first, uint last, uint zfail, float eps) {
+#if ORTHOGRAPHIC
+  const float3 r = o;
+  const float w = 1.0f;
+#else
+  const float3 r = d;
+  const float w = 0.0f;
+#endif
+  int count = 0;
+  for (uint k = first; k < last; ++k) {
+    global const ClsShadowPolygon* q = polygons + list[k];
+    const uint flags = q->flags;
+    const uint edges = CLS_SVP_EDGES(flags);
+    int s = edge_sign(q->edge[0], CLS_SVP_FLIP(flags, 0), r, w);
+    if (s == 0) continue;
+    bool hit = true;
+    for (uint e = 1; e < edges && hit; ++e) hit = edge_sign(q->edge[e], CLS_SVP_FLIP(flags, e), r, w) == s;
+    if (!hit) continue;
+    const int c = -s * q->weight; /* +m entering, −m leaving */
+    const uint kind = CLS_SVP_KIND(flags);
+    if (kind == CLS_SVP_FAR) { /* at t = +∞ where s agrees with det[δ]; behind every P */
+      if (zfail && (s > 0) == ((flags & CLS_SVP_FAR_POSITIVE) != 0)) count -= c;
+      continue;
+    }
+    const float3 n = q->normal.xyz, A = q->anchor.xyz;
+    const float g = dot(n, A - o);
+    if (!(s > 0 ? g > 0.0f : g < 0.0f)) continue; /* the line meets it behind the origin */
+    const float fP = dot(n, P - A);
+    if (kind == CLS_SVP_NEAR && (q->triangle == own || fabs(fP) <= eps * q->normal.w)) {
+      /* P's own cap: z-pass does not cross it, z-fail does; a volume the
+       * ray leaves at P is P's own, discounted */
+      count += zfail ? -max(c, 0) : min(c, 0);
+      continue;
+    }
+    const bool front = fP != 0.0f && ((fP > 0.0f) == (s > 0));
+    if (front != (zfail != 0)) count += zfail ? -c : c;
+  }
+  return count;
+}
+
+kernel void shadow_count(global const ulong* vis, global const float4* positions, global const ClsTriangle* triangles,
+                         global const ClsSetup* setup, constant ClsFrame* frame,
+                         global const ClsShadowPolygon* polygons, global const uint* tile_offset,
+                         global const uint* tile_list, uint zfail, float eps, uint bit, uint keep,
+                         global uint* mask) {
+  /* tile-major: a work-group's pixels share a tile and its list */
+  const uint g = get_global_id(0), per_tile = TILE * TILE;
+  const uint tile = g / per_tile, k = g % per_tile;
+  const int tiles_x = frame->tiles_x, width = frame->width;
+  if (tile >= (uint)(tiles_x * frame->tiles_y)) return;
+  const int i = (int)(tile % (uint)tiles_x) * TILE + (int)(k % TILE);
+  const int j = (int)(tile / (uint)tiles_x) * TILE + (int)(k / TILE);
+  if (i >= width || j >= frame->height) return;
+  const size_t p = (size_t)j * width + i;
+  uint m = mask[p] & keep; /* the bits other passes own, and earlier lights' */
+  const ulong key = vis[p];
+  const uint first = tile_offset[tile], last = tile_offset[tile + 1];
+  if (key != CLS_BACKGROUND_KEY && first < last) {
+    /* the visible point exactly as shade computes it */
+    const uint t = (uint)key;
+    ClsTriangle tri = triangles[t];
+    float3 P0 = positions[tri.v0].xyz, P1 = positions[tri.v1].xyz, P2 = positions[tri.v2].xyz;
+    float3 o, d;
+    pixel_ray_w1(frame, (float)i, (float)j, &o, &d);
+    float3 b = ray_barycentrics_w1(o, d, P0, P1, P2, (setup[t].flags & CLS_TRI_SLIVER) != 0);
+    float3 P = v3_blend_w1(P0, P1, P2, b);
+    if (shadow_volume_count(o, d, P, t, polygons, tile_list, first, last, zfail, eps) > 0) m |= 1u << bit;
+  }
+  mask[p] = m;
+}
+
+#endif /* SHADOW_VOLUMES */
