@@ -38,6 +38,10 @@ typedef struct CLS_ALIGN16 {
 #define CLS_SVP_FLIP(f, k) (((f) >> (8 + (k))) & 1u)
 #define CLS_SVP_FAR_POSITIVE 4096u
 #define CLS_SVP_FLIPPED 8192u /* caps: the caster faced away from the light and was flipped */
+/* near caps: the caster is drawn whole (setup kept it and clipped nothing),
+ * so no visible point lies behind it: in z-pass it can only be a point's own
+ * cap, which shadow_count takes from the point's triangle instead */
+#define CLS_SVP_DRAWN 16384u
 
 /* One shadow polygon for one light and frame. Its edges are planes through
  * the eye (orthographic: containing the view direction), each computed once
@@ -62,9 +66,11 @@ typedef struct {
 } ClsTileDepth;
 
 /* Counters of one light's binning, for the report. */
-#define CLS_SVS_PAIRS 0   /* polygon-tile pairs over non-empty tiles (by screen bounds) */
-#define CLS_SVS_KEPT 1    /* of those, the pairs depth culling kept */
+#define CLS_SVS_PAIRS 0    /* polygon-tile pairs over non-empty tiles (by screen bounds) */
+#define CLS_SVS_KEPT 1     /* of those, the pairs counted: some ray of the tile meets the polygon, not depth-culled */
 #define CLS_SVS_POLYGONS 2 /* polygons with a non-zero weight (sides left after cancellation, caps) */
-#define CLS_SVS_COUNT 3
+#define CLS_SVS_MET 3      /* pairs where some ray of the tile meets the polygon (before depth culling) */
+#define CLS_SVS_CONSTANT 4 /* kept pairs that change every pixel of the tile alike (no per-pixel work) */
+#define CLS_SVS_COUNT 5
 
 #endif /* CLSHADE_SHADOW_TYPES_H */

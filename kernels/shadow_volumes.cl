@@ -203,7 +203,8 @@ kernel void shadow_polygons(global const ClsCaster* casters, global const int* f
                             global const ClsShadowEdge* edges, global const int* multiplicity,
                             global const float4* welded, global const float4* planes, float4 light,
                             constant ClsFrame* frame, uint num_casters, uint num_edges, uint num_vertices,
-                            uint count, global ClsShadowPolygon* polygons) {
+                            uint count, global const uint* tile_count, global const ClsSetup* setup,
+                            global ClsShadowPolygon* polygons) {
   uint s = get_global_id(0);
   if (s >= count) return;
   global ClsShadowPolygon* out = polygons + s;
@@ -233,7 +234,8 @@ kernel void shadow_polygons(global const ClsCaster* casters, global const int* f
       float3 n = cross(p[1] - p[0], p[2] - p[0]);
       q.normal = (float4)(n, length(n));
       q.anchor = (float4)(p[0], 1.0f);
-      q.flags = CLS_SVP_NEAR | (3u << 2) | flips | (f < 0 ? CLS_SVP_FLIPPED : 0u);
+      const bool drawn = tile_count[c.triangle] > 0 && !(setup[c.triangle].flags & CLS_TRI_CLIPPED);
+      q.flags = CLS_SVP_NEAR | (3u << 2) | flips | (f < 0 ? CLS_SVP_FLIPPED : 0u) | (drawn ? CLS_SVP_DRAWN : 0u);
       polygon_tiles(frame, p, 3, dirs, 0, &q);
     } else {
       /* (x0∞, x2∞, x1∞): its edges reverse the cap's edges 2, 1, 0, at infinity */
@@ -316,75 +318,161 @@ kernel void shadow_tile_depth(global const ulong* vis, constant ClsFrame* frame,
 
 /* --- per frame and light: binning -------------------------------------- */
 
-/* Whether the polygon's plane can change no count in the tile: beyond every
- * visible point (z-pass) or before all of them (z-fail), judged at the four
- * corner pixels' rays (depth along a ray is affine over the tile in key
- * units: 1/dist in perspective, the distance in orthographic), with margins
- * for rounding and for SPEC §7's ε. */
-CLS_INLINE bool tile_culls(constant ClsFrame* frame, float3 n, float3 A, int tx, int ty, ClsTileDepth td, uint zfail,
-                           float eps) {
-  float fi[2] = {(float)(tx * TILE), (float)min(frame->width - 1, tx * TILE + TILE - 1)};
-  float fj[2] = {(float)(ty * TILE), (float)min(frame->height - 1, ty * TILE + TILE - 1)};
-  float lo = INFINITY, hi = -INFINITY;
+/* What a polygon does to a tile's pixels, judged at the four corner pixels'
+ * rays (edge values and depth in key units — 1/dist in perspective, the
+ * distance in orthographic — are affine over the tile's rays, so their
+ * extremes lie at corners), with margins for rounding and SPEC §7's ε:
+ * nothing (no ray of the tile meets it, or, by the tile's depth range, it
+ * lies beyond every visible point in z-pass or before all of them in
+ * z-fail: Stich, Wächter & Keller's depth-bounds test), the same count for
+ * every pixel (every ray meets it, on the counted side of every visible
+ * point), or a count per pixel. */
+#define CLS_TILE_NONE 0
+#define CLS_TILE_CONSTANT 1
+#define CLS_TILE_PIXELS 2
+#define CLS_TILE_CULLED 3 /* met by some ray, but beyond (z-pass) or before (z-fail) every visible point */
+
+CLS_INLINE float3 corner_ray(constant ClsFrame* frame, float fi, float fj) {
 #if ORTHOGRAPHIC
-  float nf = dot(n, frame->ray_dir.xyz);
-  if (nf == 0.0f) return false;
-  for (int a = 0; a < 2; ++a)
-    for (int b = 0; b < 2; ++b) {
-      float3 o = frame->ray_origin.xyz + fi[a] * frame->ray_dx.xyz + fj[b] * frame->ray_dy.xyz;
-      float t = dot(n, A - o) / nf;
-      lo = fmin(lo, t);
-      hi = fmax(hi, t);
-    }
-  if (!zfail) return lo > td.hi + 1e-4f * fabs(td.hi) + 2.0f * eps;
-  return hi < td.lo - 1e-4f * fabs(td.lo) - 2.0f * eps;
+  return frame->ray_origin.xyz + fi * frame->ray_dx.xyz + fj * frame->ray_dy.xyz;
 #else
-  float g = dot(n, A - frame->eye.xyz);
-  if (g == 0.0f) return false;
-  for (int a = 0; a < 2; ++a)
-    for (int b = 0; b < 2; ++b) {
-      float3 d = frame->ray_dir.xyz + fi[a] * frame->ray_dx.xyz + fj[b] * frame->ray_dy.xyz;
-      float z = dot(n, d) / g; /* 1/dist of the plane along that ray; ≤ 0: behind the eye or never */
-      lo = fmin(lo, z);
-      hi = fmax(hi, z);
-    }
-  if (!zfail) return hi < td.lo * (1.0f - 1e-4f) - eps * td.lo * td.lo;
-  return lo > td.hi * (1.0f + 1e-4f) + eps * td.hi * td.hi;
+  return frame->ray_dir.xyz + fi * frame->ray_dx.xyz + fj * frame->ray_dy.xyz;
 #endif
 }
 
-/* fill = 0: counts each tile's polygons (tile_count) and the light's pairs
- * (stats: CLS_SVS_*); fill = 1: writes each polygon into its tiles' lists at
- * tile_offset[tile] + a slot (tile_fill, zero before). The order within a
- * list varies from run to run; the integer counts do not. */
+CLS_INLINE int classify_tile(constant ClsFrame* frame, global const ClsShadowPolygon* q, int tx, int ty,
+                             ClsTileDepth td, uint zfail, uint cull, float eps, int* constant_count) {
+#if ORTHOGRAPHIC
+  const float w = 1.0f;
+#else
+  const float w = 0.0f;
+#endif
+  const float fi[2] = {(float)(tx * TILE), (float)min(frame->width - 1, tx * TILE + TILE - 1)};
+  const float fj[2] = {(float)(ty * TILE), (float)min(frame->height - 1, ty * TILE + TILE - 1)};
+  float3 r[4];
+  for (int k = 0; k < 4; ++k) r[k] = corner_ray(frame, fi[k & 1], fj[k >> 1]);
+  const uint flags = q->flags, edges = CLS_SVP_EDGES(flags);
+  /* edges: some edge ≤ 0 at every corner rules out s = +1, some ≥ 0 s = −1;
+   * all beyond the margin at every corner, the same way: every ray meets it */
+  bool can_pos = true, can_neg = true, all_pos = true, all_neg = true;
+  for (uint e = 0; e < edges; ++e) {
+    float4 pl = q->edge[e];
+    if (CLS_SVP_FLIP(flags, e)) pl = -pl;
+    float lo = INFINITY, hi = -INFINITY, margin = 0.0f;
+    for (int k = 0; k < 4; ++k) {
+      float v = dot(pl.xyz, r[k]) - pl.w * w;
+      lo = fmin(lo, v);
+      hi = fmax(hi, v);
+      margin = fmax(margin, fabs(pl.x * r[k].x) + fabs(pl.y * r[k].y) + fabs(pl.z * r[k].z) + fabs(pl.w * w));
+    }
+    margin *= 1e-5f;
+    can_pos = can_pos && hi >= -margin;
+    can_neg = can_neg && lo <= margin;
+    all_pos = all_pos && lo > margin;
+    all_neg = all_neg && hi < -margin;
+  }
+  if (!can_pos && !can_neg) return CLS_TILE_NONE;
+  const bool full = all_pos || all_neg;
+  const int s = all_pos ? 1 : -1;
+  const uint kind = CLS_SVP_KIND(flags);
+  if (kind == CLS_SVP_FAR) { /* at t = +∞: behind every point (z-fail only) */
+    if (!full) return CLS_TILE_PIXELS;
+    if ((s > 0) != ((flags & CLS_SVP_FAR_POSITIVE) != 0)) return CLS_TILE_NONE;
+    *constant_count = s * q->weight; /* −c */
+    return CLS_TILE_CONSTANT;
+  }
+  /* the plane's depth at the corners */
+  const float3 n = q->normal.xyz, A = q->anchor.xyz;
+  float zlo = INFINITY, zhi = -INFINITY;
+  bool depth_known = true;
+#if ORTHOGRAPHIC
+  const float nf = dot(n, frame->ray_dir.xyz);
+  if (nf == 0.0f) depth_known = false;
+  for (int k = 0; k < 4 && depth_known; ++k) {
+    float t = dot(n, A - r[k]) / nf; /* along the ray from its origin on the near plane */
+    zlo = fmin(zlo, t);
+    zhi = fmax(zhi, t);
+  }
+  const float lo_margin = 1e-4f * fabs(td.lo) + 2.0f * eps, hi_margin = 1e-4f * fabs(td.hi) + 2.0f * eps;
+  const bool beyond_all = zlo > td.hi + hi_margin, before_all = zhi < td.lo - lo_margin;
+  const bool in_front_of_origin = zlo > 0.0f;
+#else
+  const float g = dot(n, A - frame->eye.xyz);
+  if (g == 0.0f) depth_known = false;
+  for (int k = 0; k < 4 && depth_known; ++k) {
+    float z = dot(n, r[k]) / g; /* 1/dist of the plane along that ray; ≤ 0: behind the eye or never */
+    zlo = fmin(zlo, z);
+    zhi = fmax(zhi, z);
+  }
+  /* nearer is larger: beyond every visible point, before all of them */
+  const bool beyond_all = zhi < td.lo * (1.0f - 1e-4f) - eps * td.lo * td.lo;
+  const bool before_all = zlo > td.hi * (1.0f + 1e-4f) + eps * td.hi * td.hi;
+  const bool in_front_of_origin = zlo > 0.0f;
+#endif
+  if (!depth_known) return CLS_TILE_PIXELS;
+  if (cull && (zfail ? before_all : beyond_all)) return CLS_TILE_CULLED;
+  if (!full) return CLS_TILE_PIXELS;
+  /* every ray meets it: at t > 0 where s agrees with the side of the origin */
+  if (zfail ? (beyond_all && in_front_of_origin) : (before_all && in_front_of_origin)) {
+#if ORTHOGRAPHIC
+    bool ahead = true;
+    for (int k = 0; k < 4; ++k) ahead = ahead && (s > 0 ? dot(n, A - r[k]) > 0.0f : dot(n, A - r[k]) < 0.0f);
+#else
+    const bool ahead = s > 0 ? g > 0.0f : g < 0.0f;
+#endif
+    if (!ahead) return CLS_TILE_PIXELS; /* rounding disagrees with the depths: leave it to the pixels */
+    const int c = -s * q->weight;
+    *constant_count = zfail ? -c : c;
+    return CLS_TILE_CONSTANT;
+  }
+  return CLS_TILE_PIXELS;
+}
+
+/* fill = 0: counts each tile's per-pixel polygons (tile_count), sums the
+ * polygons that change every pixel of a tile alike into tile_constant, and
+ * the light's pairs (stats: CLS_SVS_*); fill = 1: writes each per-pixel
+ * polygon into its tiles' lists at tile_offset[tile] + a slot (tile_fill,
+ * zero before). The order within a list varies from run to run; the integer
+ * counts do not. In z-pass a drawn near cap is left out (CLS_SVP_DRAWN). */
 kernel void shadow_bin(global const ClsShadowPolygon* polygons, uint count, global const ClsTileDepth* tile_depth,
                        constant ClsFrame* frame, uint zfail, uint cull, float eps, uint fill,
-                       global uint* tile_count, global const uint* tile_offset, global uint* tile_fill,
-                       global uint* tile_list, global uint* stats) {
+                       global uint* tile_count, global int* tile_constant, global const uint* tile_offset,
+                       global uint* tile_fill, global uint* tile_list, global uint* stats) {
   uint s = get_global_id(0);
   if (s >= count) return;
   global const ClsShadowPolygon* q = polygons + s;
   if (q->weight == 0) return;
   if (!fill) atomic_inc(&stats[CLS_SVS_POLYGONS]);
+  if (!zfail && (q->flags & CLS_SVP_DRAWN)) return;
   const int tx0 = q->tx0, tx1 = q->tx1, ty0 = q->ty0, ty1 = q->ty1;
-  const bool plane = CLS_SVP_KIND(q->flags) != CLS_SVP_FAR && cull; /* far caps: t = ∞, never culled */
-  const float3 n = q->normal.xyz, A = q->anchor.xyz;
   const int tiles_x = frame->tiles_x;
-  uint pairs = 0, kept = 0;
+  uint pairs = 0, met = 0, kept = 0, whole = 0;
   for (int ty = ty0; ty <= ty1; ++ty)
     for (int tx = tx0; tx <= tx1; ++tx) {
       uint t = (uint)(ty * tiles_x + tx);
       ClsTileDepth td = tile_depth[t];
       if (td.lo > td.hi) continue; /* background only */
       ++pairs;
-      if (plane && tile_culls(frame, n, A, tx, ty, td, zfail, eps)) continue;
+      int constant_count = 0;
+      int what = classify_tile(frame, q, tx, ty, td, zfail, cull, eps, &constant_count);
+      if (what == CLS_TILE_NONE) continue;
+      ++met;
+      if (what == CLS_TILE_CULLED) continue;
       ++kept;
-      if (fill) tile_list[tile_offset[t] + atomic_inc(&tile_fill[t])] = s;
-      else atomic_inc(&tile_count[t]);
+      if (what == CLS_TILE_CONSTANT) {
+        ++whole;
+        if (!fill) atomic_add(&tile_constant[t], constant_count);
+      } else if (fill) {
+        tile_list[tile_offset[t] + atomic_inc(&tile_fill[t])] = s;
+      } else {
+        atomic_inc(&tile_count[t]);
+      }
     }
   if (!fill && pairs) {
     atomic_add(&stats[CLS_SVS_PAIRS], pairs);
     atomic_add(&stats[CLS_SVS_KEPT], kept);
+    atomic_add(&stats[CLS_SVS_MET], met);
+    atomic_add(&stats[CLS_SVS_CONSTANT], whole);
   }
 }
 
@@ -451,11 +539,26 @@ CLS_INLINE int shadow_volume_count(float3 o, float3 d, float3 P, uint own, globa
   return count;
 }
 
+/* z-pass: the own cap of a point on a drawn caster (left out of the lists):
+ * −1 where the eye sees its unlit side (the point's own volume, discounted). */
+CLS_INLINE int own_cap_count(constant ClsFrame* frame, global const ClsCaster* casters, global const int* facing,
+                             global const float4* welded, int caster, float3 o) {
+  if (caster < 0) return 0;
+  const int f = facing[caster];
+  if (f == 0) return 0;
+  ClsCaster c = casters[caster];
+  float3 A = welded[c.a].xyz, B = welded[f > 0 ? c.b : c.c].xyz, C = welded[f > 0 ? c.c : c.b].xyz;
+  float g = dot(cross(B - A, C - A), A - o); /* > 0: the eye on the unlit side */
+  return g > 0.0f ? -1 : 0;
+}
+
 kernel void shadow_count(global const ulong* vis, global const float4* positions, global const ClsTriangle* triangles,
                          global const ClsSetup* setup, constant ClsFrame* frame,
                          global const ClsShadowPolygon* polygons, global const uint* tile_offset,
-                         global const uint* tile_list, uint zfail, float eps, uint bit, uint keep,
-                         global uint* mask) {
+                         global const uint* tile_list, global const int* tile_constant,
+                         global const int* triangle_caster, global const ClsCaster* casters,
+                         global const int* facing, global const float4* welded, uint zfail, float eps, uint bit,
+                         uint keep, global uint* mask) {
   /* tile-major: a work-group's pixels share a tile and its list */
   const uint g = get_global_id(0), per_tile = TILE * TILE;
   const uint tile = g / per_tile, k = g % per_tile;
@@ -468,7 +571,8 @@ kernel void shadow_count(global const ulong* vis, global const float4* positions
   uint m = mask[p] & keep; /* the bits other passes own, and earlier lights' */
   const ulong key = vis[p];
   const uint first = tile_offset[tile], last = tile_offset[tile + 1];
-  if (key != CLS_BACKGROUND_KEY && first < last) {
+  const int constant_count = tile_constant[tile];
+  if (key != CLS_BACKGROUND_KEY) {
     /* the visible point exactly as shade computes it */
     const uint t = (uint)key;
     ClsTriangle tri = triangles[t];
@@ -477,7 +581,10 @@ kernel void shadow_count(global const ulong* vis, global const float4* positions
     pixel_ray_w1(frame, (float)i, (float)j, &o, &d);
     float3 b = ray_barycentrics_w1(o, d, P0, P1, P2, (setup[t].flags & CLS_TRI_SLIVER) != 0);
     float3 P = v3_blend_w1(P0, P1, P2, b);
-    if (shadow_volume_count(o, d, P, t, polygons, tile_list, first, last, zfail, eps) > 0) m |= 1u << bit;
+    int count = constant_count + shadow_volume_count(o, d, P, t, polygons, tile_list, first, last, zfail, eps);
+    if (!zfail && !(setup[t].flags & CLS_TRI_CLIPPED))
+      count += own_cap_count(frame, casters, facing, welded, triangle_caster[t], o);
+    if (count > 0) m |= 1u << bit;
   }
   mask[p] = m;
 }

@@ -316,9 +316,10 @@ std::vector<uint32_t> expect_exact(const char* what, Scene s, const SceneGeometr
     const ShadowLightStats& st = rig.shadow->stats()[k];
     const MaskDiff d = compare(dev, host, keys, W, H, int(st.bit));
     std::printf("[%s, %s, light %u: %s] %d pixels drawn, %d in shadow; %d differ from the exact test, %d off a "
-                "shadow boundary; %u polygons, %llu of %llu polygon-tile pairs kept\n",
+                "shadow boundary; %u polygons, %llu of %llu polygon-tile pairs kept (%llu whole-tile)\n",
                 what, method_name(m), st.bit, st.zfail ? "z-fail" : "z-pass", d.drawn, d.shadowed, d.differ,
-                d.off_boundary, st.polygons, (unsigned long long)st.kept, (unsigned long long)st.pairs);
+                d.off_boundary, st.polygons, (unsigned long long)st.kept, (unsigned long long)st.pairs,
+                (unsigned long long)st.constant);
     EXPECT_GT(d.drawn, 1000) << what;
     EXPECT_GT(d.shadowed, 50) << what << ": the scene should show shadows";
     EXPECT_EQ(d.off_boundary, 0) << what;
@@ -569,11 +570,13 @@ TEST(ShadowVolume, DepthCullingChangesNoBit) {
     const std::vector<uint32_t> a = culled.render(), b = all.render();
     EXPECT_EQ(a, b) << method_name(m);
     const ShadowLightStats &sa = culled.shadow->stats()[0], &sb = all.shadow->stats()[0];
-    std::printf("[culling, %s] %llu polygon-tile pairs, %llu kept with culling, %llu without\n", method_name(m),
-                (unsigned long long)sa.pairs, (unsigned long long)sa.kept, (unsigned long long)sb.kept);
+    std::printf("[culling, %s] %llu polygon-tile pairs, %llu met by a ray, %llu kept with depth culling\n",
+                method_name(m), (unsigned long long)sa.pairs, (unsigned long long)sa.met,
+                (unsigned long long)sa.kept);
     EXPECT_EQ(sa.pairs, sb.pairs);
-    EXPECT_EQ(sb.kept, sb.pairs);
-    EXPECT_LT(sa.kept, sa.pairs) << "culling should remove some pairs here";
+    EXPECT_EQ(sa.met, sb.met);
+    EXPECT_EQ(sb.kept, sb.met);
+    EXPECT_LT(sa.kept, sa.met) << "depth culling should remove some pairs here";
   }
 }
 
@@ -650,4 +653,103 @@ TEST(ShadowVolume, DeterministicAcrossThreadCounts) {
   size_t shadowed = 0;
   for (size_t k = 0; k + 4 <= files[0].size(); k += 4) shadowed += files[0][k] != 0;
   EXPECT_GT(shadowed, 1000u);
+}
+
+// --- measurement (docs/performance.md, "Shadows"), run by hand: ---------------
+//   build/tests/shadow_volume_test --gtest_also_run_disabled_tests \
+//       --gtest_filter=ShadowVolume.DISABLED_MeasureArmadillo
+// CGAL's armadillo over a floor at 1920×1080, one shadowed point light,
+// z-pass, with and without the tiles' depth culling: the median pass times
+// over 9 frames, the polygon-tile pairs, the unshadowed frame for scale, and
+// the host twin of the per-light geometry (facing and multiplicities) timed
+// against the device's.
+namespace {
+
+double median_of(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0 : v[v.size() / 2];
+}
+
+std::map<std::string, double> median_passes(const std::vector<std::vector<PassTime>>& frames) {
+  std::map<std::string, std::vector<double>> t;
+  for (const auto& f : frames)
+    for (const auto& p : f) t[p.name].push_back(p.ms);
+  std::map<std::string, double> out;
+  for (auto& [name, v] : t) out[name] = median_of(v);
+  return out;
+}
+
+}  // namespace
+
+TEST(ShadowVolume, DISABLED_MeasureArmadillo) {
+  const std::string mesh = clshade::testing::cgal_mesh("armadillo.off");
+  ASSERT_FALSE(mesh.empty()) << "needs Debian's libcgal-demo (" << clshade::testing::kCgalArchive << ")";
+  const char* w = std::getenv("CLSHADE_MEASURE_WIDTH");  // smaller for a quick look; 1920 by default
+  const int width = w ? std::atoi(w) : 1920;
+  Scene s = base_scene(width, width * 9 / 16);
+  s.camera.eye = {0, 0.3, 3.7};
+  s.camera.target = {0, 0.05, 0};
+  s.camera.fovy = 40;
+  s.materials.push_back(Material{});
+  Object o;
+  o.mesh = MeshFile{mesh};
+  o.transform.translate = {0, -0.318, 0};
+  o.transform.rotate_degrees = 180;
+  o.transform.scale = glm::dvec3(0.0148);
+  s.objects.push_back(o);
+  s.lights.push_back(point_light({2, 3, 2.5}, ShadowMethod::ZPass));
+  SceneGeometry g = build_scene_geometry(s);
+  double lo = 1e300;
+  for (const auto& v : g.vertices) lo = std::min(lo, v.position.y);
+  add_mesh(s, g, floor_quad(3, lo));
+  const char* n = std::getenv("CLSHADE_MEASURE_FRAMES");
+  const int frames = n ? std::atoi(n) : 9;
+  for (bool cull : {true, false}) {
+    ShadowVolumeOptions opt;
+    opt.depth_cull = cull;
+    Rig rig(s, g, opt);
+    rig.render();
+    std::vector<std::vector<PassTime>> times(frames);
+    for (auto& t : times) rig.render(&t);
+    const ShadowLightStats& st = rig.shadow->stats()[0];
+    std::printf("[armadillo %dx%d, z-pass, depth culling %s] %zu casters, %zu edges; %u polygons; "
+                "%llu polygon-tile pairs by screen bounds, %llu met by a ray, %llu kept, %llu of them whole-tile\n",
+                s.image.width, s.image.height, cull ? "on" : "off", rig.volumes.topology.casters.size(),
+                rig.volumes.topology.edges.size(), st.polygons, (unsigned long long)st.pairs,
+                (unsigned long long)st.met, (unsigned long long)st.kept, (unsigned long long)st.constant);
+    double total = 0;
+    for (const auto& [name, ms] : median_passes(times)) {
+      if (name.rfind("shadow", 0) != 0) continue;
+      std::printf("    %-20s %8.2f ms\n", name.c_str(), ms);
+      total += ms;
+    }
+    std::printf("    %-20s %8.2f ms\n", "shadow passes", total);
+    std::fflush(stdout);
+  }
+  {  // the host twin of the per-light part of shadow_geometry
+    const ShadowTopology topo = build_shadow_topology(s, g);
+    std::vector<double> ms;
+    for (int k = 0; k < frames; ++k) {
+      const auto t0 = Clock::now();
+      const std::vector<int> m = edge_multiplicity(topo, caster_facing(topo, s.lights[0]));
+      ms.push_back(ms_since(t0));
+      ASSERT_EQ(m.size(), topo.edges.size());
+    }
+    std::printf("    host facing + multiplicity (double, one thread): %.2f ms\n", median_of(ms));
+  }
+  for (bool shadows : {false, true}) {  // the renderer's whole frame (shade does not read the mask yet)
+    Scene u = s;
+    u.lights[0].shadows = shadows;
+    OpenCLRenderer r(runtime(), u, g);
+    r.render(FrameOutput::Rgba8);
+    std::vector<double> ms;
+    for (int k = 0; k < frames; ++k) {
+      const Frame f = r.render(FrameOutput::Rgba8);
+      double t = 0;
+      for (const PassTime& p : f.passes) t += p.ms;
+      ms.push_back(t);
+    }
+    std::printf("[armadillo frame, renderer, %s] %.2f ms (sum of passes, median of %d)\n",
+                shadows ? "one shadowed light" : "unshadowed", median_of(ms), frames);
+  }
 }

@@ -25,6 +25,9 @@ ShadowVolumeScene::ShadowVolumeScene(cl::Context& ctx, const Scene& scene, const
   edges = upload(ctx, topology.edges);
   incidence = upload(ctx, topology.incidence);
   positions = upload(ctx, topology.positions);
+  std::vector<int32_t> caster_of(g.triangles.size(), -1);
+  for (size_t i = 0; i < topology.casters.size(); ++i) caster_of[topology.casters[i].triangle] = int32_t(i);
+  triangle_caster = upload(ctx, caster_of);
 }
 
 namespace {
@@ -82,6 +85,7 @@ ShadowVolumesPass::ShadowVolumesPass(const cl::Program& program, const Features&
   tile_count_ = buffer(sizeof(cl_uint) * tiles_, CL_MEM_ALLOC_HOST_PTR);
   tile_offset_ = buffer(sizeof(cl_uint) * (tiles_ + 1), CL_MEM_ALLOC_HOST_PTR);
   tile_fill_ = buffer(sizeof(cl_uint) * tiles_);
+  tile_constant_ = buffer(sizeof(cl_int) * tiles_);
   stats_buf_ = buffer(sizeof(cl_uint) * CLS_SVS_COUNT, CL_MEM_ALLOC_HOST_PTR);
   list_capacity_ = 1;
   tile_list_ = buffer(sizeof(cl_uint));
@@ -126,7 +130,7 @@ void ShadowVolumesPass::enqueue(FrameContext& frame) {
       set_args(planes_, volumes_.edges, volumes_.positions, light, scene_.frame, E, V, plane_buf_);
       launch(q, planes_, size_t(E) + V, ev, "shadow_geometry");
       set_args(polygons_, volumes_.casters, facing_buf_, volumes_.edges, multiplicity_, volumes_.positions,
-               plane_buf_, light, scene_.frame, C, E, V, polygons, polygon_buf_);
+               plane_buf_, light, scene_.frame, C, E, V, polygons, stream_.tile_count, stream_.setup(), polygon_buf_);
       launch(q, polygons_, polygons, ev, "shadow_geometry");
     }
     // binning: count, scan (host), fill
@@ -136,12 +140,14 @@ void ShadowVolumesPass::enqueue(FrameContext& frame) {
     ev.add("shadow_bin", e);
     q.enqueueFillBuffer(tile_fill_, zero, 0, sizeof(cl_uint) * tiles_, nullptr, &e);
     ev.add("shadow_bin", e);
+    q.enqueueFillBuffer(tile_constant_, zero, 0, sizeof(cl_int) * tiles_, nullptr, &e);
+    ev.add("shadow_bin", e);
     q.enqueueFillBuffer(stats_buf_, zero, 0, sizeof(cl_uint) * CLS_SVS_COUNT, nullptr, &e);
     ev.add("shadow_bin", e);
     const cl_uint zfail = st.zfail, cull = options_.depth_cull;
     const cl_uint bin_items = C > 0 ? polygons : 0;
     set_args(bin_, polygon_buf_, bin_items, depth_buf_, scene_.frame, zfail, cull, eps, cl_uint(0), tile_count_,
-             tile_offset_, tile_fill_, tile_list_, stats_buf_);
+             tile_constant_, tile_offset_, tile_fill_, tile_list_, stats_buf_);
     if (bin_items) launch(q, bin_, bin_items, ev, "shadow_bin");
     q.finish();
     const auto t0 = Clock::now();
@@ -161,6 +167,8 @@ void ShadowVolumesPass::enqueue(FrameContext& frame) {
     st.pairs = sv[CLS_SVS_PAIRS];
     st.kept = sv[CLS_SVS_KEPT];
     st.polygons = sv[CLS_SVS_POLYGONS];
+    st.met = sv[CLS_SVS_MET];
+    st.constant = sv[CLS_SVS_CONSTANT];
     q.enqueueUnmapMemObject(stats_buf_, sv);
     if (sum > list_capacity_) {
       list_capacity_ = size_t(sum) + sum / 4;  // room for a moving camera
@@ -169,11 +177,12 @@ void ShadowVolumesPass::enqueue(FrameContext& frame) {
     offsets_ms += ms_since(t0);
     if (bin_items && sum) {
       set_args(bin_, polygon_buf_, bin_items, depth_buf_, scene_.frame, zfail, cull, eps, cl_uint(1), tile_count_,
-               tile_offset_, tile_fill_, tile_list_, stats_buf_);
+               tile_constant_, tile_offset_, tile_fill_, tile_list_, stats_buf_);
       launch(q, bin_, bin_items, ev, "shadow_bin");
     }
     set_args(count_, buffers_.vis, scene_.positions, scene_.triangles_buffer, stream_.setup(), scene_.frame,
-             polygon_buf_, tile_offset_, tile_list_, zfail, eps, cl_uint(vl.bit), cl_uint(keep), buffers_.shadow_mask);
+             polygon_buf_, tile_offset_, tile_list_, tile_constant_, volumes_.triangle_caster, volumes_.casters,
+             facing_buf_, volumes_.positions, zfail, eps, cl_uint(vl.bit), cl_uint(keep), buffers_.shadow_mask);
     keep |= 1u << vl.bit;
     launch(q, count_, size_t(tiles_) * tile_ * tile_, ev, "shadow_count");
     last_count_ = C > 0 ? polygons : 0;

@@ -22,6 +22,7 @@ struct ShadowVolumeScene {
   std::vector<VolumeLight> lights;
   uint32_t raycast_bits = 0;  // the mask bits of ray-cast lights: another pass writes them
   cl::Buffer casters, edges, incidence, positions;
+  cl::Buffer triangle_caster;  // int per draw triangle: its caster, or -1
   ShadowVolumeScene(cl::Context& context, const Scene& scene, const SceneGeometry& geometry, const Features& features);
 };
 
@@ -34,8 +35,10 @@ struct ShadowLightStats {
   uint32_t bit = 0;
   bool zfail = false;      // the method counted (auto decides per frame)
   uint32_t polygons = 0;   // near caps, sides left after cancellation, far caps (z-fail)
-  uint64_t pairs = 0;      // polygon-tile pairs over tiles that show something
-  uint64_t kept = 0;       // of those, the pairs depth culling kept (counted per pixel)
+  uint64_t pairs = 0;      // polygon-tile pairs over tiles that show something, by the polygons' screen bounds
+  uint64_t met = 0;        // of those, the pairs where some pixel ray of the tile meets the polygon
+  uint64_t kept = 0;       // of those, the pairs depth culling kept
+  uint64_t constant = 0;   // of those, the pairs that change every pixel of the tile alike (the rest count per pixel)
 };
 
 // The shadow-volume passes, timed under one name each however many lights:
@@ -68,8 +71,8 @@ class ShadowVolumesPass : public Pass {
   const bool orthographic_;
   const uint32_t tile_;
   cl::Kernel facing_, edges_, planes_, polygons_, tile_depth_, bin_, count_;
-  cl::Buffer facing_buf_, multiplicity_, plane_buf_, polygon_buf_, depth_buf_, tile_count_, tile_offset_, tile_fill_,
-      tile_list_, stats_buf_;
+  cl::Buffer facing_buf_, multiplicity_, plane_buf_, polygon_buf_, depth_buf_, tile_count_, tile_constant_,
+      tile_offset_, tile_fill_, tile_list_, stats_buf_;
   size_t list_capacity_ = 0;
   uint32_t tiles_ = 0, last_count_ = 0;
   std::vector<ShadowLightStats> stats_;
