@@ -66,7 +66,7 @@ typedef struct {
 } ClsTileDepth;
 
 /* Counters of one light's binning, for the report. */
-#define CLS_SVS_PAIRS 0    /* polygon-tile pairs over non-empty tiles (by screen bounds) */
+#define CLS_SVS_PAIRS 0    /* polygon-tile pairs over non-empty tiles (in each tile row's span) */
 #define CLS_SVS_KEPT 1     /* of those, the pairs counted: some ray of the tile meets the polygon, not depth-culled */
 #define CLS_SVS_POLYGONS 2 /* polygons with a non-zero weight (sides left after cancellation, caps) */
 #define CLS_SVS_MET 3      /* pairs where some ray of the tile meets the polygon (before depth culling) */

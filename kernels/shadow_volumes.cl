@@ -446,28 +446,75 @@ kernel void shadow_bin(global const ClsShadowPolygon* polygons, uint count, glob
   if (!zfail && (q->flags & CLS_SVP_DRAWN)) return;
   const int tx0 = q->tx0, tx1 = q->tx1, ty0 = q->ty0, ty1 = q->ty1;
   const int tiles_x = frame->tiles_x;
+  /* The edges as affine functions of the pixel (i, j), to find in each row
+   * of tiles the columns some ray of which may meet the polygon (a long
+   * sliver's bounding box holds many more): for edge signs all +1, every
+   * edge's maximum over the tile must reach −M, for all −1 its minimum +M,
+   * and each is monotonic in the column. M is generous; classify_tile then
+   * decides each tile of the spans with its own margins. */
+  const uint flags = q->flags, edges = CLS_SVP_EDGES(flags);
+  float ea[4], eb[4], ec[4], em[4];
+  for (uint e = 0; e < edges; ++e) {
+    float4 pl = q->edge[e];
+    if (CLS_SVP_FLIP(flags, e)) pl = -pl;
+#if ORTHOGRAPHIC
+    ea[e] = dot(pl.xyz, frame->ray_origin.xyz) - pl.w;
+#else
+    ea[e] = dot(pl.xyz, frame->ray_dir.xyz);
+#endif
+    eb[e] = dot(pl.xyz, frame->ray_dx.xyz);
+    ec[e] = dot(pl.xyz, frame->ray_dy.xyz);
+    em[e] = 1e-3f * (fabs(ea[e]) + fabs(eb[e]) * (float)frame->width + fabs(ec[e]) * (float)frame->height +
+                     (fabs(pl.x) + fabs(pl.y) + fabs(pl.z)) * length(frame->ray_origin.xyz) + fabs(pl.w));
+  }
   uint pairs = 0, met = 0, kept = 0, whole = 0;
-  for (int ty = ty0; ty <= ty1; ++ty)
-    for (int tx = tx0; tx <= tx1; ++tx) {
-      uint t = (uint)(ty * tiles_x + tx);
-      ClsTileDepth td = tile_depth[t];
-      if (td.lo > td.hi) continue; /* background only */
-      ++pairs;
-      int constant_count = 0;
-      int what = classify_tile(frame, q, tx, ty, td, zfail, cull, eps, &constant_count);
-      if (what == CLS_TILE_NONE) continue;
-      ++met;
-      if (what == CLS_TILE_CULLED) continue;
-      ++kept;
-      if (what == CLS_TILE_CONSTANT) {
-        ++whole;
-        if (!fill) atomic_add(&tile_constant[t], constant_count);
-      } else if (fill) {
-        tile_list[tile_offset[t] + atomic_inc(&tile_fill[t])] = s;
-      } else {
-        atomic_inc(&tile_count[t]);
-      }
+  const float T = (float)TILE;
+  for (int ty = ty0; ty <= ty1; ++ty) {
+    const float j0 = (float)(ty * TILE), j1 = j0 + T - 1.0f;
+    float plo = (float)tx0, phi = (float)tx1, nlo = (float)tx0, nhi = (float)tx1; /* s = +1, s = −1 */
+    for (uint e = 0; e < edges; ++e) {
+      const float a = ea[e], b = eb[e], m = em[e];
+      const float rmax = a + fmax(ec[e] * j0, ec[e] * j1), rmin = a + fmin(ec[e] * j0, ec[e] * j1);
+      /* max over the tile ≥ −m: b > 0: rmax + b·(T·tx + T − 1) ≥ −m; b < 0: rmax + b·T·tx ≥ −m */
+      if (b > 0.0f) plo = fmax(plo, floor((-m - rmax - b * (T - 1.0f)) / (b * T)) - 1.0f);
+      else if (b < 0.0f) phi = fmin(phi, ceil((-m - rmax) / (b * T)) + 1.0f);
+      else if (rmax < -m) phi = -1.0f;
+      /* min over the tile ≤ m: b > 0: rmin + b·T·tx ≤ m; b < 0: rmin + b·(T·tx + T − 1) ≤ m */
+      if (b > 0.0f) nhi = fmin(nhi, ceil((m - rmin) / (b * T)) + 1.0f);
+      else if (b < 0.0f) nlo = fmax(nlo, floor((m - rmin - b * (T - 1.0f)) / (b * T)) - 1.0f);
+      else if (rmin > m) nhi = -1.0f;
     }
+    /* the union of the two spans, as one or two column ranges */
+    int spans[4] = {(int)fmax(plo, (float)tx0), (int)fmin(phi, (float)tx1), (int)fmax(nlo, (float)tx0),
+                    (int)fmin(nhi, (float)tx1)};
+    if (!(plo <= phi)) { spans[0] = 1; spans[1] = 0; }
+    if (!(nlo <= nhi)) { spans[2] = 1; spans[3] = 0; }
+    if (spans[0] <= spans[1] && spans[2] <= spans[3] && spans[2] <= spans[1] + 1 && spans[0] <= spans[3] + 1) {
+      spans[0] = min(spans[0], spans[2]); spans[1] = max(spans[1], spans[3]);
+      spans[2] = 1; spans[3] = 0;
+    }
+    for (int sp = 0; sp < 4; sp += 2)
+      for (int tx = spans[sp]; tx <= spans[sp + 1]; ++tx) {
+        uint t = (uint)(ty * tiles_x + tx);
+        ClsTileDepth td = tile_depth[t];
+        if (td.lo > td.hi) continue; /* background only */
+        ++pairs;
+        int constant_count = 0;
+        int what = classify_tile(frame, q, tx, ty, td, zfail, cull, eps, &constant_count);
+        if (what == CLS_TILE_NONE) continue;
+        ++met;
+        if (what == CLS_TILE_CULLED) continue;
+        ++kept;
+        if (what == CLS_TILE_CONSTANT) {
+          ++whole;
+          if (!fill) atomic_add(&tile_constant[t], constant_count);
+        } else if (fill) {
+          tile_list[tile_offset[t] + atomic_inc(&tile_fill[t])] = s;
+        } else {
+          atomic_inc(&tile_count[t]);
+        }
+      }
+  }
   if (!fill && pairs) {
     atomic_add(&stats[CLS_SVS_PAIRS], pairs);
     atomic_add(&stats[CLS_SVS_KEPT], kept);

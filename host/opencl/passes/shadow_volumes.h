@@ -35,7 +35,7 @@ struct ShadowLightStats {
   uint32_t bit = 0;
   bool zfail = false;      // the method counted (auto decides per frame)
   uint32_t polygons = 0;   // near caps, sides left after cancellation, far caps (z-fail)
-  uint64_t pairs = 0;      // polygon-tile pairs over tiles that show something, by the polygons' screen bounds
+  uint64_t pairs = 0;      // polygon-tile pairs over tiles that show something, in each row's span of columns
   uint64_t met = 0;        // of those, the pairs where some pixel ray of the tile meets the polygon
   uint64_t kept = 0;       // of those, the pairs depth culling kept
   uint64_t constant = 0;   // of those, the pairs that change every pixel of the tile alike (the rest count per pixel)
