@@ -71,6 +71,7 @@ typedef struct {
 #define CLS_SVS_POLYGONS 2 /* polygons with a non-zero weight (sides left after cancellation, caps) */
 #define CLS_SVS_MET 3      /* pairs where some ray of the tile meets the polygon (before depth culling) */
 #define CLS_SVS_CONSTANT 4 /* kept pairs that change every pixel of the tile alike (no per-pixel work) */
-#define CLS_SVS_COUNT 5
+#define CLS_SVS_SLOTS 5    /* per-pixel pairs written to the pair buffer (shadow_bin → shadow_scatter) */
+#define CLS_SVS_COUNT 6
 
 #endif /* CLSHADE_SHADOW_TYPES_H */

@@ -13,8 +13,9 @@
  *                      directional light) with their multiplicity, far caps
  *                      (z-fail), each with its edge planes and screen tiles;
  *   shadow_tile_depth  (once per frame) each tile's visible depth range;
- *   shadow_bin         each polygon into the tiles it may change: counted,
- *                      then (after the host's scan) filled; a tile is skipped
+ *   shadow_bin         each polygon into the tiles it may change (counted,
+ *                      then, after the host's scan, shadow_scatter fills the
+ *                      tiles' lists); a tile is skipped
  *                      when the polygon's plane lies beyond every visible
  *                      point of the tile (z-pass) or before all of them
  *                      (z-fail), from its depth at the tile's corner rays
@@ -332,44 +333,68 @@ kernel void shadow_tile_depth(global const ulong* vis, constant ClsFrame* frame,
 #define CLS_TILE_PIXELS 2
 #define CLS_TILE_CULLED 3 /* met by some ray, but beyond (z-pass) or before (z-fail) every visible point */
 
-CLS_INLINE float3 corner_ray(constant ClsFrame* frame, float fi, float fj) {
+/* A polygon's edge values and plane depth as affine functions of the pixel
+ * (i, j): v = a + b·i + c·j, computed once per polygon for its tiles. */
+typedef struct {
+  float ea[4], eb[4], ec[4], em[4]; /* edges (flipped as the polygon runs them) and a generous rounding margin */
+  float za, zb, zc;                 /* the plane's depth in key units (perspective) or along the ray (orthographic) */
+  float g;                          /* perspective: n·(A − eye), the side of the eye */
+  bool depth_known;
+} ClsPolygonScreen;
+
+CLS_INLINE void polygon_screen(constant ClsFrame* frame, global const ClsShadowPolygon* q, ClsPolygonScreen* ps) {
+  const uint flags = q->flags, edges = CLS_SVP_EDGES(flags);
+  for (uint e = 0; e < edges; ++e) {
+    float4 pl = q->edge[e];
+    if (CLS_SVP_FLIP(flags, e)) pl = -pl;
 #if ORTHOGRAPHIC
-  return frame->ray_origin.xyz + fi * frame->ray_dx.xyz + fj * frame->ray_dy.xyz;
+    ps->ea[e] = dot(pl.xyz, frame->ray_origin.xyz) - pl.w;
 #else
-  return frame->ray_dir.xyz + fi * frame->ray_dx.xyz + fj * frame->ray_dy.xyz;
+    ps->ea[e] = dot(pl.xyz, frame->ray_dir.xyz);
+#endif
+    ps->eb[e] = dot(pl.xyz, frame->ray_dx.xyz);
+    ps->ec[e] = dot(pl.xyz, frame->ray_dy.xyz);
+    /* 1e-3 of the terms' sizes: far above float rounding of either form */
+    ps->em[e] = 1e-3f * (fabs(ps->ea[e]) + fabs(ps->eb[e]) * (float)frame->width +
+                         fabs(ps->ec[e]) * (float)frame->height +
+                         (fabs(pl.x) + fabs(pl.y) + fabs(pl.z)) * length(frame->ray_origin.xyz) + fabs(pl.w));
+  }
+  const float3 n = q->normal.xyz, A = q->anchor.xyz;
+#if ORTHOGRAPHIC
+  const float nf = dot(n, frame->ray_dir.xyz);
+  ps->depth_known = nf != 0.0f;
+  const float inv = ps->depth_known ? 1.0f / nf : 0.0f;
+  ps->za = dot(n, A - frame->ray_origin.xyz) * inv;
+  ps->zb = -dot(n, frame->ray_dx.xyz) * inv;
+  ps->zc = -dot(n, frame->ray_dy.xyz) * inv;
+  ps->g = 0.0f;
+#else
+  ps->g = dot(n, A - frame->eye.xyz);
+  ps->depth_known = ps->g != 0.0f;
+  const float inv = ps->depth_known ? 1.0f / ps->g : 0.0f;
+  ps->za = dot(n, frame->ray_dir.xyz) * inv; /* 1/dist of the plane; ≤ 0: behind the eye or never */
+  ps->zb = dot(n, frame->ray_dx.xyz) * inv;
+  ps->zc = dot(n, frame->ray_dy.xyz) * inv;
 #endif
 }
 
-CLS_INLINE int classify_tile(constant ClsFrame* frame, global const ClsShadowPolygon* q, int tx, int ty,
-                             ClsTileDepth td, uint zfail, uint cull, float eps, int* constant_count) {
-#if ORTHOGRAPHIC
-  const float w = 1.0f;
-#else
-  const float w = 0.0f;
-#endif
-  const float fi[2] = {(float)(tx * TILE), (float)min(frame->width - 1, tx * TILE + TILE - 1)};
-  const float fj[2] = {(float)(ty * TILE), (float)min(frame->height - 1, ty * TILE + TILE - 1)};
-  float3 r[4];
-  for (int k = 0; k < 4; ++k) r[k] = corner_ray(frame, fi[k & 1], fj[k >> 1]);
+CLS_INLINE int classify_tile(constant ClsFrame* frame, global const ClsShadowPolygon* q, const ClsPolygonScreen* ps,
+                             int tx, int ty, ClsTileDepth td, uint zfail, uint cull, float eps,
+                             int* constant_count) {
+  const float i0 = (float)(tx * TILE), i1 = (float)min(frame->width - 1, tx * TILE + TILE - 1);
+  const float j0 = (float)(ty * TILE), j1 = (float)min(frame->height - 1, ty * TILE + TILE - 1);
   const uint flags = q->flags, edges = CLS_SVP_EDGES(flags);
   /* edges: some edge ≤ 0 at every corner rules out s = +1, some ≥ 0 s = −1;
    * all beyond the margin at every corner, the same way: every ray meets it */
   bool can_pos = true, can_neg = true, all_pos = true, all_neg = true;
   for (uint e = 0; e < edges; ++e) {
-    float4 pl = q->edge[e];
-    if (CLS_SVP_FLIP(flags, e)) pl = -pl;
-    float lo = INFINITY, hi = -INFINITY, margin = 0.0f;
-    for (int k = 0; k < 4; ++k) {
-      float v = dot(pl.xyz, r[k]) - pl.w * w;
-      lo = fmin(lo, v);
-      hi = fmax(hi, v);
-      margin = fmax(margin, fabs(pl.x * r[k].x) + fabs(pl.y * r[k].y) + fabs(pl.z * r[k].z) + fabs(pl.w * w));
-    }
-    margin *= 1e-5f;
-    can_pos = can_pos && hi >= -margin;
-    can_neg = can_neg && lo <= margin;
-    all_pos = all_pos && lo > margin;
-    all_neg = all_neg && hi < -margin;
+    const float a = ps->ea[e], b = ps->eb[e], c = ps->ec[e], m = ps->em[e];
+    const float hi = a + fmax(b * i0, b * i1) + fmax(c * j0, c * j1);
+    const float lo = a + fmin(b * i0, b * i1) + fmin(c * j0, c * j1);
+    can_pos = can_pos && hi >= -m;
+    can_neg = can_neg && lo <= m;
+    all_pos = all_pos && lo > m;
+    all_neg = all_neg && hi < -m;
   }
   if (!can_pos && !can_neg) return CLS_TILE_NONE;
   const bool full = all_pos || all_neg;
@@ -381,44 +406,31 @@ CLS_INLINE int classify_tile(constant ClsFrame* frame, global const ClsShadowPol
     *constant_count = s * q->weight; /* −c */
     return CLS_TILE_CONSTANT;
   }
-  /* the plane's depth at the corners */
-  const float3 n = q->normal.xyz, A = q->anchor.xyz;
-  float zlo = INFINITY, zhi = -INFINITY;
-  bool depth_known = true;
+  if (!ps->depth_known) return CLS_TILE_PIXELS;
+  const float zhi = ps->za + fmax(ps->zb * i0, ps->zb * i1) + fmax(ps->zc * j0, ps->zc * j1);
+  const float zlo = ps->za + fmin(ps->zb * i0, ps->zb * i1) + fmin(ps->zc * j0, ps->zc * j1);
 #if ORTHOGRAPHIC
-  const float nf = dot(n, frame->ray_dir.xyz);
-  if (nf == 0.0f) depth_known = false;
-  for (int k = 0; k < 4 && depth_known; ++k) {
-    float t = dot(n, A - r[k]) / nf; /* along the ray from its origin on the near plane */
-    zlo = fmin(zlo, t);
-    zhi = fmax(zhi, t);
-  }
   const float lo_margin = 1e-4f * fabs(td.lo) + 2.0f * eps, hi_margin = 1e-4f * fabs(td.hi) + 2.0f * eps;
   const bool beyond_all = zlo > td.hi + hi_margin, before_all = zhi < td.lo - lo_margin;
-  const bool in_front_of_origin = zlo > 0.0f;
 #else
-  const float g = dot(n, A - frame->eye.xyz);
-  if (g == 0.0f) depth_known = false;
-  for (int k = 0; k < 4 && depth_known; ++k) {
-    float z = dot(n, r[k]) / g; /* 1/dist of the plane along that ray; ≤ 0: behind the eye or never */
-    zlo = fmin(zlo, z);
-    zhi = fmax(zhi, z);
-  }
   /* nearer is larger: beyond every visible point, before all of them */
   const bool beyond_all = zhi < td.lo * (1.0f - 1e-4f) - eps * td.lo * td.lo;
   const bool before_all = zlo > td.hi * (1.0f + 1e-4f) + eps * td.hi * td.hi;
-  const bool in_front_of_origin = zlo > 0.0f;
 #endif
-  if (!depth_known) return CLS_TILE_PIXELS;
+  const bool in_front_of_origin = zlo > 0.0f;
   if (cull && (zfail ? before_all : beyond_all)) return CLS_TILE_CULLED;
   if (!full) return CLS_TILE_PIXELS;
   /* every ray meets it: at t > 0 where s agrees with the side of the origin */
   if (zfail ? (beyond_all && in_front_of_origin) : (before_all && in_front_of_origin)) {
 #if ORTHOGRAPHIC
+    const float3 n = q->normal.xyz, A = q->anchor.xyz;
     bool ahead = true;
-    for (int k = 0; k < 4; ++k) ahead = ahead && (s > 0 ? dot(n, A - r[k]) > 0.0f : dot(n, A - r[k]) < 0.0f);
+    for (int k = 0; k < 4; ++k) {
+      float3 o = frame->ray_origin.xyz + (k & 1 ? i1 : i0) * frame->ray_dx.xyz + (k >> 1 ? j1 : j0) * frame->ray_dy.xyz;
+      ahead = ahead && (s > 0 ? dot(n, A - o) > 0.0f : dot(n, A - o) < 0.0f);
+    }
 #else
-    const bool ahead = s > 0 ? g > 0.0f : g < 0.0f;
+    const bool ahead = s > 0 ? ps->g > 0.0f : ps->g < 0.0f;
 #endif
     if (!ahead) return CLS_TILE_PIXELS; /* rounding disagrees with the depths: leave it to the pixels */
     const int c = -s * q->weight;
@@ -428,21 +440,20 @@ CLS_INLINE int classify_tile(constant ClsFrame* frame, global const ClsShadowPol
   return CLS_TILE_PIXELS;
 }
 
-/* fill = 0: counts each tile's per-pixel polygons (tile_count), sums the
+/* Counts each tile's per-pixel polygons (tile_count) and writes each such
+ * (tile, polygon) pair to `pairs` (while there is room: the host grows it and
+ * runs this again when stats[CLS_SVS_SLOTS] exceeds `capacity`), sums the
  * polygons that change every pixel of a tile alike into tile_constant, and
- * the light's pairs (stats: CLS_SVS_*); fill = 1: writes each per-pixel
- * polygon into its tiles' lists at tile_offset[tile] + a slot (tile_fill,
- * zero before). The order within a list varies from run to run; the integer
- * counts do not. In z-pass a drawn near cap is left out (CLS_SVP_DRAWN). */
+ * counts the light's pairs (stats: CLS_SVS_*). In z-pass a drawn near cap is
+ * left out (CLS_SVP_DRAWN). */
 kernel void shadow_bin(global const ClsShadowPolygon* polygons, uint count, global const ClsTileDepth* tile_depth,
-                       constant ClsFrame* frame, uint zfail, uint cull, float eps, uint fill,
-                       global uint* tile_count, global int* tile_constant, global const uint* tile_offset,
-                       global uint* tile_fill, global uint* tile_list, global uint* stats) {
+                       constant ClsFrame* frame, uint zfail, uint cull, float eps, global uint* tile_count,
+                       global int* tile_constant, global uint2* pairs_out, uint capacity, global uint* stats) {
   uint s = get_global_id(0);
   if (s >= count) return;
   global const ClsShadowPolygon* q = polygons + s;
   if (q->weight == 0) return;
-  if (!fill) atomic_inc(&stats[CLS_SVS_POLYGONS]);
+  atomic_inc(&stats[CLS_SVS_POLYGONS]);
   if (!zfail && (q->flags & CLS_SVP_DRAWN)) return;
   const int tx0 = q->tx0, tx1 = q->tx1, ty0 = q->ty0, ty1 = q->ty1;
   const int tiles_x = frame->tiles_x;
@@ -452,29 +463,17 @@ kernel void shadow_bin(global const ClsShadowPolygon* polygons, uint count, glob
    * edge's maximum over the tile must reach −M, for all −1 its minimum +M,
    * and each is monotonic in the column. M is generous; classify_tile then
    * decides each tile of the spans with its own margins. */
-  const uint flags = q->flags, edges = CLS_SVP_EDGES(flags);
-  float ea[4], eb[4], ec[4], em[4];
-  for (uint e = 0; e < edges; ++e) {
-    float4 pl = q->edge[e];
-    if (CLS_SVP_FLIP(flags, e)) pl = -pl;
-#if ORTHOGRAPHIC
-    ea[e] = dot(pl.xyz, frame->ray_origin.xyz) - pl.w;
-#else
-    ea[e] = dot(pl.xyz, frame->ray_dir.xyz);
-#endif
-    eb[e] = dot(pl.xyz, frame->ray_dx.xyz);
-    ec[e] = dot(pl.xyz, frame->ray_dy.xyz);
-    em[e] = 1e-3f * (fabs(ea[e]) + fabs(eb[e]) * (float)frame->width + fabs(ec[e]) * (float)frame->height +
-                     (fabs(pl.x) + fabs(pl.y) + fabs(pl.z)) * length(frame->ray_origin.xyz) + fabs(pl.w));
-  }
+  const uint edges = CLS_SVP_EDGES(q->flags);
+  ClsPolygonScreen ps;
+  polygon_screen(frame, q, &ps);
   uint pairs = 0, met = 0, kept = 0, whole = 0;
   const float T = (float)TILE;
   for (int ty = ty0; ty <= ty1; ++ty) {
     const float j0 = (float)(ty * TILE), j1 = j0 + T - 1.0f;
     float plo = (float)tx0, phi = (float)tx1, nlo = (float)tx0, nhi = (float)tx1; /* s = +1, s = −1 */
     for (uint e = 0; e < edges; ++e) {
-      const float a = ea[e], b = eb[e], m = em[e];
-      const float rmax = a + fmax(ec[e] * j0, ec[e] * j1), rmin = a + fmin(ec[e] * j0, ec[e] * j1);
+      const float a = ps.ea[e], b = ps.eb[e], m = ps.em[e];
+      const float rmax = a + fmax(ps.ec[e] * j0, ps.ec[e] * j1), rmin = a + fmin(ps.ec[e] * j0, ps.ec[e] * j1);
       /* max over the tile ≥ −m: b > 0: rmax + b·(T·tx + T − 1) ≥ −m; b < 0: rmax + b·T·tx ≥ −m */
       if (b > 0.0f) plo = fmax(plo, floor((-m - rmax - b * (T - 1.0f)) / (b * T)) - 1.0f);
       else if (b < 0.0f) phi = fmin(phi, ceil((-m - rmax) / (b * T)) + 1.0f);
@@ -500,27 +499,38 @@ kernel void shadow_bin(global const ClsShadowPolygon* polygons, uint count, glob
         if (td.lo > td.hi) continue; /* background only */
         ++pairs;
         int constant_count = 0;
-        int what = classify_tile(frame, q, tx, ty, td, zfail, cull, eps, &constant_count);
+        int what = classify_tile(frame, q, &ps, tx, ty, td, zfail, cull, eps, &constant_count);
         if (what == CLS_TILE_NONE) continue;
         ++met;
         if (what == CLS_TILE_CULLED) continue;
         ++kept;
         if (what == CLS_TILE_CONSTANT) {
           ++whole;
-          if (!fill) atomic_add(&tile_constant[t], constant_count);
-        } else if (fill) {
-          tile_list[tile_offset[t] + atomic_inc(&tile_fill[t])] = s;
+          atomic_add(&tile_constant[t], constant_count);
         } else {
           atomic_inc(&tile_count[t]);
+          uint slot = atomic_inc(&stats[CLS_SVS_SLOTS]);
+          if (slot < capacity) pairs_out[slot] = (uint2)(t, s);
         }
       }
   }
-  if (!fill && pairs) {
+  if (pairs) {
     atomic_add(&stats[CLS_SVS_PAIRS], pairs);
     atomic_add(&stats[CLS_SVS_KEPT], kept);
     atomic_add(&stats[CLS_SVS_MET], met);
     atomic_add(&stats[CLS_SVS_CONSTANT], whole);
   }
+}
+
+/* Each (tile, polygon) pair into its tile's list at tile_offset[tile] + a
+ * slot (tile_fill, zero before). The order within a list varies from run to
+ * run; the integer counts do not. */
+kernel void shadow_scatter(global const uint2* pairs, uint count, global const uint* tile_offset,
+                           global uint* tile_fill, global uint* tile_list) {
+  uint g = get_global_id(0);
+  if (g >= count) return;
+  uint2 p = pairs[g];
+  tile_list[tile_offset[p.x] + atomic_inc(&tile_fill[p.x])] = p.y;
 }
 
 /* --- per pixel: the count ---------------------------------------------- */

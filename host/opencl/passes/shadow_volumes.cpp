@@ -69,6 +69,7 @@ ShadowVolumesPass::ShadowVolumesPass(const cl::Program& program, const Features&
       polygons_(program, "shadow_polygons"),
       tile_depth_(program, "shadow_tile_depth"),
       bin_(program, "shadow_bin"),
+      scatter_(program, "shadow_scatter"),
       count_(program, "shadow_count") {
   cl::Context& ctx = stream.context;
   const ShadowTopology& t = volumes.topology;
@@ -89,6 +90,8 @@ ShadowVolumesPass::ShadowVolumesPass(const cl::Program& program, const Features&
   stats_buf_ = buffer(sizeof(cl_uint) * CLS_SVS_COUNT, CL_MEM_ALLOC_HOST_PTR);
   list_capacity_ = 1;
   tile_list_ = buffer(sizeof(cl_uint));
+  pair_capacity_ = std::max<size_t>(1024, 4 * (C + E));  // grown when a frame needs more
+  pair_buf_ = buffer(sizeof(cl_uint2) * pair_capacity_);
 }
 
 void ShadowVolumesPass::enqueue(FrameContext& frame) {
@@ -133,23 +136,38 @@ void ShadowVolumesPass::enqueue(FrameContext& frame) {
                plane_buf_, light, scene_.frame, C, E, V, polygons, stream_.tile_count, stream_.setup(), polygon_buf_);
       launch(q, polygons_, polygons, ev, "shadow_geometry");
     }
-    // binning: count, scan (host), fill
-    cl::Event e;
-    const cl_uint zero = 0;
-    q.enqueueFillBuffer(tile_count_, zero, 0, sizeof(cl_uint) * tiles_, nullptr, &e);
-    ev.add("shadow_bin", e);
-    q.enqueueFillBuffer(tile_fill_, zero, 0, sizeof(cl_uint) * tiles_, nullptr, &e);
-    ev.add("shadow_bin", e);
-    q.enqueueFillBuffer(tile_constant_, zero, 0, sizeof(cl_int) * tiles_, nullptr, &e);
-    ev.add("shadow_bin", e);
-    q.enqueueFillBuffer(stats_buf_, zero, 0, sizeof(cl_uint) * CLS_SVS_COUNT, nullptr, &e);
-    ev.add("shadow_bin", e);
+    // binning: the pairs and counts, the scan (host), the lists
     const cl_uint zfail = st.zfail, cull = options_.depth_cull;
     const cl_uint bin_items = C > 0 ? polygons : 0;
-    set_args(bin_, polygon_buf_, bin_items, depth_buf_, scene_.frame, zfail, cull, eps, cl_uint(0), tile_count_,
-             tile_constant_, tile_offset_, tile_fill_, tile_list_, stats_buf_);
-    if (bin_items) launch(q, bin_, bin_items, ev, "shadow_bin");
-    q.finish();
+    double host_ms = 0;
+    uint32_t slots = 0;
+    for (;;) {  // once, or twice when the pair buffer had to grow
+      cl::Event e;
+      const cl_uint zero = 0;
+      for (cl::Buffer* b : {&tile_count_, &tile_constant_, &tile_fill_}) {
+        q.enqueueFillBuffer(*b, zero, 0, sizeof(cl_uint) * tiles_, nullptr, &e);
+        ev.add("shadow_bin", e);
+      }
+      q.enqueueFillBuffer(stats_buf_, zero, 0, sizeof(cl_uint) * CLS_SVS_COUNT, nullptr, &e);
+      ev.add("shadow_bin", e);
+      set_args(bin_, polygon_buf_, bin_items, depth_buf_, scene_.frame, zfail, cull, eps, tile_count_, tile_constant_,
+               pair_buf_, cl_uint(pair_capacity_), stats_buf_);
+      if (bin_items) launch(q, bin_, bin_items, ev, "shadow_bin");
+      q.finish();
+      const auto t0 = Clock::now();
+      cl_uint sv[CLS_SVS_COUNT];
+      q.enqueueReadBuffer(stats_buf_, CL_TRUE, 0, sizeof(sv), sv);
+      st.pairs = sv[CLS_SVS_PAIRS];
+      st.kept = sv[CLS_SVS_KEPT];
+      st.polygons = sv[CLS_SVS_POLYGONS];
+      st.met = sv[CLS_SVS_MET];
+      st.constant = sv[CLS_SVS_CONSTANT];
+      slots = sv[CLS_SVS_SLOTS];
+      host_ms += ms_since(t0);
+      if (slots <= pair_capacity_) break;
+      pair_capacity_ = size_t(slots) + slots / 4;  // room for a moving camera
+      pair_buf_ = cl::Buffer(stream_.context, CL_MEM_READ_WRITE, sizeof(cl_uint2) * pair_capacity_);
+    }
     const auto t0 = Clock::now();
     auto* counts = static_cast<cl_uint*>(q.enqueueMapBuffer(tile_count_, CL_TRUE, CL_MAP_READ, 0, 4 * tiles_));
     auto* offs = static_cast<cl_uint*>(
@@ -159,26 +177,17 @@ void ShadowVolumesPass::enqueue(FrameContext& frame) {
       offs[k] = uint32_t(sum);
       sum += counts[k];
     }
-    if (sum >= 0xFFFFFFFFull) throw RenderError("too many shadow polygon-tile pairs in one frame");
     offs[tiles_] = uint32_t(sum);
     q.enqueueUnmapMemObject(tile_count_, counts);
     q.enqueueUnmapMemObject(tile_offset_, offs);
-    auto* sv = static_cast<cl_uint*>(q.enqueueMapBuffer(stats_buf_, CL_TRUE, CL_MAP_READ, 0, 4 * CLS_SVS_COUNT));
-    st.pairs = sv[CLS_SVS_PAIRS];
-    st.kept = sv[CLS_SVS_KEPT];
-    st.polygons = sv[CLS_SVS_POLYGONS];
-    st.met = sv[CLS_SVS_MET];
-    st.constant = sv[CLS_SVS_CONSTANT];
-    q.enqueueUnmapMemObject(stats_buf_, sv);
     if (sum > list_capacity_) {
-      list_capacity_ = size_t(sum) + sum / 4;  // room for a moving camera
+      list_capacity_ = size_t(sum) + sum / 4;
       tile_list_ = cl::Buffer(stream_.context, CL_MEM_READ_WRITE, 4 * list_capacity_);
     }
-    offsets_ms += ms_since(t0);
-    if (bin_items && sum) {
-      set_args(bin_, polygon_buf_, bin_items, depth_buf_, scene_.frame, zfail, cull, eps, cl_uint(1), tile_count_,
-               tile_constant_, tile_offset_, tile_fill_, tile_list_, stats_buf_);
-      launch(q, bin_, bin_items, ev, "shadow_bin");
+    offsets_ms += host_ms + ms_since(t0);
+    if (slots) {
+      set_args(scatter_, pair_buf_, cl_uint(slots), tile_offset_, tile_fill_, tile_list_);
+      launch(q, scatter_, slots, ev, "shadow_bin");
     }
     set_args(count_, buffers_.vis, scene_.positions, scene_.triangles_buffer, stream_.setup(), scene_.frame,
              polygon_buf_, tile_offset_, tile_list_, tile_constant_, volumes_.triangle_caster, volumes_.casters,

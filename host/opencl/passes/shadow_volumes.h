@@ -45,7 +45,7 @@ struct ShadowLightStats {
 //   shadow_auto (host)    auto lights: whether the eye lies in a volume (z-fail then);
 //   shadow_geometry       shadow_facing, shadow_edges, shadow_edge_planes, shadow_polygons;
 //   shadow_tile_depth     each tile's visible depth range, once per frame;
-//   shadow_bin            shadow_bin counting, then filling the tiles' lists;
+//   shadow_bin            shadow_bin (the pairs and counts), shadow_scatter (the tiles' lists);
 //   shadow_bin_offsets    (host) the scan of the tiles' counts between them;
 //   shadow_count          shadow_count: the mask bit per pixel.
 // Reads vis, positions, triangles, the stream's setup and the frame; writes
@@ -70,10 +70,10 @@ class ShadowVolumesPass : public Pass {
   const ShadowVolumeOptions options_;
   const bool orthographic_;
   const uint32_t tile_;
-  cl::Kernel facing_, edges_, planes_, polygons_, tile_depth_, bin_, count_;
+  cl::Kernel facing_, edges_, planes_, polygons_, tile_depth_, bin_, scatter_, count_;
   cl::Buffer facing_buf_, multiplicity_, plane_buf_, polygon_buf_, depth_buf_, tile_count_, tile_constant_,
-      tile_offset_, tile_fill_, tile_list_, stats_buf_;
-  size_t list_capacity_ = 0;
+      tile_offset_, tile_fill_, tile_list_, stats_buf_, pair_buf_;
+  size_t list_capacity_ = 0, pair_capacity_ = 0;
   uint32_t tiles_ = 0, last_count_ = 0;
   std::vector<ShadowLightStats> stats_;
 };
