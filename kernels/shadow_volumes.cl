@@ -354,10 +354,13 @@ CLS_INLINE void polygon_screen(constant ClsFrame* frame, global const ClsShadowP
 #endif
     ps->eb[e] = dot(pl.xyz, frame->ray_dx.xyz);
     ps->ec[e] = dot(pl.xyz, frame->ray_dy.xyz);
-    /* 1e-3 of the terms' sizes: far above float rounding of either form */
-    ps->em[e] = 1e-3f * (fabs(ps->ea[e]) + fabs(ps->eb[e]) * (float)frame->width +
-                         fabs(ps->ec[e]) * (float)frame->height +
-                         (fabs(pl.x) + fabs(pl.y) + fabs(pl.z)) * length(frame->ray_origin.xyz) + fabs(pl.w));
+    /* 1e-5 of the terms' sizes: far above the float rounding of either form
+     * (about 1e-7 of them), far below a pixel */
+    float size = fabs(ps->ea[e]) + fabs(ps->eb[e]) * (float)frame->width + fabs(ps->ec[e]) * (float)frame->height;
+#if ORTHOGRAPHIC
+    size += (fabs(pl.x) + fabs(pl.y) + fabs(pl.z)) * length(frame->ray_origin.xyz) + fabs(pl.w);
+#endif
+    ps->em[e] = 1e-5f * size;
   }
   const float3 n = q->normal.xyz, A = q->anchor.xyz;
 #if ORTHOGRAPHIC
