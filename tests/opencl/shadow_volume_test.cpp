@@ -735,7 +735,26 @@ TEST(ShadowVolume, DISABLED_MeasureArmadillo) {
       ms.push_back(ms_since(t0));
       ASSERT_EQ(m.size(), topo.edges.size());
     }
-    std::printf("    host facing + multiplicity (double, one thread): %.2f ms\n", median_of(ms));
+    // the same two steps on the device: shadow_facing and shadow_edges alone
+    Rig rig(s, g);
+    cl::Kernel facing(rig.program, "shadow_facing"), edges(rig.program, "shadow_edges");
+    const cl_uint C = cl_uint(topo.casters.size()), E = cl_uint(topo.edges.size());
+    cl::Buffer f = clshade::testing::output_buffer<cl_int>(C), m = clshade::testing::output_buffer<cl_int>(E);
+    const cls_float4 lv = shadow_light_vector(s.lights[0]);
+    const cl_float4 light{{lv.x, lv.y, lv.z, lv.w}};
+    set_args(facing, rig.volumes.casters, rig.volumes.positions, light, C, f);
+    set_args(edges, rig.volumes.edges, rig.volumes.incidence, f, E, m);
+    std::vector<double> dev;
+    for (int k = 0; k < frames + 1; ++k) {
+      cl::Event a, b;
+      auto range = [](size_t n) { return cl::NDRange((n + kLocal - 1) / kLocal * kLocal); };
+      runtime().queue.enqueueNDRangeKernel(facing, cl::NullRange, range(C), cl::NDRange(kLocal), nullptr, &a);
+      runtime().queue.enqueueNDRangeKernel(edges, cl::NullRange, range(E), cl::NDRange(kLocal), nullptr, &b);
+      runtime().queue.finish();
+      if (k) dev.push_back(event_ms(a) + event_ms(b));
+    }
+    std::printf("    host facing + multiplicity (double, one thread): %.2f ms; device shadow_facing + "
+                "shadow_edges: %.2f ms\n", median_of(ms), median_of(dev));
   }
   for (bool shadows : {false, true}) {  // the renderer's whole frame (shade does not read the mask yet)
     Scene u = s;
