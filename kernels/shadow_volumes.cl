@@ -558,6 +558,34 @@ CLS_INLINE int edge_sign(float4 plane, uint flip, float3 r, float w) {
  * shadow where it is > 0. A function of the ray, the point and its
  * triangle only, so a transparent layer (§8) calls it once with its own
  * point and triangle over the same lists. */
+/* What a polygon the ray meets (its edges' common sign s) adds to the count
+ * at the query point P on draw triangle `own`. */
+CLS_INLINE int crossing_count(global const ClsShadowPolygon* q, int s, float3 o, float3 P, uint own, uint zfail,
+                              float eps) {
+  const uint flags = q->flags;
+  const int c = -s * q->weight; /* +m entering, −m leaving */
+  const uint kind = CLS_SVP_KIND(flags);
+  if (kind == CLS_SVP_FAR) /* at t = +∞ where s agrees with det[δ]; behind every P */
+    return zfail && (s > 0) == ((flags & CLS_SVP_FAR_POSITIVE) != 0) ? -c : 0;
+  const float3 n = q->normal.xyz, A = q->anchor.xyz;
+  const float g = dot(n, A - o);
+  if (!(s > 0 ? g > 0.0f : g < 0.0f)) return 0; /* the line meets it behind the origin */
+  const float fP = dot(n, P - A);
+  if (kind == CLS_SVP_NEAR && (q->triangle == own || fabs(fP) <= eps * q->normal.w))
+    /* P's own cap: z-pass does not cross it, z-fail does; a volume the ray
+     * leaves at P is P's own, discounted */
+    return zfail ? -max(c, 0) : min(c, 0);
+  const bool front = fP != 0.0f && ((fP > 0.0f) == (s > 0));
+  return front != (zfail != 0) ? (zfail ? -c : c) : 0;
+}
+
+/* SPEC §7's count along the ray o + t·d for the query point P on draw
+ * triangle `own`, over the polygons list[first, last): z-pass (zfail = 0)
+ * sums the crossings in front of P, z-fail minus those behind it. P in
+ * shadow where it is > 0 (with the tile's whole-tile count and, in z-pass,
+ * own_cap_count added). A function of the ray, the point and its triangle
+ * only, so a transparent layer (§8) calls it once with its own point and
+ * triangle over the same lists. */
 CLS_INLINE int shadow_volume_count(float3 o, float3 d, float3 P, uint own, global const ClsShadowPolygon* polygons,
                                    global const uint* list, uint first, uint last, uint zfail, float eps) {
 #if ORTHOGRAPHIC
@@ -576,25 +604,7 @@ CLS_INLINE int shadow_volume_count(float3 o, float3 d, float3 P, uint own, globa
     if (s == 0) continue;
     bool hit = true;
     for (uint e = 1; e < edges && hit; ++e) hit = edge_sign(q->edge[e], CLS_SVP_FLIP(flags, e), r, w) == s;
-    if (!hit) continue;
-    const int c = -s * q->weight; /* +m entering, −m leaving */
-    const uint kind = CLS_SVP_KIND(flags);
-    if (kind == CLS_SVP_FAR) { /* at t = +∞ where s agrees with det[δ]; behind every P */
-      if (zfail && (s > 0) == ((flags & CLS_SVP_FAR_POSITIVE) != 0)) count -= c;
-      continue;
-    }
-    const float3 n = q->normal.xyz, A = q->anchor.xyz;
-    const float g = dot(n, A - o);
-    if (!(s > 0 ? g > 0.0f : g < 0.0f)) continue; /* the line meets it behind the origin */
-    const float fP = dot(n, P - A);
-    if (kind == CLS_SVP_NEAR && (q->triangle == own || fabs(fP) <= eps * q->normal.w)) {
-      /* P's own cap: z-pass does not cross it, z-fail does; a volume the
-       * ray leaves at P is P's own, discounted */
-      count += zfail ? -max(c, 0) : min(c, 0);
-      continue;
-    }
-    const bool front = fP != 0.0f && ((fP > 0.0f) == (s > 0));
-    if (front != (zfail != 0)) count += zfail ? -c : c;
+    if (hit) count += crossing_count(q, s, o, P, own, zfail, eps);
   }
   return count;
 }
@@ -648,5 +658,99 @@ kernel void shadow_count(global const ulong* vis, global const float4* positions
   }
   mask[p] = m;
 }
+
+#if TILE % 8 == 0
+/* The sign of an edge plane's value at eight rays (one lane each), as
+ * edge_sign; lanes are int8 with −1 for true. */
+CLS_INLINE int8 edge_sign_x8(float4 plane, uint flip, float8 rx, float8 ry, float8 rz, float w) {
+  float8 v = plane.x * rx + plane.y * ry + plane.z * rz - plane.w * w;
+  float3 n = plane.xyz;
+  if (flip) { v = -v; n = -n; }
+  const int tie = n.x != 0.0f ? (n.x > 0.0f ? 1 : -1)
+                              : n.y != 0.0f ? (n.y > 0.0f ? 1 : -1) : n.z != 0.0f ? (n.z > 0.0f ? 1 : -1) : 0;
+  return select(select((int8)(tie), (int8)(-1), v < 0.0f), (int8)(1), v > 0.0f);
+}
+
+/* shadow_count for 8 pixels of a tile's row per work-item: the polygons'
+ * edges are tested on all 8 rays at once and most polygons of a list miss
+ * all 8, so a list is read once per 8 pixels; the lanes a polygon meets go
+ * on through crossing_count as in shadow_volume_count. Same arguments and
+ * the same mask as shadow_count (tested). */
+kernel void shadow_count_x8(global const ulong* vis, global const float4* positions,
+                            global const ClsTriangle* triangles, global const ClsSetup* setup,
+                            constant ClsFrame* frame, global const ClsShadowPolygon* polygons,
+                            global const uint* tile_offset, global const uint* tile_list,
+                            global const int* tile_constant, global const int* triangle_caster,
+                            global const ClsCaster* casters, global const int* facing, global const float4* welded,
+                            uint zfail, float eps, uint bit, uint keep, global uint* mask) {
+  const uint g = get_global_id(0), per_tile = TILE * TILE / 8;
+  const uint tile = g / per_tile, k = g % per_tile;
+  const int tiles_x = frame->tiles_x, width = frame->width;
+  if (tile >= (uint)(tiles_x * frame->tiles_y)) return;
+  const int i0 = (int)(tile % (uint)tiles_x) * TILE + (int)(k % (TILE / 8)) * 8;
+  const int j = (int)(tile / (uint)tiles_x) * TILE + (int)(k / (TILE / 8));
+  if (i0 >= width || j >= frame->height) return;
+  const uint first = tile_offset[tile], last = tile_offset[tile + 1];
+  const int constant_count = tile_constant[tile];
+  float3 o[8], P[8];
+  uint own[8];
+  int count[8];
+  float rx[8], ry[8], rz[8];
+  int live[8];
+  for (int l = 0; l < 8; ++l) {
+    const int i = i0 + l;
+    live[l] = 0;
+    count[l] = 0;
+    own[l] = 0xFFFFFFFFu;
+    o[l] = P[l] = (float3)(0.0f);
+    rx[l] = ry[l] = rz[l] = 0.0f;
+    if (i >= width) continue;
+    const ulong key = vis[(size_t)j * width + i];
+    if (key == CLS_BACKGROUND_KEY) continue;
+    const uint t = (uint)key;
+    ClsTriangle tri = triangles[t];
+    float3 P0 = positions[tri.v0].xyz, P1 = positions[tri.v1].xyz, P2 = positions[tri.v2].xyz;
+    float3 d;
+    pixel_ray_w1(frame, (float)i, (float)j, &o[l], &d);
+    float3 b = ray_barycentrics_w1(o[l], d, P0, P1, P2, (setup[t].flags & CLS_TRI_SLIVER) != 0);
+    P[l] = v3_blend_w1(P0, P1, P2, b);
+    own[l] = t;
+    live[l] = -1;
+    count[l] = constant_count;
+    if (!zfail && !(setup[t].flags & CLS_TRI_CLIPPED))
+      count[l] += own_cap_count(frame, casters, facing, welded, triangle_caster[t], o[l]);
+#if ORTHOGRAPHIC
+    rx[l] = o[l].x; ry[l] = o[l].y; rz[l] = o[l].z;
+#else
+    rx[l] = d.x; ry[l] = d.y; rz[l] = d.z;
+#endif
+  }
+#if ORTHOGRAPHIC
+  const float w = 1.0f;
+#else
+  const float w = 0.0f;
+#endif
+  const float8 RX = vload8(0, rx), RY = vload8(0, ry), RZ = vload8(0, rz);
+  const int8 LIVE = vload8(0, live);
+  for (uint n = first; n < last; ++n) {
+    global const ClsShadowPolygon* q = polygons + tile_list[n];
+    const uint flags = q->flags, edges = CLS_SVP_EDGES(flags);
+    const int8 s = edge_sign_x8(q->edge[0], CLS_SVP_FLIP(flags, 0), RX, RY, RZ, w);
+    int8 hit = LIVE & (s != 0);
+    for (uint e = 1; e < edges && any(hit); ++e)
+      hit &= edge_sign_x8(q->edge[e], CLS_SVP_FLIP(flags, e), RX, RY, RZ, w) == s;
+    if (!any(hit)) continue;
+    int sl[8], hl[8];
+    vstore8(s, 0, sl);
+    vstore8(hit, 0, hl);
+    for (int l = 0; l < 8; ++l)
+      if (hl[l]) count[l] += crossing_count(q, sl[l], o[l], P[l], own[l], zfail, eps);
+  }
+  for (int l = 0; l < 8 && i0 + l < width; ++l) {
+    const size_t p = (size_t)j * width + i0 + l;
+    mask[p] = (mask[p] & keep) | (live[l] && count[l] > 0 ? 1u << bit : 0u);
+  }
+}
+#endif
 
 #endif /* SHADOW_VOLUMES */

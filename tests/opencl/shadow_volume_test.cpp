@@ -580,6 +580,28 @@ TEST(ShadowVolume, DepthCullingChangesNoBit) {
   }
 }
 
+// shadow_count_x8 gives shadow_count's mask bit for bit.
+TEST(ShadowVolume, EightWideCountsTheSame) {
+  std::vector<std::pair<const char*, TestScene>> cases;
+  cases.push_back({"soup, z-pass", soup_scene(8, point_light({1.5, 4, 1}, ShadowMethod::ZPass))});
+  cases.push_back({"icosphere, z-fail", sphere_scene(point_light({1.5, 4, 1}, ShadowMethod::ZFail))});
+  TestScene ortho = sphere_scene(directional_light({-0.4, -1, -0.3}));
+  ortho.scene.camera.projection = Projection::Orthographic;
+  ortho.scene.camera.height = 5;
+  cases.push_back({"orthographic", ortho});
+  for (auto& [what, t] : cases) {
+    ShadowVolumeOptions scalar;
+    scalar.eight_wide = false;
+    Rig a(t.scene, t.geometry), b(t.scene, t.geometry, scalar);
+    const std::vector<uint32_t> ma = a.render(), mb = b.render();
+    size_t shadowed = 0;
+    for (uint32_t m : ma) shadowed += m != 0;
+    std::printf("[8-wide, %s] %zu pixels in shadow\n", what, shadowed);
+    EXPECT_GT(shadowed, 100u) << what;
+    EXPECT_EQ(ma, mb) << what;
+  }
+}
+
 TEST(ShadowVolume, SeveralLightsKeepTheirOwnBits) {
   TestScene t = sphere_scene(point_light({1.5, 4, 1}, ShadowMethod::ZPass));
   t.scene.lights.push_back(directional_light({-0.4, -1, -0.3}, ShadowMethod::ZFail));

@@ -63,6 +63,7 @@ ShadowVolumesPass::ShadowVolumesPass(const cl::Program& program, const Features&
       options_(options),
       orthographic_(features.uses.orthographic),
       tile_(uint32_t(features.options.tile)),
+      eight_wide_(options.eight_wide && features.shades_8_wide() && features.options.tile % 8 == 0),
       facing_(program, "shadow_facing"),
       edges_(program, "shadow_edges"),
       planes_(program, "shadow_edge_planes"),
@@ -70,7 +71,7 @@ ShadowVolumesPass::ShadowVolumesPass(const cl::Program& program, const Features&
       tile_depth_(program, "shadow_tile_depth"),
       bin_(program, "shadow_bin"),
       scatter_(program, "shadow_scatter"),
-      count_(program, "shadow_count") {
+      count_(program, eight_wide_ ? "shadow_count_x8" : "shadow_count") {
   cl::Context& ctx = stream.context;
   const ShadowTopology& t = volumes.topology;
   const size_t C = t.casters.size(), E = t.edges.size(), V = t.positions.size();
@@ -193,7 +194,7 @@ void ShadowVolumesPass::enqueue(FrameContext& frame) {
              polygon_buf_, tile_offset_, tile_list_, tile_constant_, volumes_.triangle_caster, volumes_.casters,
              facing_buf_, volumes_.positions, zfail, eps, cl_uint(vl.bit), cl_uint(keep), buffers_.shadow_mask);
     keep |= 1u << vl.bit;
-    launch(q, count_, size_t(tiles_) * tile_ * tile_, ev, "shadow_count");
+    launch(q, count_, size_t(tiles_) * tile_ * tile_ / (eight_wide_ ? 8 : 1), ev, "shadow_count");
     last_count_ = C > 0 ? polygons : 0;
     stats_.push_back(st);
   }

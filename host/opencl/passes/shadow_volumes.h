@@ -28,6 +28,7 @@ struct ShadowVolumeScene {
 
 struct ShadowVolumeOptions {
   bool depth_cull = true;  // skip polygon-tile pairs by the tiles' depth bounds (tests and measurements turn it off)
+  bool eight_wide = true;  // shadow_count_x8 where the tile is a multiple of 8 and the kernels run 8-wide
 };
 
 // What one light's volumes cost in the last frame.
@@ -47,7 +48,7 @@ struct ShadowLightStats {
 //   shadow_tile_depth     each tile's visible depth range, once per frame;
 //   shadow_bin            shadow_bin (the pairs and counts), shadow_scatter (the tiles' lists);
 //   shadow_bin_offsets    (host) the scan of the tiles' counts between them;
-//   shadow_count          shadow_count: the mask bit per pixel.
+//   shadow_count          shadow_count_x8 (8 pixels of a row per work-item) or shadow_count: the mask bit per pixel.
 // Reads vis, positions, triangles, the stream's setup and the frame; writes
 // the volume lights' bits of shadow_mask, keeps the ray-cast lights' bits and
 // clears the rest (no light's), so the word is defined once every pass ran.
@@ -70,6 +71,7 @@ class ShadowVolumesPass : public Pass {
   const ShadowVolumeOptions options_;
   const bool orthographic_;
   const uint32_t tile_;
+  const bool eight_wide_;
   cl::Kernel facing_, edges_, planes_, polygons_, tile_depth_, bin_, scatter_, count_;
   cl::Buffer facing_buf_, multiplicity_, plane_buf_, polygon_buf_, depth_buf_, tile_count_, tile_constant_,
       tile_offset_, tile_fill_, tile_list_, stats_buf_, pair_buf_;
