@@ -443,6 +443,32 @@ CLS_INLINE int classify_tile(constant ClsFrame* frame, global const ClsShadowPol
   return CLS_TILE_PIXELS;
 }
 
+/* Which runs of 8 pixels of a tile's rows (bit row·TILE/8 + run, for
+ * shadow_count_x8) some ray of which may meet the polygon, by the same
+ * generous margins as the tile's own test; all bits where a tile has more
+ * than 32 runs. */
+CLS_INLINE uint row_groups(const ClsPolygonScreen* ps, uint edges, int tx, int ty) {
+#if TILE % 8 == 0 && TILE * TILE / 8 <= 32
+  uint groups = 0;
+  for (int r = 0; r < TILE; ++r) {
+    const float j = (float)(ty * TILE + r);
+    for (int h = 0; h < TILE / 8; ++h) {
+      const float i0 = (float)(tx * TILE + 8 * h), i1 = i0 + 7.0f;
+      bool can_pos = true, can_neg = true;
+      for (uint e = 0; e < edges; ++e) {
+        const float a = ps->ea[e] + ps->ec[e] * j, b = ps->eb[e], m = ps->em[e];
+        can_pos = can_pos && a + fmax(b * i0, b * i1) >= -m;
+        can_neg = can_neg && a + fmin(b * i0, b * i1) <= m;
+      }
+      if (can_pos || can_neg) groups |= 1u << (r * (TILE / 8) + h);
+    }
+  }
+  return groups;
+#else
+  return 0xFFFFFFFFu;
+#endif
+}
+
 /* Counts each tile's per-pixel polygons (tile_count) and writes each such
  * (tile, polygon) pair to `pairs` (while there is room: the host grows it and
  * runs this again when stats[CLS_SVS_SLOTS] exceeds `capacity`), sums the
@@ -451,7 +477,7 @@ CLS_INLINE int classify_tile(constant ClsFrame* frame, global const ClsShadowPol
  * left out (CLS_SVP_DRAWN). */
 kernel void shadow_bin(global const ClsShadowPolygon* polygons, uint count, global const ClsTileDepth* tile_depth,
                        constant ClsFrame* frame, uint zfail, uint cull, float eps, global uint* tile_count,
-                       global int* tile_constant, global uint2* pairs_out, uint capacity, global uint* stats) {
+                       global int* tile_constant, global uint4* pairs_out, uint capacity, global uint* stats) {
   uint s = get_global_id(0);
   if (s >= count) return;
   global const ClsShadowPolygon* q = polygons + s;
@@ -513,7 +539,7 @@ kernel void shadow_bin(global const ClsShadowPolygon* polygons, uint count, glob
         } else {
           atomic_inc(&tile_count[t]);
           uint slot = atomic_inc(&stats[CLS_SVS_SLOTS]);
-          if (slot < capacity) pairs_out[slot] = (uint2)(t, s);
+          if (slot < capacity) pairs_out[slot] = (uint4)(t, s, row_groups(&ps, edges, tx, ty), 0u);
         }
       }
   }
@@ -528,12 +554,14 @@ kernel void shadow_bin(global const ClsShadowPolygon* polygons, uint count, glob
 /* Each (tile, polygon) pair into its tile's list at tile_offset[tile] + a
  * slot (tile_fill, zero before). The order within a list varies from run to
  * run; the integer counts do not. */
-kernel void shadow_scatter(global const uint2* pairs, uint count, global const uint* tile_offset,
-                           global uint* tile_fill, global uint* tile_list) {
+kernel void shadow_scatter(global const uint4* pairs, uint count, global const uint* tile_offset,
+                           global uint* tile_fill, global uint* tile_list, global uint* tile_groups) {
   uint g = get_global_id(0);
   if (g >= count) return;
-  uint2 p = pairs[g];
-  tile_list[tile_offset[p.x] + atomic_inc(&tile_fill[p.x])] = p.y;
+  uint4 p = pairs[g];
+  uint at = tile_offset[p.x] + atomic_inc(&tile_fill[p.x]);
+  tile_list[at] = p.y;
+  tile_groups[at] = p.z;
 }
 
 /* --- per pixel: the count ---------------------------------------------- */
@@ -680,6 +708,7 @@ kernel void shadow_count_x8(global const ulong* vis, global const float4* positi
                             global const ClsTriangle* triangles, global const ClsSetup* setup,
                             constant ClsFrame* frame, global const ClsShadowPolygon* polygons,
                             global const uint* tile_offset, global const uint* tile_list,
+                            global const uint* tile_groups,
                             global const int* tile_constant, global const int* triangle_caster,
                             global const ClsCaster* casters, global const int* facing, global const float4* welded,
                             uint zfail, float eps, uint bit, uint keep, global uint* mask) {
@@ -732,7 +761,9 @@ kernel void shadow_count_x8(global const ulong* vis, global const float4* positi
 #endif
   const float8 RX = vload8(0, rx), RY = vload8(0, ry), RZ = vload8(0, rz);
   const int8 LIVE = vload8(0, live);
+  const uint group = 1u << (k & 31u); /* this work-item's run of 8 (row_groups) */
   for (uint n = first; n < last; ++n) {
+    if (!(tile_groups[n] & group)) continue;
     global const ClsShadowPolygon* q = polygons + tile_list[n];
     const uint flags = q->flags, edges = CLS_SVP_EDGES(flags);
     const int8 s = edge_sign_x8(q->edge[0], CLS_SVP_FLIP(flags, 0), RX, RY, RZ, w);

@@ -91,8 +91,9 @@ ShadowVolumesPass::ShadowVolumesPass(const cl::Program& program, const Features&
   stats_buf_ = buffer(sizeof(cl_uint) * CLS_SVS_COUNT, CL_MEM_ALLOC_HOST_PTR);
   list_capacity_ = 1;
   tile_list_ = buffer(sizeof(cl_uint));
+  tile_groups_ = buffer(sizeof(cl_uint));
   pair_capacity_ = std::max<size_t>(1024, 4 * (C + E));  // grown when a frame needs more
-  pair_buf_ = buffer(sizeof(cl_uint2) * pair_capacity_);
+  pair_buf_ = buffer(sizeof(cl_uint4) * pair_capacity_);
 }
 
 void ShadowVolumesPass::enqueue(FrameContext& frame) {
@@ -167,7 +168,7 @@ void ShadowVolumesPass::enqueue(FrameContext& frame) {
       host_ms += ms_since(t0);
       if (slots <= pair_capacity_) break;
       pair_capacity_ = size_t(slots) + slots / 4;  // room for a moving camera
-      pair_buf_ = cl::Buffer(stream_.context, CL_MEM_READ_WRITE, sizeof(cl_uint2) * pair_capacity_);
+      pair_buf_ = cl::Buffer(stream_.context, CL_MEM_READ_WRITE, sizeof(cl_uint4) * pair_capacity_);
     }
     const auto t0 = Clock::now();
     auto* counts = static_cast<cl_uint*>(q.enqueueMapBuffer(tile_count_, CL_TRUE, CL_MAP_READ, 0, 4 * tiles_));
@@ -184,15 +185,22 @@ void ShadowVolumesPass::enqueue(FrameContext& frame) {
     if (sum > list_capacity_) {
       list_capacity_ = size_t(sum) + sum / 4;
       tile_list_ = cl::Buffer(stream_.context, CL_MEM_READ_WRITE, 4 * list_capacity_);
+      tile_groups_ = cl::Buffer(stream_.context, CL_MEM_READ_WRITE, 4 * list_capacity_);
     }
     offsets_ms += host_ms + ms_since(t0);
     if (slots) {
-      set_args(scatter_, pair_buf_, cl_uint(slots), tile_offset_, tile_fill_, tile_list_);
+      set_args(scatter_, pair_buf_, cl_uint(slots), tile_offset_, tile_fill_, tile_list_, tile_groups_);
       launch(q, scatter_, slots, ev, "shadow_bin");
     }
-    set_args(count_, buffers_.vis, scene_.positions, scene_.triangles_buffer, stream_.setup(), scene_.frame,
-             polygon_buf_, tile_offset_, tile_list_, tile_constant_, volumes_.triangle_caster, volumes_.casters,
-             facing_buf_, volumes_.positions, zfail, eps, cl_uint(vl.bit), cl_uint(keep), buffers_.shadow_mask);
+    if (eight_wide_)  // the same arguments, with the lists' runs of 8 after the lists
+      set_args(count_, buffers_.vis, scene_.positions, scene_.triangles_buffer, stream_.setup(), scene_.frame,
+               polygon_buf_, tile_offset_, tile_list_, tile_groups_, tile_constant_, volumes_.triangle_caster,
+               volumes_.casters, facing_buf_, volumes_.positions, zfail, eps, cl_uint(vl.bit), cl_uint(keep),
+               buffers_.shadow_mask);
+    else
+      set_args(count_, buffers_.vis, scene_.positions, scene_.triangles_buffer, stream_.setup(), scene_.frame,
+               polygon_buf_, tile_offset_, tile_list_, tile_constant_, volumes_.triangle_caster, volumes_.casters,
+               facing_buf_, volumes_.positions, zfail, eps, cl_uint(vl.bit), cl_uint(keep), buffers_.shadow_mask);
     keep |= 1u << vl.bit;
     launch(q, count_, size_t(tiles_) * tile_ * tile_ / (eight_wide_ ? 8 : 1), ev, "shadow_count");
     last_count_ = C > 0 ? polygons : 0;
