@@ -15,12 +15,15 @@
  *   shadow_tile_depth  (once per frame) each tile's visible depth range;
  *   shadow_bin         each polygon into the tiles it may change (counted,
  *                      then, after the host's scan, shadow_scatter fills the
- *                      tiles' lists); a tile is skipped
- *                      when the polygon's plane lies beyond every visible
- *                      point of the tile (z-pass) or before all of them
- *                      (z-fail), from its depth at the tile's corner rays
- *                      (Stich, Wächter & Keller, GPU Gems 3 ch. 11);
- *   shadow_count       per pixel, the signed count over its tile's polygons;
+ *                      tiles' lists): per row of tiles the columns its edges
+ *                      allow, then per tile, from the corner rays, skipped
+ *                      where no ray meets it or its plane lies beyond every
+ *                      visible point (z-pass) or before all of them (z-fail:
+ *                      Stich, Wächter & Keller, GPU Gems 3 ch. 11), counted
+ *                      once for the tile where it changes every pixel alike,
+ *                      else listed; in z-pass casters drawn whole are left out;
+ *   shadow_count       per pixel (shadow_count_x8: per run of 8 pixels of a
+ *                      tile row), the signed count over its tile's polygons;
  *                      the light's bit of the shadow mask where it is > 0 (a
  *                      light's pass keeps the bits of ray-cast lights and of
  *                      the lights before it, and clears every other bit).

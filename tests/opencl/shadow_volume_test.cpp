@@ -735,7 +735,7 @@ TEST(ShadowVolume, DISABLED_MeasureArmadillo) {
     for (auto& t : times) rig.render(&t);
     const ShadowLightStats& st = rig.shadow->stats()[0];
     std::printf("[armadillo %dx%d, z-pass, depth culling %s] %zu casters, %zu edges; %u polygons; "
-                "%llu polygon-tile pairs by screen bounds, %llu met by a ray, %llu kept, %llu of them whole-tile\n",
+                "%llu polygon-tile pairs in the row spans, %llu met by a ray, %llu kept, %llu of them whole-tile\n",
                 s.image.width, s.image.height, cull ? "on" : "off", rig.volumes.topology.casters.size(),
                 rig.volumes.topology.edges.size(), st.polygons, (unsigned long long)st.pairs,
                 (unsigned long long)st.met, (unsigned long long)st.kept, (unsigned long long)st.constant);

@@ -166,6 +166,7 @@ void ShadowVolumesPass::enqueue(FrameContext& frame) {
       st.constant = sv[CLS_SVS_CONSTANT];
       slots = sv[CLS_SVS_SLOTS];
       host_ms += ms_since(t0);
+      if (slots >= 0xFFFFFF00u) throw RenderError("too many shadow polygon-tile pairs in one frame");
       if (slots <= pair_capacity_) break;
       pair_capacity_ = size_t(slots) + slots / 4;  // room for a moving camera
       pair_buf_ = cl::Buffer(stream_.context, CL_MEM_READ_WRITE, sizeof(cl_uint4) * pair_capacity_);
