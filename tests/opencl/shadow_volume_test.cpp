@@ -221,45 +221,58 @@ double segment_hit(const glm::dvec3& o, const glm::dvec3& d, const glm::dvec3& a
   return glm::dot(e2, qv) / det;
 }
 
-// Per pixel, bit k: the exact definition for the k-th shadowed light, at the
-// visible point of the device's key (the pixel ray meeting that triangle's
-// plane, in double).
-std::vector<uint32_t> exact_masks(const Scene& s, const SceneGeometry& g, const std::vector<uint64_t>& keys) {
-  const int W = s.image.width, H = s.image.height;
-  const CameraMatrices cam = camera_matrices(s.camera, W, H);
-  const double eps = scene_epsilon(g);
-  std::vector<std::array<glm::dvec3, 3>> casters;
-  for (const auto& t : g.triangles)
-    if (s.objects[t.object].casts_shadows)
-      casters.push_back({g.vertices[t.v[0]].position, g.vertices[t.v[1]].position, g.vertices[t.v[2]].position});
-  std::vector<uint32_t> mask(keys.size(), 0);
-  for (int j = 0; j < H; ++j)
-    for (int i = 0; i < W; ++i) {
-      const uint64_t key = keys[size_t(j) * W + i];
-      if (key == CLS_BACKGROUND_KEY) continue;
-      const DrawTriangle& t = g.triangles[key & 0xFFFFFFFFu];
-      const glm::dvec3 a = g.vertices[t.v[0]].position, b = g.vertices[t.v[1]].position,
-                       c = g.vertices[t.v[2]].position, n = glm::cross(b - a, c - a);
-      const Ray ray = camera_ray(cam, pixel_ndc(i, j, W, H));
-      const glm::dvec3 P = ray.origin + ray.direction * (glm::dot(n, a - ray.origin) / glm::dot(n, ray.direction));
-      int bit = 0;
-      for (const Light& l : s.lights) {
-        if (!l.shadows) continue;
-        const bool directional = l.type == LightType::Directional;
-        const glm::dvec3 d = directional ? -l.direction : l.position - P;
-        const double len = glm::length(d);
-        bool shadowed = false;
-        for (const auto& tri : casters) {
-          const double u = segment_hit(P, d, tri[0], tri[1], tri[2]);
-          if (u > 0 && u * len > eps && (directional || u * len < len - eps)) {
-            shadowed = true;
-            break;
-          }
+// SPEC §7's definition in double at the visible point of the device's key
+// (the pixel ray meeting that triangle's plane): bit k for the k-th shadowed light.
+class ExactShadows {
+ public:
+  ExactShadows(const Scene& s, const SceneGeometry& g)
+      : s_(s), g_(g), cam_(camera_matrices(s.camera, s.image.width, s.image.height)), eps_(scene_epsilon(g)) {
+    for (const auto& t : g.triangles)
+      if (s.objects[t.object].casts_shadows)
+        casters_.push_back(
+            {g.vertices[t.v[0]].position, g.vertices[t.v[1]].position, g.vertices[t.v[2]].position});
+  }
+  uint32_t at(const std::vector<uint64_t>& keys, int i, int j) const {
+    const int W = s_.image.width, H = s_.image.height;
+    const uint64_t key = keys[size_t(j) * W + i];
+    if (key == CLS_BACKGROUND_KEY) return 0;
+    const DrawTriangle& t = g_.triangles[key & 0xFFFFFFFFu];
+    const glm::dvec3 a = g_.vertices[t.v[0]].position, b = g_.vertices[t.v[1]].position,
+                     c = g_.vertices[t.v[2]].position, n = glm::cross(b - a, c - a);
+    const Ray ray = camera_ray(cam_, pixel_ndc(i, j, W, H));
+    const glm::dvec3 P = ray.origin + ray.direction * (glm::dot(n, a - ray.origin) / glm::dot(n, ray.direction));
+    uint32_t mask = 0;
+    int bit = 0;
+    for (const Light& l : s_.lights) {
+      if (!l.shadows) continue;
+      const bool directional = l.type == LightType::Directional;
+      const glm::dvec3 d = directional ? -l.direction : l.position - P;
+      const double len = glm::length(d);
+      for (const auto& tri : casters_) {
+        const double u = segment_hit(P, d, tri[0], tri[1], tri[2]);
+        if (u > 0 && u * len > eps_ && (directional || u * len < len - eps_)) {
+          mask |= 1u << bit;
+          break;
         }
-        if (shadowed) mask[size_t(j) * W + i] |= 1u << bit;
-        ++bit;
       }
+      ++bit;
     }
+    return mask;
+  }
+
+ private:
+  const Scene& s_;
+  const SceneGeometry& g_;
+  const CameraMatrices cam_;
+  const double eps_;
+  std::vector<std::array<glm::dvec3, 3>> casters_;
+};
+
+std::vector<uint32_t> exact_masks(const Scene& s, const SceneGeometry& g, const std::vector<uint64_t>& keys) {
+  const ExactShadows exact(s, g);
+  std::vector<uint32_t> mask(keys.size(), 0);
+  for (int j = 0; j < s.image.height; ++j)
+    for (int i = 0; i < s.image.width; ++i) mask[size_t(j) * s.image.width + i] = exact.at(keys, i, j);
   return mask;
 }
 
@@ -677,6 +690,75 @@ TEST(ShadowVolume, DeterministicAcrossThreadCounts) {
   EXPECT_GT(shadowed, 1000u);
 }
 
+// The armadillo on its floor (52 002 casters, self-shadowing, a jagged
+// terminator) at 960×540: the device's mask against the exact test at every
+// 7th pixel, z-pass and z-fail; a disagreement must have an exact answer
+// that differs in its 3×3 neighbourhood.
+Scene armadillo_scene(int width, SceneGeometry* g) {
+  const std::string mesh = clshade::testing::cgal_mesh("armadillo.off");
+  EXPECT_FALSE(mesh.empty()) << "needs Debian's libcgal-demo (" << clshade::testing::kCgalArchive << ")";
+  Scene s = base_scene(width, width * 9 / 16);
+  s.camera.eye = {0, 0.3, 3.7};
+  s.camera.target = {0, 0.05, 0};
+  s.camera.fovy = 40;
+  s.materials.push_back(Material{});
+  Object o;
+  o.mesh = MeshFile{mesh};
+  o.transform.translate = {0, -0.318, 0};
+  o.transform.rotate_degrees = 180;
+  o.transform.scale = glm::dvec3(0.0148);
+  s.objects.push_back(o);
+  s.lights.push_back(point_light({2, 3, 2.5}, ShadowMethod::ZPass));
+  *g = build_scene_geometry(s);
+  double lo = 1e300;
+  for (const auto& v : g->vertices) lo = std::min(lo, v.position.y);
+  add_mesh(s, *g, floor_quad(3, lo));
+  return s;
+}
+
+TEST(ShadowVolume, ArmadilloAgainstTheExactTest) {
+  SceneGeometry g;
+  Scene s = armadillo_scene(960, &g);
+  if (g.triangles.empty()) return;
+  for (ShadowMethod m : {ShadowMethod::ZPass, ShadowMethod::ZFail}) {
+    s.lights[0].shadow_method = m;
+    Rig rig(s, g);
+    const std::vector<uint32_t> dev = rig.render();
+    const std::vector<uint64_t> keys = rig.keys();
+    const ExactShadows exact(s, g);
+    const int W = s.image.width, H = s.image.height;
+    int sampled = 0, shadowed = 0, differ = 0, off_boundary = 0;
+    for (size_t p = 0; p < keys.size(); p += 7) {
+      if (keys[p] == CLS_BACKGROUND_KEY) continue;
+      const int i = int(p % W), j = int(p / W);
+      const uint32_t host = exact.at(keys, i, j) & 1u;
+      ++sampled;
+      shadowed += host;
+      if ((dev[p] & 1u) == host) continue;
+      ++differ;
+      bool boundary = false;
+      for (int dj = -1; dj <= 1 && !boundary; ++dj)
+        for (int di = -1; di <= 1 && !boundary; ++di) {
+          const int x = i + di, y = j + dj;
+          if (x >= 0 && y >= 0 && x < W && y < H) boundary = (exact.at(keys, x, y) & 1u) != host;
+        }
+      if (!boundary) {
+        ++off_boundary;
+        std::printf("    off the boundary: pixel (%d, %d), exact %u\n", i, j, host);
+      }
+    }
+    const ShadowLightStats& st = rig.shadow->stats()[0];
+    std::printf("[armadillo 960x540, %s] %d pixels sampled, %d in shadow; %d differ from the exact test, %d off a "
+                "shadow boundary; %llu of %llu polygon-tile pairs kept\n",
+                method_name(m), sampled, shadowed, differ, off_boundary, (unsigned long long)st.kept,
+                (unsigned long long)st.pairs);
+    EXPECT_GT(sampled, 10000);
+    EXPECT_GT(shadowed, 1000);
+    EXPECT_EQ(off_boundary, 0);
+    EXPECT_LE(differ * 200, sampled) << "at most 0.5 % of the sampled pixels may differ";
+  }
+}
+
 // --- measurement (docs/performance.md, "Shadows"), run by hand: ---------------
 //   build/tests/shadow_volume_test --gtest_also_run_disabled_tests \
 //       --gtest_filter=ShadowVolume.DISABLED_MeasureArmadillo
@@ -704,26 +786,10 @@ std::map<std::string, double> median_passes(const std::vector<std::vector<PassTi
 }  // namespace
 
 TEST(ShadowVolume, DISABLED_MeasureArmadillo) {
-  const std::string mesh = clshade::testing::cgal_mesh("armadillo.off");
-  ASSERT_FALSE(mesh.empty()) << "needs Debian's libcgal-demo (" << clshade::testing::kCgalArchive << ")";
   const char* w = std::getenv("CLSHADE_MEASURE_WIDTH");  // smaller for a quick look; 1920 by default
-  const int width = w ? std::atoi(w) : 1920;
-  Scene s = base_scene(width, width * 9 / 16);
-  s.camera.eye = {0, 0.3, 3.7};
-  s.camera.target = {0, 0.05, 0};
-  s.camera.fovy = 40;
-  s.materials.push_back(Material{});
-  Object o;
-  o.mesh = MeshFile{mesh};
-  o.transform.translate = {0, -0.318, 0};
-  o.transform.rotate_degrees = 180;
-  o.transform.scale = glm::dvec3(0.0148);
-  s.objects.push_back(o);
-  s.lights.push_back(point_light({2, 3, 2.5}, ShadowMethod::ZPass));
-  SceneGeometry g = build_scene_geometry(s);
-  double lo = 1e300;
-  for (const auto& v : g.vertices) lo = std::min(lo, v.position.y);
-  add_mesh(s, g, floor_quad(3, lo));
+  SceneGeometry g;
+  Scene s = armadillo_scene(w ? std::atoi(w) : 1920, &g);
+  ASSERT_FALSE(g.triangles.empty());
   const char* n = std::getenv("CLSHADE_MEASURE_FRAMES");
   const int frames = n ? std::atoi(n) : 9;
   for (bool cull : {true, false}) {
