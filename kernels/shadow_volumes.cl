@@ -493,8 +493,9 @@ kernel void shadow_bin(global const ClsShadowPolygon* polygons, uint count, glob
    * of tiles the columns some ray of which may meet the polygon (a long
    * sliver's bounding box holds many more): for edge signs all +1, every
    * edge's maximum over the tile must reach −M, for all −1 its minimum +M,
-   * and each is monotonic in the column. M is generous; classify_tile then
-   * decides each tile of the spans with its own margins. */
+   * and each is monotonic in the column (a bound rounded outward: floor for
+   * the first column, ceil for the last). classify_tile then decides each
+   * tile of the spans. */
   const uint edges = CLS_SVP_EDGES(q->flags);
   ClsPolygonScreen ps;
   polygon_screen(frame, q, &ps);
@@ -507,12 +508,12 @@ kernel void shadow_bin(global const ClsShadowPolygon* polygons, uint count, glob
       const float a = ps.ea[e], b = ps.eb[e], m = ps.em[e];
       const float rmax = a + fmax(ps.ec[e] * j0, ps.ec[e] * j1), rmin = a + fmin(ps.ec[e] * j0, ps.ec[e] * j1);
       /* max over the tile ≥ −m: b > 0: rmax + b·(T·tx + T − 1) ≥ −m; b < 0: rmax + b·T·tx ≥ −m */
-      if (b > 0.0f) plo = fmax(plo, floor((-m - rmax - b * (T - 1.0f)) / (b * T)) - 1.0f);
-      else if (b < 0.0f) phi = fmin(phi, ceil((-m - rmax) / (b * T)) + 1.0f);
+      if (b > 0.0f) plo = fmax(plo, floor((-m - rmax - b * (T - 1.0f)) / (b * T)));
+      else if (b < 0.0f) phi = fmin(phi, ceil((-m - rmax) / (b * T)));
       else if (rmax < -m) phi = -1.0f;
       /* min over the tile ≤ m: b > 0: rmin + b·T·tx ≤ m; b < 0: rmin + b·(T·tx + T − 1) ≤ m */
-      if (b > 0.0f) nhi = fmin(nhi, ceil((m - rmin) / (b * T)) + 1.0f);
-      else if (b < 0.0f) nlo = fmax(nlo, floor((m - rmin - b * (T - 1.0f)) / (b * T)) - 1.0f);
+      if (b > 0.0f) nhi = fmin(nhi, ceil((m - rmin) / (b * T)));
+      else if (b < 0.0f) nlo = fmax(nlo, floor((m - rmin - b * (T - 1.0f)) / (b * T)));
       else if (rmin > m) nhi = -1.0f;
     }
     /* the union of the two spans, as one or two column ranges */
