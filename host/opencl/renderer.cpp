@@ -10,6 +10,7 @@
 #include "opencl/passes/raster.h"
 #include "opencl/passes/readback.h"
 #include "opencl/passes/shade.h"
+#include "opencl/passes/shadow_volumes.h"
 #include "opencl/passes/shadow_raycast.h"
 #include "opencl/passes/vertex_stage.h"
 #include "opencl/raster_stream.h"
@@ -24,6 +25,7 @@ struct OpenCLRenderer::Impl {
   DeviceScene scene;
   FrameBuffers buffers;
   RasterStream stream;  // the scene's triangles into buffers.vis
+  std::unique_ptr<ShadowVolumeScene> volumes;  // casters and edges, when some light counts shadow volumes
   std::unique_ptr<DeviceShadowRays> shadow_rays;  // the BVH and raycast lights, when some light casts rays
   // One program and pass list per FrameOutput, built on first use.
   struct Plan {
@@ -42,6 +44,7 @@ struct OpenCLRenderer::Impl {
                RasterInput{buffers.clip, scene.positions, scene.triangles_buffer, scene.objects, scene.frame,
                            scene.triangles},
                buffers.vis) {
+    if (ShadowVolumesPass::enabled(features)) volumes = std::make_unique<ShadowVolumeScene>(r.context, s, g, features);
     if (features.casts_shadow_rays()) shadow_rays = std::make_unique<DeviceShadowRays>(r.context, s, g, features);
   }
 
@@ -59,6 +62,8 @@ struct OpenCLRenderer::Impl {
     if (LightPolygonsPass::enabled(f)) v.push_back(std::make_unique<LightPolygonsPass>(p.program, scene, buffers));
     v.push_back(std::make_unique<ClearPass>(p.program, scene, buffers));
     stream.append_passes(p.program, v);  // setup, tile_offsets, raster
+    if (ShadowVolumesPass::enabled(f))
+      v.push_back(std::make_unique<ShadowVolumesPass>(p.program, f, *volumes, scene, buffers, stream));
     // after any shadow-volume pass: it replaces only its own lights' mask bits
     if (ShadowRaycastPass::enabled(f))
       v.push_back(std::make_unique<ShadowRaycastPass>(p.program, scene, buffers, stream, *shadow_rays));

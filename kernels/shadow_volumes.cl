@@ -1,0 +1,791 @@
+/* Shadow volumes, counted per pixel and light (SPEC §7).
+ *
+ * Per light and frame (host/opencl/passes/shadow_volumes.cpp runs them in
+ * this order, after the raster stream and before shade):
+ *   shadow_facing      each casting triangle's facing, decided once: +1 when
+ *                      its winding faces the light, −1 (flipped), 0 (its plane
+ *                      holds the light: skipped, with its edges);
+ *   shadow_edges       each welded edge's multiplicity: the sum of its
+ *                      orientations in the oriented triangles (0: dropped);
+ *   shadow_edge_planes each canonical edge's plane through the eye, once per
+ *                      edge (finite u→v, at infinity u∞→v∞, and u→u∞ per vertex);
+ *   shadow_polygons    the volume: near caps, side quads (a triangle for a
+ *                      directional light) with their multiplicity, far caps
+ *                      (z-fail), each with its edge planes and screen tiles;
+ *   shadow_tile_depth  (once per frame) each tile's visible depth range;
+ *   shadow_bin         each polygon into the tiles it may change (counted,
+ *                      then, after the host's scan, shadow_scatter fills the
+ *                      tiles' lists): per row of tiles the columns its edges
+ *                      allow, then per tile, from the corner rays, skipped
+ *                      where no ray meets it or its plane lies beyond every
+ *                      visible point (z-pass) or before all of them (z-fail:
+ *                      Stich, Wächter & Keller, GPU Gems 3 ch. 11), counted
+ *                      once for the tile where it changes every pixel alike,
+ *                      else listed; in z-pass casters drawn whole are left out;
+ *   shadow_count       per pixel (shadow_count_x8: per run of 8 pixels of a
+ *                      tile row), the signed count over its tile's polygons;
+ *                      the light's bit of the shadow mask where it is > 0 (a
+ *                      light's pass keeps the bits of ray-cast lights and of
+ *                      the lights before it, and clears every other bit).
+ *
+ * The count is analytic along the pixel ray r(t) = o + t·d from its origin,
+ * so no near or far plane can cut a volume: the ray meets a polygon iff the
+ * signs of its edge planes agree (a plane through the eye and the edge, or,
+ * orthographic, containing the view direction). Each canonical edge's plane
+ * is computed once and a polygon that runs the edge the other way negates
+ * the value after evaluating it, so two polygons sharing an edge see exactly
+ * opposite values whatever the compiler fuses; a zero value is decided by
+ * the sign of the plane's normal taken lexicographically — the ray moved by
+ * (ε, ε², ε³) — so a ray on a shared edge or vertex is counted once. The
+ * crossing is in front of the query point P iff P and o lie on opposite
+ * sides of the polygon's plane; it counts −s·m, s the edge signs' common
+ * value and m the multiplicity: +m entering the volume, −m leaving it.
+ * z-pass sums the crossings in front of P, z-fail minus those behind it
+ * (far caps at t = +∞ included). A near cap within ε (SPEC §7) of P — its
+ * own triangle always — is P's own: in z-pass it is not crossed, in z-fail
+ * it is, and where the ray leaves its volume there (the eye sees its unlit
+ * side) that volume is discounted: the count then is the number of casters
+ * the segment from P to the light crosses.
+ *
+ * Counts are integer sums, so the mask does not depend on the order in
+ * which polygons were binned or work-items ran. Host twin:
+ * tests/opencl/shadow_volume_test.cpp (the exact segment test, in double).
+ */
+#if SHADOW_VOLUMES
+#include "shadow_types.h"
+#pragma OPENCL EXTENSION cl_khr_global_int32_base_atomics : enable
+
+/* --- per light: facing and multiplicity ------------------------------ */
+
+/* light: xyz the position (w = 1) or, directional (w = 0), the travel direction. */
+CLS_INLINE float3 away_from_light(float4 light, float3 A) {
+  return light.w != 0.0f ? A - light.xyz : light.xyz;
+}
+
+kernel void shadow_facing(global const ClsCaster* casters, global const float4* welded, float4 light, uint count,
+                          global int* facing) {
+  uint i = get_global_id(0);
+  if (i >= count) return;
+  ClsCaster c = casters[i];
+  float3 A = welded[c.a].xyz, B = welded[c.b].xyz, C = welded[c.c].xyz;
+  float toward = dot(cross(B - A, C - A), -away_from_light(light, A));
+  facing[i] = toward > 0.0f ? 1 : (toward < 0.0f ? -1 : 0);
+}
+
+kernel void shadow_edges(global const ClsShadowEdge* edges, global const int* incidence, global const int* facing,
+                         uint count, global int* multiplicity) {
+  uint e = get_global_id(0);
+  if (e >= count) return;
+  ClsShadowEdge ed = edges[e];
+  int m = 0;
+  for (uint k = 0; k < ed.count; ++k) {
+    int x = incidence[ed.first + k];
+    int f = facing[abs(x) - 1];
+    m += x > 0 ? f : -f;
+  }
+  multiplicity[e] = m;
+}
+
+/* --- per frame and light: the edge planes ----------------------------- */
+
+/* The plane of the edge A→B and the eye (perspective: eye-centred, value
+ * n·d; orthographic: containing the view direction F, value n·o − c). */
+CLS_INLINE float4 plane_finite(constant ClsFrame* frame, float3 A, float3 B) {
+#if ORTHOGRAPHIC
+  float3 n = cross(frame->ray_dir.xyz, B - A);
+  return (float4)(n, dot(n, A));
+#else
+  float3 e = frame->eye.xyz;
+  return (float4)(cross(A - e, B - e), 0.0f);
+#endif
+}
+
+/* A→A∞, A∞ the point at infinity in direction δ */
+CLS_INLINE float4 plane_to_infinity(constant ClsFrame* frame, float3 A, float3 delta) {
+#if ORTHOGRAPHIC
+  float3 n = cross(frame->ray_dir.xyz, delta);
+  return (float4)(n, dot(n, A));
+#else
+  return (float4)(cross(A - frame->eye.xyz, delta), 0.0f);
+#endif
+}
+
+/* A∞→B∞, the line at infinity */
+CLS_INLINE float4 plane_at_infinity(constant ClsFrame* frame, float3 da, float3 db) {
+#if ORTHOGRAPHIC
+  return (float4)(0.0f, 0.0f, 0.0f, -dot(cross(da, db), frame->ray_dir.xyz));
+#else
+  return (float4)(cross(da, db), 0.0f);
+#endif
+}
+
+/* planes[0, E): u→v of edge e; [E, 2E): u∞→v∞; [2E, 2E + V): vertex u → u∞. */
+kernel void shadow_edge_planes(global const ClsShadowEdge* edges, global const float4* welded, float4 light,
+                               constant ClsFrame* frame, uint num_edges, uint num_vertices, global float4* planes) {
+  uint g = get_global_id(0);
+  if (g < num_edges) {
+    ClsShadowEdge ed = edges[g];
+    float3 U = welded[ed.u].xyz, V = welded[ed.v].xyz;
+    planes[g] = plane_finite(frame, U, V);
+    planes[num_edges + g] = plane_at_infinity(frame, away_from_light(light, U), away_from_light(light, V));
+  } else if (g < num_edges + num_vertices) {
+    uint u = g - num_edges;
+    float3 U = welded[u].xyz;
+    planes[2 * num_edges + u] = plane_to_infinity(frame, U, away_from_light(light, U));
+  }
+}
+
+/* --- per frame and light: the polygons --------------------------------- */
+
+/* The tiles whose pixel centres the polygon's projection may cover, from its
+ * finite vertices p[0, np) and its directions to infinity q[0, nq):
+ * every tile when a vertex is not in front of the eye (a central projection
+ * then wraps), else the tiles of its bounding box with a pixel's margin. */
+CLS_INLINE void polygon_tiles(constant ClsFrame* frame, const float3* p, int np, const float3* q, int nq,
+                              ClsShadowPolygon* out) {
+  const float W = (float)frame->width, H = (float)frame->height;
+  float x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
+  bool all = false;
+  for (int k = 0; k < np + nq; ++k) {
+    float4 X = k < np ? (float4)(p[k], 1.0f) : (float4)(q[k - np], 0.0f);
+    float cx = dot(frame->vp_row0, X), cy = dot(frame->vp_row1, X), cw = dot(frame->vp_row3, X);
+#if ORTHOGRAPHIC
+    if (k >= np) { /* a direction: the projection runs off the screen its way */
+      float sx = cx * W, sy = -cy * H;
+      if (sx > 0.0f) x1 = INFINITY;
+      if (sx < 0.0f) x0 = -INFINITY;
+      if (sy > 0.0f) y1 = INFINITY;
+      if (sy < 0.0f) y0 = -INFINITY;
+      continue;
+    }
+#else
+    if (!(cw > 0.0f)) { all = true; break; }
+#endif
+    float sx = (cx / cw * 0.5f + 0.5f) * W, sy = (0.5f - cy / cw * 0.5f) * H;
+    x0 = fmin(x0, sx); x1 = fmax(x1, sx); y0 = fmin(y0, sy); y1 = fmax(y1, sy);
+  }
+  const int last_tx = frame->tiles_x - 1, last_ty = frame->tiles_y - 1;
+#if ORTHOGRAPHIC
+  if (np == 0) all = true; /* a far cap: seen along every ray or none */
+#endif
+  if (all) {
+    out->tx0 = 0; out->ty0 = 0; out->tx1 = last_tx; out->ty1 = last_ty;
+    return;
+  }
+  /* centres i + 0.5 in [x0, x1], a pixel of margin for rounding */
+  float i0 = floor(x0 - 0.5f) - 1.0f, i1 = ceil(x1 - 0.5f) + 1.0f;
+  float j0 = floor(y0 - 0.5f) - 1.0f, j1 = ceil(y1 - 0.5f) + 1.0f;
+  if (!(i0 <= W - 1.0f && i1 >= 0.0f && j0 <= H - 1.0f && j1 >= 0.0f)) { /* off screen (or NaN) */
+    out->tx0 = 1; out->tx1 = 0; out->ty0 = 1; out->ty1 = 0;
+    return;
+  }
+  out->tx0 = (int)fmax(i0, 0.0f) / TILE; out->tx1 = (int)fmin(i1, W - 1.0f) / TILE;
+  out->ty0 = (int)fmax(j0, 0.0f) / TILE; out->ty1 = (int)fmin(j1, H - 1.0f) / TILE;
+  out->tx1 = min(out->tx1, last_tx); out->ty1 = min(out->ty1, last_ty);
+}
+
+CLS_INLINE void no_polygon(global ClsShadowPolygon* out) {
+  out->weight = 0;
+  out->tx0 = 1; out->tx1 = 0; out->ty0 = 1; out->ty1 = 0;
+}
+
+/* The oriented cap's vertices x[3] (welded ids) and, per edge x_k → x_k+1,
+ * its edge index and whether it runs the canonical u→v. */
+CLS_INLINE void oriented_cap(ClsCaster c, int f, uint* x, uint* e, bool* runs_uv) {
+  if (f > 0) {
+    x[0] = c.a; x[1] = c.b; x[2] = c.c;
+    for (int k = 0; k < 3; ++k) { e[k] = (uint)abs(c.edge[k]) - 1; runs_uv[k] = c.edge[k] > 0; }
+  } else { /* a, c, b: a→c, c→b, b→a reverse the original edges 2, 1, 0 */
+    x[0] = c.a; x[1] = c.c; x[2] = c.b;
+    for (int k = 0; k < 3; ++k) { int o = c.edge[2 - k]; e[k] = (uint)abs(o) - 1; runs_uv[k] = !(o > 0); }
+  }
+}
+
+/* Slot s: near cap s < C; side of edge s − C < E; far cap s − C − E < C
+ * (launched for z-fail only). */
+kernel void shadow_polygons(global const ClsCaster* casters, global const int* facing,
+                            global const ClsShadowEdge* edges, global const int* multiplicity,
+                            global const float4* welded, global const float4* planes, float4 light,
+                            constant ClsFrame* frame, uint num_casters, uint num_edges, uint num_vertices,
+                            uint count, global const uint* tile_count, global const ClsSetup* setup,
+                            global ClsShadowPolygon* polygons) {
+  uint s = get_global_id(0);
+  if (s >= count) return;
+  global ClsShadowPolygon* out = polygons + s;
+  ClsShadowPolygon q;
+  float3 p[3], dirs[3];
+  const bool directional = light.w == 0.0f;
+  if (s < num_casters || s >= num_casters + num_edges) { /* a cap */
+    const bool far = s >= num_casters;
+    const uint i = far ? s - num_casters - num_edges : s;
+    ClsCaster c = casters[i];
+    int f = facing[i];
+    if (f == 0) { no_polygon(out); return; }
+    uint x[3], e[3];
+    bool runs[3];
+    oriented_cap(c, f, x, e, runs);
+    for (int k = 0; k < 3; ++k) p[k] = welded[x[k]].xyz;
+    q.triangle = c.triangle;
+    q.source = i;
+    q.weight = 1;
+    if (!far) {
+      uint flips = 0;
+      for (int k = 0; k < 3; ++k) {
+        q.edge[k] = planes[e[k]];
+        flips |= (runs[k] ? 0u : 1u) << (8 + k);
+      }
+      q.edge[3] = (float4)(0.0f);
+      float3 n = cross(p[1] - p[0], p[2] - p[0]);
+      q.normal = (float4)(n, length(n));
+      q.anchor = (float4)(p[0], 1.0f);
+      const bool drawn = tile_count[c.triangle] > 0 && !(setup[c.triangle].flags & CLS_TRI_CLIPPED);
+      q.flags = CLS_SVP_NEAR | (3u << 2) | flips | (f < 0 ? CLS_SVP_FLIPPED : 0u) | (drawn ? CLS_SVP_DRAWN : 0u);
+      polygon_tiles(frame, p, 3, dirs, 0, &q);
+    } else {
+      /* (x0∞, x2∞, x1∞): its edges reverse the cap's edges 2, 1, 0, at infinity */
+      for (int k = 0; k < 3; ++k) dirs[k] = away_from_light(light, p[k]);
+      float det = dot(dirs[0], cross(dirs[2], dirs[1]));
+      if (det == 0.0f) { no_polygon(out); return; }
+      uint flips = 0;
+      for (int k = 0; k < 3; ++k) {
+        q.edge[k] = planes[num_edges + e[2 - k]];
+        flips |= (runs[2 - k] ? 1u : 0u) << (8 + k);
+      }
+      q.edge[3] = (float4)(0.0f);
+      q.normal = (float4)(0.0f);
+      q.anchor = (float4)(0.0f);
+      q.flags = CLS_SVP_FAR | (3u << 2) | flips | (det > 0.0f ? CLS_SVP_FAR_POSITIVE : 0u) |
+                (f < 0 ? CLS_SVP_FLIPPED : 0u);
+      float3 d3[3] = {dirs[0], dirs[2], dirs[1]};
+      polygon_tiles(frame, p, 0, d3, 3, &q);
+    }
+  } else { /* the side of edge u < v, wound (v, u, u∞, v∞): it cancels u→v in the caps */
+    const uint e = s - num_casters;
+    int m = multiplicity[e];
+    if (m == 0) { no_polygon(out); return; }
+    ClsShadowEdge ed = edges[e];
+    float3 U = welded[ed.u].xyz, V = welded[ed.v].xyz;
+    float3 dU = away_from_light(light, U), dV = away_from_light(light, V);
+    q.edge[0] = planes[e];                        /* v→u */
+    q.edge[1] = planes[2 * num_edges + ed.u];     /* u→u∞ */
+    if (directional) {                            /* (v, u, δ∞) */
+      q.edge[2] = planes[2 * num_edges + ed.v];   /* δ∞→v: v→v∞ reversed */
+      q.edge[3] = (float4)(0.0f);
+      q.flags = CLS_SVP_SIDE | (3u << 2) | (1u << 8) | (1u << 10);
+    } else {
+      q.edge[2] = planes[num_edges + e];          /* u∞→v∞ */
+      q.edge[3] = planes[2 * num_edges + ed.v];   /* v∞→v */
+      q.flags = CLS_SVP_SIDE | (4u << 2) | (1u << 8) | (1u << 11);
+    }
+    float3 n = cross(U - V, dU);
+    q.normal = (float4)(n, length(n));
+    q.anchor = (float4)(U, 1.0f);
+    q.weight = m;
+    q.triangle = 0xFFFFFFFFu;
+    q.source = e;
+    p[0] = U; p[1] = V;
+    dirs[0] = dU; dirs[1] = dV;
+    polygon_tiles(frame, p, 2, dirs, directional ? 1 : 2, &q);
+  }
+  *out = q;
+}
+
+/* --- per frame: the tiles' depth ranges -------------------------------- */
+
+/* A raster key's depth (raster.cl depth_key_bits inverted). */
+CLS_INLINE float key_depth(ulong key) {
+  uint hi = (uint)(key >> 32);
+#if ORTHOGRAPHIC
+  return as_float(hi);
+#else
+  return as_float(0xFFFFFFFFu - hi);
+#endif
+}
+
+kernel void shadow_tile_depth(global const ulong* vis, constant ClsFrame* frame, global ClsTileDepth* depth) {
+  uint t = get_global_id(0);
+  const int tiles_x = frame->tiles_x, width = frame->width, height = frame->height;
+  if (t >= (uint)(tiles_x * frame->tiles_y)) return;
+  int x0 = (int)(t % (uint)tiles_x) * TILE, y0 = (int)(t / (uint)tiles_x) * TILE;
+  float lo = INFINITY, hi = -INFINITY;
+  for (int j = y0; j < min(height, y0 + TILE); ++j)
+    for (int i = x0; i < min(width, x0 + TILE); ++i) {
+      ulong key = vis[(size_t)j * width + i];
+      if (key == CLS_BACKGROUND_KEY) continue;
+      float z = key_depth(key);
+      lo = fmin(lo, z);
+      hi = fmax(hi, z);
+    }
+  depth[t].lo = lo;
+  depth[t].hi = hi;
+}
+
+/* --- per frame and light: binning -------------------------------------- */
+
+/* What a polygon does to a tile's pixels, judged at the four corner pixels'
+ * rays (edge values and depth in key units — 1/dist in perspective, the
+ * distance in orthographic — are affine over the tile's rays, so their
+ * extremes lie at corners), with margins for rounding and SPEC §7's ε:
+ * nothing (no ray of the tile meets it, or, by the tile's depth range, it
+ * lies beyond every visible point in z-pass or before all of them in
+ * z-fail: Stich, Wächter & Keller's depth-bounds test), the same count for
+ * every pixel (every ray meets it, on the counted side of every visible
+ * point), or a count per pixel. */
+#define CLS_TILE_NONE 0
+#define CLS_TILE_CONSTANT 1
+#define CLS_TILE_PIXELS 2
+#define CLS_TILE_CULLED 3 /* met by some ray, but beyond (z-pass) or before (z-fail) every visible point */
+
+/* A polygon's edge values and plane depth as affine functions of the pixel
+ * (i, j): v = a + b·i + c·j, computed once per polygon for its tiles. */
+typedef struct {
+  float ea[4], eb[4], ec[4], em[4]; /* edges (flipped as the polygon runs them) and a generous rounding margin */
+  float za, zb, zc;                 /* the plane's depth in key units (perspective) or along the ray (orthographic) */
+  float g;                          /* perspective: n·(A − eye), the side of the eye */
+  bool depth_known;
+} ClsPolygonScreen;
+
+CLS_INLINE void polygon_screen(constant ClsFrame* frame, global const ClsShadowPolygon* q, ClsPolygonScreen* ps) {
+  const uint flags = q->flags, edges = CLS_SVP_EDGES(flags);
+  for (uint e = 0; e < edges; ++e) {
+    float4 pl = q->edge[e];
+    if (CLS_SVP_FLIP(flags, e)) pl = -pl;
+#if ORTHOGRAPHIC
+    ps->ea[e] = dot(pl.xyz, frame->ray_origin.xyz) - pl.w;
+#else
+    ps->ea[e] = dot(pl.xyz, frame->ray_dir.xyz);
+#endif
+    ps->eb[e] = dot(pl.xyz, frame->ray_dx.xyz);
+    ps->ec[e] = dot(pl.xyz, frame->ray_dy.xyz);
+    /* 1e-5 of the terms' sizes: far above the float rounding of either form
+     * (about 1e-7 of them), far below a pixel */
+    float size = fabs(ps->ea[e]) + fabs(ps->eb[e]) * (float)frame->width + fabs(ps->ec[e]) * (float)frame->height;
+#if ORTHOGRAPHIC
+    size += (fabs(pl.x) + fabs(pl.y) + fabs(pl.z)) * length(frame->ray_origin.xyz) + fabs(pl.w);
+#endif
+    ps->em[e] = 1e-5f * size;
+  }
+  const float3 n = q->normal.xyz, A = q->anchor.xyz;
+#if ORTHOGRAPHIC
+  const float nf = dot(n, frame->ray_dir.xyz);
+  ps->depth_known = nf != 0.0f;
+  const float inv = ps->depth_known ? 1.0f / nf : 0.0f;
+  ps->za = dot(n, A - frame->ray_origin.xyz) * inv;
+  ps->zb = -dot(n, frame->ray_dx.xyz) * inv;
+  ps->zc = -dot(n, frame->ray_dy.xyz) * inv;
+  ps->g = 0.0f;
+#else
+  ps->g = dot(n, A - frame->eye.xyz);
+  ps->depth_known = ps->g != 0.0f;
+  const float inv = ps->depth_known ? 1.0f / ps->g : 0.0f;
+  ps->za = dot(n, frame->ray_dir.xyz) * inv; /* 1/dist of the plane; ≤ 0: behind the eye or never */
+  ps->zb = dot(n, frame->ray_dx.xyz) * inv;
+  ps->zc = dot(n, frame->ray_dy.xyz) * inv;
+#endif
+}
+
+CLS_INLINE int classify_tile(constant ClsFrame* frame, global const ClsShadowPolygon* q, const ClsPolygonScreen* ps,
+                             int tx, int ty, ClsTileDepth td, uint zfail, uint cull, float eps,
+                             int* constant_count) {
+  const float i0 = (float)(tx * TILE), i1 = (float)min(frame->width - 1, tx * TILE + TILE - 1);
+  const float j0 = (float)(ty * TILE), j1 = (float)min(frame->height - 1, ty * TILE + TILE - 1);
+  const uint flags = q->flags, edges = CLS_SVP_EDGES(flags);
+  /* edges: some edge ≤ 0 at every corner rules out s = +1, some ≥ 0 s = −1;
+   * all beyond the margin at every corner, the same way: every ray meets it */
+  bool can_pos = true, can_neg = true, all_pos = true, all_neg = true;
+  for (uint e = 0; e < edges; ++e) {
+    const float a = ps->ea[e], b = ps->eb[e], c = ps->ec[e], m = ps->em[e];
+    const float hi = a + fmax(b * i0, b * i1) + fmax(c * j0, c * j1);
+    const float lo = a + fmin(b * i0, b * i1) + fmin(c * j0, c * j1);
+    can_pos = can_pos && hi >= -m;
+    can_neg = can_neg && lo <= m;
+    all_pos = all_pos && lo > m;
+    all_neg = all_neg && hi < -m;
+  }
+  if (!can_pos && !can_neg) return CLS_TILE_NONE;
+  const bool full = all_pos || all_neg;
+  const int s = all_pos ? 1 : -1;
+  const uint kind = CLS_SVP_KIND(flags);
+  if (kind == CLS_SVP_FAR) { /* at t = +∞: behind every point (z-fail only) */
+    if (!full) return CLS_TILE_PIXELS;
+    if ((s > 0) != ((flags & CLS_SVP_FAR_POSITIVE) != 0)) return CLS_TILE_NONE;
+    *constant_count = s * q->weight; /* −c */
+    return CLS_TILE_CONSTANT;
+  }
+  if (!ps->depth_known) return CLS_TILE_PIXELS;
+  const float zhi = ps->za + fmax(ps->zb * i0, ps->zb * i1) + fmax(ps->zc * j0, ps->zc * j1);
+  const float zlo = ps->za + fmin(ps->zb * i0, ps->zb * i1) + fmin(ps->zc * j0, ps->zc * j1);
+#if ORTHOGRAPHIC
+  const float lo_margin = 1e-4f * fabs(td.lo) + 2.0f * eps, hi_margin = 1e-4f * fabs(td.hi) + 2.0f * eps;
+  const bool beyond_all = zlo > td.hi + hi_margin, before_all = zhi < td.lo - lo_margin;
+#else
+  /* nearer is larger: beyond every visible point, before all of them */
+  const bool beyond_all = zhi < td.lo * (1.0f - 1e-4f) - eps * td.lo * td.lo;
+  const bool before_all = zlo > td.hi * (1.0f + 1e-4f) + eps * td.hi * td.hi;
+#endif
+  const bool in_front_of_origin = zlo > 0.0f;
+  if (cull && (zfail ? before_all : beyond_all)) return CLS_TILE_CULLED;
+  if (!full) return CLS_TILE_PIXELS;
+  /* every ray meets it: at t > 0 where s agrees with the side of the origin */
+  if (zfail ? (beyond_all && in_front_of_origin) : (before_all && in_front_of_origin)) {
+#if ORTHOGRAPHIC
+    const float3 n = q->normal.xyz, A = q->anchor.xyz;
+    bool ahead = true;
+    for (int k = 0; k < 4; ++k) {
+      float3 o = frame->ray_origin.xyz + (k & 1 ? i1 : i0) * frame->ray_dx.xyz + (k >> 1 ? j1 : j0) * frame->ray_dy.xyz;
+      ahead = ahead && (s > 0 ? dot(n, A - o) > 0.0f : dot(n, A - o) < 0.0f);
+    }
+#else
+    const bool ahead = s > 0 ? ps->g > 0.0f : ps->g < 0.0f;
+#endif
+    if (!ahead) return CLS_TILE_PIXELS; /* rounding disagrees with the depths: leave it to the pixels */
+    const int c = -s * q->weight;
+    *constant_count = zfail ? -c : c;
+    return CLS_TILE_CONSTANT;
+  }
+  return CLS_TILE_PIXELS;
+}
+
+/* Which runs of 8 pixels of a tile's rows (bit row·TILE/8 + run, for
+ * shadow_count_x8) some ray of which may meet the polygon, by the same
+ * generous margins as the tile's own test; all bits where a tile has more
+ * than 32 runs. */
+CLS_INLINE uint row_groups(const ClsPolygonScreen* ps, uint edges, int tx, int ty) {
+#if TILE % 8 == 0 && TILE * TILE / 8 <= 32
+  uint groups = 0;
+  for (int r = 0; r < TILE; ++r) {
+    const float j = (float)(ty * TILE + r);
+    for (int h = 0; h < TILE / 8; ++h) {
+      const float i0 = (float)(tx * TILE + 8 * h), i1 = i0 + 7.0f;
+      bool can_pos = true, can_neg = true;
+      for (uint e = 0; e < edges; ++e) {
+        const float a = ps->ea[e] + ps->ec[e] * j, b = ps->eb[e], m = ps->em[e];
+        can_pos = can_pos && a + fmax(b * i0, b * i1) >= -m;
+        can_neg = can_neg && a + fmin(b * i0, b * i1) <= m;
+      }
+      if (can_pos || can_neg) groups |= 1u << (r * (TILE / 8) + h);
+    }
+  }
+  return groups;
+#else
+  return 0xFFFFFFFFu;
+#endif
+}
+
+/* Counts each tile's per-pixel polygons (tile_count) and writes each such
+ * (tile, polygon) pair to `pairs` (while there is room: the host grows it and
+ * runs this again when stats[CLS_SVS_SLOTS] exceeds `capacity`), sums the
+ * polygons that change every pixel of a tile alike into tile_constant, and
+ * counts the light's pairs (stats: CLS_SVS_*). In z-pass a drawn near cap is
+ * left out (CLS_SVP_DRAWN). */
+kernel void shadow_bin(global const ClsShadowPolygon* polygons, uint count, global const ClsTileDepth* tile_depth,
+                       constant ClsFrame* frame, uint zfail, uint cull, float eps, global uint* tile_count,
+                       global int* tile_constant, global uint4* pairs_out, uint capacity, global uint* stats) {
+  uint s = get_global_id(0);
+  if (s >= count) return;
+  global const ClsShadowPolygon* q = polygons + s;
+  if (q->weight == 0) return;
+  atomic_inc(&stats[CLS_SVS_POLYGONS]);
+  if (!zfail && (q->flags & CLS_SVP_DRAWN)) return;
+  const int tx0 = q->tx0, tx1 = q->tx1, ty0 = q->ty0, ty1 = q->ty1;
+  const int tiles_x = frame->tiles_x;
+  /* The edges as affine functions of the pixel (i, j), to find in each row
+   * of tiles the columns some ray of which may meet the polygon (a long
+   * sliver's bounding box holds many more): for edge signs all +1, every
+   * edge's maximum over the tile must reach −M, for all −1 its minimum +M,
+   * and each is monotonic in the column (a bound rounded outward: floor for
+   * the first column, ceil for the last). classify_tile then decides each
+   * tile of the spans. */
+  const uint edges = CLS_SVP_EDGES(q->flags);
+  ClsPolygonScreen ps;
+  polygon_screen(frame, q, &ps);
+  uint pairs = 0, met = 0, kept = 0, whole = 0;
+  const float T = (float)TILE;
+  for (int ty = ty0; ty <= ty1; ++ty) {
+    const float j0 = (float)(ty * TILE), j1 = j0 + T - 1.0f;
+    float plo = (float)tx0, phi = (float)tx1, nlo = (float)tx0, nhi = (float)tx1; /* s = +1, s = −1 */
+    for (uint e = 0; e < edges; ++e) {
+      const float a = ps.ea[e], b = ps.eb[e], m = ps.em[e];
+      const float rmax = a + fmax(ps.ec[e] * j0, ps.ec[e] * j1), rmin = a + fmin(ps.ec[e] * j0, ps.ec[e] * j1);
+      /* max over the tile ≥ −m: b > 0: rmax + b·(T·tx + T − 1) ≥ −m; b < 0: rmax + b·T·tx ≥ −m */
+      if (b > 0.0f) plo = fmax(plo, floor((-m - rmax - b * (T - 1.0f)) / (b * T)));
+      else if (b < 0.0f) phi = fmin(phi, ceil((-m - rmax) / (b * T)));
+      else if (rmax < -m) phi = -1.0f;
+      /* min over the tile ≤ m: b > 0: rmin + b·T·tx ≤ m; b < 0: rmin + b·(T·tx + T − 1) ≤ m */
+      if (b > 0.0f) nhi = fmin(nhi, ceil((m - rmin) / (b * T)));
+      else if (b < 0.0f) nlo = fmax(nlo, floor((m - rmin - b * (T - 1.0f)) / (b * T)));
+      else if (rmin > m) nhi = -1.0f;
+    }
+    /* the union of the two spans, as one or two column ranges */
+    int spans[4] = {(int)fmax(plo, (float)tx0), (int)fmin(phi, (float)tx1), (int)fmax(nlo, (float)tx0),
+                    (int)fmin(nhi, (float)tx1)};
+    if (!(plo <= phi)) { spans[0] = 1; spans[1] = 0; }
+    if (!(nlo <= nhi)) { spans[2] = 1; spans[3] = 0; }
+    if (spans[0] <= spans[1] && spans[2] <= spans[3] && spans[2] <= spans[1] + 1 && spans[0] <= spans[3] + 1) {
+      spans[0] = min(spans[0], spans[2]); spans[1] = max(spans[1], spans[3]);
+      spans[2] = 1; spans[3] = 0;
+    }
+    for (int sp = 0; sp < 4; sp += 2)
+      for (int tx = spans[sp]; tx <= spans[sp + 1]; ++tx) {
+        uint t = (uint)(ty * tiles_x + tx);
+        ClsTileDepth td = tile_depth[t];
+        if (td.lo > td.hi) continue; /* background only */
+        ++pairs;
+        int constant_count = 0;
+        int what = classify_tile(frame, q, &ps, tx, ty, td, zfail, cull, eps, &constant_count);
+        if (what == CLS_TILE_NONE) continue;
+        ++met;
+        if (what == CLS_TILE_CULLED) continue;
+        ++kept;
+        if (what == CLS_TILE_CONSTANT) {
+          ++whole;
+          atomic_add(&tile_constant[t], constant_count);
+        } else {
+          atomic_inc(&tile_count[t]);
+          uint slot = atomic_inc(&stats[CLS_SVS_SLOTS]);
+          if (slot < capacity) pairs_out[slot] = (uint4)(t, s, row_groups(&ps, edges, tx, ty), 0u);
+        }
+      }
+  }
+  if (pairs) {
+    atomic_add(&stats[CLS_SVS_PAIRS], pairs);
+    atomic_add(&stats[CLS_SVS_KEPT], kept);
+    atomic_add(&stats[CLS_SVS_MET], met);
+    atomic_add(&stats[CLS_SVS_CONSTANT], whole);
+  }
+}
+
+/* Each (tile, polygon) pair into its tile's list at tile_offset[tile] + a
+ * slot (tile_fill, zero before). The order within a list varies from run to
+ * run; the integer counts do not. */
+kernel void shadow_scatter(global const uint4* pairs, uint count, global const uint* tile_offset,
+                           global uint* tile_fill, global uint* tile_list, global uint* tile_groups) {
+  uint g = get_global_id(0);
+  if (g >= count) return;
+  uint4 p = pairs[g];
+  uint at = tile_offset[p.x] + atomic_inc(&tile_fill[p.x]);
+  tile_list[at] = p.y;
+  tile_groups[at] = p.z;
+}
+
+/* --- per pixel: the count ---------------------------------------------- */
+
+/* The sign of an edge plane's value at the ray (r, w), negated where the
+ * polygon runs the edge the other way; 0 only for a degenerate plane. */
+CLS_INLINE int edge_sign(float4 plane, uint flip, float3 r, float w) {
+  float v = dot(plane.xyz, r) - plane.w * w;
+  float3 n = plane.xyz;
+  if (flip) { v = -v; n = -n; }
+  if (v != 0.0f) return v > 0.0f ? 1 : -1;
+  /* on the plane: the ray moved by (ε, ε², ε³) */
+  if (n.x != 0.0f) return n.x > 0.0f ? 1 : -1;
+  if (n.y != 0.0f) return n.y > 0.0f ? 1 : -1;
+  if (n.z != 0.0f) return n.z > 0.0f ? 1 : -1;
+  return 0;
+}
+
+/* SPEC §7's count along the ray o + t·d for the query point P on draw
+ * triangle `own`, over the polygons list[first, last): z-pass (zfail = 0)
+ * sums the crossings in front of P, z-fail minus those behind it. P in
+ * shadow where it is > 0. A function of the ray, the point and its
+ * triangle only, so a transparent layer (§8) calls it once with its own
+ * point and triangle over the same lists. */
+/* What a polygon the ray meets (its edges' common sign s) adds to the count
+ * at the query point P on draw triangle `own`. */
+CLS_INLINE int crossing_count(global const ClsShadowPolygon* q, int s, float3 o, float3 P, uint own, uint zfail,
+                              float eps) {
+  const uint flags = q->flags;
+  const int c = -s * q->weight; /* +m entering, −m leaving */
+  const uint kind = CLS_SVP_KIND(flags);
+  if (kind == CLS_SVP_FAR) /* at t = +∞ where s agrees with det[δ]; behind every P */
+    return zfail && (s > 0) == ((flags & CLS_SVP_FAR_POSITIVE) != 0) ? -c : 0;
+  const float3 n = q->normal.xyz, A = q->anchor.xyz;
+  const float g = dot(n, A - o);
+  if (!(s > 0 ? g > 0.0f : g < 0.0f)) return 0; /* the line meets it behind the origin */
+  const float fP = dot(n, P - A);
+  if (kind == CLS_SVP_NEAR && (q->triangle == own || fabs(fP) <= eps * q->normal.w))
+    /* P's own cap: z-pass does not cross it, z-fail does; a volume the ray
+     * leaves at P is P's own, discounted */
+    return zfail ? -max(c, 0) : min(c, 0);
+  const bool front = fP != 0.0f && ((fP > 0.0f) == (s > 0));
+  return front != (zfail != 0) ? (zfail ? -c : c) : 0;
+}
+
+/* SPEC §7's count along the ray o + t·d for the query point P on draw
+ * triangle `own`, over the polygons list[first, last): z-pass (zfail = 0)
+ * sums the crossings in front of P, z-fail minus those behind it. P in
+ * shadow where it is > 0 (with the tile's whole-tile count and, in z-pass,
+ * own_cap_count added). A function of the ray, the point and its triangle
+ * only, so a transparent layer (§8) calls it once with its own point and
+ * triangle over the same lists. */
+CLS_INLINE int shadow_volume_count(float3 o, float3 d, float3 P, uint own, global const ClsShadowPolygon* polygons,
+                                   global const uint* list, uint first, uint last, uint zfail, float eps) {
+#if ORTHOGRAPHIC
+  const float3 r = o;
+  const float w = 1.0f;
+#else
+  const float3 r = d;
+  const float w = 0.0f;
+#endif
+  int count = 0;
+  for (uint k = first; k < last; ++k) {
+    global const ClsShadowPolygon* q = polygons + list[k];
+    const uint flags = q->flags;
+    const uint edges = CLS_SVP_EDGES(flags);
+    int s = edge_sign(q->edge[0], CLS_SVP_FLIP(flags, 0), r, w);
+    if (s == 0) continue;
+    bool hit = true;
+    for (uint e = 1; e < edges && hit; ++e) hit = edge_sign(q->edge[e], CLS_SVP_FLIP(flags, e), r, w) == s;
+    if (hit) count += crossing_count(q, s, o, P, own, zfail, eps);
+  }
+  return count;
+}
+
+/* z-pass: the own cap of a point on a drawn caster (left out of the lists):
+ * −1 where the eye sees its unlit side (the point's own volume, discounted). */
+CLS_INLINE int own_cap_count(constant ClsFrame* frame, global const ClsCaster* casters, global const int* facing,
+                             global const float4* welded, int caster, float3 o) {
+  if (caster < 0) return 0;
+  const int f = facing[caster];
+  if (f == 0) return 0;
+  ClsCaster c = casters[caster];
+  float3 A = welded[c.a].xyz, B = welded[f > 0 ? c.b : c.c].xyz, C = welded[f > 0 ? c.c : c.b].xyz;
+  float g = dot(cross(B - A, C - A), A - o); /* > 0: the eye on the unlit side */
+  return g > 0.0f ? -1 : 0;
+}
+
+kernel void shadow_count(global const ulong* vis, global const float4* positions, global const ClsTriangle* triangles,
+                         global const ClsSetup* setup, constant ClsFrame* frame,
+                         global const ClsShadowPolygon* polygons, global const uint* tile_offset,
+                         global const uint* tile_list, global const int* tile_constant,
+                         global const int* triangle_caster, global const ClsCaster* casters,
+                         global const int* facing, global const float4* welded, uint zfail, float eps, uint bit,
+                         uint keep, global uint* mask) {
+  /* tile-major: a work-group's pixels share a tile and its list */
+  const uint g = get_global_id(0), per_tile = TILE * TILE;
+  const uint tile = g / per_tile, k = g % per_tile;
+  const int tiles_x = frame->tiles_x, width = frame->width;
+  if (tile >= (uint)(tiles_x * frame->tiles_y)) return;
+  const int i = (int)(tile % (uint)tiles_x) * TILE + (int)(k % TILE);
+  const int j = (int)(tile / (uint)tiles_x) * TILE + (int)(k / TILE);
+  if (i >= width || j >= frame->height) return;
+  const size_t p = (size_t)j * width + i;
+  uint m = mask[p] & keep; /* the bits other passes own, and earlier lights' */
+  const ulong key = vis[p];
+  const uint first = tile_offset[tile], last = tile_offset[tile + 1];
+  const int constant_count = tile_constant[tile];
+  if (key != CLS_BACKGROUND_KEY) {
+    /* the visible point exactly as shade computes it */
+    const uint t = (uint)key;
+    ClsTriangle tri = triangles[t];
+    float3 P0 = positions[tri.v0].xyz, P1 = positions[tri.v1].xyz, P2 = positions[tri.v2].xyz;
+    float3 o, d;
+    pixel_ray_w1(frame, (float)i, (float)j, &o, &d);
+    float3 b = ray_barycentrics_w1(o, d, P0, P1, P2, (setup[t].flags & CLS_TRI_SLIVER) != 0);
+    float3 P = v3_blend_w1(P0, P1, P2, b);
+    int count = constant_count + shadow_volume_count(o, d, P, t, polygons, tile_list, first, last, zfail, eps);
+    if (!zfail && !(setup[t].flags & CLS_TRI_CLIPPED))
+      count += own_cap_count(frame, casters, facing, welded, triangle_caster[t], o);
+    if (count > 0) m |= 1u << bit;
+  }
+  mask[p] = m;
+}
+
+#if TILE % 8 == 0
+/* The sign of an edge plane's value at eight rays (one lane each), as
+ * edge_sign; lanes are int8 with −1 for true. */
+CLS_INLINE int8 edge_sign_x8(float4 plane, uint flip, float8 rx, float8 ry, float8 rz, float w) {
+  float8 v = plane.x * rx + plane.y * ry + plane.z * rz - plane.w * w;
+  float3 n = plane.xyz;
+  if (flip) { v = -v; n = -n; }
+  const int tie = n.x != 0.0f ? (n.x > 0.0f ? 1 : -1)
+                              : n.y != 0.0f ? (n.y > 0.0f ? 1 : -1) : n.z != 0.0f ? (n.z > 0.0f ? 1 : -1) : 0;
+  return select(select((int8)(tie), (int8)(-1), v < 0.0f), (int8)(1), v > 0.0f);
+}
+
+/* shadow_count for 8 pixels of a tile's row per work-item: the polygons'
+ * edges are tested on all 8 rays at once and most polygons of a list miss
+ * all 8, so a list is read once per 8 pixels; the lanes a polygon meets go
+ * on through crossing_count as in shadow_volume_count. Same arguments and
+ * the same mask as shadow_count (tested). */
+kernel void shadow_count_x8(global const ulong* vis, global const float4* positions,
+                            global const ClsTriangle* triangles, global const ClsSetup* setup,
+                            constant ClsFrame* frame, global const ClsShadowPolygon* polygons,
+                            global const uint* tile_offset, global const uint* tile_list,
+                            global const uint* tile_groups,
+                            global const int* tile_constant, global const int* triangle_caster,
+                            global const ClsCaster* casters, global const int* facing, global const float4* welded,
+                            uint zfail, float eps, uint bit, uint keep, global uint* mask) {
+  const uint g = get_global_id(0), per_tile = TILE * TILE / 8;
+  const uint tile = g / per_tile, k = g % per_tile;
+  const int tiles_x = frame->tiles_x, width = frame->width;
+  if (tile >= (uint)(tiles_x * frame->tiles_y)) return;
+  const int i0 = (int)(tile % (uint)tiles_x) * TILE + (int)(k % (TILE / 8)) * 8;
+  const int j = (int)(tile / (uint)tiles_x) * TILE + (int)(k / (TILE / 8));
+  if (i0 >= width || j >= frame->height) return;
+  const uint first = tile_offset[tile], last = tile_offset[tile + 1];
+  const int constant_count = tile_constant[tile];
+  float3 o[8], P[8];
+  uint own[8];
+  int count[8];
+  float rx[8], ry[8], rz[8];
+  int live[8];
+  for (int l = 0; l < 8; ++l) {
+    const int i = i0 + l;
+    live[l] = 0;
+    count[l] = 0;
+    own[l] = 0xFFFFFFFFu;
+    o[l] = P[l] = (float3)(0.0f);
+    rx[l] = ry[l] = rz[l] = 0.0f;
+    if (i >= width) continue;
+    const ulong key = vis[(size_t)j * width + i];
+    if (key == CLS_BACKGROUND_KEY) continue;
+    const uint t = (uint)key;
+    ClsTriangle tri = triangles[t];
+    float3 P0 = positions[tri.v0].xyz, P1 = positions[tri.v1].xyz, P2 = positions[tri.v2].xyz;
+    float3 d;
+    pixel_ray_w1(frame, (float)i, (float)j, &o[l], &d);
+    float3 b = ray_barycentrics_w1(o[l], d, P0, P1, P2, (setup[t].flags & CLS_TRI_SLIVER) != 0);
+    P[l] = v3_blend_w1(P0, P1, P2, b);
+    own[l] = t;
+    live[l] = -1;
+    count[l] = constant_count;
+    if (!zfail && !(setup[t].flags & CLS_TRI_CLIPPED))
+      count[l] += own_cap_count(frame, casters, facing, welded, triangle_caster[t], o[l]);
+#if ORTHOGRAPHIC
+    rx[l] = o[l].x; ry[l] = o[l].y; rz[l] = o[l].z;
+#else
+    rx[l] = d.x; ry[l] = d.y; rz[l] = d.z;
+#endif
+  }
+#if ORTHOGRAPHIC
+  const float w = 1.0f;
+#else
+  const float w = 0.0f;
+#endif
+  const float8 RX = vload8(0, rx), RY = vload8(0, ry), RZ = vload8(0, rz);
+  const int8 LIVE = vload8(0, live);
+  const uint group = 1u << (k & 31u); /* this work-item's run of 8 (row_groups) */
+  for (uint n = first; n < last; ++n) {
+    if (!(tile_groups[n] & group)) continue;
+    global const ClsShadowPolygon* q = polygons + tile_list[n];
+    const uint flags = q->flags, edges = CLS_SVP_EDGES(flags);
+    const int8 s = edge_sign_x8(q->edge[0], CLS_SVP_FLIP(flags, 0), RX, RY, RZ, w);
+    int8 hit = LIVE & (s != 0);
+    for (uint e = 1; e < edges && any(hit); ++e)
+      hit &= edge_sign_x8(q->edge[e], CLS_SVP_FLIP(flags, e), RX, RY, RZ, w) == s;
+    if (!any(hit)) continue;
+    int sl[8], hl[8];
+    vstore8(s, 0, sl);
+    vstore8(hit, 0, hl);
+    for (int l = 0; l < 8; ++l)
+      if (hl[l]) count[l] += crossing_count(q, sl[l], o[l], P[l], own[l], zfail, eps);
+  }
+  for (int l = 0; l < 8 && i0 + l < width; ++l) {
+    const size_t p = (size_t)j * width + i0 + l;
+    mask[p] = (mask[p] & keep) | (live[l] && count[l] > 0 ? 1u << bit : 0u);
+  }
+}
+#endif
+
+#endif /* SHADOW_VOLUMES */
