@@ -133,6 +133,7 @@ int cmd_render(const CommonOptions& o, const std::string& out_path, const std::s
   rep.frame_ms = median(warm);
   rep.passes = median_passes(std::vector<std::vector<PassTime>>(passes.begin() + (repeat > 1 ? 1 : 0), passes.end()));
   rep.layers = last.layers;
+  rep.shadows = last.shadows;
   if (!last.rgba8.empty())
     write_image_8bit(out_path, last.width, last.height, rgb_from_rgba(last.rgba8));
   else

@@ -86,6 +86,22 @@ std::string report_json(const RenderReport& r) {
                    {"overflow_pixels", r.layers->overflow_pixels},
                    {"overflow_fragments", r.layers->overflow_fragments},
                    {"histogram", r.layers->histogram}};
+  // Only where some light has shadows: other reports are unchanged.
+  if (!r.shadows.empty()) {
+    std::vector<ShadowStats> lights = r.shadows;
+    std::stable_sort(lights.begin(), lights.end(), [](const ShadowStats& a, const ShadowStats& b) { return a.light < b.light; });
+    nlohmann::ordered_json shadows = nlohmann::ordered_json::array();
+    for (const ShadowStats& s : lights) {
+      nlohmann::ordered_json e = {{"light", s.light}, {"method", s.method}};
+      if (s.method == "zpass" || s.method == "zfail")
+        e.update({{"polygons", s.polygons}, {"tile_pairs", s.pairs}, {"tile_pairs_met", s.met},
+                  {"tile_pairs_kept", s.kept}, {"tile_pairs_culled", s.met - s.kept},
+                  {"tile_pairs_constant", s.constant}});
+      if (s.method == "raycast") e["bvh_build_ms"] = s.bvh_build_ms;
+      shadows.push_back(e);
+    }
+    j["shadows"] = shadows;
+  }
   return j.dump(2) + "\n";
 }
 

@@ -26,6 +26,7 @@ struct RenderReport {
   std::vector<std::pair<std::string, double>> passes;  // per-pass median over the warm repeats
   std::vector<MeshLoadReport> meshes;                  // what loading did to each object's mesh
   std::optional<LayerStats> layers;                    // transparent layers of the last frame (SPEC §8)
+  std::vector<ShadowStats> shadows;                    // per shadowed light, of the last frame (SPEC §7)
 };
 
 // One line per mesh whose loading changed something (split non-manifold

@@ -11,13 +11,6 @@ std::unique_ptr<Backend> open_backend(const std::string& kind, const std::string
   throw RenderError("unknown backend \"" + kind + "\" (expected opencl or host)");
 }
 
-void refuse_shadows_until_implemented(const Scene& scene) {
-  for (size_t i = 0; i < scene.lights.size(); ++i)
-    if (scene.lights[i].shadows)
-      throw InputError(scene.path, "/lights/" + std::to_string(i) + "/shadows",
-                       "shadows are not drawn yet by this backend (SPEC §7)");
-}
-
 void refuse_transparency_until_implemented(const Scene& scene) {
   for (const Object& o : scene.objects) {
     const Material& m = scene.materials[size_t(o.material)];

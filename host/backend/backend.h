@@ -50,9 +50,6 @@ class Backend {
                                                 VertexShadingInfo* info = nullptr) = 0;
 };
 
-// Shadows (SPEC §7) are accepted by the loader but not drawn by a backend yet:
-// exit 2 naming the first shadowed light. Removed when each backend draws them.
-void refuse_shadows_until_implemented(const Scene& scene);
 // Transparency (SPEC §8) is drawn by the host reference only until the
 // kernels capture and composite layers: exit 2 naming the first transparent
 // material an object uses (screen door included).

@@ -31,12 +31,26 @@ struct LayerStats {
   std::vector<size_t> histogram;  // [k]: pixels with k layers composited, k = 0 … max_layers
 };
 
+// One shadowed light's shadows in a frame (SPEC §7), for the render report.
+struct ShadowStats {
+  int light = 0;           // index into the scene's lights
+  std::string method;      // what found S_L: "zpass" or "zfail" (auto decides per frame), "raycast";
+                           // the reference's "scanline" or "ray test"
+  uint32_t polygons = 0;   // shadow volumes: near caps, sides after cancellation, far caps (z-fail)
+  uint64_t pairs = 0;      // polygon-tile pairs over tiles that show something
+  uint64_t met = 0;        // of those, the pairs some pixel ray of the tile meets
+  uint64_t kept = 0;       // of those, the pairs depth-bounds culling kept
+  uint64_t constant = 0;   // of those, the pairs counted once for their whole tile
+  double bvh_build_ms = 0; // ray casting: the BVH's build (once per scene)
+};
+
 struct Frame {
   Image linear;                  // unmapped linear RGB (SPEC §2, before the output mapping)
   int width = 0, height = 0;
   std::vector<uint8_t> rgba8;    // mapped and encoded RGBA8 (alpha 255), when a backend made it
   std::vector<PassTime> passes;  // in execution order
   std::optional<LayerStats> layers;  // scenes with transparent layers, where the backend counts them
+  std::vector<ShadowStats> shadows;  // per shadowed light, in the scene's order of lights
 };
 
 }  // namespace clshade

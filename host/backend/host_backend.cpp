@@ -27,7 +27,15 @@ class HostSceneRenderer : public SceneRenderer {
   Frame render(FrameOutput) override {
     if (!casters_ && shadowed_light_count(scene_) > 0)
       casters_ = std::make_unique<ref::ShadowCasters>(scene_, geometry_);
-    return render_reference(scene_, geometry_, casters_.get()).frame;
+    ReferenceFrame r = render_reference(scene_, geometry_, casters_.get());
+    for (size_t i = 0; i < scene_.lights.size(); ++i)  // for the render report
+      if (scene_.lights[i].shadows) {
+        ShadowStats st;
+        st.light = int(i);
+        st.method = r.shadow_method == "scanline" ? "scanline" : "ray test";
+        r.frame.shadows.push_back(st);
+      }
+    return std::move(r.frame);
   }
   std::string variant() const override { return "reference"; }
   std::vector<uint64_t> visibility() override {

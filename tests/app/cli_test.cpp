@@ -217,6 +217,37 @@ TEST(Cli, ChangedMeshFacesAreReported) {
   EXPECT_EQ(j["meshes"][1]["faces_dropped"], 1);
 }
 
+// The report says, per shadowed light, what counted its shadows (SPEC §7):
+// auto chose z-fail where the eye lies in a volume, z-pass elsewhere; the
+// volume's polygons and the tile pairs culled by depth bounds; the ray-cast
+// BVH's build; the reference's scan-line method.
+TEST(Cli, ShadowsAreReportedPerLight) {
+  const auto report = [&](const std::string& scene, const std::string& flags) {
+    const fs::path rep = temp_dir() / "shadow_report.json";
+    RunResult r = run("render " + kSource + "/scenes/" + scene + " " + flags + " -q -o " +
+                      (temp_dir() / "shadows.png").string() + " --report " + rep.string());
+    EXPECT_EQ(r.code, 0) << r.output;
+    return nlohmann::json::parse(read_bytes(rep));
+  };
+  auto j = report("shadows_eye_inside.json", "");
+  ASSERT_EQ(j["shadows"].size(), 1u);
+  EXPECT_EQ(j["shadows"][0]["method"], "zfail");
+  j = report("shadows_lights.json", "");
+  ASSERT_EQ(j["shadows"].size(), 2u);
+  for (int l = 0; l < 2; ++l) {
+    const auto& s = j["shadows"][l];
+    EXPECT_EQ(s["light"], l);
+    EXPECT_EQ(s["method"], "zpass");
+    EXPECT_GT(s["polygons"].get<int>(), 100);
+    EXPECT_GT(s["tile_pairs_culled"].get<int>(), 0) << "depth bounds cull pairs behind the floor";
+    EXPECT_EQ(s["tile_pairs_culled"].get<int>() + s["tile_pairs_kept"].get<int>(), s["tile_pairs_met"].get<int>());
+  }
+  j = report("shadows_chapter.json", "--backend host");
+  ASSERT_EQ(j["shadows"].size(), 1u);
+  EXPECT_EQ(j["shadows"][0]["method"], "scanline");
+  EXPECT_FALSE(report("lights_point.json", "").contains("shadows")) << "unshadowed reports are unchanged";
+}
+
 // `check` fails (exit 1) beyond its tolerance: the default scene has values
 // 1 level apart away from discontinuities, so a tolerance of 0 fails.
 TEST(Cli, CheckFailsBeyondTolerance) {

@@ -22,10 +22,18 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// A scene shipped to show a method's failure (named *_fails.json): it must
+// fail `clshade check` (ShadowScenes below), so it is not among the scenes
+// that must pass.
+bool expected_to_fail(const std::string& name) {
+  return name.size() > 11 && name.compare(name.size() - 11, 11, "_fails.json") == 0;
+}
+
 std::vector<std::string> shipped_scenes() {
   std::vector<std::string> out = {"(default)"};
   for (const auto& e : fs::directory_iterator(CLSHADE_SOURCE_DIR "/scenes"))
-    if (e.path().extension() == ".json") out.push_back(e.path().filename().string());
+    if (e.path().extension() == ".json" && !expected_to_fail(e.path().filename().string()))
+      out.push_back(e.path().filename().string());
   std::sort(out.begin() + 1, out.end());
   return out;
 }
@@ -153,6 +161,32 @@ TEST(DisplacementScene, DisplacedSphereBesideThePlainOne) {
   EXPECT_GT(bumpy_hi, 1.14);
   EXPECT_LE(bumpy_hi, 1.15 + 1e-12);
   EXPECT_GT(bumpy_lo, 0.98);  // midpoints of chords start a little inside the sphere
+}
+
+// Every shipped shadow scene with every kernel method (SPEC §7): the kernels'
+// shadows against the reference's scan-line shadows, under check's rule
+// (shadow boundaries masked, as every discontinuity is). The z-pass failure
+// scene is the exception the chapter warns of: there z-pass must fail.
+TEST(ShadowScenes, EveryMethodMatchesTheReference) {
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(CLSHADE_SOURCE_DIR "/scenes"))
+    if (e.path().filename().string().rfind("shadows_", 0) == 0) names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  ASSERT_GE(names.size(), 6u);
+  for (const std::string& name : names) {
+    const bool zpass_fails = expected_to_fail(name);
+    for (ShadowMethod method : {ShadowMethod::Auto, ShadowMethod::ZPass, ShadowMethod::ZFail, ShadowMethod::Raycast}) {
+      Scene scene = load_scene_file(CLSHADE_SOURCE_DIR "/scenes/" + name);
+      for (Light& l : scene.lights) l.shadow_method = method;
+      SceneGeometry geometry = build_scene_geometry(scene);
+      CheckResult r = check_scene(clshade::testing::opencl_backend(), scene, geometry);
+      const bool should_pass = !(zpass_fails && method == ShadowMethod::ZPass);
+      std::printf("[%s, method %d] worst smooth 8-bit difference %d, %.4f%% of values off by >1%s\n", name.c_str(),
+                  int(method), r.worst_smooth_8bit, 100 * r.comparison.all.share_8bit_off,
+                  should_pass ? "" : " (z-pass with the eye inside a volume: must fail)");
+      EXPECT_EQ(r.passes(1, 0.001), should_pass) << name << " method " << int(method);
+    }
+  }
 }
 
 // A real mesh: CGAL's armadillo (52k triangles, extracted from Debian's

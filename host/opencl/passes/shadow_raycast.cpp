@@ -31,6 +31,7 @@ DeviceShadowRays::DeviceShadowRays(cl::Context& context, const Scene& scene, con
   nodes = upload(context, bvh.nodes);
   casters = upload(context, bvh.triangles);
   lights = upload(context, indices);
+  light_indices = indices;
   node_count = uint32_t(bvh.nodes.size());
   light_count = uint32_t(indices.size());
   epsilon = float(shadow_epsilon(geometry));
@@ -51,6 +52,13 @@ void ShadowRaycastPass::enqueue(FrameContext& frame) {
            r.node_count, r.casters, r.lights, r.light_count, r.bits, r.epsilon, buffers_.shadow_mask);
   const unsigned n = pixels_per_item_;  // of a row
   frame.launch("shadow_raycast", kernel_, size_t((s.width + n - 1) / n) * s.height);
+  for (uint32_t light : r.light_indices) {  // for the render report
+    ShadowStats st;
+    st.light = int(light);
+    st.method = "raycast";
+    st.bvh_build_ms = r.bvh.build_ms;
+    frame.frame.shadows.push_back(st);
+  }
 }
 
 }  // namespace clshade::cl_runtime

@@ -17,6 +17,7 @@ struct DeviceShadowRays {
   cl::Buffer nodes, casters, lights;
   uint32_t node_count = 0, light_count = 0;
   uint32_t bits = 0;  // CLS_LIGHT_SHADOW_BIT of each raycast light
+  std::vector<uint32_t> light_indices;  // the raycast lights, in the scene's lights
   float epsilon = 0;  // SPEC §7's 1e-6·D
 
   DeviceShadowRays(cl::Context& context, const Scene& scene, const SceneGeometry& geometry,

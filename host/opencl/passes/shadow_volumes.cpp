@@ -19,7 +19,7 @@ ShadowVolumeScene::ShadowVolumeScene(cl::Context& ctx, const Scene& scene, const
       raycast_bits |= 1u << CLS_LIGHT_SHADOW_BIT(f.uses.light_flags[i]);
       continue;
     }
-    lights.push_back({l, shadow_light_vector(l), CLS_LIGHT_SHADOW_BIT(f.uses.light_flags[i])});
+    lights.push_back({int(i), l, shadow_light_vector(l), CLS_LIGHT_SHADOW_BIT(f.uses.light_flags[i])});
   }
   casters = upload(ctx, topology.casters);
   edges = upload(ctx, topology.edges);
@@ -113,6 +113,7 @@ void ShadowVolumesPass::enqueue(FrameContext& frame) {
 
   for (const ShadowVolumeScene::VolumeLight& vl : volumes_.lights) {
     ShadowLightStats st;
+    st.light = vl.index;
     st.bit = vl.bit;
     switch (vl.light.shadow_method) {
       case ShadowMethod::ZFail: st.zfail = true; break;
@@ -214,6 +215,14 @@ void ShadowVolumesPass::enqueue(FrameContext& frame) {
     for (const cl::Event& e : ev.events[name]) ms += event_ms(e);
     frame.times.host(name, ms);
     if (std::string(name) == "shadow_bin") frame.times.host("shadow_bin_offsets", offsets_ms);
+  }
+  for (const ShadowLightStats& st : stats_) {  // for the render report
+    ShadowStats r;
+    r.light = st.light;
+    r.method = st.zfail ? "zfail" : "zpass";
+    r.polygons = st.polygons;
+    r.pairs = st.pairs, r.met = st.met, r.kept = st.kept, r.constant = st.constant;
+    frame.frame.shadows.push_back(r);
   }
 }
 

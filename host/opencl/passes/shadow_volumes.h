@@ -14,6 +14,7 @@ namespace clshade::cl_runtime {
 // its lights that count shadow volumes (auto, zpass, zfail), uploaded once.
 struct ShadowVolumeScene {
   struct VolumeLight {
+    int index;          // in the scene's lights
     Light light;
     cls_float4 vector;  // shadow_light_vector
     uint32_t bit;       // its bit in the shadow mask (CLS_LIGHT_SHADOW_BIT)
@@ -33,6 +34,7 @@ struct ShadowVolumeOptions {
 
 // What one light's volumes cost in the last frame.
 struct ShadowLightStats {
+  int light = 0;           // index in the scene's lights
   uint32_t bit = 0;
   bool zfail = false;      // the method counted (auto decides per frame)
   uint32_t polygons = 0;   // near caps, sides left after cancellation, far caps (z-fail)
