@@ -166,7 +166,8 @@ TEST(DisplacementScene, DisplacedSphereBesideThePlainOne) {
 // Every shipped shadow scene with every kernel method (SPEC §7): the kernels'
 // shadows against the reference's scan-line shadows, under check's rule
 // (shadow boundaries masked, as every discontinuity is). The z-pass failure
-// scene is the exception the chapter warns of: there z-pass must fail.
+// scenes (the eye inside a volume) are the exception the chapter warns of:
+// there z-pass must fail.
 TEST(ShadowScenes, EveryMethodMatchesTheReference) {
   std::vector<std::string> names;
   for (const auto& e : fs::directory_iterator(CLSHADE_SOURCE_DIR "/scenes"))
@@ -174,7 +175,8 @@ TEST(ShadowScenes, EveryMethodMatchesTheReference) {
   std::sort(names.begin(), names.end());
   ASSERT_GE(names.size(), 6u);
   for (const std::string& name : names) {
-    const bool zpass_fails = expected_to_fail(name);
+    // the eye sits inside a volume in both eye_inside scenes: z-pass is wrong there
+    const bool zpass_fails = name.find("eye_inside") != std::string::npos;
     for (ShadowMethod method : {ShadowMethod::Auto, ShadowMethod::ZPass, ShadowMethod::ZFail, ShadowMethod::Raycast}) {
       Scene scene = load_scene_file(CLSHADE_SOURCE_DIR "/scenes/" + name);
       for (Light& l : scene.lights) l.shadow_method = method;
