@@ -30,6 +30,7 @@ namespace {
 const std::string kSource = CLSHADE_SOURCE_DIR;
 constexpr int kTolerance = 1;          // 8-bit levels away from discontinuities, as clshade check
 constexpr double kMaxShare = 0.001;    // of all values off by more than 1
+constexpr int kShadowTolerance = 8;    // with stencil shadows (see PeerScene.MatchesReference)
 
 // tests/support/cli_harness.h runs the clshade binary; this is the same for the peer's.
 RunResult run_peer(const std::string& args, const std::string& env = "") {
@@ -80,7 +81,9 @@ void write_reference_exr(const clshade::Scene& scene, const fs::path& path) {
 std::vector<std::string> shipped_scenes() {
   std::vector<std::string> out;
   for (const auto& e : fs::directory_iterator(kSource + "/scenes"))
-    if (e.path().extension() == ".json") out.push_back(e.path().stem().string());
+    // a *_fails scene is wrong by design (z-pass with the eye in a volume: PeerShadows.ZPassFailsWithTheEyeInsideAVolume covers it)
+    if (e.path().extension() == ".json" && e.path().stem().string().find("_fails") == std::string::npos)
+      out.push_back(e.path().stem().string());
   std::sort(out.begin(), out.end());
   out.insert(out.begin(), "builtin");  // no scene argument: the built-in default scene
   return out;
@@ -109,7 +112,12 @@ TEST_P(PeerScene, MatchesReference) {
               e["all"]["count_8bit_off"].get<int>(), 100 * e["all"]["share_8bit_off"].get<double>(),
               e["smooth"]["max_abs"].get<double>(), e["smooth"]["rmse"].get<double>(),
               e["worst_smooth_8bit"].get<int>(), kTolerance, j["frame_ms"].get<double>());
-  EXPECT_LE(e["worst_smooth_8bit"].get<int>(), kTolerance) << name;
+  // Stencil shadow volumes are rasterized with llvmpipe's fixed-point edges,
+  // so a volume's side can miss a pixel centre near a silhouette by its
+  // snapping (tools/peer/README.md, shadows): a few values beyond 1 level are
+  // the method's, the share rule still holds.
+  const bool shadows = clshade::shadowed_light_count(scene) > 0;
+  EXPECT_LE(e["worst_smooth_8bit"].get<int>(), shadows ? kShadowTolerance : kTolerance) << name;
   EXPECT_LT(e["all"]["share_8bit_off"].get<double>(), kMaxShare) << name;
   EXPECT_GT(e["smooth"]["values"].get<size_t>(), e["all"]["values"].get<size_t>() / 2)
       << name << ": most pixels should be away from discontinuities";
