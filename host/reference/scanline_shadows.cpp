@@ -77,6 +77,23 @@ Polygon2 clip_line(const Polygon2& in, int axis, double bound, double sign) {
   return out;
 }
 
+// Clipping a caster that touches the receiver's plane at a vertex leaves
+// two vertices a rounding error apart; the edge between them has no
+// direction, and its edge function's sign is noise that put points inside
+// the polygon outside it (a 21-level error on the armadillo). Consecutive
+// vertices within `tolerance` of each other become one.
+Polygon2 drop_repeated_vertices(const Polygon2& in, double tolerance) {
+  Polygon2 out;
+  out.n = 0;
+  for (int k = 0; k < in.n; ++k) {
+    const glm::dvec2& v = in.v[k];
+    if (out.n > 0 && glm::length(v - out.v[out.n - 1]) <= tolerance) continue;
+    out.v[out.n++] = v;
+  }
+  while (out.n > 1 && glm::length(out.v[out.n - 1] - out.v[0]) <= tolerance) --out.n;
+  return out;
+}
+
 double signed_area(const Polygon2& p) {
   double a = 0;
   for (int k = 0; k < p.n; ++k) a += cross2(p.v[k], p.v[(k + 1) % p.n]);
@@ -221,6 +238,7 @@ std::unique_ptr<ScanlineShadows::Receiver> ScanlineShadows::build(uint32_t trian
     shadow = clip_line(shadow, 0, r->hi.x, -1);
     shadow = clip_line(shadow, 1, r->lo.y, 1);
     shadow = clip_line(shadow, 1, r->hi.y, -1);
+    shadow = drop_repeated_vertices(shadow, 1e-12 * glm::length(r->hi - r->lo));
     if (shadow.n < 3) continue;
     const double area = signed_area(shadow);
     if (area == 0) continue;  // seen edge-on from the light: no shadow (the ray test's zero determinant)

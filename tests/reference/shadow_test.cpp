@@ -410,6 +410,27 @@ TEST(ShadowCasters, CoplanarCasterAndReceiver) {
   }
 }
 
+// Two triangles of the armadillo (tools/bench/armadillo_floor.json) that
+// share a vertex: clipping the caster to the receiver's plane left two of its
+// projection's vertices 2e-17 apart, whose edge's sign was noise, and the
+// scan-line method missed a caster 8.6e-3 away that the ray test (and the
+// kernels) find: a 21-level error at 1920×1080. A floor gives the scene its ε.
+TEST(ScanlineVersusRays, CasterSharingAVertexWithTheReceiver) {
+  World w;
+  w.add_square(-4, 4, -4, 4, -0.74, /*casts=*/false);
+  const uint32_t receiver = uint32_t(w.g.triangles.size());
+  w.add({{-0.019033096000000086, 0.57295260000000003, 0.71048732000000003},
+         {-0.016861344000000091, 0.58702147999999998, 0.72424688000000004},
+         {-0.027916352000000085, 0.57776260000000002, 0.7178014800000001},
+         {-0.023324948000000085, 0.59282159999999995, 0.71700819999999998},
+         {-0.011081677600000089, 0.58992968000000001, 0.72318128000000004}},
+        {{0, 1, 2}, {3, 1, 4}});
+  const Light light = point_light({2, 3, 2});
+  const ref::ShadowCasters casters(w.scene, w.g);
+  ref::ScanlineShadows scan(casters, w.g, light);
+  EXPECT_TRUE(both(casters, scan, light, receiver, {-0.022261827097609561, 0.58166007147254883, 0.72024322818908404}));
+}
+
 // Back faces block: the occluder wound away from the light shadows the same.
 TEST(ShadowCasters, BackFacingCastersBlock) {
   World w = floor_and_occluder(true, /*flipped=*/true);
