@@ -127,7 +127,11 @@ kernel void shadow_edge_planes(global const ClsShadowEdge* edges, global const f
     ClsShadowEdge ed = edges[g];
     float3 U = welded[ed.u].xyz, V = welded[ed.v].xyz;
     planes[g] = plane_finite(frame, U, V);
-    planes[num_edges + g] = plane_at_infinity(frame, away_from_light(light, U), away_from_light(light, V));
+    /* cross(U − L, V − L) as cross(U − L, V − U): the same plane without the
+     * cancellation of two nearly parallel vectors when the light is far
+     * (a light at 1e6 flipped pixels); a directional light's stays 0. */
+    float3 dU = away_from_light(light, U);
+    planes[num_edges + g] = plane_at_infinity(frame, dU, light.w != 0.0f ? V - U : dU);
   } else if (g < num_edges + num_vertices) {
     uint u = g - num_edges;
     float3 U = welded[u].xyz;
@@ -244,7 +248,9 @@ kernel void shadow_polygons(global const ClsCaster* casters, global const int* f
     } else {
       /* (x0∞, x2∞, x1∞): its edges reverse the cap's edges 2, 1, 0, at infinity */
       for (int k = 0; k < 3; ++k) dirs[k] = away_from_light(light, p[k]);
-      float det = dot(dirs[0], cross(dirs[2], dirs[1]));
+      /* [d0, d2, d1] = [d0, p2 − p0, p1 − p0] for a point light (no cancellation
+       * when it is far); a directional light's far cap is a point (det 0). */
+      float det = directional ? 0.0f : dot(dirs[0], cross(p[2] - p[0], p[1] - p[0]));
       if (det == 0.0f) { no_polygon(out); return; }
       uint flips = 0;
       for (int k = 0; k < 3; ++k) {

@@ -51,6 +51,9 @@ clshade_test(app/bench_suite_test unit)
 clshade_test(app/bench_test kernel)
 add_dependencies(bench_test clshade)
 clshade_test(stress/stress_test stress)
+set(CLSHADE_TEST_LIBS clshade_opencl clshade_backend clshade_verify)
+clshade_test(stress/shadow_kernel_stress_test stress)
+set(CLSHADE_TEST_LIBS clshade_app)
 clshade_test(geometry/displacement_stress_test stress)
 
 # The llvmpipe peer (tools/peer/): its test where the peer is built, on the
