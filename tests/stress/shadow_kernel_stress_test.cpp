@@ -132,7 +132,10 @@ struct Checked {
 
 // Renders `text` with the reference (exact ray test) and the kernels with
 // each method of `methods`, compares, prints, asserts.
-Checked check_scene(const std::string& name, const std::string& text, const std::vector<std::string>& methods) {
+// `zpass_must_fail`: z-pass is run too and must disagree off the boundaries
+// (the eye or the near plane is inside a volume: the case is what it says).
+Checked check_scene(const std::string& name, const std::string& text, const std::vector<std::string>& methods,
+                    bool zpass_must_fail = false) {
   Checked out;
   Scene scene = parse_scene(text, name, ".");
   const SceneGeometry geometry = build_scene_geometry(scene);
@@ -161,7 +164,9 @@ Checked check_scene(const std::string& name, const std::string& text, const std:
       ++k;
     }
   }
-  for (const std::string& method : methods) {
+  std::vector<std::string> run = methods;
+  if (zpass_must_fail) run.push_back("zpass");
+  for (const std::string& method : run) {
     for (Light& l : scene.lights)
       if (l.shadows)
         l.shadow_method = method == "auto"    ? ShadowMethod::Auto
@@ -206,8 +211,12 @@ Checked check_scene(const std::string& name, const std::string& text, const std:
                 name.c_str(), method.c_str(), geometry.triangles.size(), c.visible, c.shadowed, c.differ,
                 c.on_boundary, c.other_triangle, c.in_light_plane, c.off_boundary, c.non_finite, ms, ref_ms);
     std::fflush(stdout);
-    EXPECT_EQ(c.off_boundary, 0u) << name << " " << method;
     EXPECT_EQ(c.non_finite, 0u) << name << " " << method;
+    if (zpass_must_fail && method == "zpass") {
+      EXPECT_GT(c.off_boundary, 0u) << name << ": z-pass should fail here";
+      continue;
+    }
+    EXPECT_EQ(c.off_boundary, 0u) << name << " " << method;
     EXPECT_LE(c.differ - c.in_light_plane, size_t(kWidth + kHeight) * 2) << name << " " << method << ": a few per boundary row at most";
     out.kernel_mask = mask;
   }
@@ -231,7 +240,7 @@ TEST(ShadowKernelStress, EyeInsideAVolume) {
       "eye_inside",
       scene_text(kCamera, point_light(0.5, 9, 5.5),
                  std::string(kFloor) + "," + cube(1, 0.5, 6, 5) + "," + sphere(3, -0.5, 0.8, 0, 0.8)),
-      kEyeInside);
+      kEyeInside, /*zpass_must_fail=*/true);
   EXPECT_GT(count_set(c.reference.shadow), size_t(kWidth) * kHeight / 50);
 }
 
@@ -239,7 +248,8 @@ TEST(ShadowKernelStress, LightInsideAClosedMesh) {
   // Every point outside the sphere is shadowed: all of the visible floor.
   const auto c = check_scene(
       "light_inside_mesh",
-      scene_text(kCamera, point_light(0, 1, 0), std::string(kFloor) + "," + sphere(3, 0, 1, 0, 0.6)), kEyeInside);
+      scene_text(kCamera, point_light(0, 1, 0), std::string(kFloor) + "," + sphere(3, 0, 1, 0, 0.6)),
+      kEyeInside, /*zpass_must_fail=*/true);
   size_t floor_lit = 0, floor = 0;
   const size_t sphere_first = c.first_object_triangles;  // the floor's come first
   for (size_t p = 0; p < c.reference.triangle.size(); ++p)
@@ -308,12 +318,31 @@ TEST(ShadowKernelStress, SliverTrianglesCasting) {
 
 TEST(ShadowKernelStress, NearPlaneCutsAVolume) {
   // An occluder just above and in front of the eye, the light above it: the
-  // volume passes through the near plane's rectangle.
+  // volume passes through the near plane's rectangle, the eye stays outside
+  // (so z-pass, counting analytically along the ray from the eye, holds).
   const char* camera = R"({ "eye": [0, 1, 4], "target": [0, 0.5, 0], "fovy": 50, "near": 0.5, "far": 100 })";
-  check_scene("near_plane",
-              scene_text(camera, point_light(0, 4, 3.9),
-                         std::string(kFloor) + "," + cube(0.2, 0.05, 1.35, 3.6) + "," + sphere(3, 0, 0.6, 0, 0.6)),
-              kEyeInside);
+  const std::string text = scene_text(
+      camera, point_light(0, 4, 3.9),
+      std::string(kFloor) + "," + cube(0.2, 0.05, 1.35, 3.6) + "," + sphere(3, 0, 0.6, 0, 0.6));
+  check_scene("near_plane", text, kAll);
+  // The case is what it says: points of the near rectangle lie in the volume.
+  const Scene scene = parse_scene(text, "near_plane", ".");
+  const SceneGeometry geometry = build_scene_geometry(scene);
+  const ref::ShadowCasters casters(scene, geometry);
+  const Light& light = scene.lights.at(0);
+  const glm::dvec3 eye = scene.camera.eye, f = glm::normalize(scene.camera.target - eye);
+  const glm::dvec3 r = glm::normalize(glm::cross(f, glm::dvec3(0, 1, 0))), u = glm::cross(r, f);
+  const double h = scene.camera.near * std::tan(scene.camera.fovy * M_PI / 360), w = h * kWidth / kHeight;
+  int inside = 0, samples = 0;
+  for (int j = 0; j <= 30; ++j)
+    for (int i = 0; i <= 40; ++i, ++samples)
+      inside += casters.crossings(light, eye + scene.camera.near * f + (i / 20.0 - 1) * w * r +
+                                             (j / 15.0 - 1) * h * u) > 0;
+  std::printf("[near_plane] %d of %d points of the near rectangle inside the volume; eye crossings %zu\n", inside,
+              samples, casters.crossings(light, eye));
+  EXPECT_GT(inside, 0);
+  EXPECT_LT(inside, samples);
+  EXPECT_EQ(casters.crossings(light, eye), 0u);
 }
 
 TEST(ShadowKernelStress, ThirtyTwoShadowedLights) {
