@@ -22,7 +22,10 @@ namespace {
 
 // A floor, a sphere and a cube, lit by light 0 (the one under test, above
 // everything) and light 1 (a fill light, never shadowed). `roof`: a wide slab
-// between light 0 and everything the camera sees, above the camera's view.
+// between light 0 and everything the camera sees, above the camera's view —
+// the eye is in its shadow too, so z-pass (which assumes it is not) is not
+// among the methods here; tests/stress/shadow_kernel_stress_test.cpp shows
+// it failing where the eye is inside a volume.
 std::string scene_text(const char* shading, const char* method, bool roof, bool with_light0, bool shadows,
                        bool casts) {
   std::string lights;
@@ -119,7 +122,7 @@ TEST_P(ShadowShading, UnblockedLightIsTheUnshadowedLight) {
 
 INSTANTIATE_TEST_SUITE_P(
     Models, ShadowShading,
-    ::testing::Values(Case{"phong", "auto", true}, Case{"phong", "auto", false}, Case{"gouraud", "zpass", true},
+    ::testing::Values(Case{"phong", "auto", true}, Case{"phong", "auto", false}, Case{"gouraud", "auto", true},
                       Case{"gouraud", "zfail", false}, Case{"flat", "zfail", true}, Case{"flat", "raycast", false},
                       Case{"phong", "raycast", true}, Case{"gouraud", "raycast", true}),
     [](const auto& info) {
