@@ -191,6 +191,22 @@ TEST(ShadowScenes, EveryMethodMatchesTheReference) {
   }
 }
 
+// Features meeting (issue 10): displaced geometry casts and receives shadows
+// like any mesh — its moved triangles are the casters and the receivers —
+// and the kernels still match the reference with each method.
+TEST(ShadowScenes, DisplacedMeshesCastAndReceive) {
+  for (ShadowMethod method : {ShadowMethod::Auto, ShadowMethod::ZFail, ShadowMethod::Raycast}) {
+    Scene scene = load_scene_file(CLSHADE_SOURCE_DIR "/scenes/displacement.json");
+    ASSERT_FALSE(scene.lights.empty());
+    for (Light& l : scene.lights) l.shadows = true, l.shadow_method = method;
+    SceneGeometry geometry = build_scene_geometry(scene);
+    CheckResult r = check_scene(clshade::testing::opencl_backend(), scene, geometry);
+    std::printf("[displacement.json shadowed, method %d] worst smooth 8-bit difference %d, %.4f%% off by >1\n",
+                int(method), r.worst_smooth_8bit, 100 * r.comparison.all.share_8bit_off);
+    EXPECT_TRUE(r.passes(1, 0.001)) << int(method);
+  }
+}
+
 // A real mesh: CGAL's armadillo (52k triangles, extracted from Debian's
 // libcgal-demo into the build tree), at a quarter of the bench's pixels.
 TEST(RealMesh, ArmadilloMatchesReference) {
