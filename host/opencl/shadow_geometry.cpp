@@ -1,32 +1,15 @@
 #include "opencl/shadow_geometry.h"
 
 #include <cmath>
-#include <cstring>
 #include <limits>
 #include <unordered_map>
 
 #include "base/errors.h"
+#include "geometry/float_weld.h"
 
 namespace clshade::cl_runtime {
 
 namespace {
-
-struct PositionKey {
-  uint32_t x, y, z;
-  bool operator==(const PositionKey& o) const { return x == o.x && y == o.y && z == o.z; }
-};
-struct PositionHash {
-  size_t operator()(const PositionKey& k) const {
-    return (size_t(k.x) * 0x9E3779B97F4A7C15ull) ^ (size_t(k.y) * 0xC2B2AE3D27D4EB4Full) ^ (size_t(k.z) * 0x165667B1ull);
-  }
-};
-
-uint32_t float_bits(float f) {
-  if (f == 0.0f) f = 0.0f;  // -0 and +0 are one position
-  uint32_t b;
-  std::memcpy(&b, &f, 4);
-  return b;
-}
 
 glm::dvec3 dvec(const cls_float4& v) { return {v.x, v.y, v.z}; }
 
@@ -48,17 +31,7 @@ double line_triangle(const glm::dvec3& o, const glm::dvec3& d, const glm::dvec3&
 
 ShadowTopology build_shadow_topology(const Scene& scene, const SceneGeometry& g) {
   ShadowTopology t;
-  std::unordered_map<PositionKey, uint32_t, PositionHash> welded;
-  std::vector<uint32_t> weld_of(g.vertices.size(), UINT32_MAX);
-  auto weld = [&](uint32_t v) {
-    if (weld_of[v] != UINT32_MAX) return weld_of[v];
-    const glm::dvec3& p = g.vertices[v].position;
-    const cls_float4 f{float(p.x), float(p.y), float(p.z), 1.0f};
-    auto [it, fresh] = welded.emplace(PositionKey{float_bits(f.x), float_bits(f.y), float_bits(f.z)},
-                                      uint32_t(t.positions.size()));
-    if (fresh) t.positions.push_back(f);
-    return weld_of[v] = it->second;
-  };
+  FloatWelder weld(g);
   glm::dvec3 lo(std::numeric_limits<double>::infinity()), hi(-std::numeric_limits<double>::infinity());
   std::unordered_map<uint64_t, uint32_t> edge_of;
   std::vector<uint32_t> edge_uses;
@@ -89,6 +62,7 @@ ShadowTopology build_shadow_topology(const Scene& scene, const SceneGeometry& g)
       t.casters.push_back(c);
     }
   }
+  for (const glm::vec3& p : weld.positions()) t.positions.push_back(cls_float4{p.x, p.y, p.z, 1.0f});
   uint32_t first = 0;
   for (ClsShadowEdge& e : t.edges) {
     e.first = first;

@@ -442,38 +442,24 @@ ReferenceFrame render_reference(const Scene& scene, const SceneGeometry& geometr
   std::vector<double> nearest(pixels, std::numeric_limits<double>::infinity());
   const bool transparency = has_transparency(scene);
   std::vector<double> hole;  // per pixel: the nearest screen-door fragment its pattern left out
-  if (!transparency) {
-    for (size_t t = 0; t < setups.size(); ++t) {
-      if (!setups[t].drawn) continue;
-      ref::scan_triangle(setups[t].clip, W, H, [&](const ref::Fragment& f) {
-        const size_t p = size_t(f.j) * W + f.i;
-        // SPEC §1: depth test "less" among near ≤ dist ≤ far.
-        if (f.depth < scene.camera.near || f.depth > scene.camera.far) return;
-        if (f.depth < nearest[p]) {
-          nearest[p] = f.depth;
-          out.triangle[p] = int32_t(t);
-        }
-      }, depth);
-    }
-  } else {
-    hole.assign(pixels, std::numeric_limits<double>::infinity());
-    for (size_t t = 0; t < setups.size(); ++t) {
-      if (!setups[t].drawn || setups[t].layer) continue;
-      const Material& material = scene.materials[size_t(scene.objects[geometry.triangles[t].object].material)];
-      const bool screen_door = is_transparent(material);  // the only transparent kind that is not a layer
-      ref::scan_triangle(setups[t].clip, W, H, [&](const ref::Fragment& f) {
-        const size_t p = size_t(f.j) * W + f.i;
-        if (f.depth < scene.camera.near || f.depth > scene.camera.far) return;
-        if (screen_door && !ref::screen_door_covers(f.i, f.j, material.kt)) {
-          hole[p] = std::min(hole[p], f.depth);
-          return;
-        }
-        if (f.depth < nearest[p]) {
-          nearest[p] = f.depth;
-          out.triangle[p] = int32_t(t);
-        }
-      }, depth);
-    }
+  if (transparency) hole.assign(pixels, std::numeric_limits<double>::infinity());
+  for (size_t t = 0; t < setups.size(); ++t) {
+    if (!setups[t].drawn || setups[t].layer) continue;  // a layer never wins raster
+    const Material& material = scene.materials[size_t(scene.objects[geometry.triangles[t].object].material)];
+    const bool screen_door = is_transparent(material);  // the only transparent kind that is not a layer
+    ref::scan_triangle(setups[t].clip, W, H, [&](const ref::Fragment& f) {
+      const size_t p = size_t(f.j) * W + f.i;
+      // SPEC §1: depth test "less" among near ≤ dist ≤ far.
+      if (f.depth < scene.camera.near || f.depth > scene.camera.far) return;
+      if (screen_door && !ref::screen_door_covers(f.i, f.j, material.kt)) {
+        hole[p] = std::min(hole[p], f.depth);
+        return;
+      }
+      if (f.depth < nearest[p]) {
+        nearest[p] = f.depth;
+        out.triangle[p] = int32_t(t);
+      }
+    }, depth);
   }
   out.frame.passes.push_back({"raster", ms_since(start)});
 
@@ -504,38 +490,22 @@ ReferenceFrame render_reference(const Scene& scene, const SceneGeometry& geometr
     for (int c = 0; c < 3; ++c) image.rgb[3 * p + c] = float(scene.image.background[c]);
   Shader shader(scene, geometry, m);
   // With transparency, the opaque colour is also kept in double for the
-  // composite; without, this is the loop as it was before §8, untouched.
+  // composite (layer triangles never won raster, so they are skipped).
   std::vector<glm::dvec3> opaque;
-  if (!transparency) {
-    for (size_t t = 0; t < setups.size(); ++t) {
-      if (!setups[t].drawn) continue;
-      const DrawTriangle& tri = geometry.triangles[t];
-      ref::scan_triangle(setups[t].clip, W, H, [&](const ref::Fragment& f) {
-        const size_t p = size_t(f.j) * W + f.i;
-        if (out.triangle[p] != int32_t(t)) return;
-        Shaded s = shader.shade(tri, setups[t], f, out.shadow.empty() ? 0u : out.shadow[p]);
-        if (scene.depth_cue) s.I = ref::apply_depth_cue(*scene.depth_cue, s.I, f.depth);
-        float* rgb = image.at(f.i, f.j);
-        for (int c = 0; c < 3; ++c) rgb[c] = float(s.I[c]);
-        out.region[p] = s.region | depth_cue_region(scene, f.depth);
-      }, depth);
-    }
-  } else {
-    opaque.assign(pixels, scene.image.background);
-    for (size_t t = 0; t < setups.size(); ++t) {
-      if (!setups[t].drawn || setups[t].layer) continue;
-      const DrawTriangle& tri = geometry.triangles[t];
-      ref::scan_triangle(setups[t].clip, W, H, [&](const ref::Fragment& f) {
-        const size_t p = size_t(f.j) * W + f.i;
-        if (out.triangle[p] != int32_t(t)) return;
-        Shaded s = shader.shade(tri, setups[t], f, out.shadow.empty() ? 0u : out.shadow[p]);
-        if (scene.depth_cue) s.I = ref::apply_depth_cue(*scene.depth_cue, s.I, f.depth);
-        float* rgb = image.at(f.i, f.j);
-        for (int c = 0; c < 3; ++c) rgb[c] = float(s.I[c]);
-        out.region[p] = s.region | depth_cue_region(scene, f.depth);
-        opaque[p] = s.I;
-      }, depth);
-    }
+  if (transparency) opaque.assign(pixels, scene.image.background);
+  for (size_t t = 0; t < setups.size(); ++t) {
+    if (!setups[t].drawn || setups[t].layer) continue;
+    const DrawTriangle& tri = geometry.triangles[t];
+    ref::scan_triangle(setups[t].clip, W, H, [&](const ref::Fragment& f) {
+      const size_t p = size_t(f.j) * W + f.i;
+      if (out.triangle[p] != int32_t(t)) return;
+      Shaded s = shader.shade(tri, setups[t], f, out.shadow.empty() ? 0u : out.shadow[p]);
+      if (scene.depth_cue) s.I = ref::apply_depth_cue(*scene.depth_cue, s.I, f.depth);
+      float* rgb = image.at(f.i, f.j);
+      for (int c = 0; c < 3; ++c) rgb[c] = float(s.I[c]);
+      out.region[p] = s.region | depth_cue_region(scene, f.depth);
+      if (transparency) opaque[p] = s.I;
+    }, depth);
   }
   out.frame.passes.push_back({"shade", ms_since(start)});
 

@@ -18,6 +18,7 @@
 #include "reference/renderer.h"
 #include "reference/scanline_shadows.h"
 #include "reference/shadow_rays.h"
+#include "support/triangle_objects.h"
 #include "scene/camera.h"
 #include "scene/scene.h"
 #include "verify/compare.h"
@@ -75,34 +76,9 @@ struct World {
   uint32_t add(const std::vector<dvec3>& positions, const std::vector<Tri>& tris, bool casts = true,
                Shading shading = Shading::Phong) {
     Object o;
-    o.mesh = Primitive{"test"};
     o.casts_shadows = casts;
     o.shading = shading;
-    scene.objects.push_back(o);
-    ObjectRange r;
-    r.first_vertex = uint32_t(g.vertices.size());
-    r.vertex_count = uint32_t(positions.size());
-    r.first_triangle = uint32_t(g.triangles.size());
-    r.triangle_count = uint32_t(tris.size());
-    r.first_polygon = uint32_t(g.polygons.size());
-    r.polygon_count = uint32_t(tris.size());
-    const uint32_t object = uint32_t(g.objects.size());
-    std::vector<dvec3> normal(positions.size(), dvec3(0));
-    for (const Tri& t : tris) {
-      const dvec3 n = glm::cross(positions[t[1]] - positions[t[0]], positions[t[2]] - positions[t[0]]);
-      for (uint32_t v : t) normal[v] += n;
-      DrawTriangle dt;
-      dt.v = {t[0] + r.first_vertex, t[1] + r.first_vertex, t[2] + r.first_vertex};
-      dt.object = object;
-      dt.polygon = uint32_t(g.polygons.size());
-      g.triangles.push_back(dt);
-      g.polygons.push_back({glm::normalize(n), (positions[t[0]] + positions[t[1]] + positions[t[2]]) / 3.0, object});
-    }
-    for (size_t v = 0; v < positions.size(); ++v)
-      g.vertices.push_back({positions[v], glm::length(normal[v]) > 0 ? glm::normalize(normal[v]) : dvec3(0, 0, 1)});
-    g.objects.push_back(r);
-    g.reports.push_back({});
-    return object;
+    return clshade::testing::append_triangle_object(scene, g, positions, tris, o);
   }
 
   // The square [x0, x1] × [y0, y1] at height z, facing +z (or −z when flipped).

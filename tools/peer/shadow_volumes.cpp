@@ -1,49 +1,18 @@
 #include "shadow_volumes.h"
 
-#include <cstring>
 #include <unordered_map>
 
+#include "geometry/float_weld.h"
 #include "shadow_ray_test.h"
 
 namespace clshade::peer {
-
-namespace {
-
-struct PositionKey {
-  uint32_t x, y, z;
-  bool operator==(const PositionKey& o) const { return x == o.x && y == o.y && z == o.z; }
-};
-struct PositionHash {
-  size_t operator()(const PositionKey& k) const {
-    return (size_t(k.x) * 0x9E3779B97F4A7C15ull) ^ (size_t(k.y) * 0xC2B2AE3D27D4EB4Full) ^ (size_t(k.z) * 0x165667B19E3779F9ull);
-  }
-};
-
-// Welding compares the float positions the GL draws, bit for bit (−0 and +0 as one).
-uint32_t float_bits(float f) {
-  if (f == 0.0f) f = 0.0f;
-  uint32_t b;
-  std::memcpy(&b, &f, 4);
-  return b;
-}
-
-}  // namespace
 
 ShadowCasters::ShadowCasters(const Scene& scene, const SceneGeometry& g, bool closed_form)
     : orthographic_(scene.camera.projection == Projection::Orthographic) {
   const Bounds box = drawn_bounds(g);
   box_centre_ = 0.5 * (box.lo + box.hi);
   box_diagonal_ = box.diagonal();
-  std::unordered_map<PositionKey, uint32_t, PositionHash> welded;
-  std::vector<uint32_t> vertex_id(g.vertices.size(), UINT32_MAX);
-  auto weld = [&](uint32_t v) {
-    if (vertex_id[v] != UINT32_MAX) return vertex_id[v];
-    const glm::vec3 p(g.vertices[v].position);
-    const PositionKey k{float_bits(p.x), float_bits(p.y), float_bits(p.z)};
-    auto [it, added] = welded.emplace(k, uint32_t(positions_.size()));
-    if (added) positions_.push_back(p);
-    return vertex_id[v] = it->second;
-  };
+  FloatWelder weld(g);  // the float positions the GL draws
   std::unordered_map<uint64_t, uint32_t> edge_ids;
   std::vector<uint32_t> triangle_object;
   for (const DrawTriangle& t : g.triangles) {
@@ -65,6 +34,7 @@ ShadowCasters::ShadowCasters(const Scene& scene, const SceneGeometry& g, bool cl
     triangles_.push_back(tri);
     triangle_object.push_back(t.object);
   }
+  positions_ = weld.positions();
   if (!closed_form) return;
   // Closed objects: every edge used exactly twice, in opposite directions, by one object.
   std::vector<int> uses(edges_.size(), 0), direction(edges_.size(), 0);
