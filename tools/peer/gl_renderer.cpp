@@ -428,23 +428,7 @@ void GlRenderer::frame(std::vector<uint8_t>& rgba, std::vector<PassTime>* passes
   add_pass(passes, "clear", t);
   draw_surfaces(!scale_image_);
   add_pass(passes, "draw", t);
-  if (scale_image_) {
-    const uint32_t zero = 0;
-    glClearNamedBufferData(peak_.get(), GL_R32UI, GL_RED_INTEGER, GL_UNSIGNED_INT, &zero);
-    glUseProgram(image_max_.get());
-    glBindTextureUnit(0, linear_.get());
-    glDispatchCompute(GLuint((width_ + 63) / 64), GLuint((height_ + 63) / 64), 1);
-    glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
-    add_pass(passes, "image_max", t);
-    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, ldr_target_.get());
-    glDisable(GL_DEPTH_TEST);
-    glDisable(GL_CULL_FACE);
-    glUseProgram(map_encode_.get());
-    glBindVertexArray(empty_vao_.get());
-    glDrawArrays(GL_TRIANGLES, 0, 3);
-    glEnable(GL_DEPTH_TEST);
-    add_pass(passes, "map_encode", t);
-  }
+  if (scale_image_) map_encode_pass(passes, t);  // else the draw mapped and encoded itself
   read_rgba8(ldr_target_.get(), rgba);
   glFinish();
   add_pass(passes, "readback", t);
