@@ -4,10 +4,12 @@
 #pragma once
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 #include <glm/glm.hpp>
+#include "image/texture_image.h"
 #include "scene/scene.h"
 
 namespace clshade {
@@ -37,6 +39,18 @@ struct ObjectRange {
   uint32_t first_vertex = 0, vertex_count = 0;
   uint32_t first_triangle = 0, triangle_count = 0;
   uint32_t first_polygon = 0, polygon_count = 0;
+  // The object-space bounding box of the mesh as drawn (after displacement):
+  // the [lo, hi] and centre of SPEC §5's computed mappings. The object-space
+  // point of a world point P is inverse(transform.matrix())·P.
+  glm::dvec3 box_lo{0}, box_hi{0};
+};
+
+// The texture files a material uses, as indices into SceneGeometry::images
+// (SPEC §5, §6): one image per distinct (file, colorspace), read once and
+// shared by every material that names it.
+struct MaterialImages {
+  std::vector<int> textures;  // parallel to Material::textures
+  int bump = -1;              // the bump map's image (first channel used as stored, never decoded), or -1
 };
 
 // What displacement (SPEC §6) did to an object's mesh.
@@ -64,6 +78,9 @@ struct SceneGeometry {
   std::vector<DrawPolygon> polygons;
   std::vector<ObjectRange> objects;       // one per Scene::objects entry
   std::vector<MeshLoadReport> reports;    // one per Scene::objects entry
+  // Textures and bump maps, read once per distinct file (SPEC §5, §6).
+  std::vector<std::shared_ptr<const TextureImage>> images;
+  std::vector<MaterialImages> material_images;  // one per Scene::materials entry
 };
 
 // Loads every object's mesh (meshes used by several objects are read once),

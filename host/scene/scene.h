@@ -51,23 +51,6 @@ struct Light {
 enum class SpecularModel { Phong, Blinn };
 enum class TransparencyMode { Interpolated, Filtered, ScreenDoor };
 
-struct Material {
-  std::string name;
-  double ka = 0, kd = 1, ks = 0, n = 1;
-  glm::dvec3 Od{1}, Os{1}, Ot{1};
-  double kt = 0;
-  SpecularModel specular = SpecularModel::Phong;
-  TransparencyMode transparency = TransparencyMode::Interpolated;
-};
-
-// SPEC §8: kt > 0 makes a material transparent (screen-door ones too: they
-// keep a transparent material's defaults, cull none and no shadows cast).
-inline bool is_transparent(const Material& m) { return m.kt > 0; }
-// A transparent material composited as a layer (interpolated or filtered);
-// a screen-door one is opaque where it draws.
-inline bool makes_layers(const Material& m) {
-  return is_transparent(m) && m.transparency != TransparencyMode::ScreenDoor;
-}
 
 enum class Shading { Flat, Gouraud, Phong };
 enum class Interpolation { Perspective, Screen };
@@ -120,12 +103,81 @@ struct Displacement {
   TextureCoordinates coordinates;
 };
 
+// material.texture (SPEC §5): an image supplying one material value per pixel.
+enum class TextureFilter { Nearest, Bilinear, Trilinear, Area };
+enum class TextureTarget { Od, Os, kd, ks, kt };  // scalars take the first channel
+enum class ColorSpace { SRGB, Linear };
+
+struct Texture {
+  std::string file;  // resolved against the scene's folder, not opened by the loader
+  TextureCoordinates coordinates;
+  Wrap wrap = Wrap::Repeat;
+  TextureFilter filter = TextureFilter::Trilinear;
+  TextureTarget target = TextureTarget::Od;
+  // Unset: SPEC §5's default by file, sRGB for integer files of at most 8
+  // bits, linear otherwise (decided when the file is read).
+  std::optional<ColorSpace> colorspace;
+};
+
+// material.bump (SPEC §6): a height map perturbing the normal (Phong only).
+struct BumpMap {
+  std::string file;  // resolved, not opened by the loader
+  double scale = 1;
+  Wrap wrap = Wrap::Repeat;
+  TextureCoordinates coordinates;
+};
+
+// material.solid (SPEC §6): Od from Perlin noise at the object-space point.
+enum class SolidPattern { Marble, Wood, Noise, Turbulence };
+struct SolidTexture {
+  SolidPattern pattern = SolidPattern::Marble;
+  glm::dvec3 colors[2] = {glm::dvec3(0), glm::dvec3(1)};  // c0, c1
+  double frequency = 1;   // f
+  double turbulence = 0;  // a
+  int octaves = 6;
+};
+
+struct Material {
+  std::string name;
+  double ka = 0, kd = 1, ks = 0, n = 1;
+  glm::dvec3 Od{1}, Os{1}, Ot{1};
+  double kt = 0;
+  SpecularModel specular = SpecularModel::Phong;
+  TransparencyMode transparency = TransparencyMode::Interpolated;
+  std::vector<Texture> textures;  // at most one per target (SPEC §5)
+  std::optional<BumpMap> bump;
+  std::optional<SolidTexture> solid;
+
+  const Texture* texture_for(TextureTarget t) const {
+    for (const Texture& x : textures)
+      if (x.target == t) return &x;
+    return nullptr;
+  }
+};
+
+// SPEC §8: kt > 0, or a kt texture (SPEC §5), makes a material transparent
+// (screen-door ones too: they keep a transparent material's defaults, cull
+// none and no shadows cast).
+inline bool is_transparent(const Material& m) { return m.kt > 0 || m.texture_for(TextureTarget::kt) != nullptr; }
+// A transparent material composited as a layer (interpolated or filtered);
+// a screen-door one is opaque where it draws.
+inline bool makes_layers(const Material& m) {
+  return is_transparent(m) && m.transparency != TransparencyMode::ScreenDoor;
+}
+
 struct Transform {
   glm::dvec3 translate{0};
   glm::dvec3 rotate_axis{0, 1, 0};
   double rotate_degrees = 0;
   glm::dvec3 scale{1};
   glm::dmat4 matrix() const;  // M = T·R·S
+};
+
+// object.details (SPEC §6): polygons in the object's own space lying on its
+// faces, drawn with their own material where the base face is visible.
+struct Detail {
+  MeshSource mesh;
+  int material = 0;  // index into Scene::materials
 };
 
 struct Object {
@@ -141,6 +193,7 @@ struct Object {
   Cull cull = Cull::Back;
   bool casts_shadows = true;
   std::optional<Displacement> displacement;
+  std::vector<Detail> details;  // later entries win where details overlap
   bool cull_given = false, casts_shadows_given = false;
   Transform transform;
 };
