@@ -12,7 +12,8 @@ endfunction()
 
 # Errors, atomic files, strict JSON, timing, subprocesses.
 clshade_library(clshade_base base/errors.cpp base/atomic_file.cpp base/strict_json.cpp base/json_field.cpp base/subprocess.cpp)
-target_link_libraries(clshade_base PUBLIC nlohmann_json::nlohmann_json fmt::fmt glm::glm)
+find_package(Threads REQUIRED)
+target_link_libraries(clshade_base PUBLIC nlohmann_json::nlohmann_json fmt::fmt glm::glm Threads::Threads)
 target_compile_definitions(clshade_base PUBLIC GLM_FORCE_XYZW_ONLY)
 
 # The scene file (SPEC §9) and the camera (SPEC §1).
@@ -22,7 +23,7 @@ target_compile_definitions(clshade_scene PUBLIC GLM_FORCE_XYZW_ONLY)
 
 # Meshes → draw geometry: loading, primitives, normals, triangulation (SPEC §3, §4).
 clshade_library(clshade_geometry geometry/mesh_loader.cpp geometry/mesh_importer.cpp geometry/off_reader.cpp
-  geometry/prescan.cpp geometry/prescan_ply.cpp geometry/primitives.cpp geometry/normals.cpp
+  geometry/prescan.cpp geometry/ply_reader.cpp geometry/primitives.cpp geometry/normals.cpp
   geometry/triangulate.cpp geometry/float_weld.cpp geometry/uv_mapping.cpp geometry/displacement.cpp geometry/scene_geometry.cpp)
 # Displacement (SPEC §6) reads its height map through image/texture_file.h.
 target_link_libraries(clshade_geometry PUBLIC clshade_scene clshade_image OpenMeshCore OpenMeshTools)

@@ -1,26 +1,42 @@
 #include "geometry/mesh_importer.h"
 
-#include <set>
 
 namespace clshade {
 namespace {
 
-// Positions in `in` left after removing each corner equal to the previous kept
-// one, cyclically.
-std::vector<size_t> kept_corners(const std::vector<OpenMesh::VertexHandle>& in) {
-  std::vector<size_t> kept;
+// Fills `kept` with the positions in `in` left after removing each corner
+// equal to the previous kept one, cyclically.
+void kept_corners(const std::vector<OpenMesh::VertexHandle>& in, std::vector<size_t>& kept) {
+  kept.clear();
   for (size_t i = 0; i < in.size(); ++i)
     if (kept.empty() || in[i] != in[kept.back()]) kept.push_back(i);
   while (kept.size() > 1 && in[kept.back()] == in[kept.front()]) kept.pop_back();
-  return kept;
+}
+
+// Whether `v` occurs in used[0, end). Faces are small (a scan's are
+// triangles), so a linear search beats any set; a long face (up to
+// kMaxFaceCorners) costs O(n²) comparisons, which triangulating it by ear
+// clipping costs anyway.
+bool occurs_before(const std::vector<OpenMesh::VertexHandle>& used, size_t end, OpenMesh::VertexHandle v) {
+  for (size_t i = 0; i < end; ++i)
+    if (used[i] == v) return true;
+  return false;
+}
+
+size_t distinct_count(const std::vector<OpenMesh::VertexHandle>& used) {
+  size_t n = 0;
+  for (size_t i = 0; i < used.size(); ++i) n += !occurs_before(used, i, used[i]);
+  return n;
 }
 
 }  // namespace
 
 MeshImporter::FH MeshImporter::add_face(const VHandles& in) {
   const size_t index = faces_seen++;
-  const std::map<VH, OpenMesh::Vec3d> normals = std::move(pending_normals_);
-  pending_normals_.clear();
+  // The buffers are members so that a face costs no allocation (a scan has
+  // millions); the normals map is empty unless the reader passed normals.
+  std::map<VH, OpenMesh::Vec3d> normals;
+  normals.swap(pending_normals_);
   last_face_ = FH();
   last_in_ = in;
   last_used_.clear();
@@ -31,10 +47,11 @@ MeshImporter::FH MeshImporter::add_face(const VHandles& in) {
       if (!first_bad_index) first_bad_index = BadIndex{index, v.idx()};
       return FH();
     }
-  last_kept_ = kept_corners(in);
-  VHandles used;
+  kept_corners(in, last_kept_);
+  VHandles& used = used_;
+  used.clear();
   for (size_t k : last_kept_) used.push_back(in[k]);
-  if (std::set<VH>(used.begin(), used.end()).size() < 3) {
+  if (distinct_count(used) < 3) {
     ++faces_dropped;
     return FH();
   }
@@ -78,11 +95,10 @@ MeshImporter::VH MeshImporter::copy_vertex(VH v) {
 // A vertex met again later in the same face (e.g. a polygon touching itself)
 // gets a copy there. Returns whether any copy was made.
 bool MeshImporter::separate_repeats(VHandles& used) {
-  std::set<VH> seen;
   bool any = false;
-  for (VH& v : used) {
-    if (!seen.insert(v).second) {
-      v = copy_vertex(v);
+  for (size_t i = 0; i < used.size(); ++i) {
+    if (occurs_before(used, i, used[i])) {
+      used[i] = copy_vertex(used[i]);  // a fresh handle, never met before
       any = true;
     }
   }

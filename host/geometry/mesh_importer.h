@@ -68,6 +68,7 @@ class MeshImporter : public OpenMesh::IO::ImporterT<PolyMesh> {
   // were kept, and the vertex used for each kept corner.
   FH last_face_;
   VHandles last_in_, last_used_;
+  VHandles used_;  // add_face's working copy, kept for its capacity
   std::vector<size_t> last_kept_;
 };
 

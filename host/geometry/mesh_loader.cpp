@@ -14,6 +14,7 @@
 #include "base/errors.h"
 #include "geometry/mesh_importer.h"
 #include "geometry/off_reader.h"
+#include "geometry/ply_reader.h"
 #include "geometry/prescan.h"
 
 namespace clshade {
@@ -73,12 +74,18 @@ FileInventory read_off_file(const std::string& path, const std::string& bytes, M
   return inv;
 }
 
-// OBJ, PLY, STL: our check first, then OpenMesh's reader.
+FileInventory read_ply_file(const std::string& path, const std::string& bytes, MeshImporter& importer,
+                            LoadedMesh& out) {
+  const PlyContents c = read_ply(path, bytes, importer);
+  if (c.normals) out.normals = AttributeSource::PerVertex;
+  if (c.uv) out.uv = AttributeSource::PerVertex;
+  return c.inventory;
+}
+
+// OBJ, STL: our check first, then OpenMesh's reader.
 FileInventory read_with_openmesh(const std::string& path, const std::string& ext, const std::string& bytes,
                                  MeshImporter& importer, LoadedMesh& out) {
-  const FileInventory inv = ext == "obj" ? scan_obj(path, bytes)
-                            : ext == "ply" ? scan_ply(path, bytes)
-                                           : scan_stl(path, bytes);
+  const FileInventory inv = ext == "obj" ? scan_obj(path, bytes) : scan_stl(path, bytes);
   Options opt;
   if (ext != "stl") opt += Options::VertexNormal, opt += Options::VertexTexCoord;
   if (ext == "obj") opt += Options::FaceTexCoord;
@@ -89,9 +96,6 @@ FileInventory read_with_openmesh(const std::string& path, const std::string& ext
   if (ext == "obj") {
     if (opt.check(Options::VertexNormal)) out.normals = AttributeSource::PerCorner;
     if (opt.check(Options::FaceTexCoord)) out.uv = AttributeSource::PerCorner;
-  } else if (ext == "ply") {
-    if (opt.check(Options::VertexNormal)) out.normals = AttributeSource::PerVertex;
-    if (opt.check(Options::VertexTexCoord)) out.uv = AttributeSource::PerVertex;
   }
   return inv;
 }
@@ -142,8 +146,9 @@ LoadedMesh load_mesh_file(const std::string& path) {
   LoadedMesh out;
   MeshImporter importer(out.mesh);
   QuietOpenMesh quiet;
-  const FileInventory inv = ext == "off" ? read_off_file(path, bytes, importer, out)
-                                         : read_with_openmesh(path, ext, bytes, importer, out);
+  const FileInventory inv = ext == "off"   ? read_off_file(path, bytes, importer, out)
+                            : ext == "ply" ? read_ply_file(path, bytes, importer, out)
+                                           : read_with_openmesh(path, ext, bytes, importer, out);
   check_counts(path, inv, importer, out.mesh);
 
   out.face_has_normals = importer.face_has_normals;

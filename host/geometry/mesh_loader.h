@@ -1,18 +1,21 @@
 // Mesh files → OpenMesh (SPEC §9 "Meshes": OBJ, OFF, PLY, STL).
 //
-// OBJ, PLY and STL are read by OpenMesh's own readers, through
-// MeshImporter (geometry/mesh_importer.h) instead of read_mesh's plain ImporterT so
-// that every face the reader hands over is accounted for. OpenMesh 9.0's
-// readers accept broken files quietly (a NaN coordinate or a truncated PLY
-// gives a smaller mesh and "success"; a PLY header without end_header makes
-// the reader loop forever), so each file is first checked by geometry/prescan.h,
-// which names the place of any problem, and OpenMesh's result is then
-// compared with the scan's counts.
+// OBJ and STL are read by OpenMesh's own readers, through MeshImporter
+// (geometry/mesh_importer.h) instead of read_mesh's plain ImporterT so that
+// every face the reader hands over is accounted for. OpenMesh 9.0's readers
+// accept broken files quietly (a NaN coordinate or a truncated file gives a
+// smaller mesh and "success"), so each such file is first checked by
+// geometry/prescan.h, which names the place of any problem, and OpenMesh's
+// result is then compared with the scan's counts.
 //
-// OFF is read by our own strict reader (geometry/off_reader.h) feeding the same importer:
-// OpenMesh 9.0's OFF reader returns an empty or garbage mesh and success for
-// valid files (a comment line after the header, counts on the OFF line) and
-// repeats the last face for a file with too few faces.
+// OFF and PLY are read by our own strict readers (geometry/off_reader.h,
+// geometry/ply_reader.h) feeding the same importer, in one pass: OpenMesh
+// 9.0's OFF reader returns an empty or garbage mesh and success for valid
+// files (a comment line after the header, counts on the OFF line) and
+// repeats the last face for a file with too few faces; its PLY reader loops
+// forever on a header without end_header, rounds double properties to
+// float, and would have to follow a full strict scan (a large scan parsed
+// twice).
 //
 // Faces: a repeat of the previous corner's vertex is removed; a face with
 // fewer than 3 distinct vertices is dropped (MeshLoadReport::faces_dropped);

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <fmt/format.h>
 #include "base/errors.h"
+#include "base/parallel_for.h"
 #include "geometry/polygon.h"
 
 namespace clshade {
@@ -29,8 +30,9 @@ double interior_angle(const PolyMesh& mesh, HalfedgeHandle h, const glm::dvec3& 
 // w(g, v) for every corner (halfedge with a face).
 std::vector<double> corner_weights(const PolyMesh& mesh, const FaceNormals& faces, NormalWeighting weighting) {
   std::vector<double> w(mesh.n_halfedges(), 0.0);
-  for (FaceHandle g : mesh.faces()) {
-    if (faces.zero_area[g.idx()]) continue;
+  parallel_for(mesh.n_faces(), [&](size_t i) {  // each face writes its own corners
+    const FaceHandle g(static_cast<int>(i));
+    if (mesh.status(g).deleted() || faces.zero_area[g.idx()]) return;
     for (HalfedgeHandle h : mesh.fh_range(g)) {
       switch (weighting) {
         case NormalWeighting::Angle: w[h.idx()] = interior_angle(mesh, h, faces.unit[g.idx()]); break;
@@ -38,7 +40,7 @@ std::vector<double> corner_weights(const PolyMesh& mesh, const FaceNormals& face
         case NormalWeighting::Uniform: w[h.idx()] = 1.0; break;
       }
     }
-  }
+  });
   return w;
 }
 
@@ -49,7 +51,9 @@ double angle_between(const glm::dvec3& a, const glm::dvec3& b) {
 // θ ≥ 180: every face around a vertex counts, so one sum per vertex.
 void smooth_normals(const PolyMesh& mesh, const FaceNormals& faces, const std::vector<double>& w,
                     std::vector<glm::dvec3>& out) {
-  for (auto v : mesh.vertices()) {
+  parallel_for(mesh.n_vertices(), [&](size_t i) {  // each vertex writes its own incoming corners
+    const OpenMesh::VertexHandle v(static_cast<int>(i));
+    if (mesh.status(v).deleted()) return;
     glm::dvec3 sum(0.0);
     for (HalfedgeHandle h : mesh.vih_range(v)) {
       const FaceHandle g = mesh.face_handle(h);
@@ -59,15 +63,16 @@ void smooth_normals(const PolyMesh& mesh, const FaceNormals& faces, const std::v
       const FaceHandle f = mesh.face_handle(h);
       if (f.is_valid() && !faces.zero_area[f.idx()]) out[h.idx()] = normalised_or(sum, faces.unit[f.idx()]);
     }
-  }
+  });
 }
 
 // θ < 180: each corner (f, v) sums the faces around v within θ of f.
 void creased_normals(const PolyMesh& mesh, const FaceNormals& faces, const std::vector<double>& w,
                      double crease_degrees, std::vector<glm::dvec3>& out) {
   const double limit = (crease_degrees + 1e-9) * M_PI / 180;
-  for (FaceHandle f : mesh.faces()) {
-    if (faces.zero_area[f.idx()]) continue;
+  parallel_for(mesh.n_faces(), [&](size_t i) {  // each face writes its own corners
+    const FaceHandle f(static_cast<int>(i));
+    if (mesh.status(f).deleted() || faces.zero_area[f.idx()]) return;
     const glm::dvec3& nf = faces.unit[f.idx()];
     for (HalfedgeHandle corner : mesh.fh_range(f)) {
       glm::dvec3 sum(0.0);
@@ -79,7 +84,7 @@ void creased_normals(const PolyMesh& mesh, const FaceNormals& faces, const std::
       }
       out[corner.idx()] = normalised_or(sum, nf);
     }
-  }
+  });
 }
 
 void check_finite(const LoadedMesh& m, const glm::dvec3& n, const std::string& place) {
@@ -120,16 +125,20 @@ FaceNormals face_normals(const PolyMesh& mesh) {
   out.unit.assign(mesh.n_faces(), glm::dvec3(0.0));
   out.area.assign(mesh.n_faces(), 0.0);
   out.zero_area.assign(mesh.n_faces(), 0);
-  for (FaceHandle f : mesh.faces()) {
-    const std::vector<glm::dvec3> ring = face_ring(mesh, f);
+  parallel_for(mesh.n_faces(), [&](size_t i) {  // each face writes its own entries
+    const FaceHandle f(static_cast<int>(i));
+    if (mesh.status(f).deleted()) return;
+    thread_local std::vector<glm::dvec3> ring;  // no allocation per face
+    ring.clear();
+    for (HalfedgeHandle h : mesh.fh_range(f)) ring.push_back(to_glm(mesh.point(mesh.to_vertex_handle(h))));
     const glm::dvec3 n = newell_vector(ring);
     if (is_zero_area(ring, n)) {
       out.zero_area[f.idx()] = 1;
-      continue;
+      return;
     }
     out.unit[f.idx()] = n * (1.0 / glm::length(n));
     out.area[f.idx()] = glm::length(n) / 2;
-  }
+  });
   return out;
 }
 

@@ -1,4 +1,4 @@
-// OBJ and STL checks (PLY's are in geometry/prescan_ply.cpp).
+// OBJ and STL checks (PLY is read, checks and all, by geometry/ply_reader.cpp).
 #include "geometry/prescan.h"
 
 #include <algorithm>

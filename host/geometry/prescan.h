@@ -1,4 +1,4 @@
-// Checks of OBJ, PLY and STL files before OpenMesh reads them (geometry/mesh_loader.h says
+// Checks of OBJ and STL files before OpenMesh reads them (geometry/mesh_loader.h says
 // why): each names the place of the first problem in an InputError, and
 // returns the counts OpenMesh's result must match.
 #pragma once
@@ -27,13 +27,6 @@ struct FileInventory {
 // "\" line continuations refused. Places: "line N". (docs/inputs.md lists
 // each decision.)
 FileInventory scan_obj(const std::string& path, const std::string& text);
-
-// PLY (ascii, binary_little_endian, binary_big_endian): a complete header
-// (without end_header OpenMesh's reader never returns), a vertex element with
-// x, y, z, every element's data present and nothing after it, finite
-// coordinates, face indices in range. Places: "header, line N", "vertex k",
-// "face k".
-FileInventory scan_ply(const std::string& path, const std::string& bytes);
 
 // STL: binary when the size is exactly 84 + 50·(triangle count in the
 // header), ASCII when it starts with "solid", refused otherwise; finite

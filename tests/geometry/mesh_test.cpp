@@ -17,6 +17,7 @@
 #include "geometry/triangulate.h"
 #include "geometry/normals.h"
 #include "geometry/prescan.h"
+#include "base/parallel_for.h"
 #include <fmt/format.h>
 
 using namespace clshade;
@@ -476,6 +477,111 @@ TEST(MeshIo, LegalDegenerateFacesAreANoteInEveryFormat) {
   }
 }
 
+// Our PLY reader (geometry/ply_reader.h) against what OpenMesh's did not do.
+std::string write_binary_ply(const std::string& name, const std::string& vertex_properties,
+                             const std::string& vertex_bytes, const std::string& face_header,
+                             const std::string& face_bytes, int vertices, int faces) {
+  const std::string path = ::testing::TempDir() + name;
+  std::ofstream out(path, std::ios::binary);
+  out << "ply\nformat binary_little_endian 1.0\nelement vertex " << vertices << "\n"
+      << vertex_properties << "element face " << faces << "\n" << face_header << "end_header\n"
+      << vertex_bytes << face_bytes;
+  return path;
+}
+
+template <class T>
+std::string bytes_of(std::initializer_list<T> values) {
+  std::string s;
+  for (T v : values) s.append(reinterpret_cast<const char*>(&v), sizeof v);
+  return s;
+}
+
+TEST(PlyReader, DoublesStayDoubleAndIntegersAreRead) {
+  // OpenMesh 9.0 rounds double coordinates to float and reads integer ones as 0.
+  const double x = 0.1, y = 1.0 + 1e-12;
+  const std::string verts = bytes_of<double>({x, y, 0, 1, 0, 0, 0, 1, 0});
+  const std::string faces = std::string(1, char(3)) + bytes_of<int32_t>({0, 1, 2});
+  const LoadedMesh m = load_mesh_file(write_binary_ply(
+      "clshade_double.ply", "property double x\nproperty double y\nproperty double z\n", verts,
+      "property list uchar int vertex_indices\n", faces, 3, 1));
+  EXPECT_EQ(m.mesh.point(VertexHandle(0))[0], x);
+  EXPECT_EQ(m.mesh.point(VertexHandle(0))[1], y);
+
+  const std::string ints = bytes_of<int16_t>({-3, 7, 0, 1, 0, 0, 0, 1, 0});
+  const LoadedMesh n = load_mesh_file(write_binary_ply(
+      "clshade_short.ply", "property short x\nproperty short y\nproperty short z\n", ints,
+      "property list uchar int vertex_indices\n", faces, 3, 1));
+  EXPECT_EQ(n.mesh.point(VertexHandle(0))[0], -3.0);
+  EXPECT_EQ(n.mesh.point(VertexHandle(0))[1], 7.0);
+}
+
+TEST(PlyReader, EveryTextureCoordinateNameOfSpecFiveIsRead) {
+  const std::string faces = std::string(1, char(3)) + bytes_of<int32_t>({0, 1, 2});
+  for (const auto& [u, v] : {std::pair{"u", "v"}, std::pair{"s", "t"}, std::pair{"texture_u", "texture_v"}}) {
+    SCOPED_TRACE(u);
+    // x y z, then a colour to skip, then the coordinates.
+    std::string verts;
+    for (int k = 0; k < 3; ++k)
+      verts += bytes_of<float>({float(k == 1), float(k == 2), 0}) + std::string(1, char(200)) +
+               bytes_of<float>({0.25f * float(k), 0.5f + 0.125f * float(k)});
+    const LoadedMesh m = load_mesh_file(write_binary_ply(
+        "clshade_uv.ply",
+        fmt::format("property float x\nproperty float y\nproperty float z\nproperty uchar red\n"
+                    "property float {}\nproperty float {}\n", u, v),
+        verts, "property list uchar int vertex_indices\n", faces, 3, 1));
+    ASSERT_EQ(m.uv, AttributeSource::PerVertex);
+    EXPECT_EQ(m.normals, AttributeSource::None);
+    EXPECT_EQ(m.mesh.texcoord2D(VertexHandle(2))[0], 0.5);
+    EXPECT_EQ(m.mesh.texcoord2D(VertexHandle(2))[1], 0.75);
+    EXPECT_EQ(m.mesh.point(VertexHandle(2))[1], 1.0);
+  }
+}
+
+TEST(PlyReader, OtherFaceListsAreSkippedAndBadLayoutsRefused) {
+  // A face with a texcoord list after its indices (as MeshLab writes) and a flag.
+  const std::string verts = bytes_of<float>({0, 0, 0, 1, 0, 0, 0, 1, 0});
+  const std::string face = std::string(1, char(3)) + bytes_of<int32_t>({0, 1, 2}) + std::string(1, char(6)) +
+                           bytes_of<float>({0, 0, 1, 0, 0, 1}) + std::string(1, char(9));
+  const std::string xyz = "property float x\nproperty float y\nproperty float z\n";
+  const LoadedMesh m = load_mesh_file(write_binary_ply(
+      "clshade_face_lists.ply", xyz, verts,
+      "property list uchar int vertex_indices\nproperty list uchar float texcoord\nproperty uchar flags\n", face, 3,
+      1));
+  EXPECT_EQ(m.mesh.n_faces(), 1u);
+
+  const std::string no_indices = write_binary_ply("clshade_no_indices.ply", xyz, verts, "property uchar flags\n",
+                                                  std::string(1, char(1)), 3, 1);
+  try {
+    load_mesh_file(no_indices);
+    FAIL() << "a face element without vertex_indices was accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.place(), "header");
+    EXPECT_NE(e.problem().find("vertex_indices"), std::string::npos) << e.problem();
+  }
+
+  const std::string path = ::testing::TempDir() + "clshade_face_first.ply";
+  std::ofstream(path) << "ply\nformat ascii 1.0\nelement face 1\nproperty list uchar int vertex_indices\n"
+                         "element vertex 3\nproperty float x\nproperty float y\nproperty float z\nend_header\n"
+                         "3 0 1 2\n0 0 0\n1 0 0\n0 1 0\n";
+  try {
+    load_mesh_file(path);
+    FAIL() << "a face element before the vertex element was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(e.problem().find("before the vertex element"), std::string::npos) << e.problem();
+  }
+}
+
+TEST(PlyReader, AsciiFloatIsTheNearestFloat) {
+  // A float property holds the float nearest the text, a double one the double.
+  const std::string path = ::testing::TempDir() + "clshade_ascii_float.ply";
+  std::ofstream(path) << "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                         "property double z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n"
+                         "0.1 0 0.1\n1 0 0\n0 1 0\n3 0 1 2\n";
+  const LoadedMesh m = load_mesh_file(path);
+  EXPECT_EQ(m.mesh.point(VertexHandle(0))[0], double(0.1f));
+  EXPECT_EQ(m.mesh.point(VertexHandle(0))[2], 0.1);
+}
+
 TEST(MeshIo, PolygonTouchingItselfKeepsItsShape) {
   // A hexagon 0 1 2 0 3 4 through vertex 0 twice: two triangles meeting at 0.
   const std::string path = ::testing::TempDir() + "clshade_touching.off";
@@ -578,6 +684,30 @@ TEST(VertexNormals, UniformMatchesOpenMesh) {
       }
     }
   }
+}
+
+// The normals run on every host thread above kParallelMinimum elements
+// (base/parallel_for.h); each element is written by one thread, so one and
+// two threads give the same bits, with every weighting and crease.
+TEST(VertexNormals, SameBitsOnOneAndTwoThreads) {
+  const LoadedMesh m = wrap(make_icosphere(6));  // 40 962 vertices, 81 920 faces
+  ASSERT_GT(m.mesh.n_faces(), kParallelMinimum);
+  auto run = [&](const char* threads, NormalOptions o) {
+    setenv("CLSHADE_HOST_THREADS", threads, 1);
+    const FaceNormals faces = face_normals(m.mesh);
+    auto corners = corner_normals(m, faces, o);
+    unsetenv("CLSHADE_HOST_THREADS");
+    return std::pair(faces.unit, corners);
+  };
+  for (NormalWeighting w : {NormalWeighting::Angle, NormalWeighting::Area, NormalWeighting::Uniform})
+    for (double crease : {180.0, 30.0}) {
+      NormalOptions o;
+      o.weighting = w;
+      o.crease_angle = crease;
+      const auto one = run("1", o), two = run("2", o);
+      EXPECT_TRUE(one.first == two.first);
+      EXPECT_TRUE(one.second == two.second) << "weighting " << int(w) << ", crease " << crease;
+    }
 }
 
 TEST(VertexNormals, CreaseZeroGivesFaceNormalsAnd180Smooth) {

@@ -1,15 +1,14 @@
-// PLY check: the header parsed by us, then every element's data walked, in
-// ASCII or binary, so that a truncated or inconsistent file is named precisely
-// instead of half-read by OpenMesh.
+// PLY: the header parsed by us, then every element's data walked once, in
+// ASCII or binary, checked and handed to the importer (geometry/ply_reader.h).
+#include "geometry/ply_reader.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <map>
-#include <set>
 #include <fmt/format.h>
 #include "base/errors.h"
-#include "geometry/prescan.h"
 #include "base/text_lines.h"
 
 namespace clshade {
@@ -160,8 +159,12 @@ class PlyValues {
     if (format_ == PlyFormat::Ascii) {
       if (token_ >= tokens_.size()) return false;
       // An integer must fit its type ("uchar 300" is not a uchar).
-      well_formed = parse_double(tokens_[token_++], out) &&
+      const std::string_view token = tokens_[token_++];
+      well_formed = parse_double(token, out) &&
                     (type.is_float || (out == std::floor(out) && out >= lowest(type) && out <= highest(type)));
+      // A float property is the float nearest the text, not the double
+      // rounded again to float (which can differ in the last bit).
+      if (well_formed && type.is_float && type.size == 4) out = parse_float(token);
       return true;
     }
     if (pos_ + type.size > b_.size()) return false;
@@ -178,7 +181,15 @@ class PlyValues {
   }
 
  private:
+  static double parse_float(std::string_view token) {
+    const std::string text(token);
+    return double(std::strtof(text.c_str(), nullptr));
+  }
+
   double binary(const PlyType& type) const {
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+    if (format_ == PlyFormat::BinaryLittle) return little_endian(type);
+#endif
     unsigned char raw[8];
     std::memcpy(raw, b_.data() + pos_, type.size);
     const bool little = format_ == PlyFormat::BinaryLittle;
@@ -202,6 +213,29 @@ class PlyValues {
     return double(u);
   }
 
+  // This machine's own byte order (x86, ARM): a plain load per value.
+  double little_endian(const PlyType& type) const {
+    const char* at = b_.data() + pos_;
+    if (type.is_float) {
+      if (type.size == 4) {
+        float f;
+        std::memcpy(&f, at, 4);
+        return f;
+      }
+      double d;
+      std::memcpy(&d, at, 8);
+      return d;
+    }
+    switch (type.size * (type.is_signed ? -1 : 1)) {
+      case 1: return double(uint8_t(*at));
+      case -1: return double(int8_t(*at));
+      case 2: { uint16_t u; std::memcpy(&u, at, 2); return double(u); }
+      case -2: { int16_t u; std::memcpy(&u, at, 2); return double(u); }
+      case 4: { uint32_t u; std::memcpy(&u, at, 4); return double(u); }
+      default: { int32_t u; std::memcpy(&u, at, 4); return double(u); }
+    }
+  }
+
   const std::string& b_;
   PlyFormat format_;
   size_t pos_;
@@ -213,12 +247,26 @@ bool is_index_list(const PlyElement& e, const PlyProperty& p) {
   return e.name == "face" && p.list && (p.name == "vertex_indices" || p.name == "vertex_index");
 }
 
-class BodyWalker {
- public:
-  BodyWalker(const std::string& path, const std::string& b, const PlyHeader& h)
-      : path_(path), h_(h), values_(b, h) {}
+// What a vertex property means to the mesh.
+enum class VertexRole { Other, X, Y, Z, NX, NY, NZ, U, V };
 
-  FileInventory walk() {
+VertexRole vertex_role(const PlyProperty& p) {
+  if (p.list) return VertexRole::Other;
+  static const std::map<std::string, VertexRole> roles = {
+      {"x", VertexRole::X},         {"y", VertexRole::Y},         {"z", VertexRole::Z},
+      {"nx", VertexRole::NX},       {"ny", VertexRole::NY},       {"nz", VertexRole::NZ},
+      {"u", VertexRole::U},         {"s", VertexRole::U},         {"texture_u", VertexRole::U},
+      {"v", VertexRole::V},         {"t", VertexRole::V},         {"texture_v", VertexRole::V}};
+  const auto it = roles.find(p.name);
+  return it == roles.end() ? VertexRole::Other : it->second;
+}
+
+class BodyReader {
+ public:
+  BodyReader(const std::string& path, const std::string& b, const PlyHeader& h, MeshImporter& importer)
+      : path_(path), h_(h), values_(b, h), importer_(importer) {}
+
+  PlyContents read() {
     const PlyElement* vertex = find("vertex");
     if (!vertex) throw InputError(path_, "header", "no vertex element");
     for (const char* axis : {"x", "y", "z"}) {
@@ -227,11 +275,38 @@ class BodyWalker {
       if (!found) throw InputError(path_, "header", fmt::format("the vertex element has no property {}", axis));
     }
     vertices_ = vertex->count;
-    for (const PlyElement& e : h_.elements)
-      for (size_t i = 0; i < e.count; ++i) item(e, i);
+    for (const PlyProperty& p : vertex->properties) {
+      const VertexRole r = vertex_role(p);
+      roles_.push_back(r);
+      out_.normals |= r == VertexRole::NX || r == VertexRole::NY || r == VertexRole::NZ;
+      out_.uv |= r == VertexRole::U || r == VertexRole::V;
+    }
+    if (const PlyElement* face = find("face")) {
+      bool indices = false;
+      for (const PlyProperty& p : face->properties) indices |= is_index_list(*face, p);
+      if (!indices) throw InputError(path_, "header", "the face element has no vertex_indices list");
+    }
+    bool vertices_read = false;
+    for (const PlyElement& e : h_.elements) {
+      if (e.name == "face" && !vertices_read)
+        throw InputError(path_, "header", "the face element comes before the vertex element");
+      if (&e == vertex) {
+        vertices_read = true;
+        const PlyElement* face = find("face");
+        const size_t faces = face ? face->count : 0;
+        // Edges of a closed triangle mesh: 3/2 per face (the vectors grow if more).
+        importer_.reserve(unsigned(vertices_), unsigned(faces + faces / 2), unsigned(faces));
+        for (size_t i = 0; i < e.count; ++i) vertex_item(e, i);
+      } else if (e.name == "face") {
+        for (size_t i = 0; i < e.count; ++i) face_item(e, i);
+      } else {
+        for (size_t i = 0; i < e.count; ++i) other_item(e, i);
+      }
+    }
     if (!values_.at_end()) throw InputError(path_, "", "data after the last element the header declares");
-    inv_.vertices = inv_.mesh_vertices = vertices_;
-    return inv_;
+    out_.inventory.vertices = out_.inventory.mesh_vertices = vertices_;
+    out_.inventory.degenerate_faces = importer_.faces_dropped;
+    return out_;
   }
 
  private:
@@ -251,46 +326,88 @@ class BodyWalker {
     return v;
   }
 
-  void item(const PlyElement& e, size_t i) {
-    const bool is_face = e.name == "face";
-    if (is_face) ++inv_.faces;
-    for (const PlyProperty& p : e.properties) {
-      if (!p.list) {
-        const double v = value(e, i, p.type);
-        if (e.name == "vertex" && (p.name == "x" || p.name == "y" || p.name == "z") && !std::isfinite(v))
-          throw InputError(path_, fmt::format("vertex {}", i), fmt::format("coordinate {} is not finite", p.name));
+  double list_length(const PlyElement& e, size_t i, const PlyProperty& p) {
+    const double n = value(e, i, p.count_type);
+    if (n < 0) throw InputError(path_, fmt::format("{} {}", e.name, i), "a negative list length");
+    return n;
+  }
+
+  void skip_list(const PlyElement& e, size_t i, const PlyProperty& p) {
+    const double n = list_length(e, i, p);
+    for (double k = 0; k < n; ++k) value(e, i, p.type);
+  }
+
+  void vertex_item(const PlyElement& e, size_t i) {
+    double x[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};  // indexed by VertexRole
+    for (size_t k = 0; k < e.properties.size(); ++k) {
+      const PlyProperty& p = e.properties[k];
+      if (p.list) {
+        skip_list(e, i, p);
         continue;
       }
-      const double n = value(e, i, p.count_type);
-      if (n < 0) throw InputError(path_, fmt::format("{} {}", e.name, i), "a negative list length");
-      if (is_index_list(e, p) && n > double(kMaxFaceCorners))
+      const double v = value(e, i, p.type);
+      const VertexRole r = roles_[k];
+      if (r == VertexRole::Other) continue;
+      if ((r == VertexRole::X || r == VertexRole::Y || r == VertexRole::Z) && !std::isfinite(v))
+        throw InputError(path_, fmt::format("vertex {}", i), fmt::format("coordinate {} is not finite", p.name));
+      x[int(r)] = v;
+    }
+    const auto vh = importer_.add_vertex(OpenMesh::Vec3d(x[1], x[2], x[3]));
+    if (out_.normals) importer_.set_normal(vh, OpenMesh::Vec3d(x[4], x[5], x[6]));
+    if (out_.uv) importer_.set_texcoord(vh, OpenMesh::Vec2f(float(x[7]), float(x[8])));
+  }
+
+  void face_item(const PlyElement& e, size_t i) {
+    ++out_.inventory.faces;
+    bool indices_seen = false;
+    for (const PlyProperty& p : e.properties) {
+      if (!p.list) {
+        value(e, i, p.type);
+        continue;
+      }
+      if (!is_index_list(e, p) || indices_seen) {
+        skip_list(e, i, p);
+        continue;
+      }
+      indices_seen = true;
+      const double n = list_length(e, i, p);
+      if (n > double(kMaxFaceCorners))
         throw InputError(path_, fmt::format("face {}", i),
                          fmt::format("a face of {} vertices; at most {} are allowed", n, kMaxFaceCorners));
-      std::set<double> distinct;
+      corners_.clear();
       for (double k = 0; k < n; ++k) {
         const double v = value(e, i, p.type);
-        if (!is_index_list(e, p)) continue;
         if (v < 0 || v >= double(vertices_))
           throw InputError(path_, fmt::format("face {}", i),
                            fmt::format("vertex index {} is out of range (the file has {} vertices)", v, vertices_));
-        distinct.insert(v);
+        corners_.emplace_back(int(v));
       }
-      if (is_index_list(e, p) && distinct.size() < 3) ++inv_.degenerate_faces;
+      importer_.add_face(corners_);
+    }
+  }
+
+  void other_item(const PlyElement& e, size_t i) {
+    for (const PlyProperty& p : e.properties) {
+      if (p.list) skip_list(e, i, p);
+      else value(e, i, p.type);
     }
   }
 
   const std::string& path_;
   const PlyHeader& h_;
   PlyValues values_;
+  MeshImporter& importer_;
+  std::vector<VertexRole> roles_;
+  MeshImporter::VHandles corners_;
   size_t vertices_ = 0;
-  FileInventory inv_;
+  PlyContents out_;
 };
 
 }  // namespace
 
-FileInventory scan_ply(const std::string& path, const std::string& bytes) {
+PlyContents read_ply(const std::string& path, const std::string& bytes, MeshImporter& importer) {
   const PlyHeader h = HeaderParser(path, bytes).parse();
-  return BodyWalker(path, bytes, h).walk();
+  return BodyReader(path, bytes, h, importer).read();
 }
 
 }  // namespace clshade
