@@ -82,12 +82,10 @@ MeshImporter::FH MeshImporter::add_face(const VHandles& in) {
 // unset; they are only read when the file gave them).
 MeshImporter::VH MeshImporter::copy_vertex(VH v) {
   const PolyMesh::Point p = mesh_.point(v);  // a copy: add_vertex may reallocate
-  const PolyMesh::Normal n = mesh_.normal(v);
-  const PolyMesh::TexCoord2D t = mesh_.texcoord2D(v);
   const VH copy = mesh_.add_vertex(p);
   ++vertex_copies;
-  mesh_.set_normal(copy, n);
-  mesh_.set_texcoord2D(copy, t);
+  if (mesh_.has_vertex_normals()) mesh_.set_normal(copy, PolyMesh::Normal(mesh_.normal(v)));
+  if (mesh_.has_vertex_texcoords2D()) mesh_.set_texcoord2D(copy, PolyMesh::TexCoord2D(mesh_.texcoord2D(v)));
   mesh_.status(copy).set_fixed_nonmanifold(true);
   return copy;
 }
@@ -117,6 +115,11 @@ void MeshImporter::flag(std::vector<char>& flags, FH f, bool value) {
 }
 
 void MeshImporter::store_corner_normals(FH f, const std::map<VH, OpenMesh::Vec3d>& normals) {
+  if (normals.empty() && !mesh_.has_halfedge_normals()) {  // no file normals so far: nothing to keep
+    flag(face_has_normals, f, false);
+    return;
+  }
+  if (!mesh_.has_halfedge_normals()) mesh_.request_halfedge_normals();
   bool all = !normals.empty();
   for (size_t k = 0; k < last_used_.size(); ++k) {
     const auto it = normals.find(last_in_[last_kept_[k]]);
@@ -136,8 +139,14 @@ void MeshImporter::set_normal(VH v, const OpenMesh::Vec3f& n) {
 }
 
 void MeshImporter::set_normal(VH v, const OpenMesh::Vec3d& n) {
+  if (!mesh_.has_vertex_normals()) mesh_.request_vertex_normals();
   if (mesh_.is_valid_handle(v)) mesh_.set_normal(v, n);
   pending_normals_[v] = n;
+}
+
+void MeshImporter::set_texcoord(VH v, const OpenMesh::Vec2f& t) {
+  if (!mesh_.has_vertex_texcoords2D()) mesh_.request_vertex_texcoords2D();
+  if (mesh_.is_valid_handle(v)) mesh_.set_texcoord2D(v, PolyMesh::TexCoord2D(t[0], t[1]));
 }
 
 void MeshImporter::add_face_texcoords(FH f, VH first, const std::vector<OpenMesh::Vec2f>& uv) {
@@ -155,6 +164,7 @@ void MeshImporter::add_face_texcoords(FH f, VH first, const std::vector<OpenMesh
   while (start < last_in_.size() && last_in_[start] != first) ++start;
   if (start == last_in_.size()) start = 0;
   const size_t n = last_in_.size();
+  if (!mesh_.has_halfedge_texcoords2D()) mesh_.request_halfedge_texcoords2D();
   for (size_t k = 0; k < last_kept_.size(); ++k) {
     const size_t j = (last_kept_[k] + n - start) % n;
     mesh_.set_texcoord2D(corner(f, last_used_[k]), PolyMesh::TexCoord2D(uv[j][0], uv[j][1]));

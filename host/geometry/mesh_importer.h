@@ -23,6 +23,7 @@ class MeshImporter : public OpenMesh::IO::ImporterT<PolyMesh> {
   using ImporterT::add_face;
   using ImporterT::add_face_texcoords;
   using ImporterT::set_normal;
+  using ImporterT::set_texcoord;
 
   // Face k (in the order the reader hands them over):
   //  - an invalid vertex handle: remembered in first_bad_index, not added;
@@ -39,6 +40,8 @@ class MeshImporter : public OpenMesh::IO::ImporterT<PolyMesh> {
   // vertex's normal (OFF and PLY pass them with the vertices).
   void set_normal(VH v, const OpenMesh::Vec3f& n) override;
   void set_normal(VH v, const OpenMesh::Vec3d& n) override;
+  // A vertex's texture coordinate (OFF, PLY); the property is requested on the first.
+  void set_texcoord(VH v, const OpenMesh::Vec2f& t) override;
 
   // Per-corner texture coordinates of the face just added, in the reader's
   // corner order starting at `first` (OBJ "vt"). ImporterT's version misplaces

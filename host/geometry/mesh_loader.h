@@ -42,16 +42,18 @@ namespace clshade {
 // Double precision throughout (the host reference is double). Texture
 // coordinates and file normals live per vertex (OFF, PLY) or per halfedge, that
 // is per face corner (OBJ, primitives): the corner of face(h) at to_vertex(h).
+// They are requested only when a file (or primitive) has them — the
+// importer asks on the first value — so a scan without them does not carry
+// 40 bytes per halfedge and per vertex it never uses (LoadedMesh::normals
+// and uv say which exist; face normals are computed in geometry/normals.h).
 struct MeshTraits : public OpenMesh::DefaultTraits {
   using Point = OpenMesh::Vec3d;
   using Normal = OpenMesh::Vec3d;
   using TexCoord2D = OpenMesh::Vec2d;
-  VertexAttributes(OpenMesh::Attributes::Status | OpenMesh::Attributes::Normal |
-                   OpenMesh::Attributes::TexCoord2D);
-  HalfedgeAttributes(OpenMesh::Attributes::PrevHalfedge | OpenMesh::Attributes::Normal |
-                     OpenMesh::Attributes::TexCoord2D);
+  VertexAttributes(OpenMesh::Attributes::Status);
+  HalfedgeAttributes(OpenMesh::Attributes::PrevHalfedge);
   EdgeAttributes(OpenMesh::Attributes::Status);
-  FaceAttributes(OpenMesh::Attributes::Status | OpenMesh::Attributes::Normal);
+  FaceAttributes(OpenMesh::Attributes::Status);
 };
 using PolyMesh = OpenMesh::PolyMesh_ArrayKernelT<MeshTraits>;
 

@@ -27,19 +27,24 @@ double interior_angle(const PolyMesh& mesh, HalfedgeHandle h, const glm::dvec3& 
   return glm::dot(c, n) < 0 ? 2 * M_PI - angle : angle;
 }
 
+// w(g, v) of one corner (halfedge h of face g).
+double corner_weight(const PolyMesh& mesh, const FaceNormals& faces, NormalWeighting weighting, FaceHandle g,
+                     HalfedgeHandle h) {
+  switch (weighting) {
+    case NormalWeighting::Angle: return interior_angle(mesh, h, faces.unit[g.idx()]);
+    case NormalWeighting::Area: return faces.area[g.idx()];
+    case NormalWeighting::Uniform: return 1.0;
+  }
+  return 1.0;
+}
+
 // w(g, v) for every corner (halfedge with a face).
 std::vector<double> corner_weights(const PolyMesh& mesh, const FaceNormals& faces, NormalWeighting weighting) {
   std::vector<double> w(mesh.n_halfedges(), 0.0);
   parallel_for(mesh.n_faces(), [&](size_t i) {  // each face writes its own corners
     const FaceHandle g(static_cast<int>(i));
     if (mesh.status(g).deleted() || faces.zero_area[g.idx()]) return;
-    for (HalfedgeHandle h : mesh.fh_range(g)) {
-      switch (weighting) {
-        case NormalWeighting::Angle: w[h.idx()] = interior_angle(mesh, h, faces.unit[g.idx()]); break;
-        case NormalWeighting::Area: w[h.idx()] = faces.area[g.idx()]; break;
-        case NormalWeighting::Uniform: w[h.idx()] = 1.0; break;
-      }
-    }
+    for (HalfedgeHandle h : mesh.fh_range(g)) w[h.idx()] = corner_weight(mesh, faces, weighting, g, h);
   });
   return w;
 }
@@ -48,17 +53,25 @@ double angle_between(const glm::dvec3& a, const glm::dvec3& b) {
   return std::atan2(glm::length(glm::cross(a, b)), glm::dot(a, b));
 }
 
+// The weighted sum at one vertex, over its incoming corners in OpenMesh's
+// circulator order (the order fixes the rounding: every caller sums alike).
+glm::dvec3 vertex_sum(const PolyMesh& mesh, const FaceNormals& faces, NormalWeighting weighting,
+                      OpenMesh::VertexHandle v) {
+  glm::dvec3 sum(0.0);
+  for (HalfedgeHandle h : mesh.vih_range(v)) {
+    const FaceHandle g = mesh.face_handle(h);
+    if (g.is_valid() && !faces.zero_area[g.idx()]) sum += corner_weight(mesh, faces, weighting, g, h) * faces.unit[g.idx()];
+  }
+  return sum;
+}
+
 // θ ≥ 180: every face around a vertex counts, so one sum per vertex.
-void smooth_normals(const PolyMesh& mesh, const FaceNormals& faces, const std::vector<double>& w,
+void smooth_normals(const PolyMesh& mesh, const FaceNormals& faces, NormalWeighting weighting,
                     std::vector<glm::dvec3>& out) {
   parallel_for(mesh.n_vertices(), [&](size_t i) {  // each vertex writes its own incoming corners
     const OpenMesh::VertexHandle v(static_cast<int>(i));
     if (mesh.status(v).deleted()) return;
-    glm::dvec3 sum(0.0);
-    for (HalfedgeHandle h : mesh.vih_range(v)) {
-      const FaceHandle g = mesh.face_handle(h);
-      if (g.is_valid() && !faces.zero_area[g.idx()]) sum += w[h.idx()] * faces.unit[g.idx()];
-    }
+    const glm::dvec3 sum = vertex_sum(mesh, faces, weighting, v);
     for (HalfedgeHandle h : mesh.vih_range(v)) {
       const FaceHandle f = mesh.face_handle(h);
       if (f.is_valid() && !faces.zero_area[f.idx()]) out[h.idx()] = normalised_or(sum, faces.unit[f.idx()]);
@@ -148,12 +161,25 @@ std::vector<glm::dvec3> corner_normals(const LoadedMesh& m, const FaceNormals& f
     file_normals(m, faces, out);
     return out;
   }
-  const std::vector<double> w = corner_weights(m.mesh, faces, options.weighting);
-  if (options.crease_angle >= 180)
-    smooth_normals(m.mesh, faces, w, out);
-  else
-    creased_normals(m.mesh, faces, w, options.crease_angle, out);
+  if (options.crease_angle >= 180) {
+    smooth_normals(m.mesh, faces, options.weighting, out);
+    return out;
+  }
+  creased_normals(m.mesh, faces, corner_weights(m.mesh, faces, options.weighting), options.crease_angle, out);
   return out;
+}
+
+}  // namespace clshade
+
+namespace clshade {
+
+std::vector<glm::dvec3> smooth_vertex_sums(const PolyMesh& mesh, const FaceNormals& faces, NormalWeighting weighting) {
+  std::vector<glm::dvec3> sums(mesh.n_vertices(), glm::dvec3(0.0));
+  parallel_for(mesh.n_vertices(), [&](size_t i) {
+    const OpenMesh::VertexHandle v(static_cast<int>(i));
+    if (!mesh.status(v).deleted()) sums[i] = vertex_sum(mesh, faces, weighting, v);
+  });
+  return sums;
 }
 
 }  // namespace clshade

@@ -38,4 +38,11 @@ FaceNormals face_normals(const PolyMesh& mesh);
 std::vector<glm::dvec3> corner_normals(const LoadedMesh& mesh, const FaceNormals& faces,
                                        const NormalOptions& options);
 
+// θ ≥ 180 with computed normals, one value per vertex instead of per corner
+// (a scan's 6 halfedges per vertex make the corner array 144 B per vertex):
+// the weighted sum at each vertex, summed exactly as corner_normals does, so
+// the corner normal of face f at v is normalised_or(sums[v], faces.unit[f])
+// (geometry/polygon.h), bit for bit corner_normals' value.
+std::vector<glm::dvec3> smooth_vertex_sums(const PolyMesh& mesh, const FaceNormals& faces, NormalWeighting weighting);
+
 }  // namespace clshade

@@ -18,7 +18,9 @@ struct Corner {
 // coordinates when `with_uv`.
 class Builder {
  public:
-  explicit Builder(bool with_uv) : with_uv_(with_uv) {}
+  explicit Builder(bool with_uv) : with_uv_(with_uv) {
+    if (with_uv_) mesh_.request_halfedge_texcoords2D();
+  }
   int vertex(const glm::dvec3& p) {
     return mesh_.add_vertex(PolyMesh::Point(p.x, p.y, p.z)).idx();
   }

@@ -670,6 +670,8 @@ TEST(VertexNormals, UniformMatchesOpenMesh) {
   meshes.push_back(load_mesh_file(src("tests/data/degenerate.off")));
   for (const LoadedMesh& m : meshes) {
     PolyMesh om = m.mesh;
+    om.request_face_normals();
+    om.request_vertex_normals();
     om.update_face_normals();
     om.update_vertex_normals();
     NormalOptions o;

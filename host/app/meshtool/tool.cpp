@@ -108,15 +108,14 @@ void bounding_box(const PolyMesh& mesh, glm::dvec3& lo, glm::dvec3& hi) {
   }
 }
 
-// The loader keeps per-corner and per-vertex normals and texture
-// coordinates and face normals (geometry/mesh_loader.h's MeshTraits): 40 bytes per
-// halfedge alone, about 330 bytes per vertex in all. The tool needs the file's
-// normals only for normals.source "file" and never the rest: freeing them
-// before the normals are computed keeps the peak near the loaded mesh's size.
+// The loader keeps what the file gives: per-corner or per-vertex normals
+// and texture coordinates (geometry/mesh_loader.h's MeshTraits), 40 bytes per
+// halfedge or vertex. The tool needs the file's normals only for
+// normals.source "file" and never the rest: freeing them before the normals
+// are computed keeps the peak near the loaded mesh's size.
 void release_unused_attributes(LoadedMesh& m, const NormalOptions& normals) {
   m.mesh.release_halfedge_texcoords2D();
   m.mesh.release_vertex_texcoords2D();
-  m.mesh.release_face_normals();
   m.uv = AttributeSource::None;
   if (normals.source == NormalSource::File) return;
   m.mesh.release_halfedge_normals();

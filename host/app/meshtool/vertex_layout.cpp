@@ -4,6 +4,7 @@
 #include <stdexcept>
 #include <unordered_map>
 #include "geometry/normals.h"
+#include "geometry/polygon.h"
 
 namespace clshade {
 namespace {
@@ -56,13 +57,21 @@ VertexLayout build_vertex_layout(const LoadedMesh& m, const NormalOptions& optio
   layout.normals.assign(mesh.n_vertices(), glm::dvec3(0.0));
   layout.corner_vertex.assign(mesh.n_halfedges(), kUnset);
   const FaceNormals faces = face_normals(mesh);
-  const std::vector<glm::dvec3> corners = corner_normals(m, faces, options);
+  // Smooth computed normals need one sum per vertex, not a normal per
+  // corner (geometry/normals.h): the same bits at a sixth of the memory.
+  const bool smooth = options.source == NormalSource::Computed && options.crease_angle >= 180;
+  const std::vector<glm::dvec3> sums = smooth ? smooth_vertex_sums(mesh, faces, options.weighting)
+                                              : std::vector<glm::dvec3>();
+  const std::vector<glm::dvec3> corners = smooth ? std::vector<glm::dvec3>() : corner_normals(m, faces, options);
   Splitter splitter(layout);
   // Faces in order, so the lowest-numbered face decides a vertex's own normal.
   for (OpenMesh::FaceHandle f : mesh.faces()) {
     if (faces.zero_area[f.idx()]) continue;
-    for (OpenMesh::HalfedgeHandle h : mesh.fh_range(f))
-      layout.corner_vertex[h.idx()] = splitter.place(uint32_t(mesh.to_vertex_handle(h).idx()), corners[h.idx()]);
+    for (OpenMesh::HalfedgeHandle h : mesh.fh_range(f)) {
+      const int v = mesh.to_vertex_handle(h).idx();
+      const glm::dvec3 n = smooth ? normalised_or(sums[v], faces.unit[f.idx()]) : corners[h.idx()];
+      layout.corner_vertex[h.idx()] = splitter.place(uint32_t(v), n);
+    }
   }
   for (OpenMesh::FaceHandle f : mesh.faces()) {
     if (!faces.zero_area[f.idx()]) continue;
