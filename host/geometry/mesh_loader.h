@@ -52,8 +52,7 @@ struct MeshTraits : public OpenMesh::DefaultTraits {
   using TexCoord2D = OpenMesh::Vec2d;
   VertexAttributes(OpenMesh::Attributes::Status);
   HalfedgeAttributes(OpenMesh::Attributes::PrevHalfedge);
-  EdgeAttributes(OpenMesh::Attributes::Status);
-  FaceAttributes(OpenMesh::Attributes::Status);
+  FaceAttributes(OpenMesh::Attributes::Status);  // vertices and faces mark fixed_nonmanifold; edges nothing
 };
 using PolyMesh = OpenMesh::PolyMesh_ArrayKernelT<MeshTraits>;
 

@@ -133,10 +133,10 @@ std::vector<glm::dvec3> face_ring(const PolyMesh& mesh, FaceHandle f) {
   return ring;
 }
 
-FaceNormals face_normals(const PolyMesh& mesh) {
+FaceNormals face_normals(const PolyMesh& mesh, bool with_area) {
   FaceNormals out;
   out.unit.assign(mesh.n_faces(), glm::dvec3(0.0));
-  out.area.assign(mesh.n_faces(), 0.0);
+  if (with_area) out.area.assign(mesh.n_faces(), 0.0);
   out.zero_area.assign(mesh.n_faces(), 0);
   parallel_for(mesh.n_faces(), [&](size_t i) {  // each face writes its own entries
     const FaceHandle f(static_cast<int>(i));
@@ -150,7 +150,7 @@ FaceNormals face_normals(const PolyMesh& mesh) {
       return;
     }
     out.unit[f.idx()] = n * (1.0 / glm::length(n));
-    out.area[f.idx()] = glm::length(n) / 2;
+    if (with_area) out.area[f.idx()] = glm::length(n) / 2;
   });
   return out;
 }

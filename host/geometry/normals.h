@@ -22,14 +22,16 @@ namespace clshade {
 
 struct FaceNormals {
   std::vector<glm::dvec3> unit;   // n̂_f, (0, 0, 0) for a zero-area face
-  std::vector<double> area;       // 0 for a zero-area face
+  std::vector<double> area;       // 0 for a zero-area face; empty unless asked for
   std::vector<char> zero_area;
 };
 
 // The corners of face f, in order (the positions of its vertices).
 std::vector<glm::dvec3> face_ring(const PolyMesh& mesh, OpenMesh::FaceHandle f);
 
-FaceNormals face_normals(const PolyMesh& mesh);
+// `with_area`: fill FaceNormals::area (the area weighting needs it; 8 B per
+// face otherwise spent for nothing on a scan).
+FaceNormals face_normals(const PolyMesh& mesh, bool with_area = true);
 
 // One normal per halfedge h with a face: the corner of face(h) at
 // to_vertex(h). Boundary halfedges hold (0, 0, 1). Throws InputError (naming

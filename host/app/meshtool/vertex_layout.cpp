@@ -98,7 +98,7 @@ VertexLayout build_vertex_layout(const LoadedMesh& m, const NormalOptions& optio
   layout.mesh_vertices = mesh.n_vertices();
   layout.normals.assign(mesh.n_vertices(), glm::dvec3(0.0));
   layout.corner_vertex.assign(mesh.n_halfedges(), kUnset);
-  const FaceNormals faces = face_normals(mesh);
+  const FaceNormals faces = face_normals(mesh, options.weighting == NormalWeighting::Area);
   if (options.source == NormalSource::Computed && options.crease_angle >= 180) {
     lay_out_smooth(mesh, faces, options.weighting, layout);
   } else {
