@@ -56,6 +56,12 @@ add_executable(clshade host/app/main.cpp)
 target_link_libraries(clshade PRIVATE clshade_app)
 set_target_properties(clshade PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
+# The start-up floor (tools/bench_startup.sh): an empty main with clshade's
+# link line; --no-as-needed keeps every shared library clshade loads.
+add_executable(clshade_empty_main tools/startup/empty_main.cpp)
+target_link_libraries(clshade_empty_main PRIVATE -Wl,--no-as-needed clshade_app)
+set_target_properties(clshade_empty_main PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
 # Loop subdivision for the benchmark's scaling series (tools/bench.sh).
 add_executable(clshade_subdivide tools/subdivide/subdivide_mesh.cpp)
 target_link_libraries(clshade_subdivide PRIVATE clshade_geometry CLI11::CLI11)
