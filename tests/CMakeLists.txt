@@ -17,6 +17,7 @@ endfunction()
 
 set(CLSHADE_TEST_LIBS clshade_scene)
 clshade_test(scene/scene_loader_test unit)
+clshade_test(scene/surface_detail_keys_test unit)
 set(CLSHADE_TEST_LIBS clshade_geometry)
 clshade_test(geometry/mesh_test unit)
 clshade_test(geometry/displacement_test unit)

@@ -174,37 +174,6 @@ Light read_light(const Field& n) {
   return l;
 }
 
-// ---- materials
-
-void reject_unsupported(const Field& n, const std::string& key, const char* section) {
-  if (auto v = n.get(key)) v->fail(fmt::format("\"{}\" is not supported yet (SPEC {})", key, section));
-}
-
-Material read_material(const std::string& name, const Field& n) {
-  n.object({"ka", "kd", "ks", "n", "Od", "Os", "specular", "kt", "Ot", "transparency", "texture",
-            "bump", "solid"});
-  reject_unsupported(n, "texture", "§5");
-  reject_unsupported(n, "bump", "§6");
-  reject_unsupported(n, "solid", "§6");
-  Material m;
-  m.name = name;
-  if (auto v = n.get("ka")) m.ka = v->at_least(0);
-  if (auto v = n.get("kd")) m.kd = v->at_least(0);
-  if (auto v = n.get("ks")) m.ks = v->at_least(0);
-  if (auto v = n.get("n")) m.n = v->at_least(0);
-  if (auto v = n.get("Od")) m.Od = v->color();
-  if (auto v = n.get("Os")) m.Os = v->color();
-  if (auto v = n.get("Ot")) m.Ot = v->color();
-  if (auto v = n.get("specular"))
-    m.specular = v->choice<SpecularModel>({{"phong", SpecularModel::Phong}, {"blinn", SpecularModel::Blinn}});
-  if (auto v = n.get("transparency"))
-    m.transparency = v->choice<TransparencyMode>({{"interpolated", TransparencyMode::Interpolated},
-                                                  {"filtered", TransparencyMode::Filtered},
-                                                  {"screen_door", TransparencyMode::ScreenDoor}});
-  if (auto v = n.get("kt")) m.kt = v->number(0, 1);
-  return m;
-}
-
 // ---- meshes
 
 Primitive read_primitive(const Field& n) {
@@ -296,6 +265,20 @@ NormalOptions read_normals(const Field& n, bool from_file) {
   return o;
 }
 
+// ---- texture targets (SPEC §5)
+
+const std::vector<std::pair<std::string, TextureTarget>> kTextureTargets = {
+    {"Od", TextureTarget::Od}, {"Os", TextureTarget::Os}, {"kd", TextureTarget::kd},
+    {"ks", TextureTarget::ks}, {"kt", TextureTarget::kt}};
+
+TextureTarget read_texture_target(const Field& n) { return n.choice<TextureTarget>(kTextureTargets); }
+
+std::string texture_target_name(TextureTarget t) {
+  for (const auto& [name, value] : kTextureTargets)
+    if (value == t) return name;
+  return "?";
+}
+
 // ---- displacement (SPEC §6, coordinates as in §5)
 
 // mapping, axis, scale_uv and offset: the keys every texture-like section
@@ -338,6 +321,107 @@ Displacement read_displacement(const Field& n, const std::string& base_dir) {
   return d;
 }
 
+// ---- textures, bump maps and solid textures (SPEC §5, §6)
+
+Texture read_texture(const Field& n, const std::string& base_dir) {
+  n.object({"file", "mapping", "axis", "wrap", "filter", "target", "colorspace", "scale_uv", "offset"});
+  Texture t;
+  t.file = read_resolved_path(n.at("file"), base_dir, "texture");
+  t.coordinates = read_texture_coordinates(n);
+  if (auto v = n.get("wrap")) t.wrap = read_wrap(*v);
+  if (auto v = n.get("filter"))
+    t.filter = v->choice<TextureFilter>({{"nearest", TextureFilter::Nearest},
+                                         {"bilinear", TextureFilter::Bilinear},
+                                         {"trilinear", TextureFilter::Trilinear},
+                                         {"area", TextureFilter::Area}});
+  if (auto v = n.get("target")) t.target = read_texture_target(*v);
+  if (auto v = n.get("colorspace"))
+    t.colorspace = v->choice<ColorSpace>({{"srgb", ColorSpace::SRGB}, {"linear", ColorSpace::Linear}});
+  return t;
+}
+
+// One texture object or a list of them, at most one per target.
+std::vector<Texture> read_textures(const Field& n, const std::string& base_dir) {
+  std::vector<Texture> list;
+  if (!n.raw().is_array()) {
+    n.check(n.raw().is_object(), "expected a texture object or a list of them, got " + article(n.raw()));
+    list.push_back(read_texture(n, base_dir));
+    return list;
+  }
+  for (const Field& item : n.elements(true)) {
+    Texture t = read_texture(item, base_dir);
+    for (const Texture& earlier : list)
+      if (earlier.target == t.target)
+        item.get("target").value_or(item).fail(
+            fmt::format("two textures with the target \"{}\" (one texture per target, SPEC §5)",
+                        texture_target_name(t.target)));
+    list.push_back(std::move(t));
+  }
+  return list;
+}
+
+BumpMap read_bump(const Field& n, const std::string& base_dir) {
+  n.object({"file", "scale", "mapping", "axis", "wrap", "scale_uv", "offset"});
+  BumpMap b;
+  b.file = read_resolved_path(n.at("file"), base_dir, "bump map");
+  if (auto v = n.get("scale")) b.scale = v->number();
+  if (auto v = n.get("wrap")) b.wrap = read_wrap(*v);
+  b.coordinates = read_texture_coordinates(n);
+  return b;
+}
+
+// SPEC §6 gives the defaults; the ranges are the project's (docs/inputs.md).
+constexpr int kMaxSolidOctaves = 16;
+
+SolidTexture read_solid(const Field& n) {
+  n.object({"pattern", "colors", "frequency", "turbulence", "octaves"});
+  SolidTexture s;
+  s.pattern = n.at("pattern").choice<SolidPattern>({{"marble", SolidPattern::Marble},
+                                                    {"wood", SolidPattern::Wood},
+                                                    {"noise", SolidPattern::Noise},
+                                                    {"turbulence", SolidPattern::Turbulence}});
+  const Field colors = n.at("colors");
+  const auto pair = colors.elements();
+  colors.check(pair.size() == 2, fmt::format("expected two colours [c0, c1], got {}", pair.size()));
+  s.colors[0] = pair[0].color();
+  s.colors[1] = pair[1].color();
+  if (auto v = n.get("frequency")) s.frequency = v->above(0);
+  if (auto v = n.get("turbulence")) s.turbulence = v->at_least(0);
+  if (auto v = n.get("octaves")) s.octaves = v->integer(1, kMaxSolidOctaves);
+  return s;
+}
+
+// ---- materials
+
+Material read_material(const std::string& name, const Field& n, const std::string& base_dir) {
+  n.object({"ka", "kd", "ks", "n", "Od", "Os", "specular", "kt", "Ot", "transparency", "texture",
+            "bump", "solid"});
+  Material m;
+  m.name = name;
+  if (auto v = n.get("ka")) m.ka = v->at_least(0);
+  if (auto v = n.get("kd")) m.kd = v->at_least(0);
+  if (auto v = n.get("ks")) m.ks = v->at_least(0);
+  if (auto v = n.get("n")) m.n = v->at_least(0);
+  if (auto v = n.get("Od")) m.Od = v->color();
+  if (auto v = n.get("Os")) m.Os = v->color();
+  if (auto v = n.get("Ot")) m.Ot = v->color();
+  if (auto v = n.get("specular"))
+    m.specular = v->choice<SpecularModel>({{"phong", SpecularModel::Phong}, {"blinn", SpecularModel::Blinn}});
+  if (auto v = n.get("transparency"))
+    m.transparency = v->choice<TransparencyMode>({{"interpolated", TransparencyMode::Interpolated},
+                                                  {"filtered", TransparencyMode::Filtered},
+                                                  {"screen_door", TransparencyMode::ScreenDoor}});
+  if (auto v = n.get("kt")) m.kt = v->number(0, 1);
+  if (auto v = n.get("texture")) m.textures = read_textures(*v, base_dir);
+  if (auto v = n.get("bump")) m.bump = read_bump(*v, base_dir);
+  if (auto v = n.get("solid")) {
+    m.solid = read_solid(*v);
+    v->check(m.texture_for(TextureTarget::Od) == nullptr,
+             "a solid texture and an \"Od\" texture both supply Od; give one of them (SPEC §5)");
+  }
+  return m;
+}
+
 // ---- objects
 
 // Material names → indices; objects without "material" use the one named
@@ -357,6 +441,7 @@ class MaterialTable {
                                                              : "; defined: " + fmt::format("{}", fmt::join(names, ", ")))
                                             : fmt::format(" (did you mean \"{}\"?)", hint)));
   }
+  const Material& at(int i) const { return list_[size_t(i)]; }
   int default_material() {
     for (std::size_t i = 0; i < list_.size(); ++i)
       if (list_[i].name == "default") return int(i);
@@ -370,10 +455,46 @@ class MaterialTable {
   std::vector<Material>& list_;
 };
 
+// object.details (SPEC §6): a mesh in the object's own space and a material
+// by name, which must be opaque (a detail is drawn instead of its base).
+Detail read_detail(const Field& n, const MaterialTable& materials, const std::string& base_dir) {
+  n.object({"mesh", "material"});
+  Detail d;
+  d.mesh = read_mesh(n.at("mesh"), base_dir);
+  const Field name = n.at("material");
+  d.material = materials.find(name);
+  const Material& m = materials.at(d.material);
+  name.check(!is_transparent(m),
+             fmt::format("material \"{}\" is transparent ({}); a detail's material must be opaque (SPEC §6)", m.name,
+                         m.kt > 0 ? "kt > 0" : "a \"kt\" texture"));
+  return d;
+}
+
+// Phong-only surface detail (SPEC §5, §6): with flat or Gouraud shading a
+// material may only have an "Od" texture (or a solid texture), no bump map.
+void check_shading_supports(const Field& object, const Object& o, const Material& m, const std::string& whose) {
+  if (o.shading == Shading::Phong) return;
+  const Field at = object.get("shading").value_or(object);
+  const char* shading = o.shading == Shading::Flat ? "flat" : "gouraud";
+  for (const Texture& t : m.textures)
+    at.check(t.target == TextureTarget::Od,
+             fmt::format("{} material \"{}\" has a \"{}\" texture, which needs \"shading\": \"phong\" (with \"{}\" "
+                         "only an \"Od\" texture may be used, SPEC §5)",
+                         whose, m.name, texture_target_name(t.target), shading));
+  at.check(!m.bump, fmt::format("{} material \"{}\" has a bump map, which needs \"shading\": \"phong\" (not \"{}\", "
+                                "SPEC §6)",
+                                whose, m.name, shading));
+}
+
+void check_object_surface_detail(const Field& n, const Object& o, const std::vector<Material>& materials) {
+  check_shading_supports(n, o, materials[size_t(o.material)], "its");
+  for (size_t i = 0; i < o.details.size(); ++i)
+    check_shading_supports(n, o, materials[size_t(o.details[i].material)], fmt::format("detail {}'s", i));
+}
+
 Object read_object(const Field& n, MaterialTable& materials, const std::string& base_dir) {
   n.object({"mesh", "material", "transform", "shading", "interpolation", "normals", "cull",
             "casts_shadows", "displacement", "details"});
-  reject_unsupported(n, "details", "§6");
   Object o;
   o.mesh = read_mesh(n.at("mesh"), base_dir);
   o.material = n.has("material") ? materials.find(*n.get("material")) : materials.default_material();
@@ -393,6 +514,8 @@ Object read_object(const Field& n, MaterialTable& materials, const std::string& 
     o.casts_shadows_given = true;
   }
   if (auto v = n.get("displacement")) o.displacement = read_displacement(*v, base_dir);
+  if (auto v = n.get("details"))
+    for (const Field& d : v->elements(true)) o.details.push_back(read_detail(d, materials, base_dir));
   return o;
 }
 
@@ -415,7 +538,10 @@ void read_objects(const Field& n, Scene& s) {
   const auto items = n.elements(true);
   n.check(!items.empty(), "the scene has no objects (objects is empty)");
   MaterialTable table(s.materials);
-  for (const Field& item : items) s.objects.push_back(read_object(item, table, s.base_dir));
+  for (const Field& item : items) {
+    s.objects.push_back(read_object(item, table, s.base_dir));
+    check_object_surface_detail(item, s.objects.back(), s.materials);
+  }
 }
 
 }  // namespace
@@ -447,7 +573,7 @@ Scene read_scene(const ojson& root, const std::string& name, const std::string& 
                 fmt::format("at most {} lights may cast shadows", kMaxShadowedLights));
     }
   if (auto v = top.get("materials"))
-    for (const auto& [mname, m] : materials_in_key_order(*v)) s.materials.push_back(read_material(mname, m));
+    for (const auto& [mname, m] : materials_in_key_order(*v)) s.materials.push_back(read_material(mname, m, s.base_dir));
   read_objects(top.at("objects"), s);
   apply_material_defaults(s);
   return s;

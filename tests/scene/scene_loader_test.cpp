@@ -781,20 +781,7 @@ TEST(BadInput, WrongFormat) {
   EXPECT_NO_THROW(parse(j));
 }
 
-TEST(BadInput, UnsupportedFeatures) {
-  const auto material_with = [](const char* key, json v) {
-    json j = minimal();
-    j["materials"] = {{"m", {{key, std::move(v)}}}};
-    return j;
-  };
-  expect_error(material_with("texture", {{"image", "wood.png"}}), {"/materials/m/texture", "not supported yet", "§5"});
-  expect_error(material_with("bump", {{"map", "b.png"}}), {"/materials/m/bump", "not supported yet", "§6"});
-  expect_error(material_with("solid", "marble"), {"/materials/m/solid", "not supported yet", "§6"});
-  {
-    json j = minimal();
-    j["objects"][0]["details"] = json::object();
-    expect_error(j, {"/objects/0/details", "not supported yet", "§6"});
-  }
+TEST(BadInput, AcceptedForLater) {
   json j = minimal();
   // What is accepted and stored for later.
   j["lights"] = json::array({{{"type", "point"}, {"position", {0, 1, 0}}, {"shadows", false}}});

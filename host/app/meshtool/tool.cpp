@@ -68,10 +68,27 @@ Material pick_material(const Scene& s, const std::string& path, const std::strin
   return Material{};
 }
 
+// What a vertex colour cannot hold (SPEC §6): a bump map perturbs the normal
+// per pixel and detail polygons need their own faces. Textures and solid
+// textures are refused until they are baked at each vertex (issue 9, item 8).
+void refuse_unbakeable(const Scene& s, const std::string& path, const Material& m, bool first_objects) {
+  const std::string at = "/materials/" + m.name;
+  if (m.bump)
+    throw InputError(path, at + "/bump", "a bump map perturbs normals per pixel and cannot be baked into vertex colours");
+  if (!m.textures.empty())
+    throw InputError(path, at + "/texture", "textures are not baked into vertex colours yet; remove \"texture\"");
+  if (m.solid)
+    throw InputError(path, at + "/solid", "solid textures are not baked into vertex colours yet; remove \"solid\"");
+  if (first_objects && !s.objects.empty() && !s.objects[0].details.empty())
+    throw InputError(path, "/objects/0/details",
+                     "detail polygons are drawn on their base faces and cannot be baked into vertex colours");
+}
+
 SceneChoice from_scene(const MeshToolOptions& o) {
   SceneChoice c;
   Scene s = load_scene_file(o.scene_path);
   c.setup.material = pick_material(s, o.scene_path, o.material_name);
+  refuse_unbakeable(s, o.scene_path, c.setup.material, o.material_name.empty());
   // A vertex colour has nothing behind it to show through (SPEC §8).
   if (c.setup.material.kt > 0)
     throw InputError(o.scene_path, "/materials/" + c.setup.material.name + "/kt",
