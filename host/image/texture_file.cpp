@@ -1,5 +1,6 @@
 #include "image/texture_file.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fcntl.h>
@@ -54,7 +55,11 @@ std::unique_ptr<OIIO::ImageInput> open_checked(const std::string& path, TextureH
   if (!fs::exists(path, ec)) throw InputError(path, "", "no such file");
   if (!fs::is_regular_file(path, ec)) throw InputError(path, "", "not a regular file");
   if (fs::file_size(path, ec) == 0) throw InputError(path, "", "the file is empty");
-  auto in = OIIO::ImageInput::open(path);
+  // Alpha is ignored (SPEC §5): colours as stored, never premultiplied by
+  // the reader (OpenImageIO's PNG and TIFF readers would multiply by alpha).
+  OIIO::ImageSpec config;
+  config.attribute("oiio:UnassociatedAlpha", 1);
+  auto in = OIIO::ImageInput::open(path, &config);
   if (!in) throw InputError(path, "", "cannot read the image: " + first_line(OIIO::geterror()));
   const OIIO::ImageSpec& spec = in->spec();
   if (spec.width <= 0 || spec.height <= 0)
@@ -70,6 +75,11 @@ std::unique_ptr<OIIO::ImageInput> open_checked(const std::string& path, TextureH
   header.height = spec.height;
   header.channels = spec.nchannels;
   header.format = in->format_name();
+  const OIIO::TypeDesc type = spec.format;
+  header.is_float = type.is_floating_point();
+  header.bits = spec.get_int_attribute("oiio:BitsPerSample", int(type.size() * 8));
+  if (type.basetype == OIIO::TypeDesc::UINT8) header.integer_max = 255;
+  if (type.basetype == OIIO::TypeDesc::UINT16) header.integer_max = 65535;
   return in;
 }
 
@@ -82,17 +92,23 @@ TextureHeader read_texture_header(const std::string& path) {
   return header;
 }
 
-HeightMap read_height_map(const std::string& path) {
+std::vector<float> read_texture_channels(const std::string& path, int channels, TextureHeader& header) {
   const QuietStderr quiet;
-  TextureHeader header;
   auto in = open_checked(path, header);
-  const size_t w = size_t(header.width), h = size_t(header.height);
-  std::vector<float> top_down(w * h);
-  // Subimage 0, level 0, channel 0 only, converted to float: integer
+  const int n = std::min(channels, header.channels);
+  std::vector<float> top_down(size_t(header.width) * size_t(header.height) * size_t(n));
+  // Subimage 0, level 0, channels [0, n), converted to float: integer
   // formats come out as value / max, in [0, 1].
-  if (!in->read_image(0, 0, 0, 1, OIIO::TypeDesc::FLOAT, top_down.data()))
+  if (!in->read_image(0, 0, 0, n, OIIO::TypeDesc::FLOAT, top_down.data()))
     throw InputError(path, "", "cannot read the pixels (truncated or corrupt?): " + first_line(in->geterror()));
   in->close();
+  return top_down;
+}
+
+HeightMap read_height_map(const std::string& path) {
+  TextureHeader header;
+  const std::vector<float> top_down = read_texture_channels(path, 1, header);
+  const size_t w = size_t(header.width), h = size_t(header.height);
   HeightMap map;
   map.width = header.width;
   map.height = header.height;

@@ -1,6 +1,6 @@
 // Texture files (SPEC §5, §6) read with OpenImageIO: any format it reads.
-// Today the one reader is the height map's (displacement; bump maps will use
-// it too); colour textures will add theirs beside it on the same header check.
+// Two readers share the checks below: the height map's here (displacement and
+// bump maps) and the colour texture's (image/texture_image.h).
 //
 // Every file is checked before a pixel is read: it must exist and be a
 // regular file, OpenImageIO must open it, its size must be at least 1×1 and at
@@ -22,10 +22,23 @@ constexpr uint64_t kMaxTextureTexels = uint64_t(8192) * 8192;
 struct TextureHeader {
   int width = 0, height = 0, channels = 0;
   std::string format;  // OpenImageIO's name for it ("png", "openexr", ...)
+  bool is_float = false;  // half, float or double channels
+  int bits = 0;           // per channel as stored (a 4-bit PNG says 4; OpenImageIO widens it to 8)
+  // The largest code of the integer type OpenImageIO reads the channels as
+  // (255 for 8 bits and below, 65535 for 16); 0 for float files and for
+  // integer types converted otherwise (signed, 32-bit).
+  uint32_t integer_max = 0;
 };
 
 // Opens the file and checks its header (the list above). Throws InputError.
 TextureHeader read_texture_header(const std::string& path);
+
+// The first min(channels, the file's) channels of subimage 0, level 0, after
+// the checks above: row-major, the image's *top* row first, interleaved,
+// converted to float by OpenImageIO (integer codes divided by integer_max, so
+// code = round(value × integer_max) recovers them exactly; floats as stored).
+// `header` receives the header. Throws InputError (truncated, corrupt).
+std::vector<float> read_texture_channels(const std::string& path, int channels, TextureHeader& header);
 
 // A single-channel grid of level-0 texels, SPEC §5's convention: texel (i, r)
 // has column i from the left and row r counted from the *bottom* row of the
