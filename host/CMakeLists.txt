@@ -31,7 +31,7 @@ target_compile_definitions(clshade_geometry PUBLIC _USE_MATH_DEFINES)
 
 # Linear images, the output mapping and encoding (SPEC §2), image files.
 # Texture and height-map files and their level-0 sampler (SPEC §5, §6).
-clshade_library(clshade_image image/image.cpp image/image_io.cpp image/texture_file.cpp image/texture_image.cpp image/texel_sampler.cpp)
+clshade_library(clshade_image image/image.cpp image/image_io.cpp image/texture_file.cpp image/texture_image.cpp image/texture_image_cache.cpp image/texel_sampler.cpp)
 target_link_libraries(clshade_image PUBLIC clshade_scene PkgConfig::OIIO)
 
 # The host reference backend: scan lines and the equation in double.

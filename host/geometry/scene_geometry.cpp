@@ -16,6 +16,8 @@
 #include "geometry/primitives.h"
 #include "geometry/triangulate.h"
 #include "geometry/normals.h"
+#include "geometry/uv_mapping.h"
+#include "image/texture_image_cache.h"
 
 namespace clshade {
 namespace {
@@ -193,8 +195,23 @@ class Placement {
   bool mirrored_ = false;
 };
 
+// The object-space box of the mesh as drawn: the vertices of its drawn
+// triangles, after displacement (SPEC §5's [lo, hi]).
+MappingBox drawn_box(const LocalGeometry& local) {
+  MappingBox box;
+  for (size_t i = 0; i < local.vertices.size(); ++i) {
+    const glm::dvec3& p = local.vertices[i].position;
+    box.lo = i == 0 ? p : glm::min(box.lo, p);
+    box.hi = i == 0 ? p : glm::max(box.hi, p);
+  }
+  return box;
+}
+
 void append(SceneGeometry& g, const LocalGeometry& local, const Placement& place, uint32_t object) {
   ObjectRange r;
+  const MappingBox box = drawn_box(local);
+  r.box_lo = box.lo;
+  r.box_hi = box.hi;
   r.first_vertex = uint32_t(g.vertices.size());
   r.first_triangle = uint32_t(g.triangles.size());
   r.first_polygon = uint32_t(g.polygons.size());
@@ -219,9 +236,102 @@ void append(SceneGeometry& g, const LocalGeometry& local, const Placement& place
   g.reports.push_back(local.report);
 }
 
+
+// ---------------------------------------------------------------------------
+// Textures and bump maps (SPEC §5, §6)
+
+// "/materials/m/texture" for a material's only texture, ".../texture/k" for one of several.
+std::string texture_place(const Material& m, size_t k) {
+  return "/materials/" + m.name + "/texture" + (m.textures.size() == 1 ? std::string() : fmt::format("/{}", k));
+}
+
+// A mapping an object's surface uses, and where the scene gives it.
+struct UsedMapping {
+  const TextureCoordinates* coordinates;
+  std::string what;  // "material \"m\"'s texture (/materials/m/texture)"
+};
+
+std::vector<UsedMapping> mappings_of(const Material& m) {
+  std::vector<UsedMapping> out;
+  for (size_t k = 0; k < m.textures.size(); ++k)
+    out.push_back({&m.textures[k].coordinates,
+                   fmt::format("material \"{}\"'s texture ({})", m.name, texture_place(m, k))});
+  if (m.bump)
+    out.push_back({&m.bump->coordinates, fmt::format("material \"{}\"'s bump map (/materials/{}/bump)", m.name, m.name)});
+  return out;
+}
+
+// SPEC §5: "uv" needs the mesh's coordinates on every face; a computed
+// mapping needs a box of nonzero extent in the directions it divides by.
+// A detail's material maps with its base's coordinates, so it is checked
+// against the base's mesh too.
+void check_mappings(const Scene& scene, size_t object, const LoadedMesh& mesh, const MappingBox& box) {
+  const Object& o = scene.objects[object];
+  std::vector<UsedMapping> used = mappings_of(scene.materials[size_t(o.material)]);
+  for (size_t d = 0; d < o.details.size(); ++d)
+    for (UsedMapping& u : mappings_of(scene.materials[size_t(o.details[d].material)])) {
+      u.what = fmt::format("detail {}'s {}", d, u.what);
+      used.push_back(std::move(u));
+    }
+  const std::string place = fmt::format("/objects/{}", object);
+  for (const UsedMapping& u : used) {
+    if (u.coordinates->mapping == UvMapping::Uv) {
+      const std::string hint = fmt::format("; {} has \"mapping\": \"uv\" (the default), which needs them: give "
+                                           "\"planar\", \"cylindrical\" or \"spherical\" (SPEC §5)",
+                                           u.what);
+      if (mesh.uv == AttributeSource::None)
+        throw InputError(scene.path, place, fmt::format("the mesh {} has no texture coordinates{}", mesh.report.source, hint));
+      if (mesh.uv == AttributeSource::PerCorner)
+        for (OpenMesh::FaceHandle f : mesh.mesh.faces())
+          if (!mesh.face_has_uv[f.idx()])
+            throw InputError(scene.path, place,
+                             fmt::format("face {} of the mesh {} has no texture coordinates{}", f.idx(),
+                                         mesh.report.source, hint));
+      continue;
+    }
+    const std::string problem = mapping_box_problem(*u.coordinates, box);
+    if (!problem.empty())
+      throw InputError(scene.path, place,
+                       fmt::format("{}: {} (the object-space box of the mesh {} as drawn, SPEC §5)", u.what, problem,
+                                   mesh.report.source));
+  }
+}
+
+// One image per distinct (file, colorspace), in the order materials first
+// name them; a bump map's is read linear (a height map is data, SPEC §6).
+// Every material's files are read, used or not: a scene that names a file
+// must be able to read it.
+void read_material_images(const Scene& scene, SceneGeometry& g, TextureImageCache& cache) {
+  std::map<const TextureImage*, int> index;
+  auto add = [&](const std::string& file, std::optional<ColorSpace> cs, const std::string& what) {
+    std::shared_ptr<const TextureImage> image;
+    try {
+      image = cache.get(file, cs);
+    } catch (const InputError& e) {
+      throw InputError(e.file(), e.place(), fmt::format("{} ({} in {})", e.problem(), what, scene.path));
+    }
+    const auto [it, added] = index.try_emplace(image.get(), int(g.images.size()));
+    if (added) g.images.push_back(std::move(image));
+    return it->second;
+  };
+  for (const Material& m : scene.materials) {
+    MaterialImages mi;
+    for (size_t k = 0; k < m.textures.size(); ++k)
+      mi.textures.push_back(add(m.textures[k].file, m.textures[k].colorspace,
+                                fmt::format("the texture {}", texture_place(m, k))));
+    if (m.bump) mi.bump = add(m.bump->file, ColorSpace::Linear, fmt::format("the bump map /materials/{}/bump", m.name));
+    g.material_images.push_back(std::move(mi));
+  }
+}
+
 }  // namespace
 
 SceneGeometry build_scene_geometry(const Scene& scene) {
+  TextureImageCache images;
+  return build_scene_geometry(scene, images);
+}
+
+SceneGeometry build_scene_geometry(const Scene& scene, TextureImageCache& images) {
   SceneGeometry g;
   std::map<std::string, LoadedMesh> meshes;        // by source
   std::map<std::string, LocalGeometry> locals;     // by source and normal options
@@ -229,16 +339,17 @@ SceneGeometry build_scene_geometry(const Scene& scene) {
     const Object& object = scene.objects[i];
     const std::string source = source_key(object.mesh);
     const std::string key = source + "|" + options_key(object.normals) + "|" + displacement_key(object.displacement);
+    auto mesh = meshes.find(source);
+    if (mesh == meshes.end()) mesh = meshes.emplace(source, load(scene, i)).first;
     auto local = locals.find(key);
-    if (local == locals.end()) {
-      auto mesh = meshes.find(source);
-      if (mesh == meshes.end()) mesh = meshes.emplace(source, load(scene, i)).first;
+    if (local == locals.end())
       local = locals.emplace(key, object.displacement ? displaced_local(scene, i, mesh->second)
                                                       : LocalBuilder(mesh->second, object.normals).build())
                   .first;
-    }
+    check_mappings(scene, i, mesh->second, drawn_box(local->second));
     append(g, local->second, Placement(scene, i), uint32_t(i));
   }
+  read_material_images(scene, g, images);
   return g;
 }
 

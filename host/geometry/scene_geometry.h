@@ -88,6 +88,17 @@ struct SceneGeometry {
 // moved here (geometry/displacement.h), once per distinct displacement, so
 // that both backends draw the same triangles. Throws InputError for bad
 // meshes and height maps.
+//
+// It also reads every material's textures and bump map into `images`
+// (material_images says which is whose), and checks each object's mappings
+// against its mesh: a "uv" mapping needs the mesh's texture coordinates, a
+// computed one a box of nonzero extent where it divides (InputError naming
+// the object).
 SceneGeometry build_scene_geometry(const Scene& scene);
+
+// The same, with texture images read through `images` (image/texture_image_cache.h),
+// which a batch shares across renders so that each file is read once.
+class TextureImageCache;
+SceneGeometry build_scene_geometry(const Scene& scene, TextureImageCache& images);
 
 }  // namespace clshade

@@ -33,6 +33,10 @@ struct TextureHeader {
 // Opens the file and checks its header (the list above). Throws InputError.
 TextureHeader read_texture_header(const std::string& path);
 
+// SPEC §5's default decode of a colour texture: sRGB for integer files of at
+// most 8 bits, linear for everything else (16-bit, half, float).
+inline bool texture_defaults_to_srgb(const TextureHeader& h) { return !h.is_float && h.bits <= 8; }
+
 // The first min(channels, the file's) channels of subimage 0, level 0, after
 // the checks above: row-major, the image's *top* row first, interleaved,
 // converted to float by OpenImageIO (integer codes divided by integer_max, so

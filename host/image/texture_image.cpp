@@ -12,9 +12,8 @@ namespace {
 // The exact piecewise sRGB curve (IEC 61966-2-1), in double.
 double srgb_to_linear(double c) { return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4); }
 
-// SPEC §5: sRGB for integer files of at most 8 bits, linear otherwise.
 ColorSpace default_colorspace(const TextureHeader& h) {
-  return !h.is_float && h.bits <= 8 ? ColorSpace::SRGB : ColorSpace::Linear;
+  return texture_defaults_to_srgb(h) ? ColorSpace::SRGB : ColorSpace::Linear;
 }
 
 // One stored channel value → linear, rounded once to float. Integer codes
