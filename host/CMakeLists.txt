@@ -38,7 +38,7 @@ target_link_libraries(clshade_image PUBLIC clshade_scene PkgConfig::OIIO)
 clshade_library(clshade_reference reference/illumination.cpp reference/scanline.cpp reference/renderer.cpp
   reference/shadow_rays.cpp reference/scanline_shadows.cpp reference/compositing.cpp reference/layer_lists.cpp
   reference/mip_pyramid.cpp reference/texture_sampler.cpp reference/texture_lod.cpp reference/solid_noise.cpp
-  reference/bump.cpp)
+  reference/bump.cpp reference/surface_detail.cpp)
 target_link_libraries(clshade_reference PUBLIC clshade_geometry clshade_image)
 
 # Kernels are embedded in the binary: includes are inlined on the host with

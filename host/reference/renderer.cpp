@@ -39,6 +39,7 @@
 #include "reference/screen_door.h"
 #include "reference/scanline_shadows.h"
 #include "reference/shadow_rays.h"
+#include "reference/surface_detail.h"
 #include "base/timing.h"
 
 namespace clshade {
@@ -120,8 +121,10 @@ std::vector<size_t> shadowed_lights(const Scene& scene) {
 // lights every sum is the one it was before shadows existed.
 class Shader {
  public:
-  Shader(const Scene& scene, const SceneGeometry& g, const CameraMatrices& m)
-      : scene_(scene), g_(g), m_(m), shadowed_(shadowed_lights(scene)), flat_(2 * g.polygons.size()),
+  // detail: textures, bump maps and solid textures (SPEC §5, §6); null
+  // when no material has them.
+  Shader(const Scene& scene, const SceneGeometry& g, const CameraMatrices& m, const ref::SurfaceDetail* detail)
+      : scene_(scene), g_(g), m_(m), detail_(detail), shadowed_(shadowed_lights(scene)), flat_(2 * g.polygons.size()),
         vertex_(2 * g.vertices.size()) {
     if (!shadowed_.empty()) {
       unshadowed_.assign(scene.lights.size(), true);
@@ -130,15 +133,18 @@ class Shader {
   }
 
   // shadow: the pixel's bits (ReferenceFrame::shadow), 0 without shadowed lights.
-  Shaded shade(const DrawTriangle& tri, const TriangleSetup& setup, const ref::Fragment& f, uint32_t shadow) {
+  // t: the global index of tri.
+  Shaded shade(uint32_t t, const DrawTriangle& tri, const TriangleSetup& setup, const ref::Fragment& f,
+               uint32_t shadow) {
     const Object& object = scene_.objects[tri.object];
     const Material& material = scene_.materials[object.material];
+    const ref::SurfaceDetail* detail = detail_ && ref::has_surface_detail(material) ? detail_ : nullptr;
     switch (object.shading) {
-      case Shading::Flat: return flat(tri, setup.side, material, shadow);
-      case Shading::Gouraud: return gouraud(tri, setup.side, material, object, f, shadow);
+      case Shading::Flat: return flat(t, tri, setup.side, material, f, shadow, detail);
+      case Shading::Gouraud: return gouraud(t, tri, setup.side, material, object, f, shadow, detail);
       case Shading::Phong: break;
     }
-    return phong(tri, setup.side, material, f, shadow);
+    return phong(t, tri, setup.side, material, f, shadow, detail);
   }
 
  private:
@@ -161,11 +167,15 @@ class Shader {
   // Constant shading: once per original polygon and side, at its centroid
   // with its Newell normal (SPEC §3); a shadowed light's colour is added
   // where the pixel's S_L is 1.
+  // With an Od texture or a solid texture the polygon keeps D and Sp (`split`)
+  // and the pixel is Od(pixel) ⊙ D + Sp (the team's decision, docs/decisions.md).
   struct FlatTerms {
     Shaded others;
     std::vector<glm::dvec3> shadowed;
+    SplitTerms split;
   };
-  Shaded flat(const DrawTriangle& tri, double side, const Material& material, uint32_t shadow) {
+  Shaded flat(uint32_t t, const DrawTriangle& tri, double side, const Material& material, const ref::Fragment& f,
+              uint32_t shadow, const ref::SurfaceDetail* detail) {
     std::optional<FlatTerms>& cached = flat_[side_index(tri.polygon, side)];
     if (!cached) {
       const DrawPolygon& poly = g_.polygons[tri.polygon];
@@ -174,11 +184,19 @@ class Shader {
       s.N = side * poly.normal;
       s.V = ref::view_vector(m_, s.P, s.N);
       s.material = ref::material_inputs(material);
-      const SplitTerms t = split_terms(s);
-      FlatTerms f;
-      f.others = Shaded{s.material.Od * t.others.D + t.others.Sp, ref::spot_region(scene_, s.P)};
-      for (const ref::GouraudTerms& l : t.shadowed) f.shadowed.push_back(s.material.Od * l.D + l.Sp);
-      cached = std::move(f);
+      const SplitTerms split = split_terms(s);
+      FlatTerms terms;
+      terms.others = Shaded{s.material.Od * split.others.D + split.others.Sp, ref::spot_region(scene_, s.P)};
+      for (const ref::GouraudTerms& l : split.shadowed) terms.shadowed.push_back(s.material.Od * l.D + l.Sp);
+      terms.split = split;
+      cached = std::move(terms);
+    }
+    if (detail) {
+      const glm::dvec3 Od = detail->od_at(t, f);
+      Shaded out{Od * cached->split.others.D + cached->split.others.Sp, cached->others.region};
+      for (size_t k = 0; k < shadowed_.size(); ++k)
+        if (!in_shadow(shadow, k)) out.I += Od * cached->split.shadowed[k].D + cached->split.shadowed[k].Sp;
+      return out;
     }
     Shaded out = cached->others;
     for (size_t k = 0; k < shadowed_.size(); ++k)
@@ -189,8 +207,8 @@ class Shader {
   // Gouraud: D and Sp at each vertex (V from the vertex), interpolated; the
   // pixel is Od ⊙ D + Sp with the pixel's Od (SPEC §3). Its result is
   // continuous: region 0.
-  Shaded gouraud(const DrawTriangle& tri, double side, const Material& material,
-                 const Object& object, const ref::Fragment& f, uint32_t shadow) {
+  Shaded gouraud(uint32_t triangle, const DrawTriangle& tri, double side, const Material& material,
+                 const Object& object, const ref::Fragment& f, uint32_t shadow, const ref::SurfaceDetail* detail) {
     const bool screen = object.interpolation == Interpolation::Screen && !f.clipped;
     const glm::dvec3& w = screen ? f.screen_weights : f.perspective_weights;
     ref::GouraudTerms sum;
@@ -210,8 +228,8 @@ class Shader {
       sum.D += light.D;
       sum.Sp += light.Sp;
     }
-    const ref::MaterialInputs pixel = ref::material_inputs(material);
-    return {pixel.Od * sum.D + sum.Sp, 0};
+    const glm::dvec3 Od = detail ? detail->od_at(triangle, f) : ref::material_inputs(material).Od;
+    return {Od * sum.D + sum.Sp, 0};
   }
 
   const SplitTerms& vertex_terms(uint32_t v, double side, const Material& material) {
@@ -231,8 +249,10 @@ class Shader {
   // Phong: position and normal interpolated perspective-correctly, the normal
   // renormalised (zero length → the polygon's normal, SPEC §4), the equation
   // evaluated at the pixel with the pixel's S_L.
-  Shaded phong(const DrawTriangle& tri, double side, const Material& material,
-               const ref::Fragment& f, uint32_t shadow) {
+  // Textures and solid textures supply the material inputs at the pixel; a
+  // bump map replaces the interpolated normal with the chapter's N′.
+  Shaded phong(uint32_t t, const DrawTriangle& tri, double side, const Material& material,
+               const ref::Fragment& f, uint32_t shadow, const ref::SurfaceDetail* detail) {
     ref::Surface s;
     glm::dvec3 N(0);
     for (int k = 0; k < 3; ++k) {
@@ -242,8 +262,12 @@ class Shader {
     }
     const double length = glm::length(N);
     s.N = side * (length > 0 ? N / length : g_.polygons[tri.polygon].normal);
-    s.V = ref::view_vector(m_, s.P, s.N);
     s.material = ref::material_inputs(material);
+    if (detail) {
+      detail->apply(t, f, s.material);
+      if (const std::optional<glm::dvec3> bumped = detail->bumped_normal(t, f)) s.N = side * *bumped;
+    }
+    s.V = ref::view_vector(m_, s.P, s.N);
     if (shadow != 0) {
       lit_.assign(scene_.lights.size(), true);
       for (size_t k = 0; k < shadowed_.size(); ++k)
@@ -256,6 +280,7 @@ class Shader {
   const Scene& scene_;
   const SceneGeometry& g_;
   const CameraMatrices& m_;
+  const ref::SurfaceDetail* detail_;
   const std::vector<size_t> shadowed_;             // scene indices of the shadowed lights
   std::vector<bool> unshadowed_;                   // per scene light: no shadows (empty: all)
   std::vector<bool> lit_;                          // scratch: S_L per scene light at a pixel
@@ -346,7 +371,7 @@ void add_surface(KeyHash& key, const Scene& scene, const SceneGeometry& g, int32
 void composite_layers(const Scene& scene, const SceneGeometry& g, const std::vector<TriangleSetup>& setups,
                       const ref::DepthConvention& depth, const std::vector<double>& nearest,
                       const std::vector<double>& hole, const std::vector<glm::dvec3>& opaque, Shader& shader,
-                      ShadowTest* shadow_test, ReferenceFrame& out) {
+                      ShadowTest* shadow_test, const ref::SurfaceDetail* detail, ReferenceFrame& out) {
   const int W = scene.image.width, H = scene.image.height;
   const size_t pixels = size_t(W) * H;
   const int max_layers = scene.image.max_layers;
@@ -377,10 +402,11 @@ void composite_layers(const Scene& scene, const SceneGeometry& g, const std::vec
     if (slot < 0) return;  // beyond max_layers
     const DrawTriangle& tri = g.triangles[t];
     const uint32_t shadow = shadow_test ? shadow_test->bits(uint32_t(t), visible_point(g, tri, f)) : 0u;
-    Shaded s = shader.shade(tri, setups[t], f, shadow);
+    Shaded s = shader.shade(uint32_t(t), tri, setups[t], f, shadow);
     if (scene.depth_cue) s.I = ref::apply_depth_cue(*scene.depth_cue, s.I, f.depth);
     const Material& material = scene.materials[size_t(scene.objects[tri.object].material)];
-    layer[size_t(slot)] = {s.I, material.kt, material.Ot, material.transparency};
+    const double kt = detail && ref::has_surface_detail(material) ? detail->kt_at(uint32_t(t), f) : material.kt;
+    layer[size_t(slot)] = {s.I, kt, material.Ot, material.transparency};
     layer_shadow[size_t(slot)] = shadow;
     layer_region[size_t(slot)] = s.region | depth_cue_region(scene, f.depth);
   });
@@ -435,9 +461,19 @@ ReferenceFrame render_reference(const Scene& scene, const SceneGeometry& geometr
   out.triangle.assign(pixels, -1);
   out.region.assign(pixels, 0);
 
+  // Textures, bump maps and solid textures: pyramids and object frames once.
+  auto start = Clock::now();
+  std::optional<ref::SurfaceDetail> detail;
+  if (ref::has_surface_detail(scene)) {
+    out.seam_u.assign(pixels, std::numeric_limits<float>::quiet_NaN());
+    out.horizon.assign(pixels, 0);
+    detail.emplace(scene, geometry, m);
+    out.frame.passes.push_back({"texture_setup", ms_since(start)});
+  }
+
   // Raster: visibility only (opaque surfaces: every one without transparent
   // materials, else also the screen-door ones where they draw).
-  auto start = Clock::now();
+  start = Clock::now();
   const std::vector<TriangleSetup> setups = setup_triangles(scene, geometry, m);
   std::vector<double> nearest(pixels, std::numeric_limits<double>::infinity());
   const bool transparency = has_transparency(scene);
@@ -447,11 +483,13 @@ ReferenceFrame render_reference(const Scene& scene, const SceneGeometry& geometr
     if (!setups[t].drawn || setups[t].layer) continue;  // a layer never wins raster
     const Material& material = scene.materials[size_t(scene.objects[geometry.triangles[t].object].material)];
     const bool screen_door = is_transparent(material);  // the only transparent kind that is not a layer
+    const bool kt_texture = screen_door && material.texture_for(TextureTarget::kt) != nullptr;
     ref::scan_triangle(setups[t].clip, W, H, [&](const ref::Fragment& f) {
       const size_t p = size_t(f.j) * W + f.i;
       // SPEC §1: depth test "less" among near ≤ dist ≤ far.
       if (f.depth < scene.camera.near || f.depth > scene.camera.far) return;
-      if (screen_door && !ref::screen_door_covers(f.i, f.j, material.kt)) {
+      const double kt = kt_texture ? detail->kt_at(uint32_t(t), f) : material.kt;
+      if (screen_door && !ref::screen_door_covers(f.i, f.j, kt)) {
         hole[p] = std::min(hole[p], f.depth);
         return;
       }
@@ -488,7 +526,7 @@ ReferenceFrame render_reference(const Scene& scene, const SceneGeometry& geometr
   image = Image(W, H);
   for (size_t p = 0; p < pixels; ++p)
     for (int c = 0; c < 3; ++c) image.rgb[3 * p + c] = float(scene.image.background[c]);
-  Shader shader(scene, geometry, m);
+  Shader shader(scene, geometry, m, detail ? &*detail : nullptr);
   // With transparency, the opaque colour is also kept in double for the
   // composite (layer triangles never won raster, so they are skipped).
   std::vector<glm::dvec3> opaque;
@@ -499,12 +537,16 @@ ReferenceFrame render_reference(const Scene& scene, const SceneGeometry& geometr
     ref::scan_triangle(setups[t].clip, W, H, [&](const ref::Fragment& f) {
       const size_t p = size_t(f.j) * W + f.i;
       if (out.triangle[p] != int32_t(t)) return;
-      Shaded s = shader.shade(tri, setups[t], f, out.shadow.empty() ? 0u : out.shadow[p]);
+      Shaded s = shader.shade(uint32_t(t), tri, setups[t], f, out.shadow.empty() ? 0u : out.shadow[p]);
       if (scene.depth_cue) s.I = ref::apply_depth_cue(*scene.depth_cue, s.I, f.depth);
       float* rgb = image.at(f.i, f.j);
       for (int c = 0; c < 3; ++c) rgb[c] = float(s.I[c]);
       out.region[p] = s.region | depth_cue_region(scene, f.depth);
       if (transparency) opaque[p] = s.I;
+      if (detail) {
+        out.seam_u[p] = float(detail->seam_u(uint32_t(t), f));
+        out.horizon[p] = detail->footprint_at_horizon(uint32_t(t), f) ? 1 : 0;
+      }
     }, depth);
   }
   out.frame.passes.push_back({"shade", ms_since(start)});
@@ -512,7 +554,7 @@ ReferenceFrame render_reference(const Scene& scene, const SceneGeometry& geometr
   if (transparency) {
     start = Clock::now();
     composite_layers(scene, geometry, setups, depth, nearest, hole, opaque, shader,
-                     shadow_test ? &*shadow_test : nullptr, out);
+                     shadow_test ? &*shadow_test : nullptr, detail ? &*detail : nullptr, out);
     out.frame.passes.push_back({"layers", ms_since(start)});
   }
   return out;

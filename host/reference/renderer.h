@@ -43,6 +43,14 @@ struct ReferenceFrame {
   // The counts are in frame.layers.
   std::vector<uint8_t> layers;
   std::vector<uint32_t> layer_key;
+  // Textures (SPEC §5); both empty when no material has textures, a bump
+  // map or a solid texture. Per pixel of the opaque surface: `seam_u`, the
+  // raw atan2 u in [0, 1] of its material's first cylindrical or spherical
+  // mapping (NaN where none), so that neighbours more than ½ apart mark the
+  // atan2 seam; `horizon`, 1 where an area-filtered footprint reaches the
+  // horizon (the texture's mean there).
+  std::vector<float> seam_u;
+  std::vector<uint8_t> horizon;
 };
 
 namespace ref {

@@ -32,7 +32,11 @@ struct Comparison {
 // some shadowed light changes), another count of transparent layers or
 // another layer key (SPEC §8: a layer begins or ends, a layer's or the
 // surface behind's object, shadow or region changes, a screen-door pattern
-// edge — ReferenceFrame::layers and layer_key).
+// edge — ReferenceFrame::layers and layer_key), the atan2 seam of a
+// cylindrical or spherical texture mapping (neighbours whose raw u differ by
+// more than ½, SPEC §5), or the edge of an area-filtered footprint reaching
+// the horizon (ReferenceFrame::seam_u, horizon). A uv seam of a mesh's own
+// coordinates splits its vertices, so its two sides are not one surface.
 struct DiscontinuityInputs {
   int width = 0, height = 0;
   const std::vector<int32_t>* triangle = nullptr;   // -1 background
@@ -40,6 +44,8 @@ struct DiscontinuityInputs {
   const std::vector<uint32_t>* shadow = nullptr;    // ReferenceFrame::shadow; null or empty: no shadows
   const std::vector<uint8_t>* layers = nullptr;     // ReferenceFrame::layers; null or empty: no transparency
   const std::vector<uint32_t>* layer_key = nullptr; // ReferenceFrame::layer_key; likewise
+  const std::vector<float>* seam_u = nullptr;       // ReferenceFrame::seam_u; null or empty: no textures
+  const std::vector<uint8_t>* horizon = nullptr;    // ReferenceFrame::horizon; likewise
   std::vector<uint32_t> triangle_object;            // per triangle
   std::vector<uint32_t> triangle_polygon;           // per triangle
   std::vector<std::array<uint32_t, 3>> triangle_vertices;  // per triangle; optional

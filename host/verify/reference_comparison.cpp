@@ -17,6 +17,8 @@ ReferenceComparison compare_with_reference(const Scene& scene, const SceneGeomet
   in.shadow = &reference.shadow;
   in.layers = &reference.layers;
   in.layer_key = &reference.layer_key;
+  in.seam_u = &reference.seam_u;
+  in.horizon = &reference.horizon;
   for (const auto& t : geometry.triangles) {
     in.triangle_object.push_back(t.object);
     in.triangle_polygon.push_back(t.polygon);
