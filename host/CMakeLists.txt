@@ -112,4 +112,5 @@ target_sources(clshade_app PRIVATE app/bench/bench_command.cpp app/bench/suite.c
   app/bench/results.cpp)
 # clshade mesh (docs/meshtool.md).
 target_sources(clshade_app PRIVATE app/meshtool/mesh_command.cpp app/meshtool/tool.cpp app/meshtool/shading.cpp
-  app/meshtool/vertex_layout.cpp app/meshtool/vertex_shadows.cpp app/meshtool/writer.cpp)
+  app/meshtool/vertex_layout.cpp app/meshtool/vertex_shadows.cpp app/meshtool/vertex_textures.cpp
+  app/meshtool/writer.cpp)

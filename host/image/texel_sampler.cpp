@@ -48,4 +48,16 @@ double sample_bilinear_uv(const HeightMap& map, const glm::dvec2& uv, Wrap wrap)
   return sample_bilinear(map, uv.x * map.width, uv.y * map.height, wrap);
 }
 
+glm::dvec3 sample_bilinear(const TextureImage& image, double s, double t, Wrap wrap) {
+  const BilinearFootprint f = bilinear_footprint(s, t, image.width, image.height, wrap);
+  const auto at = [&](int i, int r) { return glm::dvec3(image.at(i, r)); };
+  const glm::dvec3 bottom = (1 - f.alpha) * at(f.i0, f.r0) + f.alpha * at(f.i1, f.r0);
+  const glm::dvec3 top = (1 - f.alpha) * at(f.i0, f.r1) + f.alpha * at(f.i1, f.r1);
+  return (1 - f.beta) * bottom + f.beta * top;
+}
+
+glm::dvec3 sample_bilinear_uv(const TextureImage& image, const glm::dvec2& uv, Wrap wrap) {
+  return sample_bilinear(image, uv.x * image.width, uv.y * image.height, wrap);
+}
+
 }  // namespace clshade

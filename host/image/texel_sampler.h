@@ -10,6 +10,7 @@
 #pragma once
 #include <glm/glm.hpp>
 #include "image/texture_file.h"
+#include "image/texture_image.h"
 #include "scene/scene.h"
 
 namespace clshade {
@@ -30,5 +31,9 @@ BilinearFootprint bilinear_footprint(double s, double t, int width, int height, 
 double sample_bilinear(const HeightMap& map, double s, double t, Wrap wrap);
 // The same at texture coordinates (u, v): (s, t) = (u·W, v·H).
 double sample_bilinear_uv(const HeightMap& map, const glm::dvec2& uv, Wrap wrap);
+// The same rule on a colour texture's level 0, per channel (the mesh tool's
+// baking; each backend samples textures with its own filters).
+glm::dvec3 sample_bilinear(const TextureImage& image, double s, double t, Wrap wrap);
+glm::dvec3 sample_bilinear_uv(const TextureImage& image, const glm::dvec2& uv, Wrap wrap);
 
 }  // namespace clshade

@@ -1,7 +1,8 @@
 // Texture and surface-detail input as a user meets it (SPEC §5, §6): bad
 // texture files (missing, truncated, empty, 0×0, a folder, 1e5×1e5 in the
-// header) and the OpenCL backend's and the mesh tool's refusals end with
-// exit 2, one line naming the file and the problem, and no output file.
+// header) and the OpenCL backend's and the mesh tool's refusals (what it
+// cannot bake) end with exit 2, one line naming the file and the problem,
+// and no output file.
 #include <gtest/gtest.h>
 
 #include <unistd.h>
@@ -113,9 +114,10 @@ TEST(TextureInput, MeshToolRefusesWhatItCannotBake) {
     std::string name, material, extra, place, problem;
   } cases[] = {
       {"bump", "{\"bump\": {\"file\": \"" + checker + "\"}}", "", "/materials/m/bump", "cannot be baked"},
-      {"texture", "{\"texture\": {\"file\": \"" + checker + "\"}}", "", "/materials/m/texture", "not baked"},
-      {"solid", R"({"solid": {"pattern": "marble", "colors": [[0, 0, 0], [1, 1, 1]]}})", "", "/materials/m/solid",
-       "not baked"},
+      {"kd_texture", "{\"texture\": {\"file\": \"" + checker + "\", \"target\": \"kd\"}}", "",
+       "/materials/m/texture", "only an \"Od\" texture can be baked"},
+      {"ks_texture", "{\"texture\": [{\"file\": \"" + checker + "\"}, {\"file\": \"" + checker +
+           "\", \"target\": \"ks\"}]}", "", "/materials/m/texture/1", "only an \"Od\" texture"},
       {"details", "{}", R"(, "details": [{"mesh": {"primitive": "plane", "size": 0.5}, "material": "m"}])",
        "/objects/0/details", "cannot be baked"},
   };

@@ -15,6 +15,7 @@
 #include "scene/loader.h"
 #include "app/meshtool/vertex_layout.h"
 #include "app/meshtool/vertex_shadows.h"
+#include "app/meshtool/vertex_textures.h"
 #include "base/timing.h"
 
 namespace clshade {
@@ -68,17 +69,19 @@ Material pick_material(const Scene& s, const std::string& path, const std::strin
   return Material{};
 }
 
-// What a vertex colour cannot hold (SPEC §6): a bump map perturbs the normal
-// per pixel and detail polygons need their own faces. Textures and solid
-// textures are refused until they are baked at each vertex (issue 9, item 8).
+// What a vertex colour cannot hold (SPEC §5, §6): a bump map perturbs the
+// normal per pixel, detail polygons need their own faces, and a texture of
+// any target but Od changes more than the affine Od term the tool bakes
+// (app/meshtool/vertex_textures.h). An Od texture and a solid texture are
+// baked.
 void refuse_unbakeable(const Scene& s, const std::string& path, const Material& m, bool first_objects) {
   const std::string at = "/materials/" + m.name;
   if (m.bump)
     throw InputError(path, at + "/bump", "a bump map perturbs normals per pixel and cannot be baked into vertex colours");
-  if (!m.textures.empty())
-    throw InputError(path, at + "/texture", "textures are not baked into vertex colours yet; remove \"texture\"");
-  if (m.solid)
-    throw InputError(path, at + "/solid", "solid textures are not baked into vertex colours yet; remove \"solid\"");
+  for (size_t k = 0; k < m.textures.size(); ++k)
+    if (m.textures[k].target != TextureTarget::Od)
+      throw InputError(path, at + "/texture" + (m.textures.size() > 1 ? fmt::format("/{}", k) : std::string()),
+                       "only an \"Od\" texture can be baked into vertex colours (this one's target is not Od)");
   if (first_objects && !s.objects.empty() && !s.objects[0].details.empty())
     throw InputError(path, "/objects/0/details",
                      "detail polygons are drawn on their base faces and cannot be baked into vertex colours");
@@ -130,11 +133,13 @@ void bounding_box(const PolyMesh& mesh, glm::dvec3& lo, glm::dvec3& hi) {
 // halfedge alone, about 330 bytes per vertex in all. The tool needs the file's
 // normals only for normals.source "file" and never the rest: freeing them
 // before the normals are computed keeps the peak near the loaded mesh's size.
-void release_unused_attributes(LoadedMesh& m, const NormalOptions& normals) {
-  m.mesh.release_halfedge_texcoords2D();
-  m.mesh.release_vertex_texcoords2D();
+void release_unused_attributes(LoadedMesh& m, const NormalOptions& normals, bool keep_uv) {
+  if (!keep_uv) {  // an Od texture mapped with the mesh's uv needs them (vertex_textures.h)
+    m.mesh.release_halfedge_texcoords2D();
+    m.mesh.release_vertex_texcoords2D();
+    m.uv = AttributeSource::None;
+  }
   m.mesh.release_face_normals();
-  m.uv = AttributeSource::None;
   if (normals.source == NormalSource::File) return;
   m.mesh.release_halfedge_normals();
   m.mesh.release_vertex_normals();
@@ -235,6 +240,16 @@ class MeshToolRun {
   explicit MeshToolRun(const MeshToolOptions& o) : o_(o), start_(Clock::now()) {
     rep_.backend = o.backend;
     if (!o.scene_path.empty()) chosen_ = from_scene(o);
+    // The preview draws the material's texture per pixel: a backend that
+    // cannot is refused before anything is written.
+    if (chosen_ && !o.preview.empty() && o.backend == "opencl") {
+      Scene preview = chosen_->setup.scene;
+      preview.materials = {chosen_->setup.material};
+      preview.objects = {Object{}};
+      preview.path = o.scene_path;
+      refuse_textures_until_implemented(preview);
+      refuse_solid_until_implemented(preview);
+    }
   }
 
   MeshToolReport run() {
@@ -242,7 +257,7 @@ class MeshToolRun {
       LoadedMesh mesh = load();
       const VertexLayout layout = lay_out(mesh);
       shadows_ = find_shadows(mesh.mesh, layout);
-      const std::vector<uint8_t> rgb = light(mesh.mesh, layout);
+      const std::vector<uint8_t> rgb = light(mesh, layout);
       if (rep_.check_passed) write(mesh.mesh, layout, rgb);
     }  // the mesh, layout and colours are freed before the preview
     if (rep_.check_passed && !o_.preview.empty()) preview();
@@ -267,7 +282,10 @@ class MeshToolRun {
       setup_ = default_setup(lo, hi);
     }
     apply_overrides(o_, setup_, normals_);
-    release_unused_attributes(mesh, normals_);
+    if (o_.Od && bakes_od(setup_.material))
+      throw InputError(o_.scene_path, "/materials/" + setup_.material.name,
+                       "--od conflicts with the material's texture or solid texture, which supplies Od");
+    release_unused_attributes(mesh, normals_, bakes_mesh_uv(setup_.material));
     return mesh;
   }
 
@@ -295,14 +313,16 @@ class MeshToolRun {
 
   // The chosen backend's colours, mapped and encoded; with --check the other
   // backend's too, compared.
-  std::vector<uint8_t> light(const PolyMesh& mesh, const VertexLayout& layout) {
+  std::vector<uint8_t> light(const LoadedMesh& loaded, const VertexLayout& layout) {
+    const PolyMesh& mesh = loaded.mesh;
+    if (bakes_od(setup_.material)) od_ = baked_od(setup_.material, loaded, layout, o_.scene_path);
     const bool device_first = o_.backend == "opencl";
     std::vector<glm::vec3> device, reference;
     if (device_first || o_.check)
       device = light_on_device(mesh, layout, device_first ? rep_.times.shade_ms : rep_.times.check_ms);
     if (!device_first || o_.check) {
       const auto t0 = Clock::now();
-      reference = shade_vertices_reference(setup_, mesh, layout, shadows_);
+      reference = with_baked_od([&](const ShadingSetup& s) { return shade_vertices_reference(s, mesh, layout, shadows_); });
       (device_first ? rep_.times.check_ms : rep_.times.shade_ms) = ms_since(t0);
       if (!device_first) rep_.device = "host reference (double precision, 1 thread)";
     }
@@ -321,7 +341,14 @@ class MeshToolRun {
     backend_ = open_backend("opencl", o_.device);
     rep_.times.device_ms = ms_since(t0);
     VertexShadingInfo info;
-    std::vector<glm::vec3> lit = shade_vertices(*backend_, setup_, mesh, layout, &info, shadows_);
+    shade_ms = 0;
+    std::vector<glm::vec3> lit = with_baked_od([&](const ShadingSetup& s) {
+      VertexShadingInfo run;
+      std::vector<glm::vec3> out = shade_vertices(*backend_, s, mesh, layout, &run, shadows_);
+      if (info.variant.empty()) info = run;
+      else info.kernel_ms += run.kernel_ms, info.shade_ms += run.shade_ms;
+      return out;
+    });
     rep_.device = backend_->device();
     rep_.variant = info.variant;
     rep_.program_cache = info.program_cache;
@@ -329,6 +356,19 @@ class MeshToolRun {
     rep_.times.build_ms = info.build_ms;
     shade_ms = info.shade_ms;
     return lit;
+  }
+
+  // The setup's colours; with a baked Od, lit with Od = 1 and Od = 0 and
+  // combined (vertex_textures.h).
+  template <class Shade>
+  std::vector<glm::vec3> with_baked_od(Shade shade) {
+    if (od_.empty()) return shade(setup_);
+    ShadingSetup white = setup_, black = setup_;
+    for (ShadingSetup* s : {&white, &black}) s->material.textures.clear(), s->material.solid.reset();
+    white.material.Od = glm::dvec3(1);
+    black.material.Od = glm::dvec3(0);
+    const std::vector<glm::vec3> lit_white = shade(white);
+    return combine_baked(od_, lit_white, shade(black));
   }
 
   void write(const PolyMesh& mesh, const VertexLayout& layout, const std::vector<uint8_t>& rgb) {
@@ -353,6 +393,7 @@ class MeshToolRun {
   ShadingSetup setup_;
   NormalOptions normals_;
   std::vector<uint32_t> shadows_;     // per vertex, its shadow bits (empty without shadowed lights)
+  std::vector<glm::dvec3> od_;        // per vertex, a baked Od (empty without an Od texture or solid texture)
   std::unique_ptr<Backend> backend_;  // the one --check or the preview opened
   MeshToolReport rep_;
 };
