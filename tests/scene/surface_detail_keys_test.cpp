@@ -5,7 +5,9 @@
 // one texture per target, Od texture beside a solid texture, opaque details).
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <initializer_list>
+#include <iterator>
 #include <string>
 #include <utility>
 #include <vector>
@@ -363,6 +365,26 @@ TEST(DetailKeys, BadInput) {
   EXPECT_NO_THROW(parse(j));
   j["objects"][0]["shading"] = "gouraud";
   expect_error(j, {"/objects/0/shading", "detail 0's material \"shiny\"", "\"ks\" texture"});
+}
+
+}  // namespace
+}  // namespace clshade
+
+namespace clshade {
+namespace {
+
+// The scene fuzzer's dictionary (tools/fuzz/scene.dict) knows every key and
+// word of SPEC §5–§6, so mutations reach these readers.
+TEST(FuzzDictionary, KnowsTheSurfaceDetailKeysAndValues) {
+  std::ifstream in(std::string(CLSHADE_SOURCE_DIR) + "/tools/fuzz/scene.dict");
+  ASSERT_TRUE(in) << "tools/fuzz/scene.dict";
+  const std::string dict((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  for (const char* word : {"texture", "bump", "solid", "details", "file", "mapping", "axis", "wrap", "filter", "target",
+                           "colorspace", "scale_uv", "offset", "nearest", "bilinear", "trilinear", "area", "Od", "Os",
+                           "kd", "ks", "kt", "srgb", "linear", "uv", "planar", "cylindrical", "spherical", "repeat",
+                           "clamp", "mirror", "scale", "pattern", "colors", "frequency", "turbulence", "octaves",
+                           "marble", "wood", "noise", "mesh", "material"})
+    EXPECT_NE(dict.find("=\"\\\"" + std::string(word) + "\\\"\""), std::string::npos) << word;
 }
 
 }  // namespace
