@@ -267,9 +267,16 @@ std::vector<UsedMapping> mappings_of(const Material& m) {
 // against the base's mesh too.
 void check_mappings(const Scene& scene, size_t object, const LoadedMesh& mesh, const MappingBox& box) {
   const Object& o = scene.objects[object];
-  std::vector<UsedMapping> used = mappings_of(scene.materials[size_t(o.material)]);
+  // Scenes built in code may leave materials out (tests, the mesh tool's
+  // shadow casters): such an object has nothing to map.
+  const auto material = [&](int i) -> const Material* {
+    return i >= 0 && size_t(i) < scene.materials.size() ? &scene.materials[size_t(i)] : nullptr;
+  };
+  std::vector<UsedMapping> used;
+  if (const Material* m = material(o.material)) used = mappings_of(*m);
   for (size_t d = 0; d < o.details.size(); ++d)
-    for (UsedMapping& u : mappings_of(scene.materials[size_t(o.details[d].material)])) {
+    for (UsedMapping& u : material(o.details[d].material) ? mappings_of(*material(o.details[d].material))
+                                                          : std::vector<UsedMapping>{}) {
       u.what = fmt::format("detail {}'s {}", d, u.what);
       used.push_back(std::move(u));
     }
