@@ -32,12 +32,14 @@ target_compile_definitions(clshade_geometry PUBLIC _USE_MATH_DEFINES)
 
 # Linear images, the output mapping and encoding (SPEC §2), image files.
 # Texture and height-map files and their level-0 sampler (SPEC §5, §6).
-clshade_library(clshade_image image/image.cpp image/image_io.cpp image/texture_file.cpp image/texel_sampler.cpp)
+clshade_library(clshade_image image/image.cpp image/image_io.cpp image/texture_file.cpp image/texture_image.cpp image/texture_image_cache.cpp image/texel_sampler.cpp)
 target_link_libraries(clshade_image PUBLIC clshade_scene PkgConfig::OIIO)
 
 # The host reference backend: scan lines and the equation in double.
 clshade_library(clshade_reference reference/illumination.cpp reference/scanline.cpp reference/renderer.cpp
-  reference/shadow_rays.cpp reference/scanline_shadows.cpp reference/compositing.cpp reference/layer_lists.cpp)
+  reference/shadow_rays.cpp reference/scanline_shadows.cpp reference/compositing.cpp reference/layer_lists.cpp
+  reference/mip_pyramid.cpp reference/texture_sampler.cpp reference/texture_lod.cpp reference/solid_noise.cpp
+  reference/bump.cpp reference/surface_detail.cpp)
 target_link_libraries(clshade_reference PUBLIC clshade_geometry clshade_image)
 
 # Kernels are embedded in the binary: includes are inlined on the host with
@@ -111,4 +113,5 @@ target_sources(clshade_app PRIVATE app/bench/bench_command.cpp app/bench/suite.c
   app/bench/results.cpp)
 # clshade mesh (docs/meshtool.md).
 target_sources(clshade_app PRIVATE app/meshtool/mesh_command.cpp app/meshtool/tool.cpp app/meshtool/shading.cpp
-  app/meshtool/vertex_layout.cpp app/meshtool/vertex_shadows.cpp app/meshtool/writer.cpp)
+  app/meshtool/vertex_layout.cpp app/meshtool/vertex_shadows.cpp app/meshtool/vertex_textures.cpp
+  app/meshtool/writer.cpp)
