@@ -5,6 +5,7 @@
 // atan2 seam and the horizon.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <random>
@@ -312,7 +313,6 @@ TEST(TextureFrame, CylindricalSeamIsMaskedAndNothingElseOnTheSphere) {
   s.image.width = s.image.height = 96;
   Texture t = texture(TextureFilter::Bilinear);
   t.coordinates.mapping = UvMapping::Cylindrical;
-  s.materials[0].textures.push_back(t);
   Object o;
   Primitive sphere;
   sphere.kind = "sphere";
@@ -320,6 +320,7 @@ TEST(TextureFrame, CylindricalSeamIsMaskedAndNothingElseOnTheSphere) {
   o.mesh = sphere;
   s.objects.push_back(o);
   SceneGeometry g = build_scene_geometry(s);
+  s.materials[0].textures.push_back(t);  // after the loader's image reading: the image is made here
   g.objects[0].box_lo = dvec3(-1);
   g.objects[0].box_hi = dvec3(1);
   g.images.clear();
@@ -342,6 +343,90 @@ TEST(TextureFrame, CylindricalSeamIsMaskedAndNothingElseOnTheSphere) {
   size_t seam_columns = 0;
   for (int i = 30; i < 66; ++i) seam_columns += c.mask[size_t(row) * W + i];
   EXPECT_LE(seam_columns, 2u);
+}
+
+TEST(TextureFrame, ScalarAndSpecularTargetsSupplyTheirValue) {
+  // kd: I = kd(pixel)·Od·N·L = kd(pixel). ks with kd = 0 and n = 0: spec =
+  // ks·Os·(R·V)^0 = ks(pixel). Os with ks = 1, n = 0: I = Os(pixel).
+  const TextureImage img = image_of(4, 4, [](int i, int r) { return glm::vec3(0.1f + 0.2f * i, 0.05f + 0.2f * r, 0.7f); });
+  for (TextureTarget target : {TextureTarget::kd, TextureTarget::ks, TextureTarget::Os}) {
+    Scene s = base_scene();
+    Material& m = s.materials[0];
+    m.textures.push_back(texture(TextureFilter::Nearest, Wrap::Repeat, target));
+    if (target != TextureTarget::kd) {
+      m.kd = 0;
+      m.ks = 1;
+      m.n = 0;
+    }
+    SceneGeometry g;
+    add_square(s, g, 1, 0);
+    attach_image(g, s, 0, img);
+    const ReferenceFrame f = render_reference(s, g);
+    for (auto [i, j] : {std::pair{20, 20}, {40, 25}, {33, 45}}) {
+      const dvec3 P = point_on_plane(i, j, 0);
+      const glm::vec3 t = img.at(int(std::floor((P.x / 2 + 0.5) * 4)), int(std::floor((P.y / 2 + 0.5) * 4)));
+      const dvec3 expect = target == TextureTarget::Os ? dvec3(t) : dvec3(t.x);
+      EXPECT_LT(glm::length(pixel(f, i, j) - expect), 1e-6) << int(target) << " " << i << "," << j;
+    }
+  }
+}
+
+TEST(TextureFrame, PlanarMappingOfASquareIsItsUvAndClippedScreenObjectsFallBack) {
+  const TextureImage img = image_of(8, 8, [](int i, int r) { return glm::vec3(i / 8.f, r / 8.f, 0.5f); });
+  auto render = [&](UvMapping mapping, Interpolation interpolation, double eye_z) {
+    Scene s = base_scene();
+    s.camera.eye = dvec3(0.2, 0.1, eye_z);
+    s.camera.target = dvec3(0.2, 0.1, -10);
+    Texture t = texture(TextureFilter::Nearest);
+    t.coordinates.mapping = mapping;
+    s.materials[0].textures.push_back(t);
+    SceneGeometry g;
+    Object o;
+    o.interpolation = interpolation;
+    // A square tilted away from the camera so screen and perspective differ.
+    const uint32_t obj = add_square(s, g, 1, 0, o);
+    for (uint32_t v = 0; v < 4; ++v) {
+      dvec3& p = g.vertices[v].position;
+      p = dvec3(p.x, p.y * 0.6, -p.y * 3);
+    }
+    g.objects[obj].box_lo = dvec3(-1, -1, 0);  // the object's own space (untransformed): the flat square
+    g.objects[obj].box_hi = dvec3(1, 1, 0);
+    attach_image(g, s, 0, img);
+    return render_reference(s, g);
+  };
+  // Planar along z (the box's thinnest axis) on the frontal square reads
+  // u = x/2 + ½, v = y/2 + ½: its uv, so the two renders agree.
+  {
+    Scene s = base_scene();
+    SceneGeometry g, h;
+    Texture t = texture(TextureFilter::Bilinear);
+    Scene planar = s;
+    planar.materials[0].textures.push_back(t);
+    planar.materials[0].textures.back().coordinates.mapping = UvMapping::Planar;
+    s.materials[0].textures.push_back(t);
+    add_square(s, g, 1, 0);
+    add_square(planar, h, 1, 0);
+    attach_image(g, s, 0, img);
+    attach_image(h, planar, 0, img);
+    const ReferenceFrame a = render_reference(s, g), b = render_reference(planar, h);
+    double worst = 0;
+    for (size_t p = 0; p < a.frame.linear.rgb.size(); ++p)
+      worst = std::max(worst, double(std::abs(a.frame.linear.rgb[p] - b.frame.linear.rgb[p])));
+    EXPECT_LT(worst, 1e-6);
+  }
+  // Screen interpolation differs from perspective on the tilted square…
+  const ReferenceFrame persp = render(UvMapping::Uv, Interpolation::Perspective, 5);
+  const ReferenceFrame screen = render(UvMapping::Uv, Interpolation::Screen, 5);
+  size_t differ = 0;
+  for (size_t p = 0; p < persp.frame.linear.rgb.size(); ++p) differ += persp.frame.linear.rgb[p] != screen.frame.linear.rgb[p];
+  EXPECT_GT(differ, 100u);
+  // …but with the eye at z = 2.95 the square, reaching z = 3, crosses the
+  // near plane: its clipped triangles use perspective, identical frames.
+  const ReferenceFrame persp_clipped = render(UvMapping::Uv, Interpolation::Perspective, 2.95);
+  const ReferenceFrame screen_clipped = render(UvMapping::Uv, Interpolation::Screen, 2.95);
+  EXPECT_EQ(persp_clipped.frame.linear.rgb, screen_clipped.frame.linear.rgb);
+  EXPECT_GT(std::count_if(screen_clipped.triangle.begin(), screen_clipped.triangle.end(), [](int32_t t) { return t >= 0; }),
+            500);
 }
 
 TEST(TextureFrame, MissingImagesAreARenderError) {
