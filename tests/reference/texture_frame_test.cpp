@@ -429,6 +429,59 @@ TEST(TextureFrame, PlanarMappingOfASquareIsItsUvAndClippedScreenObjectsFallBack)
             500);
 }
 
+TEST(TextureFrame, DegenerateUvAndHugeOffsetsStayFinite) {
+  // Every vertex at uv (0.3, 0.6): one texel everywhere (λ = −∞, level 0),
+  // and the bump map's singular Pu/Pv keep the normal. An offset of 1e6
+  // (whole repeats) shows the image of offset 0 wherever a texel is not
+  // within 1e-6 of an edge.
+  const TextureImage img = image_of(8, 8, [](int i, int r) { return glm::vec3(i / 8.f, r / 8.f, 0.5f); });
+  const TextureImage flat_height = image_of(8, 8, [](int i, int) { return glm::vec3(i / 8.f); });
+  Scene s = base_scene();
+  s.materials[0].textures.push_back(texture(TextureFilter::Trilinear));
+  BumpMap bump;
+  bump.file = "h";
+  s.materials[0].bump = bump;
+  SceneGeometry g;
+  add_square(s, g, 1, 0);
+  for (DrawVertex& v : g.vertices) v.uv = dvec2(0.3, 0.6);
+  attach_image(g, s, 0, img);
+  attach_image(g, s, 0, flat_height, true);
+  const ReferenceFrame f = render_reference(s, g);
+  // λ = −∞: bilinear on level 0 at (0.3·8, 0.6·8).
+  const dvec3 expect = ref::sample_bilinear(level_of(img), 2.4, 4.8, Wrap::Repeat);
+  size_t drawn = 0;
+  for (size_t p = 0; p < f.triangle.size(); ++p) {
+    if (f.triangle[p] < 0) continue;
+    ++drawn;
+    const dvec3 got = pixel(f, p % kSize, p / kSize);
+    ASSERT_LT(glm::length(got - expect), 1e-6);  // N·L = 1: the bump did nothing
+  }
+  EXPECT_GT(drawn, 1000u);
+
+  Scene near = base_scene(), far = base_scene();
+  near.materials[0].textures.push_back(texture(TextureFilter::Nearest));
+  far.materials[0].textures.push_back(texture(TextureFilter::Nearest));
+  far.materials[0].textures[0].coordinates.offset = dvec2(1e6, -1e6);
+  SceneGeometry gn, gf;
+  add_square(near, gn, 1, 0);
+  add_square(far, gf, 1, 0);
+  attach_image(gn, near, 0, img);
+  attach_image(gf, far, 0, img);
+  const ReferenceFrame a = render_reference(near, gn), b = render_reference(far, gf);
+  size_t same = 0, drawn_a = 0;
+  for (size_t p = 0; p < a.triangle.size(); ++p) {
+    if (a.triangle[p] < 0) continue;
+    ++drawn_a;
+    const int i = int(p % kSize), j = int(p / kSize);
+    const dvec3 P = point_on_plane(i, j, 0);
+    const double s8 = (P.x / 2 + 0.5) * 8, t8 = (P.y / 2 + 0.5) * 8;
+    if (std::abs(s8 - std::round(s8)) < 1e-6 || std::abs(t8 - std::round(t8)) < 1e-6) continue;
+    ASSERT_EQ(pixel(a, i, j), pixel(b, i, j)) << i << "," << j;
+    ++same;
+  }
+  EXPECT_GT(same, drawn_a * 9 / 10);
+}
+
 TEST(TextureFrame, MissingImagesAreARenderError) {
   Scene s = base_scene();
   SceneGeometry g;
