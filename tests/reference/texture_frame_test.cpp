@@ -345,6 +345,35 @@ TEST(TextureFrame, CylindricalSeamIsMaskedAndNothingElseOnTheSphere) {
   EXPECT_LE(seam_columns, 2u);
 }
 
+TEST(TextureFrame, MeshUvSeamIsMaskedBySplitVertices) {
+  // The built-in UV sphere's uv seam (u = 0 = 1) faces +z: its vertices are
+  // split there, so the two sides are not one surface and the mask marks
+  // the seam's columns; the rest of the sphere's interior stays unmasked.
+  Scene s = base_scene();
+  s.image.width = s.image.height = 96;
+  Object o;
+  Primitive sphere;
+  sphere.kind = "uv_sphere";
+  sphere.segments = 64;
+  sphere.rings = 32;
+  o.mesh = sphere;
+  s.objects.push_back(o);
+  SceneGeometry g = build_scene_geometry(s);
+  s.materials[0].textures.push_back(texture(TextureFilter::Bilinear));
+  g.images.clear();
+  g.material_images.clear();
+  attach_image(g, s, 0, image_of(64, 32, [](int i, int) { return glm::vec3(i / 64.f); }));
+  const ReferenceFrame f = render_reference(s, g);
+  const ReferenceComparison c = compare_with_reference(s, g, f, f.frame.linear);
+  const int W = 96, mid = W / 2;
+  for (int j = 40; j < 56; ++j) EXPECT_TRUE(c.mask[size_t(j) * W + mid] || c.mask[size_t(j) * W + mid - 1]) << j;
+  size_t masked = 0;
+  for (int j = 36; j < 60; ++j)
+    for (int i = 30; i < 66; ++i)
+      if (std::abs(i - mid) > 2) masked += c.mask[size_t(j) * W + i];
+  EXPECT_EQ(masked, 0u);
+}
+
 TEST(TextureFrame, ScalarAndSpecularTargetsSupplyTheirValue) {
   // kd: I = kd(pixel)·Od·N·L = kd(pixel). ks with kd = 0 and n = 0: spec =
   // ks·Os·(R·V)^0 = ks(pixel). Os with ks = 1, n = 0: I = Os(pixel).
