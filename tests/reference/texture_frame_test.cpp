@@ -5,6 +5,7 @@
 // atan2 seam and the horizon.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <random>
@@ -312,7 +313,6 @@ TEST(TextureFrame, CylindricalSeamIsMaskedAndNothingElseOnTheSphere) {
   s.image.width = s.image.height = 96;
   Texture t = texture(TextureFilter::Bilinear);
   t.coordinates.mapping = UvMapping::Cylindrical;
-  s.materials[0].textures.push_back(t);
   Object o;
   Primitive sphere;
   sphere.kind = "sphere";
@@ -320,6 +320,7 @@ TEST(TextureFrame, CylindricalSeamIsMaskedAndNothingElseOnTheSphere) {
   o.mesh = sphere;
   s.objects.push_back(o);
   SceneGeometry g = build_scene_geometry(s);
+  s.materials[0].textures.push_back(t);  // after the loader's image reading: the image is made here
   g.objects[0].box_lo = dvec3(-1);
   g.objects[0].box_hi = dvec3(1);
   g.images.clear();
@@ -342,6 +343,172 @@ TEST(TextureFrame, CylindricalSeamIsMaskedAndNothingElseOnTheSphere) {
   size_t seam_columns = 0;
   for (int i = 30; i < 66; ++i) seam_columns += c.mask[size_t(row) * W + i];
   EXPECT_LE(seam_columns, 2u);
+}
+
+TEST(TextureFrame, MeshUvSeamIsMaskedBySplitVertices) {
+  // The built-in UV sphere's uv seam (u = 0 = 1) faces +z: its vertices are
+  // split there, so the two sides are not one surface and the mask marks
+  // the seam's columns; the rest of the sphere's interior stays unmasked.
+  Scene s = base_scene();
+  s.image.width = s.image.height = 96;
+  Object o;
+  Primitive sphere;
+  sphere.kind = "uv_sphere";
+  sphere.segments = 64;
+  sphere.rings = 32;
+  o.mesh = sphere;
+  s.objects.push_back(o);
+  SceneGeometry g = build_scene_geometry(s);
+  s.materials[0].textures.push_back(texture(TextureFilter::Bilinear));
+  g.images.clear();
+  g.material_images.clear();
+  attach_image(g, s, 0, image_of(64, 32, [](int i, int) { return glm::vec3(i / 64.f); }));
+  const ReferenceFrame f = render_reference(s, g);
+  const ReferenceComparison c = compare_with_reference(s, g, f, f.frame.linear);
+  const int W = 96, mid = W / 2;
+  for (int j = 40; j < 56; ++j) EXPECT_TRUE(c.mask[size_t(j) * W + mid] || c.mask[size_t(j) * W + mid - 1]) << j;
+  size_t masked = 0;
+  for (int j = 36; j < 60; ++j)
+    for (int i = 30; i < 66; ++i)
+      if (std::abs(i - mid) > 2) masked += c.mask[size_t(j) * W + i];
+  EXPECT_EQ(masked, 0u);
+}
+
+TEST(TextureFrame, ScalarAndSpecularTargetsSupplyTheirValue) {
+  // kd: I = kd(pixel)·Od·N·L = kd(pixel). ks with kd = 0 and n = 0: spec =
+  // ks·Os·(R·V)^0 = ks(pixel). Os with ks = 1, n = 0: I = Os(pixel).
+  const TextureImage img = image_of(4, 4, [](int i, int r) { return glm::vec3(0.1f + 0.2f * i, 0.05f + 0.2f * r, 0.7f); });
+  for (TextureTarget target : {TextureTarget::kd, TextureTarget::ks, TextureTarget::Os}) {
+    Scene s = base_scene();
+    Material& m = s.materials[0];
+    m.textures.push_back(texture(TextureFilter::Nearest, Wrap::Repeat, target));
+    if (target != TextureTarget::kd) {
+      m.kd = 0;
+      m.ks = 1;
+      m.n = 0;
+    }
+    SceneGeometry g;
+    add_square(s, g, 1, 0);
+    attach_image(g, s, 0, img);
+    const ReferenceFrame f = render_reference(s, g);
+    for (auto [i, j] : {std::pair{20, 20}, {40, 25}, {33, 45}}) {
+      const dvec3 P = point_on_plane(i, j, 0);
+      const glm::vec3 t = img.at(int(std::floor((P.x / 2 + 0.5) * 4)), int(std::floor((P.y / 2 + 0.5) * 4)));
+      const dvec3 expect = target == TextureTarget::Os ? dvec3(t) : dvec3(t.x);
+      EXPECT_LT(glm::length(pixel(f, i, j) - expect), 1e-6) << int(target) << " " << i << "," << j;
+    }
+  }
+}
+
+TEST(TextureFrame, PlanarMappingOfASquareIsItsUvAndClippedScreenObjectsFallBack) {
+  const TextureImage img = image_of(8, 8, [](int i, int r) { return glm::vec3(i / 8.f, r / 8.f, 0.5f); });
+  auto render = [&](UvMapping mapping, Interpolation interpolation, double eye_z) {
+    Scene s = base_scene();
+    s.camera.eye = dvec3(0.2, 0.1, eye_z);
+    s.camera.target = dvec3(0.2, 0.1, -10);
+    Texture t = texture(TextureFilter::Nearest);
+    t.coordinates.mapping = mapping;
+    s.materials[0].textures.push_back(t);
+    SceneGeometry g;
+    Object o;
+    o.interpolation = interpolation;
+    // A square tilted away from the camera so screen and perspective differ.
+    const uint32_t obj = add_square(s, g, 1, 0, o);
+    for (uint32_t v = 0; v < 4; ++v) {
+      dvec3& p = g.vertices[v].position;
+      p = dvec3(p.x, p.y * 0.6, -p.y * 3);
+    }
+    g.objects[obj].box_lo = dvec3(-1, -1, 0);  // the object's own space (untransformed): the flat square
+    g.objects[obj].box_hi = dvec3(1, 1, 0);
+    attach_image(g, s, 0, img);
+    return render_reference(s, g);
+  };
+  // Planar along z (the box's thinnest axis) on the frontal square reads
+  // u = x/2 + ½, v = y/2 + ½: its uv, so the two renders agree.
+  {
+    Scene s = base_scene();
+    SceneGeometry g, h;
+    Texture t = texture(TextureFilter::Bilinear);
+    Scene planar = s;
+    planar.materials[0].textures.push_back(t);
+    planar.materials[0].textures.back().coordinates.mapping = UvMapping::Planar;
+    s.materials[0].textures.push_back(t);
+    add_square(s, g, 1, 0);
+    add_square(planar, h, 1, 0);
+    attach_image(g, s, 0, img);
+    attach_image(h, planar, 0, img);
+    const ReferenceFrame a = render_reference(s, g), b = render_reference(planar, h);
+    double worst = 0;
+    for (size_t p = 0; p < a.frame.linear.rgb.size(); ++p)
+      worst = std::max(worst, double(std::abs(a.frame.linear.rgb[p] - b.frame.linear.rgb[p])));
+    EXPECT_LT(worst, 1e-6);
+  }
+  // Screen interpolation differs from perspective on the tilted square…
+  const ReferenceFrame persp = render(UvMapping::Uv, Interpolation::Perspective, 5);
+  const ReferenceFrame screen = render(UvMapping::Uv, Interpolation::Screen, 5);
+  size_t differ = 0;
+  for (size_t p = 0; p < persp.frame.linear.rgb.size(); ++p) differ += persp.frame.linear.rgb[p] != screen.frame.linear.rgb[p];
+  EXPECT_GT(differ, 100u);
+  // …but with the eye at z = 2.95 the square, reaching z = 3, crosses the
+  // near plane: its clipped triangles use perspective, identical frames.
+  const ReferenceFrame persp_clipped = render(UvMapping::Uv, Interpolation::Perspective, 2.95);
+  const ReferenceFrame screen_clipped = render(UvMapping::Uv, Interpolation::Screen, 2.95);
+  EXPECT_EQ(persp_clipped.frame.linear.rgb, screen_clipped.frame.linear.rgb);
+  EXPECT_GT(std::count_if(screen_clipped.triangle.begin(), screen_clipped.triangle.end(), [](int32_t t) { return t >= 0; }),
+            500);
+}
+
+TEST(TextureFrame, DegenerateUvAndHugeOffsetsStayFinite) {
+  // Every vertex at uv (0.3, 0.6): one texel everywhere (λ = −∞, level 0),
+  // and the bump map's singular Pu/Pv keep the normal. An offset of 1e6
+  // (whole repeats) shows the image of offset 0 wherever a texel is not
+  // within 1e-6 of an edge.
+  const TextureImage img = image_of(8, 8, [](int i, int r) { return glm::vec3(i / 8.f, r / 8.f, 0.5f); });
+  const TextureImage flat_height = image_of(8, 8, [](int i, int) { return glm::vec3(i / 8.f); });
+  Scene s = base_scene();
+  s.materials[0].textures.push_back(texture(TextureFilter::Trilinear));
+  BumpMap bump;
+  bump.file = "h";
+  s.materials[0].bump = bump;
+  SceneGeometry g;
+  add_square(s, g, 1, 0);
+  for (DrawVertex& v : g.vertices) v.uv = dvec2(0.3, 0.6);
+  attach_image(g, s, 0, img);
+  attach_image(g, s, 0, flat_height, true);
+  const ReferenceFrame f = render_reference(s, g);
+  // λ = −∞: bilinear on level 0 at (0.3·8, 0.6·8).
+  const dvec3 expect = ref::sample_bilinear(level_of(img), 2.4, 4.8, Wrap::Repeat);
+  size_t drawn = 0;
+  for (size_t p = 0; p < f.triangle.size(); ++p) {
+    if (f.triangle[p] < 0) continue;
+    ++drawn;
+    const dvec3 got = pixel(f, p % kSize, p / kSize);
+    ASSERT_LT(glm::length(got - expect), 1e-6);  // N·L = 1: the bump did nothing
+  }
+  EXPECT_GT(drawn, 1000u);
+
+  Scene near = base_scene(), far = base_scene();
+  near.materials[0].textures.push_back(texture(TextureFilter::Nearest));
+  far.materials[0].textures.push_back(texture(TextureFilter::Nearest));
+  far.materials[0].textures[0].coordinates.offset = dvec2(1e6, -1e6);
+  SceneGeometry gn, gf;
+  add_square(near, gn, 1, 0);
+  add_square(far, gf, 1, 0);
+  attach_image(gn, near, 0, img);
+  attach_image(gf, far, 0, img);
+  const ReferenceFrame a = render_reference(near, gn), b = render_reference(far, gf);
+  size_t same = 0, drawn_a = 0;
+  for (size_t p = 0; p < a.triangle.size(); ++p) {
+    if (a.triangle[p] < 0) continue;
+    ++drawn_a;
+    const int i = int(p % kSize), j = int(p / kSize);
+    const dvec3 P = point_on_plane(i, j, 0);
+    const double s8 = (P.x / 2 + 0.5) * 8, t8 = (P.y / 2 + 0.5) * 8;
+    if (std::abs(s8 - std::round(s8)) < 1e-6 || std::abs(t8 - std::round(t8)) < 1e-6) continue;
+    ASSERT_EQ(pixel(a, i, j), pixel(b, i, j)) << i << "," << j;
+    ++same;
+  }
+  EXPECT_GT(same, drawn_a * 9 / 10);
 }
 
 TEST(TextureFrame, MissingImagesAreARenderError) {
