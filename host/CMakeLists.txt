@@ -23,7 +23,7 @@ target_compile_definitions(clshade_scene PUBLIC GLM_FORCE_XYZW_ONLY)
 # Meshes → draw geometry: loading, primitives, normals, triangulation (SPEC §3, §4).
 clshade_library(clshade_geometry geometry/mesh_loader.cpp geometry/mesh_importer.cpp geometry/off_reader.cpp
   geometry/prescan.cpp geometry/prescan_ply.cpp geometry/primitives.cpp geometry/normals.cpp
-  geometry/triangulate.cpp geometry/float_weld.cpp geometry/uv_mapping.cpp geometry/displacement.cpp geometry/scene_geometry.cpp)
+  geometry/triangulate.cpp geometry/float_weld.cpp geometry/uv_mapping.cpp geometry/displacement.cpp geometry/details.cpp geometry/scene_geometry.cpp)
 # Displacement (SPEC §6) reads its height map through image/texture_file.h.
 target_link_libraries(clshade_geometry PUBLIC clshade_scene clshade_image OpenMeshCore OpenMeshTools)
 # OpenMesh's headers need M_PI and friends.
@@ -36,7 +36,8 @@ target_link_libraries(clshade_image PUBLIC clshade_scene PkgConfig::OIIO)
 
 # The host reference backend: scan lines and the equation in double.
 clshade_library(clshade_reference reference/illumination.cpp reference/scanline.cpp reference/renderer.cpp
-  reference/shadow_rays.cpp reference/scanline_shadows.cpp reference/compositing.cpp reference/layer_lists.cpp)
+  reference/shadow_rays.cpp reference/scanline_shadows.cpp reference/compositing.cpp reference/layer_lists.cpp
+  reference/details.cpp)
 target_link_libraries(clshade_reference PUBLIC clshade_geometry clshade_image)
 
 # Kernels are embedded in the binary: includes are inlined on the host with
@@ -62,6 +63,8 @@ set(CLSHADE_KERNELS
   kernels/shadow_raycast.cl
   kernels/shadow_types.h
   kernels/shadow_volumes.cl
+  kernels/detail_types.h
+  kernels/details.cl
   kernels/probes.cl
 )
 set(EMBEDDED_KERNELS_CPP ${CMAKE_BINARY_DIR}/embedded_kernels.cpp)
@@ -78,10 +81,10 @@ add_custom_command(
 # records, the scene on the device, the frame's buffers, the raster stream,
 # one file per pass (named after its kernel file) and the renderer.
 clshade_library(clshade_opencl opencl/runtime.cpp opencl/program_cache.cpp
-  opencl/kernel_source.cpp opencl/specialisation.cpp opencl/device_records.cpp opencl/device_scene.cpp
+  opencl/kernel_source.cpp opencl/specialisation.cpp opencl/device_records.cpp opencl/detail_copies.cpp opencl/device_scene.cpp
   opencl/frame_buffers.cpp opencl/raster_stream.cpp opencl/shadow_bvh.cpp opencl/shadow_geometry.cpp
   opencl/passes/pass.cpp opencl/passes/vertex_stage.cpp opencl/passes/polygon_stage.cpp opencl/passes/setup.cpp
-  opencl/passes/tile_offsets.cpp opencl/passes/raster.cpp opencl/passes/shade.cpp opencl/passes/output.cpp
+  opencl/passes/tile_offsets.cpp opencl/passes/raster.cpp opencl/passes/details.cpp opencl/passes/shade.cpp opencl/passes/output.cpp
   opencl/passes/readback.cpp opencl/passes/shadow_volumes.cpp opencl/passes/shadow_raycast.cpp
   opencl/renderer.cpp opencl/vertex_shader.cpp
   ${EMBEDDED_KERNELS_CPP})

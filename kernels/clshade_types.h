@@ -52,6 +52,7 @@ typedef int32_t cls_int;
 #define CLS_SHADE_PHONG 2
 #define CLS_OBJ_TWO_SIDED 1u     /* cull "none": back faces drawn and lit with -N */
 #define CLS_OBJ_SCREEN_INTERP 2u /* Gouraud "screen" interpolation */
+#define CLS_OBJ_DETAIL_COPY 4u   /* a base object's copy with a detail's material (SPEC §6, details.cl): set up, never drawn */
 
 #define CLS_SPEC_PHONG 0
 #define CLS_SPEC_BLINN 1

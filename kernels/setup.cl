@@ -166,6 +166,19 @@ CLS_INLINE bool is_front_facing(constant ClsFrame* frame, float3 P0, float3 n) {
 #endif
 }
 
+/* The tiles raster draws t in: none for a detail's copy of its base triangle
+ * (SPEC §6, details.cl), which is set up like the base, for shade, but never
+ * drawn. */
+CLS_INLINE uint tiles_to_draw(global const ClsObject* objects, ClsTriangle tri, const ClsSetup* s) {
+#if HAS_DETAILS
+  if (objects[tri.object].flags & CLS_OBJ_DETAIL_COPY) return 0u;
+#else
+  (void)objects;
+  (void)tri;
+#endif
+  return (uint)tiles_of(s);
+}
+
 kernel void setup_triangles(global const float4* clip, global const float4* positions,
                             global const ClsTriangle* triangles, global const ClsObject* objects,
                             constant ClsFrame* frame, global ClsSetup* setup, global uint* tile_count,
@@ -193,7 +206,7 @@ kernel void setup_triangles(global const float4* clip, global const float4* posi
     depth_range(frame, c, 3, &s);
     depth_plane(frame, P0, normal, &s);
     setup[t] = s;
-    tile_count[t] = tiles_of(&s);
+    tile_count[t] = tiles_to_draw(objects, tri, &s);
     return;
   }
   /* Crosses a plane: clip now for the bounding box; raster.cl clips again. */
@@ -211,5 +224,5 @@ kernel void setup_triangles(global const float4* clip, global const float4* posi
   depth_range(frame, poly, n, &s);
   depth_plane(frame, P0, normal, &s);
   setup[t] = s;
-  tile_count[t] = tiles_of(&s);
+  tile_count[t] = tiles_to_draw(objects, tri, &s);
 }

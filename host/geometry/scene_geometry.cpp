@@ -4,12 +4,14 @@
 #include "geometry/scene_geometry.h"
 
 #include <cstring>
+#include <limits>
 #include <map>
 #include <stdexcept>
 #include <unordered_map>
 #include <fmt/format.h>
 #include "base/errors.h"
 #include "base/timing.h"
+#include "geometry/details.h"
 #include "geometry/displacement.h"
 #include "geometry/mesh_loader.h"
 #include "geometry/polygon.h"
@@ -219,6 +221,18 @@ void append(SceneGeometry& g, const LocalGeometry& local, const Placement& place
   g.reports.push_back(local.report);
 }
 
+// Detail polygons (SPEC §6) matched against the object's faces as drawn, in
+// object space (a displaced object's moved triangles).
+void attach_local_details(const Scene& scene, size_t object, const LocalGeometry& local, SceneGeometry& g) {
+  glm::dvec3 lo(std::numeric_limits<double>::infinity()), hi(-lo);
+  for (const DrawVertex& v : local.vertices) {
+    lo = glm::min(lo, v.position);
+    hi = glm::max(hi, v.position);
+  }
+  if (local.vertices.empty()) lo = hi = glm::dvec3(0);
+  attach_details(scene, object, BasePolygons{local.polygon_normals, local.ring_start, local.ring_points, lo, hi}, g);
+}
+
 }  // namespace
 
 SceneGeometry build_scene_geometry(const Scene& scene) {
@@ -238,7 +252,9 @@ SceneGeometry build_scene_geometry(const Scene& scene) {
                   .first;
     }
     append(g, local->second, Placement(scene, i), uint32_t(i));
+    if (!object.details.empty()) attach_local_details(scene, i, local->second, g);
   }
+  if (!g.polygon_detail_face.empty()) g.polygon_detail_face.resize(g.polygons.size(), -1);
   return g;
 }
 

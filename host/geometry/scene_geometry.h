@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 #include <glm/glm.hpp>
+#include "geometry/detail_faces.h"
 #include "image/texture_image.h"
 #include "scene/scene.h"
 
@@ -81,6 +82,11 @@ struct SceneGeometry {
   // Textures and bump maps, read once per distinct file (SPEC §5, §6).
   std::vector<std::shared_ptr<const TextureImage>> images;
   std::vector<MaterialImages> material_images;  // one per Scene::materials entry
+  // Detail polygons (SPEC §6, geometry/details.h): the base polygons that
+  // carry some, and per polygon the index of its entry (-1: none). Both
+  // empty when no object has details.
+  std::vector<DetailFace> detail_faces;
+  std::vector<int32_t> polygon_detail_face;
 };
 
 // Loads every object's mesh (meshes used by several objects are read once),

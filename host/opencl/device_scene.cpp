@@ -1,6 +1,7 @@
 #include "opencl/device_scene.h"
 
 #include "base/errors.h"
+#include "opencl/detail_copies.h"
 #include "opencl/device_records.h"
 #include "opencl/runtime.h"
 
@@ -12,6 +13,7 @@ DeviceScene::DeviceScene(cl::Context& ctx, const Scene& scene, const SceneGeomet
   vertices = uint32_t(g.vertices.size());
   triangles = uint32_t(g.triangles.size());
   polygons = uint32_t(g.polygons.size());
+  drawn_triangles = triangles;
   width = scene.image.width;
   height = scene.image.height;
   try {
@@ -39,6 +41,16 @@ DeviceScene::DeviceScene(cl::Context& ctx, const Scene& scene, const SceneGeomet
     for (const auto& o : scene.objects) objs.push_back(make_object(o));
     std::vector<ClsMaterial> mats;
     for (const auto& mt : scene.materials) mats.push_back(make_material(mt));
+    DeviceArrays arrays{pos, nrm, vobj, cen, pn, pobj, tris, objs};
+    DetailCopies details = append_detail_copies(scene, g, arrays);
+    has_details = !details.faces.empty();
+    vertices = uint32_t(pos.size());
+    triangles = uint32_t(tris.size());
+    polygons = uint32_t(cen.size());
+    copy_base = std::move(details.copy_base);
+    polygon_detail_face = upload(ctx, details.polygon_face);
+    detail_faces = upload(ctx, details.faces);
+    detail_triangles = upload(ctx, details.triangles);
     std::vector<ClsLight> lts;
     for (size_t i = 0; i < scene.lights.size(); ++i)
       lts.push_back(make_light(scene.lights[i], features.uses.light_flags[i]));

@@ -22,7 +22,10 @@ cl::Buffer upload(cl::Context& ctx, std::vector<T> v) {
 }
 
 struct DeviceScene {
+  // Counts as uploaded: with details (SPEC §6), the drawn scene's followed by
+  // the details' copies (opencl/detail_copies.h), which raster never draws.
   uint32_t vertices = 0, triangles = 0, polygons = 0;
+  uint32_t drawn_triangles = 0;  // SceneGeometry::triangles
   int width = 0, height = 0;
   uint32_t pixels() const { return uint32_t(size_t(width) * height); }
   // per vertex (float4 each; the object index as uint)
@@ -37,6 +40,14 @@ struct DeviceScene {
   // (image_max_host writes output_scale into it).
   ClsFrame frame_host{};
   cl::Buffer frame;
+  // Detail polygons (kernels/detail_types.h; one-element buffers without):
+  // per drawn polygon its face (int, -1 none), the faces, their triangles;
+  // copy_base maps a copy triangle (index − drawn_triangles) to its base.
+  bool has_details = false;
+  cl::Buffer polygon_detail_face, detail_faces, detail_triangles;
+  std::vector<uint32_t> copy_base;
+  // A visibility key's triangle as the scene knows it: a copy's base.
+  uint32_t drawn_triangle(uint32_t t) const { return t < drawn_triangles ? t : copy_base[t - drawn_triangles]; }
 
   // Throws RenderError (InputError for coordinates beyond float) on failure.
   DeviceScene(cl::Context& context, const Scene& scene, const SceneGeometry& geometry, const Features& features);

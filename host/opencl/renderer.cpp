@@ -4,6 +4,7 @@
 #include "opencl/device_scene.h"
 #include "opencl/frame_buffers.h"
 #include "opencl/kernel_source.h"
+#include "opencl/passes/details.h"
 #include "opencl/passes/output.h"
 #include "opencl/passes/pass.h"
 #include "opencl/passes/polygon_stage.h"
@@ -67,6 +68,8 @@ struct OpenCLRenderer::Impl {
     // after any shadow-volume pass: it replaces only its own lights' mask bits
     if (ShadowRaycastPass::enabled(f))
       v.push_back(std::make_unique<ShadowRaycastPass>(p.program, scene, buffers, stream, *shadow_rays));
+    // after every pass that reads the drawn triangle of a key: details may point it at a copy
+    if (DetailsPass::enabled(f)) v.push_back(std::make_unique<DetailsPass>(p.program, scene, buffers, stream));
     v.push_back(std::make_unique<ShadePass>(p.program, f, scene, buffers, stream));
     if (ImageMaxPass::enabled(f)) {  // the three together: an 8-bit scale_image frame
       v.push_back(std::make_unique<ImageMaxPass>(p.program, scene, buffers));
@@ -103,7 +106,7 @@ void OpenCLRenderer::prepare(FrameOutput output) {
 }
 
 std::string OpenCLRenderer::variant() const { return impl_->features.variant(); }
-size_t OpenCLRenderer::triangle_count() const { return impl_->scene.triangles; }
+size_t OpenCLRenderer::triangle_count() const { return impl_->scene.drawn_triangles; }
 
 std::vector<uint64_t> OpenCLRenderer::visibility() {
   if (impl_->features.shade_clears_visibility())
@@ -114,6 +117,10 @@ std::vector<uint64_t> OpenCLRenderer::visibility() {
   } catch (const cl::Error& e) {
     throw RenderError("reading the visibility buffer: " + describe(e));
   }
+  if (impl_->scene.has_details)  // a detail's copy (SPEC §6) names its base triangle
+    for (uint64_t& key : v)
+      if (key != CLS_BACKGROUND_KEY)
+        key = (key & 0xFFFFFFFF00000000ull) | impl_->scene.drawn_triangle(uint32_t(key));
   return v;
 }
 

@@ -76,6 +76,15 @@ SceneFeatures scene_features(const Scene& scene) {
       f.phong_specular |= m.specular == SpecularModel::Phong;
       f.blinn_specular |= m.specular == SpecularModel::Blinn;
     }
+    for (const Detail& detail : o.details) {  // shaded by the object's model with their own material
+      const Material& dm = scene.materials.at(detail.material);
+      f.details = true;
+      if (dm.ks > 0) {
+        f.specular = true;
+        f.phong_specular |= dm.specular == SpecularModel::Phong;
+        f.blinn_specular |= dm.specular == SpecularModel::Blinn;
+      }
+    }
   }
   f.depth_cue = scene.depth_cue.has_value();
   f.orthographic = scene.camera.projection == Projection::Orthographic;
@@ -97,6 +106,7 @@ Features Features::of(const Scene& scene, const SceneGeometry& geometry, const K
                       FrameOutput output) {
   Features f{scene_features(scene), options, output};
   cull_flags_for_geometry(f.uses, scene, geometry);
+  f.uses.details = !geometry.detail_faces.empty();  // details in no face's extent have nothing to draw
   return f;
 }
 
@@ -154,6 +164,7 @@ std::string Features::defines() const {
   d += fmt::format("#define SHADOWED_LIGHTS {}\n", f.shadowed_lights);
   d += flag("SHADOW_VOLUMES", counts_shadow_volumes());
   d += flag("SHADOW_RAYCAST", casts_shadow_rays());
+  d += flag("HAS_DETAILS", f.details);
   if (unrolls_lights()) {
     std::string each;
     for (size_t i = 0; i < f.light_kinds.size(); ++i) {
@@ -211,6 +222,7 @@ std::string Features::variant() const {
   if (o.double_accumulation) skips += ":accum=double";
   if (f.shadow_volumes) skips += ":shadows=volumes";
   if (f.shadow_raycast) skips += ":shadows=raycast";
+  if (f.details) skips += ":details";
   return fmt::format("{}:{}:lights={}:pow={}{}{}{}:tile={}", o.specialise ? "specialised" : "generic", models,
                      unrolls_lights() ? lights : std::to_string(f.light_kinds.size()) + "(loop)",
                      pow_method_name(o.pow_method),

@@ -28,6 +28,7 @@ struct SceneFeatures {
   // Some shadowed light counts shadow volumes (auto, zpass, zfail) / casts rays (raycast).
   bool shadow_volumes = false, shadow_raycast = false;
   int shadowed_lights = 0;  // lights with shadows; light_flags hold each one's mask bit
+  bool details = false;     // some object has detail polygons (SPEC §6): the details pass runs
 };
 
 SceneFeatures scene_features(const Scene& scene);

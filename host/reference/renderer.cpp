@@ -30,9 +30,11 @@
 #include <limits>
 #include <memory>
 #include <optional>
+#include <unordered_map>
 
 #include "scene/camera.h"
 #include "reference/compositing.h"
+#include "reference/details.h"
 #include "reference/illumination.h"
 #include "reference/layer_lists.h"
 #include "reference/scanline.h"
@@ -89,6 +91,7 @@ std::vector<TriangleSetup> setup_triangles(const Scene& scene, const SceneGeomet
 struct Shaded {
   glm::dvec3 I{0};
   uint32_t region = 0;
+  int32_t detail = -1;  // the detail polygon shown (SPEC §6: index into the object's details), or -1
 };
 
 
@@ -132,17 +135,35 @@ class Shader {
   // shadow: the pixel's bits (ReferenceFrame::shadow), 0 without shadowed lights.
   Shaded shade(const DrawTriangle& tri, const TriangleSetup& setup, const ref::Fragment& f, uint32_t shadow) {
     const Object& object = scene_.objects[tri.object];
-    const Material& material = scene_.materials[object.material];
+    const int detail = detail_shown(tri, f);
+    const Material& material = scene_.materials[detail < 0 ? object.material : object.details[detail].material];
+    Shaded out;
     switch (object.shading) {
-      case Shading::Flat: return flat(tri, setup.side, material, shadow);
-      case Shading::Gouraud: return gouraud(tri, setup.side, material, object, f, shadow);
-      case Shading::Phong: break;
+      case Shading::Flat: out = flat(tri, setup.side, material, shadow, detail); break;
+      case Shading::Gouraud: out = gouraud(tri, setup.side, material, object, f, shadow, detail); break;
+      case Shading::Phong: out = phong(tri, setup.side, material, f, shadow); break;
     }
-    return phong(tri, setup.side, material, f, shadow);
+    out.detail = detail;
+    return out;
   }
 
  private:
   static size_t side_index(size_t k, double side) { return 2 * k + (side < 0 ? 1 : 0); }
+
+  // Detail polygons (SPEC §6): the detail showing where the pixel's ray
+  // meets the triangle's face (reference/details.h), or -1; the shading
+  // models then use its material, at the same points as the base's.
+  int detail_shown(const DrawTriangle& tri, const ref::Fragment& f) const {
+    if (g_.polygon_detail_face.empty() || g_.polygon_detail_face[tri.polygon] < 0) return -1;
+    return ref::detail_at(g_, tri.polygon, visible_point(g_, tri, f));
+  }
+  // The cached terms of polygon or vertex slot k (side_index) lit with the
+  // base's material (detail -1) or with a detail's.
+  template <class T>
+  static std::optional<T>& cached(std::vector<std::optional<T>>& base,
+                                  std::unordered_map<uint64_t, std::optional<T>>& details, size_t k, int detail) {
+    return detail < 0 ? base[k] : details[(uint64_t(k) << 32) | uint32_t(detail)];
+  }
   static bool in_shadow(uint32_t shadow, size_t k) { return (shadow >> k) & 1u; }
 
   // A point's terms: the sum over every light without shadows (and the
@@ -165,8 +186,8 @@ class Shader {
     Shaded others;
     std::vector<glm::dvec3> shadowed;
   };
-  Shaded flat(const DrawTriangle& tri, double side, const Material& material, uint32_t shadow) {
-    std::optional<FlatTerms>& cached = flat_[side_index(tri.polygon, side)];
+  Shaded flat(const DrawTriangle& tri, double side, const Material& material, uint32_t shadow, int detail) {
+    std::optional<FlatTerms>& cached = Shader::cached(flat_, detail_flat_, side_index(tri.polygon, side), detail);
     if (!cached) {
       const DrawPolygon& poly = g_.polygons[tri.polygon];
       ref::Surface s;
@@ -190,13 +211,13 @@ class Shader {
   // pixel is Od ⊙ D + Sp with the pixel's Od (SPEC §3). Its result is
   // continuous: region 0.
   Shaded gouraud(const DrawTriangle& tri, double side, const Material& material,
-                 const Object& object, const ref::Fragment& f, uint32_t shadow) {
+                 const Object& object, const ref::Fragment& f, uint32_t shadow, int detail) {
     const bool screen = object.interpolation == Interpolation::Screen && !f.clipped;
     const glm::dvec3& w = screen ? f.screen_weights : f.perspective_weights;
     ref::GouraudTerms sum;
     const SplitTerms* t[3];
     for (int k = 0; k < 3; ++k) {
-      t[k] = &vertex_terms(tri.v[k], side, material);
+      t[k] = &vertex_terms(tri.v[k], side, material, detail);
       sum.D += w[k] * t[k]->others.D;
       sum.Sp += w[k] * t[k]->others.Sp;
     }
@@ -214,8 +235,8 @@ class Shader {
     return {pixel.Od * sum.D + sum.Sp, 0};
   }
 
-  const SplitTerms& vertex_terms(uint32_t v, double side, const Material& material) {
-    std::optional<SplitTerms>& cached = vertex_[side_index(v, side)];
+  const SplitTerms& vertex_terms(uint32_t v, double side, const Material& material, int detail) {
+    std::optional<SplitTerms>& cached = Shader::cached(vertex_, detail_vertex_, side_index(v, side), detail);
     if (!cached) {
       const DrawVertex& dv = g_.vertices[v];
       ref::Surface s;
@@ -261,6 +282,8 @@ class Shader {
   std::vector<bool> lit_;                          // scratch: S_L per scene light at a pixel
   std::vector<std::optional<FlatTerms>> flat_;     // per polygon and side
   std::vector<std::optional<SplitTerms>> vertex_;  // per vertex and side
+  std::unordered_map<uint64_t, std::optional<FlatTerms>> detail_flat_;     // per (polygon and side, detail)
+  std::unordered_map<uint64_t, std::optional<SplitTerms>> detail_vertex_;  // per (vertex and side, detail)
 };
 
 // S_L of every shadowed light at a point of a receiving triangle, as bits of
@@ -434,6 +457,7 @@ ReferenceFrame render_reference(const Scene& scene, const SceneGeometry& geometr
   ReferenceFrame out;
   out.triangle.assign(pixels, -1);
   out.region.assign(pixels, 0);
+  if (!geometry.detail_faces.empty()) out.detail.assign(pixels, -1);
 
   // Raster: visibility only (opaque surfaces: every one without transparent
   // materials, else also the screen-door ones where they draw).
@@ -504,6 +528,7 @@ ReferenceFrame render_reference(const Scene& scene, const SceneGeometry& geometr
       float* rgb = image.at(f.i, f.j);
       for (int c = 0; c < 3; ++c) rgb[c] = float(s.I[c]);
       out.region[p] = s.region | depth_cue_region(scene, f.depth);
+      if (!out.detail.empty()) out.detail[p] = s.detail;
       if (transparency) opaque[p] = s.I;
     }, depth);
   }

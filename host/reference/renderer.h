@@ -43,6 +43,10 @@ struct ReferenceFrame {
   // The counts are in frame.layers.
   std::vector<uint8_t> layers;
   std::vector<uint32_t> layer_key;
+  // Detail polygons (SPEC §6): per pixel, the detail shown (an index into
+  // the visible object's details), -1 where none; empty when no object has
+  // details. Neighbours that differ mark a discontinuity (a detail's edge).
+  std::vector<int32_t> detail;
 };
 
 namespace ref {

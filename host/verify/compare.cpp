@@ -1,7 +1,7 @@
 // `clshade check`: how far a backend's image is from the reference, over all
 // pixels and over the smooth ones. Near a discontinuity (a silhouette, a flat
 // polygon's border, a spot cone's rim, a depth-cue step, a shadow's edge, a
-// transparent layer's edge, a screen-door pattern) a
+// transparent layer's edge, a screen-door pattern, a detail polygon's edge) a
 // sub-pixel shift of the edge changes a pixel completely, so those pixels are
 // reported apart.
 #include "verify/compare.h"
@@ -27,9 +27,10 @@ struct PixelClass {
   uint32_t region = 0;
   uint32_t shadow = 0;
   uint32_t layers = 0, layer_key = 0;
+  int32_t detail = -1;
   bool operator!=(const PixelClass& o) const {
     return object != o.object || polygon != o.polygon || region != o.region || shadow != o.shadow ||
-           layers != o.layers || layer_key != o.layer_key;
+           layers != o.layers || layer_key != o.layer_key || detail != o.detail;
   }
 };
 
@@ -44,6 +45,7 @@ PixelClass classify(const DiscontinuityInputs& in, size_t p) {
   if (in.shadow && !in.shadow->empty()) c.shadow = (*in.shadow)[p];
   if (in.layers && !in.layers->empty()) c.layers = (*in.layers)[p];
   if (in.layer_key && !in.layer_key->empty()) c.layer_key = (*in.layer_key)[p];
+  if (in.detail && !in.detail->empty()) c.detail = (*in.detail)[p];
   return c;
 }
 
@@ -132,7 +134,8 @@ std::vector<uint8_t> discontinuity_mask(const DiscontinuityInputs& in) {
   if (!in.triangle || in.triangle->size() != pixels || (in.region && in.region->size() != pixels) ||
       (in.shadow && !in.shadow->empty() && in.shadow->size() != pixels) ||
       (in.layers && !in.layers->empty() && in.layers->size() != pixels) ||
-      (in.layer_key && !in.layer_key->empty() && in.layer_key->size() != pixels))
+      (in.layer_key && !in.layer_key->empty() && in.layer_key->size() != pixels) ||
+      (in.detail && !in.detail->empty() && in.detail->size() != pixels))
     throw RenderError("discontinuity_mask: buffers do not match the image size");
   std::vector<PixelClass> classes(pixels);
   for (size_t p = 0; p < pixels; ++p) classes[p] = classify(in, p);

@@ -32,7 +32,8 @@ struct Comparison {
 // some shadowed light changes), another count of transparent layers or
 // another layer key (SPEC §8: a layer begins or ends, a layer's or the
 // surface behind's object, shadow or region changes, a screen-door pattern
-// edge — ReferenceFrame::layers and layer_key).
+// edge — ReferenceFrame::layers and layer_key), or another detail polygon
+// (SPEC §6: a detail's edge — ReferenceFrame::detail).
 struct DiscontinuityInputs {
   int width = 0, height = 0;
   const std::vector<int32_t>* triangle = nullptr;   // -1 background
@@ -40,6 +41,7 @@ struct DiscontinuityInputs {
   const std::vector<uint32_t>* shadow = nullptr;    // ReferenceFrame::shadow; null or empty: no shadows
   const std::vector<uint8_t>* layers = nullptr;     // ReferenceFrame::layers; null or empty: no transparency
   const std::vector<uint32_t>* layer_key = nullptr; // ReferenceFrame::layer_key; likewise
+  const std::vector<int32_t>* detail = nullptr;     // ReferenceFrame::detail; null or empty: no details (SPEC §6)
   std::vector<uint32_t> triangle_object;            // per triangle
   std::vector<uint32_t> triangle_polygon;           // per triangle
   std::vector<std::array<uint32_t, 3>> triangle_vertices;  // per triangle; optional

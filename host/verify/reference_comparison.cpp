@@ -17,6 +17,7 @@ ReferenceComparison compare_with_reference(const Scene& scene, const SceneGeomet
   in.shadow = &reference.shadow;
   in.layers = &reference.layers;
   in.layer_key = &reference.layer_key;
+  in.detail = &reference.detail;
   for (const auto& t : geometry.triangles) {
     in.triangle_object.push_back(t.object);
     in.triangle_polygon.push_back(t.polygon);
