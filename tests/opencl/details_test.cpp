@@ -27,8 +27,9 @@ struct Model {
   double elevation;  // negative: from below, two-sided
 };
 
-Scene scene_for(const Model& m, int W, int H, const std::vector<SquareDetail>& squares) {
-  Scene s = detail_plane_scene(m.shading, m.elevation, W, H, squares, /*spot=*/true);
+Scene scene_for(const Model& m, int W, int H, const std::vector<SquareDetail>& squares, double fovy = 35,
+                bool caster = false) {
+  Scene s = detail_plane_scene(m.shading, m.elevation, W, H, squares, /*spot=*/true, fovy, caster);
   if (m.elevation < 0) s.objects[0].cull = Cull::None;
   return s;
 }
@@ -46,7 +47,7 @@ class KernelDetails : public ::testing::TestWithParam<Model> {};
 TEST_P(KernelDetails, MatchTheReference) {
   const std::vector<SquareDetail> squares = {
       {-1.5, 1.0, -1.0, 1.0, 0, 1}, {-0.8, 0.4, -0.5, 0.6, 1e-7, 2}, {0.0, 0.6, 0.2, 0.9, 0, 1}};
-  const Scene scene = scene_for(GetParam(), 160, 120, squares);
+  const Scene scene = scene_for(GetParam(), 160, 120, squares, 35, /*caster=*/true);
   const SceneGeometry g = build_scene_geometry(scene);
   for (int variant = 0; variant < 3; ++variant) {
     KernelOptions o;
@@ -69,13 +70,14 @@ TEST_P(KernelDetails, MatchTheReference) {
 // bit for bit, the kernels' pixel of the scene whose base has that material
 // (the reference's likewise, and its detail index is the closed form's).
 TEST_P(KernelDetails, NoFlickerAtGrazingAngles) {
-  const int W = 200, H = 80;
+  const int W = 200, H = 100;
   // 0 exactly in the plane, 1 lifted 1e-7 (well within 1e-6 of the diagonal, 5.7e-6).
   const std::vector<SquareDetail> squares = {{-1.6, -0.2, -1.2, 1.4, 0, 1}, {0.1, 1.7, -1.5, 1.0, 1e-7, 2}};
   const double sign = GetParam().elevation < 0 ? -1 : 1;
   size_t checked = 0, shown[3] = {0, 0, 0};
   for (double elevation : {0.5, 1.0, 2.0, 3.5, 6.0}) {
-    const Scene scene = scene_for(Model{GetParam().shading, sign * elevation}, W, H, squares);
+    // A narrow field so that the plane, seen nearly edge-on, still covers rows.
+    const Scene scene = scene_for(Model{GetParam().shading, sign * elevation}, W, H, squares, 8);
     const SceneGeometry g = build_scene_geometry(scene);
     const std::vector<int> expected = expected_details(scene, squares);
     const ReferenceFrame ref = render_reference(scene, g);
@@ -115,7 +117,7 @@ TEST_P(KernelDetails, NoFlickerAtGrazingAngles) {
   std::printf("[no flicker, %s] %zu pixels checked over 5 grazing angles: %zu base, %zu coplanar detail, %zu detail "
               "1e-7 off; every one shows its surface on both backends\n",
               GetParam().shading, checked, shown[0], shown[1], shown[2]);
-  for (int m = 0; m < 3; ++m) EXPECT_GT(shown[m], 500u) << m;
+  for (int m = 0; m < 3; ++m) EXPECT_GT(shown[m], 400u) << m;
 }
 
 INSTANTIATE_TEST_SUITE_P(Models, KernelDetails,

@@ -48,8 +48,8 @@ struct Case {
 
 class DetailShading : public ::testing::TestWithParam<Case> {};
 
-Scene scene_for(const Case& c, const std::vector<SquareDetail>& squares) {
-  Scene s = detail_plane_scene(c.shading, c.elevation, kW, kH, squares, /*spot=*/true);
+Scene scene_for(const Case& c, const std::vector<SquareDetail>& squares, bool caster = false) {
+  Scene s = detail_plane_scene(c.shading, c.elevation, kW, kH, squares, /*spot=*/true, 35, caster);
   if (c.elevation < 0) s.objects[0].cull = Cull::None;
   return s;
 }
@@ -80,11 +80,13 @@ TEST_P(DetailShading, ShownWhereTheRayMeetsTheDetail) {
   EXPECT_GT(outside, 300u);
 }
 
+// With a cube casting a shadow across the detail: the detail receives the
+// base's shadow (SPEC §6), so the twin's pixels match there too.
 TEST_P(DetailShading, DetailPixelIsTheBaseWithTheDetailsMaterial) {
   const std::vector<SquareDetail> squares = {{-1.2, 0.8, -0.6, 0.9}};
-  const Rendered r = render(scene_for(GetParam(), squares));
+  const Rendered r = render(scene_for(GetParam(), squares, /*caster=*/true));
   const Rendered as_detail = plain(r.scene, 1), as_base = plain(r.scene, 0);
-  size_t compared[2] = {0, 0}, differ_from_base = 0;
+  size_t compared[2] = {0, 0}, differ_from_base = 0, shadowed_detail = 0;
   for (size_t p = 0; p < size_t(kW) * kH; ++p) {
     if (r.frame.triangle[p] < 0) continue;
     const bool detail = r.frame.detail[p] == 0;
@@ -94,11 +96,13 @@ TEST_P(DetailShading, DetailPixelIsTheBaseWithTheDetailsMaterial) {
       ASSERT_EQ(r.frame.frame.linear.rgb[3 * p + c], twin.frame.frame.linear.rgb[3 * p + c])
           << "pixel " << p << " channel " << c << (detail ? " (detail)" : " (base)");
     ++compared[detail ? 1 : 0];
+    if (detail && r.frame.shadow[p] != 0) ++shadowed_detail;
     if (detail && r.frame.frame.linear.rgb[3 * p + 1] != as_base.frame.frame.linear.rgb[3 * p + 1]) ++differ_from_base;
   }
   EXPECT_GT(compared[0], 300u);
   EXPECT_GT(compared[1], 300u);
   EXPECT_EQ(differ_from_base, compared[1]);  // the detail's material shows
+  if (GetParam().elevation > 0) EXPECT_GT(shadowed_detail, 20u);  // the shadow falls on the detail
 }
 
 TEST_P(DetailShading, LaterDetailWins) {

@@ -64,9 +64,12 @@ struct SquareDetail {
 // Materials: 0 "base" (red), 1 "detail" (green), 2 "later" (blue). The base
 // is the built-in plane of side 4 (object y = 0), turned and moved by
 // `transform`; the camera looks at its centre from `elevation` degrees above
-// it at distance 6 (world). Lights: a point light and, with `spot`, a spot.
+// it at distance 6 (world) with vertical field `fovy`. Lights: a point light
+// and, with `spot`, a spot. With `caster`, the point light has shadows and a
+// small cube (object 1) above the plane casts one across it.
 inline Scene detail_plane_scene(const std::string& shading, double elevation, int width, int height,
-                                const std::vector<SquareDetail>& squares, bool spot = false) {
+                                const std::vector<SquareDetail>& squares, bool spot = false, double fovy = 35,
+                                bool caster = false) {
   using nlohmann::json;
   const double e = glm::radians(elevation);
   // The plane is tilted 20° about z and raised; the camera looks at its centre.
@@ -74,14 +77,15 @@ inline Scene detail_plane_scene(const std::string& shading, double elevation, in
   const glm::dvec3 normal = glm::dvec3(-std::sin(glm::radians(20.0)), std::cos(glm::radians(20.0)), 0);
   const glm::dvec3 along = glm::normalize(glm::cross(normal, glm::dvec3(0, 0, 1)));  // in the plane
   const glm::dvec3 eye = centre + 6.0 * (std::cos(e) * along + std::sin(e) * normal);
-  json lights = json::array({json{{"type", "point"}, {"position", {2, 5, 3}}, {"intensity", {0.9, 0.9, 0.9}}}});
+  json lights = json::array({json{{"type", "point"}, {"position", {2, 5, 3}}, {"intensity", {0.9, 0.9, 0.9}},
+                                  {"shadows", caster}}});
   if (spot)
     lights.push_back(json{{"type", "spot"}, {"position", {0.3, 3, -0.2}}, {"direction", {0, -1, 0}},
                           {"intensity", {0.5, 0.5, 0.5}}, {"cutoff", 25}, {"exponent", 4}});
   json j = {
       {"format", "clshade-scene/1"},
       {"image", {{"width", width}, {"height", height}, {"background", {0.02, 0.02, 0.05}}}},
-      {"camera", {{"eye", {eye.x, eye.y, eye.z}}, {"target", {centre.x, centre.y, centre.z}}, {"fovy", 35},
+      {"camera", {{"eye", {eye.x, eye.y, eye.z}}, {"target", {centre.x, centre.y, centre.z}}, {"fovy", fovy},
                   {"near", 0.1}, {"far", 50}}},
       {"ambient", {0.3, 0.3, 0.3}},
       {"lights", lights},
@@ -95,6 +99,10 @@ inline Scene detail_plane_scene(const std::string& shading, double elevation, in
          {"material", "base"},
          {"shading", shading},
          {"transform", {{"translate", {centre.x, centre.y, centre.z}}, {"rotate", {0, 0, 1, 20}}}}}}}};
+  if (caster)
+    j["objects"].push_back({{"mesh", {{"primitive", "cube"}, {"size", 0.5}}},
+                            {"material", "base"},
+                            {"transform", {{"translate", {0.5, 1.4, 0.1}}, {"rotate", {1, 1, 0, 30}}}}});
   Scene scene = parse_scene(j.dump(), "details_test.json", "");
   for (size_t k = 0; k < squares.size(); ++k) {
     const SquareDetail& s = squares[k];
