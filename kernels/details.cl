@@ -13,7 +13,12 @@
 
 #if HAS_DETAILS
 
-CLS_INLINE float detail_edge(float2 a, float2 b, float2 p) { return (b.x - a.x) * (p.y - a.y) - (b.y - a.y) * (p.x - a.x); }
+/* Contraction off: a fused a·b − c·d is not 0 at a corner, where the two
+ * products are equal, so a corner would fall out of its own triangle. */
+CLS_INLINE float detail_edge(float2 a, float2 b, float2 p) {
+#pragma OPENCL FP_CONTRACT OFF
+  return (b.x - a.x) * (p.y - a.y) - (b.y - a.y) * (p.x - a.x);
+}
 
 /* Inclusive of edges and corners, either winding: the reference's rule. */
 CLS_INLINE bool detail_contains(ClsDetailTriangle t, float2 p) {
@@ -50,5 +55,26 @@ kernel void detail_pixels(global ulong* vis, global const float4* positions, glo
     }
   }
 }
+
+#if DETAIL_PROBES
+/* Test-only (tests/opencl/details_test.cpp, never in a render program): the
+ * containment test on arrays, and the records' layout as the kernel
+ * compiler sees it. */
+kernel void probe_detail_contains(global const ClsDetailTriangle* t, global const float2* p, global uint* out,
+                                  uint count) {
+  uint i = get_global_id(0);
+  if (i < count) out[i] = detail_contains(t[i], p[i]) ? 1u : 0u;
+}
+
+kernel void probe_detail_layout(global uint* out) {
+  if (get_global_id(0) != 0) return;
+  out[0] = sizeof(ClsDetailFace);
+  out[1] = sizeof(ClsDetailTriangle);
+  out[2] = __builtin_offsetof(ClsDetailFace, first_triangle);
+  out[3] = __builtin_offsetof(ClsDetailFace, first_copy);
+  out[4] = __builtin_offsetof(ClsDetailTriangle, cx);
+  out[5] = __builtin_offsetof(ClsDetailTriangle, slot);
+}
+#endif
 
 #endif /* HAS_DETAILS */

@@ -55,6 +55,7 @@ DetailCopies append_detail_copies(const Scene& scene, const SceneGeometry& g, De
       a.centroids.push_back(centroid);
       a.poly_normals.push_back(normal);
       a.polygon_object.push_back(object);
+      out.polygon_source.push_back(face.polygon);
       std::unordered_map<uint32_t, uint32_t> vertex;  // base vertex → its copy, within this slot
       auto copy_vertex = [&](uint32_t v) {
         const auto [at, added] = vertex.try_emplace(v, uint32_t(a.positions.size()));
@@ -63,6 +64,7 @@ DetailCopies append_detail_copies(const Scene& scene, const SceneGeometry& g, De
           a.positions.push_back(position);
           a.normals.push_back(n);
           a.vertex_object.push_back(object);
+          out.vertex_source.push_back(v);
         }
         return at->second;
       };

@@ -36,6 +36,10 @@ struct DetailCopies {
   std::vector<ClsDetailTriangle> triangles;
   std::vector<int32_t> polygon_face;  // per drawn polygon: index into faces, -1 none
   std::vector<uint32_t> copy_base;    // per copy triangle, in order: its base triangle
+  // Per copy vertex and copy polygon, in order: the drawn one it copies. A
+  // per-vertex or per-polygon array uploaded beside DeviceArrays' (texture
+  // coordinates, say) must append these entries' values too.
+  std::vector<uint32_t> vertex_source, polygon_source;
 };
 
 // Appends the copies to `arrays` (which hold exactly the drawn scene) and

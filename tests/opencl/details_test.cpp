@@ -5,16 +5,25 @@
 // detail exactly coplanar and one 1e-7 off, at grazing angles: every pixel
 // inside a detail shows it and every pixel outside shows the base, on both
 // backends); the visibility buffer still naming the base triangle; and a
-// scene without details running no details pass.
+// scene without details running no details pass; the containment test
+// against its host twin on random triangles and points, and the records'
+// layout on both sides.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
 #include <cstdio>
+#include <random>
 #include <string>
 #include "backend/backend.h"
+#include "kernels/detail_types.h"
+#include "reference/details.h"
 #include "geometry/scene_geometry.h"
 #include "reference/renderer.h"
 #include "support/backend_harness.h"
 #include "support/detail_scenes.h"
+#include "support/kernel_harness.h"
 #include "verify/check.h"
 
 using namespace clshade;
@@ -158,4 +167,105 @@ TEST(KernelDetailsPass, RunsOnlyWithDetails) {
   EXPECT_TRUE(has_pass(rw->render(FrameOutput::Linear)));
   EXPECT_FALSE(has_pass(ro->render(FrameOutput::Linear)));
   EXPECT_EQ(ro->variant().find(":details"), std::string::npos);
+}
+
+namespace {
+
+cl::Program detail_probes() {
+  static const cl::Program program =
+      probe_program(detail_plane_scene("phong", 30, 8, 8, {{-1, 1, -1, 1}}), {}, "#define DETAIL_PROBES 1\n");
+  return program;
+}
+
+// The distance from p to the nearest of the triangle's edge lines.
+double edge_distance(const DetailTriangle& t, const glm::dvec2& p) {
+  double d = INFINITY;
+  for (int k = 0; k < 3; ++k) {
+    const glm::dvec2 a = t.corner[k], b = t.corner[(k + 1) % 3];
+    const glm::dvec2 e = b - a;
+    d = std::min(d, std::abs(e.x * (p.y - a.y) - e.y * (p.x - a.x)) / glm::length(e));
+  }
+  return d;
+}
+
+}  // namespace
+
+// kernels/details.cl's detail_contains against reference/details.cpp's, on
+// the same float corners and points: 60 000 cases (triangles at scales 1e-2,
+// 1 and 1e2, slivers among them; points in the box, exact corners, points
+// on edges rounded to float). They may disagree only where float rounding
+// of the edge functions can flip a sign: within 1e-6 of the triangle's
+// longest side of an edge. Corners are inside on both.
+TEST(DetailContainment, KernelMatchesTheHostTwin) {
+  std::mt19937_64 rng(20261215);
+  std::uniform_real_distribution<double> u(-1, 1), t01(0, 1);
+  const size_t n = 60000;
+  std::vector<ClsDetailTriangle> tris(n);
+  std::vector<DetailTriangle> host(n);
+  std::vector<glm::dvec2> at(n);
+  std::vector<int> kind(n);
+  for (size_t i = 0; i < n; ++i) {
+    const double scale = std::pow(10.0, 2.0 * double(i % 3) - 2.0);
+    glm::dvec2 c[3];
+    for (auto& v : c) v = glm::dvec2(float(scale * u(rng)), float(scale * u(rng)));
+    if (i % 10 == 0) c[2] = glm::dvec2(glm::vec2(c[0] + (c[1] - c[0]) * 0.5 + glm::dvec2(1e-4 * scale)));  // sliver
+    for (int k = 0; k < 3; ++k) host[i].corner[k] = c[k];
+    tris[i].ab = cls_float4{float(c[0].x), float(c[0].y), float(c[1].x), float(c[1].y)};
+    tris[i].cx = float(c[2].x);
+    tris[i].cy = float(c[2].y);
+    kind[i] = int(i % 5);  // 0-2: in the box, 3: a corner, 4: on an edge
+    glm::dvec2 p;
+    if (kind[i] == 3) p = c[i % 3];
+    else if (kind[i] == 4) p = c[i % 3] + t01(rng) * (c[(i + 1) % 3] - c[i % 3]);
+    else {
+      const glm::dvec2 lo = glm::min(c[0], glm::min(c[1], c[2])), hi = glm::max(c[0], glm::max(c[1], c[2]));
+      p = lo + glm::dvec2(t01(rng), t01(rng)) * (hi - lo) * 1.2 - 0.1 * (hi - lo);
+    }
+    at[i] = glm::dvec2(glm::vec2(p));  // as the kernel sees it
+  }
+  std::vector<float> flat(2 * n);
+  for (size_t i = 0; i < n; ++i) {
+    flat[2 * i] = float(at[i].x);
+    flat[2 * i + 1] = float(at[i].y);
+  }
+  cl::Kernel k(detail_probes(), "probe_detail_contains");
+  cl::Buffer tb = buffer_of(tris), pb = buffer_of(flat), out = output_buffer<uint32_t>(n);
+  k.setArg(0, tb);
+  k.setArg(1, pb);
+  k.setArg(2, out);
+  k.setArg(3, cl_uint(n));
+  run_1d(k, n);
+  const std::vector<uint32_t> got = read_back<uint32_t>(out, n);
+  size_t inside = 0, disagree = 0;
+  double worst = 0;  // relative distance from an edge of a disagreement
+  for (size_t i = 0; i < n; ++i) {
+    const bool want = ref::detail_triangle_contains(host[i], at[i]);
+    inside += want;
+    if (kind[i] == 3) EXPECT_EQ(got[i], 1u) << "corner, case " << i;
+    if (bool(got[i]) == want) continue;
+    ++disagree;
+    double longest = 0;
+    for (int e = 0; e < 3; ++e) longest = std::max(longest, glm::length(host[i].corner[(e + 1) % 3] - host[i].corner[e]));
+    worst = std::max(worst, edge_distance(host[i], at[i]) / longest);
+  }
+  std::printf("[detail containment] %zu cases, %zu inside; %zu disagree with the double twin, the worst %.3g of the "
+              "longest side from an edge (tolerance 1e-6)\n",
+              n, inside, disagree, worst);
+  EXPECT_LE(worst, 1e-6);
+  EXPECT_GT(inside, n / 4);
+  EXPECT_LT(inside, 3 * n / 4 + n / 5);
+}
+
+TEST(DetailContainment, RecordLayoutsAgree) {
+  cl::Kernel k(detail_probes(), "probe_detail_layout");
+  cl::Buffer out = output_buffer<uint32_t>(6);
+  k.setArg(0, out);
+  run_1d(k, 1);
+  const std::vector<uint32_t> got = read_back<uint32_t>(out, 6);
+  EXPECT_EQ(got[0], sizeof(ClsDetailFace));
+  EXPECT_EQ(got[1], sizeof(ClsDetailTriangle));
+  EXPECT_EQ(got[2], offsetof(ClsDetailFace, first_triangle));
+  EXPECT_EQ(got[3], offsetof(ClsDetailFace, first_copy));
+  EXPECT_EQ(got[4], offsetof(ClsDetailTriangle, cx));
+  EXPECT_EQ(got[5], offsetof(ClsDetailTriangle, slot));
 }
