@@ -17,7 +17,8 @@
 #include <random>
 #include <string>
 #include "backend/backend.h"
-#include "kernels/detail_types.h"
+#include "kernels/clshade_types.h"
+#include "kernels/detail_types.h"  // after clshade_types.h
 #include "reference/details.h"
 #include "geometry/scene_geometry.h"
 #include "reference/renderer.h"
