@@ -25,9 +25,11 @@ typedef struct CLS_ALIGN16 {
   cls_uint pad0, pad1, pad2;
 } ClsDetailFace;
 
-/* A detail triangle in its face's frame, edges inclusive, either winding. */
+/* A detail triangle in its face's frame, edges inclusive, either winding;
+ * its corners' box first, which rejects most points with four comparisons. */
 typedef struct CLS_ALIGN16 {
-  cls_float4 ab; /* a.x, a.y, b.x, b.y */
+  cls_float4 box; /* lo.x, lo.y, hi.x, hi.y */
+  cls_float4 ab;  /* a.x, a.y, b.x, b.y */
   float cx, cy;
   cls_uint slot; /* its detail's slot on this face */
   cls_uint pad;

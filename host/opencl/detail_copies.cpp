@@ -1,5 +1,6 @@
 #include "opencl/detail_copies.h"
 
+#include <algorithm>
 #include <map>
 #include <unordered_map>
 #include <utility>
@@ -35,6 +36,10 @@ DetailCopies append_detail_copies(const Scene& scene, const SceneGeometry& g, De
       d.ab = cls_float4{float(t.corner[0].x), float(t.corner[0].y), float(t.corner[1].x), float(t.corner[1].y)};
       d.cx = float(t.corner[2].x);
       d.cy = float(t.corner[2].y);
+      // the box of the float corners, so that it never rejects a point the edge functions take
+      const float xs[3] = {d.ab.x, d.ab.z, d.cx}, ys[3] = {d.ab.y, d.ab.w, d.cy};
+      d.box = cls_float4{std::min({xs[0], xs[1], xs[2]}), std::min({ys[0], ys[1], ys[2]}),
+                         std::max({xs[0], xs[1], xs[2]}), std::max({ys[0], ys[1], ys[2]})};
       for (uint32_t s = 0; s < face.details.size(); ++s)
         if (face.details[s] == t.detail) d.slot = s;
       out.triangles.push_back(d);

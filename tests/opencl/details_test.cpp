@@ -214,6 +214,8 @@ TEST(DetailContainment, KernelMatchesTheHostTwin) {
     tris[i].ab = cls_float4{float(c[0].x), float(c[0].y), float(c[1].x), float(c[1].y)};
     tris[i].cx = float(c[2].x);
     tris[i].cy = float(c[2].y);
+    tris[i].box = cls_float4{float(std::min({c[0].x, c[1].x, c[2].x})), float(std::min({c[0].y, c[1].y, c[2].y})),
+                             float(std::max({c[0].x, c[1].x, c[2].x})), float(std::max({c[0].y, c[1].y, c[2].y}))};
     kind[i] = int(i % 5);  // 0-2: in the box, 3: a corner, 4: on an edge
     glm::dvec2 p;
     if (kind[i] == 3) p = c[i % 3];

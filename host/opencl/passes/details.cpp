@@ -10,7 +10,7 @@ void DetailsPass::enqueue(FrameContext& frame) {
   const DeviceScene& s = scene_;
   set_args(kernel_, buffers_.vis, s.positions, s.triangles_buffer, stream_.setup(), s.frame, s.polygon_detail_face,
            s.detail_faces, s.detail_triangles);
-  frame.launch("details", kernel_, s.pixels());
+  frame.launch("details", kernel_, size_t((s.width + 7) / 8) * s.height);  // 8 pixels of a row per work-item
 }
 
 }  // namespace clshade::cl_runtime
