@@ -60,10 +60,4 @@ void refuse_solid_until_implemented(const Scene& scene) {
   });
 }
 
-void refuse_details_until_implemented(const Scene& scene) {
-  for (size_t i = 0; i < scene.objects.size(); ++i)
-    if (!scene.objects[i].details.empty())
-      refuse(scene, fmt::format("/objects/{}/details", i), "detail polygons", "§6");
-}
-
 }  // namespace clshade

@@ -4,12 +4,14 @@
 #include "geometry/scene_geometry.h"
 
 #include <cstring>
+#include <limits>
 #include <map>
 #include <stdexcept>
 #include <unordered_map>
 #include <fmt/format.h>
 #include "base/errors.h"
 #include "base/timing.h"
+#include "geometry/details.h"
 #include "geometry/displacement.h"
 #include "geometry/mesh_loader.h"
 #include "geometry/polygon.h"
@@ -236,6 +238,14 @@ void append(SceneGeometry& g, const LocalGeometry& local, const Placement& place
   g.reports.push_back(local.report);
 }
 
+// Detail polygons (SPEC §6) matched against the object's faces as drawn, in
+// object space (a displaced object's moved triangles), with the box append
+// recorded.
+void attach_local_details(const Scene& scene, size_t object, const LocalGeometry& local, SceneGeometry& g) {
+  const ObjectRange& r = g.objects[object];
+  attach_details(scene, object,
+                 BasePolygons{local.polygon_normals, local.ring_start, local.ring_points, r.box_lo, r.box_hi}, g);
+}
 
 // ---------------------------------------------------------------------------
 // Textures and bump maps (SPEC §5, §6)
@@ -355,7 +365,9 @@ SceneGeometry build_scene_geometry(const Scene& scene, TextureImageCache& images
                   .first;
     check_mappings(scene, i, mesh->second, drawn_box(local->second));
     append(g, local->second, Placement(scene, i), uint32_t(i));
+    if (!object.details.empty()) attach_local_details(scene, i, local->second, g);
   }
+  if (!g.polygon_detail_face.empty()) g.polygon_detail_face.resize(g.polygons.size(), -1);
   read_material_images(scene, g, images);
   return g;
 }

@@ -30,9 +30,11 @@
 #include <limits>
 #include <memory>
 #include <optional>
+#include <unordered_map>
 
 #include "scene/camera.h"
 #include "reference/compositing.h"
+#include "reference/details.h"
 #include "reference/illumination.h"
 #include "reference/layer_lists.h"
 #include "reference/scanline.h"
@@ -90,6 +92,7 @@ std::vector<TriangleSetup> setup_triangles(const Scene& scene, const SceneGeomet
 struct Shaded {
   glm::dvec3 I{0};
   uint32_t region = 0;
+  int32_t detail = -1;  // the detail polygon shown (SPEC §6: index into the object's details), or -1
 };
 
 
@@ -137,18 +140,42 @@ class Shader {
   Shaded shade(uint32_t t, const DrawTriangle& tri, const TriangleSetup& setup, const ref::Fragment& f,
                uint32_t shadow) {
     const Object& object = scene_.objects[tri.object];
-    const Material& material = scene_.materials[object.material];
+    // A detail polygon shown here (SPEC §6) shades with its material, at the
+    // base's points and with the base's texture coordinates.
+    const int shown = detail_shown(tri, f);
+    const int material_index = shown < 0 ? object.material : object.details[size_t(shown)].material;
+    const Material& material = scene_.materials[size_t(material_index)];
     const ref::SurfaceDetail* detail = detail_ && ref::has_surface_detail(material) ? detail_ : nullptr;
+    const int override = shown < 0 ? -1 : material_index;
+    Shaded out;
     switch (object.shading) {
-      case Shading::Flat: return flat(t, tri, setup.side, material, f, shadow, detail);
-      case Shading::Gouraud: return gouraud(t, tri, setup.side, material, object, f, shadow, detail);
-      case Shading::Phong: break;
+      case Shading::Flat: out = flat(t, tri, setup.side, material, f, shadow, detail, shown, override); break;
+      case Shading::Gouraud:
+        out = gouraud(t, tri, setup.side, material, object, f, shadow, detail, shown, override);
+        break;
+      case Shading::Phong: out = phong(t, tri, setup.side, material, f, shadow, detail, override); break;
     }
-    return phong(t, tri, setup.side, material, f, shadow, detail);
+    out.detail = shown;
+    return out;
   }
 
  private:
   static size_t side_index(size_t k, double side) { return 2 * k + (side < 0 ? 1 : 0); }
+
+  // Detail polygons (SPEC §6): the detail showing where the pixel's ray
+  // meets the triangle's face (reference/details.h), or -1; the shading
+  // models then use its material, at the same points as the base's.
+  int detail_shown(const DrawTriangle& tri, const ref::Fragment& f) const {
+    if (g_.polygon_detail_face.empty() || g_.polygon_detail_face[tri.polygon] < 0) return -1;
+    return ref::detail_at(g_, tri.polygon, visible_point(g_, tri, f));
+  }
+  // The cached terms of polygon or vertex slot k (side_index) lit with the
+  // base's material (detail -1) or with a detail's.
+  template <class T>
+  static std::optional<T>& cached(std::vector<std::optional<T>>& base,
+                                  std::unordered_map<uint64_t, std::optional<T>>& details, size_t k, int detail) {
+    return detail < 0 ? base[k] : details[(uint64_t(k) << 32) | uint32_t(detail)];
+  }
   static bool in_shadow(uint32_t shadow, size_t k) { return (shadow >> k) & 1u; }
 
   // A point's terms: the sum over every light without shadows (and the
@@ -175,8 +202,8 @@ class Shader {
     SplitTerms split;
   };
   Shaded flat(uint32_t t, const DrawTriangle& tri, double side, const Material& material, const ref::Fragment& f,
-              uint32_t shadow, const ref::SurfaceDetail* detail) {
-    std::optional<FlatTerms>& cached = flat_[side_index(tri.polygon, side)];
+              uint32_t shadow, const ref::SurfaceDetail* detail, int shown, int override) {
+    std::optional<FlatTerms>& cached = Shader::cached(flat_, detail_flat_, side_index(tri.polygon, side), shown);
     if (!cached) {
       const DrawPolygon& poly = g_.polygons[tri.polygon];
       ref::Surface s;
@@ -192,7 +219,7 @@ class Shader {
       cached = std::move(terms);
     }
     if (detail) {
-      const glm::dvec3 Od = detail->od_at(t, f);
+      const glm::dvec3 Od = detail->od_at(t, f, override);
       Shaded out{Od * cached->split.others.D + cached->split.others.Sp, cached->others.region};
       for (size_t k = 0; k < shadowed_.size(); ++k)
         if (!in_shadow(shadow, k)) out.I += Od * cached->split.shadowed[k].D + cached->split.shadowed[k].Sp;
@@ -208,13 +235,14 @@ class Shader {
   // pixel is Od ⊙ D + Sp with the pixel's Od (SPEC §3). Its result is
   // continuous: region 0.
   Shaded gouraud(uint32_t triangle, const DrawTriangle& tri, double side, const Material& material,
-                 const Object& object, const ref::Fragment& f, uint32_t shadow, const ref::SurfaceDetail* detail) {
+                 const Object& object, const ref::Fragment& f, uint32_t shadow, const ref::SurfaceDetail* detail,
+                 int shown, int override) {
     const bool screen = object.interpolation == Interpolation::Screen && !f.clipped;
     const glm::dvec3& w = screen ? f.screen_weights : f.perspective_weights;
     ref::GouraudTerms sum;
     const SplitTerms* t[3];
     for (int k = 0; k < 3; ++k) {
-      t[k] = &vertex_terms(tri.v[k], side, material);
+      t[k] = &vertex_terms(tri.v[k], side, material, shown);
       sum.D += w[k] * t[k]->others.D;
       sum.Sp += w[k] * t[k]->others.Sp;
     }
@@ -228,12 +256,12 @@ class Shader {
       sum.D += light.D;
       sum.Sp += light.Sp;
     }
-    const glm::dvec3 Od = detail ? detail->od_at(triangle, f) : ref::material_inputs(material).Od;
+    const glm::dvec3 Od = detail ? detail->od_at(triangle, f, override) : ref::material_inputs(material).Od;
     return {Od * sum.D + sum.Sp, 0};
   }
 
-  const SplitTerms& vertex_terms(uint32_t v, double side, const Material& material) {
-    std::optional<SplitTerms>& cached = vertex_[side_index(v, side)];
+  const SplitTerms& vertex_terms(uint32_t v, double side, const Material& material, int shown) {
+    std::optional<SplitTerms>& cached = Shader::cached(vertex_, detail_vertex_, side_index(v, side), shown);
     if (!cached) {
       const DrawVertex& dv = g_.vertices[v];
       ref::Surface s;
@@ -252,7 +280,7 @@ class Shader {
   // Textures and solid textures supply the material inputs at the pixel; a
   // bump map replaces the interpolated normal with the chapter's N′.
   Shaded phong(uint32_t t, const DrawTriangle& tri, double side, const Material& material,
-               const ref::Fragment& f, uint32_t shadow, const ref::SurfaceDetail* detail) {
+               const ref::Fragment& f, uint32_t shadow, const ref::SurfaceDetail* detail, int override) {
     ref::Surface s;
     glm::dvec3 N(0);
     for (int k = 0; k < 3; ++k) {
@@ -264,8 +292,8 @@ class Shader {
     s.N = side * (length > 0 ? N / length : g_.polygons[tri.polygon].normal);
     s.material = ref::material_inputs(material);
     if (detail) {
-      detail->apply(t, f, s.material);
-      if (const std::optional<glm::dvec3> bumped = detail->bumped_normal(t, f)) s.N = side * *bumped;
+      detail->apply(t, f, s.material, override);
+      if (const std::optional<glm::dvec3> bumped = detail->bumped_normal(t, f, override)) s.N = side * *bumped;
     }
     s.V = ref::view_vector(m_, s.P, s.N);
     if (shadow != 0) {
@@ -286,6 +314,8 @@ class Shader {
   std::vector<bool> lit_;                          // scratch: S_L per scene light at a pixel
   std::vector<std::optional<FlatTerms>> flat_;     // per polygon and side
   std::vector<std::optional<SplitTerms>> vertex_;  // per vertex and side
+  std::unordered_map<uint64_t, std::optional<FlatTerms>> detail_flat_;     // per (polygon and side, detail)
+  std::unordered_map<uint64_t, std::optional<SplitTerms>> detail_vertex_;  // per (vertex and side, detail)
 };
 
 // S_L of every shadowed light at a point of a receiving triangle, as bits of
@@ -460,6 +490,7 @@ ReferenceFrame render_reference(const Scene& scene, const SceneGeometry& geometr
   ReferenceFrame out;
   out.triangle.assign(pixels, -1);
   out.region.assign(pixels, 0);
+  if (!geometry.detail_faces.empty()) out.detail.assign(pixels, -1);
 
   // Textures, bump maps and solid textures: pyramids and object frames once.
   auto start = Clock::now();
@@ -542,6 +573,7 @@ ReferenceFrame render_reference(const Scene& scene, const SceneGeometry& geometr
       float* rgb = image.at(f.i, f.j);
       for (int c = 0; c < 3; ++c) rgb[c] = float(s.I[c]);
       out.region[p] = s.region | depth_cue_region(scene, f.depth);
+      if (!out.detail.empty()) out.detail[p] = s.detail;
       if (transparency) opaque[p] = s.I;
       if (detail) {
         out.seam_u[p] = float(detail->seam_u(uint32_t(t), f));

@@ -51,6 +51,10 @@ struct ReferenceFrame {
   // horizon (the texture's mean there).
   std::vector<float> seam_u;
   std::vector<uint8_t> horizon;
+  // Detail polygons (SPEC §6): per pixel, the detail shown (an index into
+  // the visible object's details), -1 where none; empty when no object has
+  // details. Neighbours that differ mark a discontinuity (a detail's edge).
+  std::vector<int32_t> detail;
 };
 
 namespace ref {

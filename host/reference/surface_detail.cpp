@@ -28,8 +28,11 @@ MipLevel level_of(const TextureImage& image) {
 bool has_surface_detail(const Material& m) { return !m.textures.empty() || m.bump || m.solid; }
 
 bool has_surface_detail(const Scene& scene) {
-  for (const Object& o : scene.objects)
+  for (const Object& o : scene.objects) {
     if (has_surface_detail(scene.materials[size_t(o.material)])) return true;
+    for (const Detail& d : o.details)  // detail polygons' materials (SPEC §6)
+      if (has_surface_detail(scene.materials[size_t(d.material)])) return true;
+  }
   return false;
 }
 
@@ -83,8 +86,12 @@ SurfaceDetail::SurfaceDetail(const Scene& scene, const SceneGeometry& g, const C
   }
 }
 
-const SurfaceDetail::MaterialDetail& SurfaceDetail::detail_of(uint32_t triangle) const {
-  return materials_[size_t(scene_.objects[g_.triangles[triangle].object].material)];
+size_t SurfaceDetail::material_of(uint32_t triangle, int material) const {
+  return material >= 0 ? size_t(material) : size_t(scene_.objects[g_.triangles[triangle].object].material);
+}
+
+const SurfaceDetail::MaterialDetail& SurfaceDetail::detail_of(uint32_t triangle, int material) const {
+  return materials_[material_of(triangle, material)];
 }
 
 std::array<glm::dvec3, 3> SurfaceDetail::world_vertices(uint32_t triangle) const {
@@ -212,8 +219,8 @@ glm::dvec3 SurfaceDetail::sample(const TextureSlot& slot, uint32_t triangle, con
   return sample_trilinear(pyr, pc.uv, lambda, tex.wrap);
 }
 
-void SurfaceDetail::apply(uint32_t triangle, const Fragment& f, MaterialInputs& in) const {
-  const MaterialDetail& d = detail_of(triangle);
+void SurfaceDetail::apply(uint32_t triangle, const Fragment& f, MaterialInputs& in, int material) const {
+  const MaterialDetail& d = detail_of(triangle, material);
   for (const TextureSlot& slot : d.textures) {
     const TextureTarget target = slot.texture->target;
     if (target == TextureTarget::kt) continue;  // kt_at: the layer's transmission
@@ -226,14 +233,14 @@ void SurfaceDetail::apply(uint32_t triangle, const Fragment& f, MaterialInputs& 
       case TextureTarget::kt: break;
     }
   }
-  const Material& mat = scene_.materials[size_t(scene_.objects[g_.triangles[triangle].object].material)];
+  const Material& mat = scene_.materials[material_of(triangle, material)];
   if (mat.solid) in.Od = solid_color(*mat.solid, object_point(triangle, f));
 }
 
-glm::dvec3 SurfaceDetail::od_at(uint32_t triangle, const Fragment& f) const {
-  const Material& mat = scene_.materials[size_t(scene_.objects[g_.triangles[triangle].object].material)];
+glm::dvec3 SurfaceDetail::od_at(uint32_t triangle, const Fragment& f, int material) const {
+  const Material& mat = scene_.materials[material_of(triangle, material)];
   if (mat.solid) return solid_color(*mat.solid, object_point(triangle, f));
-  for (const TextureSlot& slot : detail_of(triangle).textures)
+  for (const TextureSlot& slot : detail_of(triangle, material).textures)
     if (slot.texture->target == TextureTarget::Od) return sample(slot, triangle, f);
   return mat.Od;
 }
@@ -246,10 +253,15 @@ double SurfaceDetail::kt_at(uint32_t triangle, const Fragment& f) const {
 
 const TriangleTangents& SurfaceDetail::tangents(uint32_t triangle) const {
   std::optional<TriangleTangents>& cached = tangents_[triangle];
-  if (!cached) {
+  if (!cached)
+    cached = tangents_for(triangle, scene_.materials[material_of(triangle)].bump->coordinates);
+  return *cached;
+}
+
+TriangleTangents SurfaceDetail::tangents_for(uint32_t triangle, const TextureCoordinates& c) const {
+  {
     const DrawTriangle& t = g_.triangles[triangle];
     const ObjectFrame& of = objects_[t.object];
-    const TextureCoordinates& c = scene_.materials[size_t(scene_.objects[t.object].material)].bump->coordinates;
     const PlanarAxis axis = resolve_planar_axis(c.axis, of.box);
     std::array<glm::dvec3, 3> p;
     std::array<glm::dvec2, 3> uv;
@@ -260,17 +272,19 @@ const TriangleTangents& SurfaceDetail::tangents(uint32_t triangle) const {
     }
     if (wraps_around(c.mapping)) unwrap_seam(uv);
     for (glm::dvec2& x : uv) x = x * c.scale_uv + c.offset;
-    cached = triangle_tangents(p, uv);
+    return triangle_tangents(p, uv);
   }
-  return *cached;
 }
 
-std::optional<glm::dvec3> SurfaceDetail::bumped_normal(uint32_t triangle, const Fragment& f) const {
-  const MaterialDetail& d = detail_of(triangle);
+std::optional<glm::dvec3> SurfaceDetail::bumped_normal(uint32_t triangle, const Fragment& f, int material) const {
+  const MaterialDetail& d = detail_of(triangle, material);
   if (!d.bump) return std::nullopt;
   const DrawTriangle& t = g_.triangles[triangle];
   const ObjectFrame& of = objects_[t.object];
-  const BumpMap& bump = *scene_.materials[size_t(scene_.objects[t.object].material)].bump;
+  const BumpMap& bump = *scene_.materials[material_of(triangle, material)].bump;
+  // A detail's own bump map may map differently from the base's: its Pu, Pv
+  // are computed for it (not cached; details are few).
+  const bool own = material < 0 || size_t(material) == material_of(triangle);
   // n̂: the object-space vertex normals interpolated perspective-correctly.
   glm::dvec3 n(0);
   for (int k = 0; k < 3; ++k)
@@ -279,7 +293,8 @@ std::optional<glm::dvec3> SurfaceDetail::bumped_normal(uint32_t triangle, const 
   n = glm::normalize(n);
   const PixelCoordinates pc = coordinates(bump.coordinates, triangle, f);
   const glm::dvec2 gradient = bump_gradient(*d.bump, pc.uv, bump.scale, bump.wrap);
-  const glm::dvec3 perturbed = perturbed_normal(n, tangents(triangle), gradient);
+  const glm::dvec3 perturbed =
+      perturbed_normal(n, own ? tangents(triangle) : tangents_for(triangle, bump.coordinates), gradient);
   return glm::normalize(of.normal_to_world * perturbed);
 }
 

@@ -52,14 +52,17 @@ class SurfaceDetail {
   // The material inputs at the fragment: the material's constants, then
   // each texture's target (Od, Os: RGB; kd, ks: the first channel) and the
   // solid texture's Od.
-  void apply(uint32_t triangle, const Fragment& f, MaterialInputs& inputs) const;
+  // `material` ≥ 0: that material's values instead of the triangle's object's
+  // (a detail polygon, SPEC §6: its material, sampled with the base's
+  // coordinates, the base triangle's frame and uv).
+  void apply(uint32_t triangle, const Fragment& f, MaterialInputs& inputs, int material = -1) const;
   // Od at the fragment (Gouraud and flat: Od(pixel) ⊙ D + Sp).
-  glm::dvec3 od_at(uint32_t triangle, const Fragment& f) const;
+  glm::dvec3 od_at(uint32_t triangle, const Fragment& f, int material = -1) const;
   // kt at the fragment: the kt texture's first channel clamped to [0, 1], else the material's kt.
   double kt_at(uint32_t triangle, const Fragment& f) const;
   // Phong's bumped world-space unit normal (before a back face's negation),
   // or empty when the material has no bump map.
-  std::optional<glm::dvec3> bumped_normal(uint32_t triangle, const Fragment& f) const;
+  std::optional<glm::dvec3> bumped_normal(uint32_t triangle, const Fragment& f, int material = -1) const;
 
   // For the discontinuity mask: the raw atan2 u (before scale_uv and offset,
   // in [0, 1]) of the first cylindrical or spherical mapping the fragment's
@@ -92,7 +95,10 @@ class SurfaceDetail {
   glm::dvec3 sample(const TextureSlot& slot, uint32_t triangle, const Fragment& f) const;
   std::optional<glm::dvec3> area_sample(const TextureSlot& slot, uint32_t triangle, const Fragment& f) const;
   const TriangleTangents& tangents(uint32_t triangle) const;
-  const MaterialDetail& detail_of(uint32_t triangle) const;
+  TriangleTangents tangents_for(uint32_t triangle, const TextureCoordinates& c) const;
+  // The material shading the triangle: `material` ≥ 0, else its object's.
+  size_t material_of(uint32_t triangle, int material = -1) const;
+  const MaterialDetail& detail_of(uint32_t triangle, int material = -1) const;
   bool screen_weights(const TextureCoordinates& c, uint32_t triangle, const Fragment& f) const;
   std::array<glm::dvec3, 3> world_vertices(uint32_t triangle) const;
   glm::dvec3 object_point(uint32_t triangle, const Fragment& f) const;

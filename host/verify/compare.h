@@ -35,7 +35,8 @@ struct Comparison {
 // edge — ReferenceFrame::layers and layer_key), the atan2 seam of a
 // cylindrical or spherical texture mapping (neighbours whose raw u differ by
 // more than ½, SPEC §5), or the edge of an area-filtered footprint reaching
-// the horizon (ReferenceFrame::seam_u, horizon). A uv seam of a mesh's own
+// the horizon (ReferenceFrame::seam_u, horizon), or another detail polygon (SPEC §6: a
+// detail's edge — ReferenceFrame::detail). A uv seam of a mesh's own
 // coordinates splits its vertices, so its two sides are not one surface.
 struct DiscontinuityInputs {
   int width = 0, height = 0;
@@ -46,6 +47,7 @@ struct DiscontinuityInputs {
   const std::vector<uint32_t>* layer_key = nullptr; // ReferenceFrame::layer_key; likewise
   const std::vector<float>* seam_u = nullptr;       // ReferenceFrame::seam_u; null or empty: no textures
   const std::vector<uint8_t>* horizon = nullptr;    // ReferenceFrame::horizon; likewise
+  const std::vector<int32_t>* detail = nullptr;     // ReferenceFrame::detail; null or empty: no details (SPEC §6)
   std::vector<uint32_t> triangle_object;            // per triangle
   std::vector<uint32_t> triangle_polygon;           // per triangle
   std::vector<std::array<uint32_t, 3>> triangle_vertices;  // per triangle; optional

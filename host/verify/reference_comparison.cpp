@@ -19,6 +19,7 @@ ReferenceComparison compare_with_reference(const Scene& scene, const SceneGeomet
   in.layer_key = &reference.layer_key;
   in.seam_u = &reference.seam_u;
   in.horizon = &reference.horizon;
+  in.detail = &reference.detail;
   for (const auto& t : geometry.triangles) {
     in.triangle_object.push_back(t.object);
     in.triangle_polygon.push_back(t.polygon);

@@ -92,8 +92,6 @@ TEST(TextureInput, OpenCLRefusesWhatItCannotDrawYet) {
       {"bump", "{\"bump\": {\"file\": \"" + checker + "\"}}", "", "/materials/m/bump", "bump maps"},
       {"solid", R"({"solid": {"pattern": "wood", "colors": [[0.5, 0.3, 0.1], [0.8, 0.6, 0.3]]}})", "",
        "/materials/m/solid", "solid textures"},
-      {"details", "{}", R"(, "details": [{"mesh": {"primitive": "plane", "size": 0.5}, "material": "m"}])",
-       "/objects/0/details", "detail polygons"},
   };
   for (const auto& c : cases) {
     const std::string scene = scene_with(c.name + ".json", c.material, c.extra);
