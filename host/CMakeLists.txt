@@ -53,6 +53,11 @@ set(CLSHADE_KERNELS
   kernels/polygon_stage.cl
   kernels/setup.cl
   kernels/raster.cl
+  kernels/texture_sampling.h
+  kernels/texture_coords.h
+  kernels/bump.h
+  kernels/solid_noise.h
+  kernels/surface_textures.h
   kernels/shade.cl
   kernels/shade_x8.cl
   kernels/output.cl
@@ -83,7 +88,7 @@ clshade_library(clshade_opencl opencl/runtime.cpp opencl/program_cache.cpp
   opencl/passes/pass.cpp opencl/passes/vertex_stage.cpp opencl/passes/polygon_stage.cpp opencl/passes/setup.cpp
   opencl/passes/tile_offsets.cpp opencl/passes/raster.cpp opencl/passes/shade.cpp opencl/passes/output.cpp
   opencl/passes/readback.cpp opencl/passes/shadow_volumes.cpp opencl/passes/shadow_raycast.cpp
-  opencl/renderer.cpp opencl/vertex_shader.cpp
+  opencl/renderer.cpp opencl/vertex_shader.cpp opencl/device_textures.cpp
   ${EMBEDDED_KERNELS_CPP})
 target_link_libraries(clshade_opencl PUBLIC clshade_geometry clshade_image OpenCL::OpenCL)
 target_compile_definitions(clshade_opencl PUBLIC

@@ -152,4 +152,82 @@ typedef struct CLS_ALIGN16 {
   float zmin, zmax;
 } ClsSetup;
 
+
+/* Textures, bump maps and solid textures (SPEC §5, §6). */
+#define CLS_UVMAP_UV 0
+#define CLS_UVMAP_PLANAR 1
+#define CLS_UVMAP_CYLINDRICAL 2
+#define CLS_UVMAP_SPHERICAL 3
+#define CLS_AXIS_X 0 /* planar: the direction projected along */
+#define CLS_AXIS_Y 1
+#define CLS_AXIS_Z 2
+#define CLS_WRAP_REPEAT 0
+#define CLS_WRAP_CLAMP 1
+#define CLS_WRAP_MIRROR 2
+#define CLS_FILTER_NEAREST 0
+#define CLS_FILTER_BILINEAR 1
+#define CLS_FILTER_TRILINEAR 2
+#define CLS_FILTER_AREA 3
+#define CLS_TARGET_OD 0
+#define CLS_TARGET_OS 1
+#define CLS_TARGET_KD 2
+#define CLS_TARGET_KS 3
+#define CLS_TARGET_KT 4
+#define CLS_TARGETS 5
+#define CLS_PATTERN_MARBLE 0
+#define CLS_PATTERN_WOOD 1
+#define CLS_PATTERN_NOISE 2
+#define CLS_PATTERN_TURBULENCE 3
+/* Device texel formats of colour textures (--texels); height maps are float. */
+#define CLS_TEXELS_FLOAT 0 /* float4 per texel, 16 bytes */
+#define CLS_TEXELS_HALF 1  /* half4, 8 bytes */
+#define CLS_TEXELS_SRGB8 2 /* uchar4 sRGB-encoded, 4 bytes, decoded through the table at byte 0 */
+#define CLS_MAX_TEXTURE_LEVELS 16
+
+/* One MIP level in the texel buffer: its size and its first byte. */
+typedef struct CLS_ALIGN16 {
+  cls_int width, height;
+  cls_uint offset; /* bytes from the start of the texel buffer */
+  cls_uint pad;
+} ClsTexLevel;
+
+/* One texture or bump map of a material: its coordinates (SPEC §5), its
+ * image's levels (first_level … first_level + levels − 1 in the level table). */
+typedef struct CLS_ALIGN16 {
+  cls_float4 scale_offset; /* scale_uv.x, scale_uv.y, offset.x, offset.y */
+  cls_uint mapping;        /* CLS_UVMAP_* */
+  cls_int axis;            /* CLS_AXIS_*, or -1: the object's own auto axis */
+  cls_uint wrap, filter;   /* CLS_WRAP_*, CLS_FILTER_* */
+  cls_uint first_level, levels;
+  float bump_scale; /* bump maps: B = bump_scale × first channel */
+  cls_uint target;  /* CLS_TARGET_* (colour textures) */
+} ClsTexture;
+
+/* Per material: the ClsTexture index of each target, of the bump map, and
+ * the ClsSolid index; -1 where there is none. */
+typedef struct CLS_ALIGN16 {
+  cls_int texture[CLS_TARGETS];
+  cls_int bump;
+  cls_int solid;
+  cls_uint any; /* some texture, bump or solid texture */
+} ClsMaterialTextures;
+
+/* A solid texture (SPEC §6). */
+typedef struct CLS_ALIGN16 {
+  cls_float4 c0, c1;
+  float frequency, turbulence;
+  cls_int octaves;
+  cls_uint pattern; /* CLS_PATTERN_* */
+} ClsSolid;
+
+/* Per object: world → object space (SPEC §5's point p, before the object's
+ * transform) and back for normals, and the object-space box of the mesh as
+ * drawn. */
+typedef struct CLS_ALIGN16 {
+  cls_float4 to_object[3];       /* rows of inverse(M) (3×4): p = to_object · (P, 1) */
+  cls_float4 normal_to_object[3]; /* rows of Mᵀ (3×3): a world normal's object-space direction */
+  cls_float4 normal_to_world[3];  /* rows of inverse(M)ᵀ (3×3) */
+  cls_float4 box_lo, box_hi;      /* box_lo.w: the auto planar axis (CLS_AXIS_*) */
+} ClsObjectSpace;
+
 #endif /* CLSHADE_TYPES_H */

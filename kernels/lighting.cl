@@ -16,6 +16,8 @@
  *                    bound is below LIGHT_THRESHOLD (approximate)
  *   DOUBLE_ACCUMULATION  D and S summed in double (needs cl_khr_fp64)
  *   HAS_SHADOWS / SHADOWED_LIGHTS  lights with shadows: S_L from the mask
+ *   FLAT_SPLIT       flat polygons store D and Sp (textured flat objects)
+ *   HAS_TEXTURING (HAS_TEXTURES, HAS_BUMP, HAS_SOLID)  kernels/surface_textures.h
  */
 #ifndef POW_METHOD
 #define POW_METHOD 4
@@ -48,7 +50,14 @@
  * light's own, which the pixel's S_L multiplies. Per vertex: D, Sp front;
  * D, Sp back; per polygon: front, back colour. */
 #define CLS_VERTEX_LIT_STRIDE (4 * (1 + SHADOWED_LIGHTS))
-#define CLS_POLY_COLOUR_STRIDE (2 * (1 + SHADOWED_LIGHTS))
+/* FLAT_SPLIT (a flat object's material has an Od texture or a solid
+ * texture): each polygon entry holds D and Sp instead of one colour, and
+ * shade forms Od ⊙ D + Sp with the pixel's Od (docs/decisions.md). */
+#ifndef FLAT_SPLIT
+#define FLAT_SPLIT 0
+#endif
+#define CLS_POLY_TERMS (FLAT_SPLIT ? 2 : 1)
+#define CLS_POLY_COLOUR_STRIDE (2 * (1 + SHADOWED_LIGHTS) * CLS_POLY_TERMS)
 
 /* Largest exponent POW_SQUARING takes by squaring: 16 bits, 16 steps. */
 #define CLS_SQUARING_LIMIT 65536.0f

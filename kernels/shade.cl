@@ -19,18 +19,19 @@
  * ENCODING.
  */
 
-/* Shade's 15 arguments, written once for shade_pixels and shade_pixels_x8
- * (the host sets them by position: keep the order). The output is RGBA8
- * with SHADE_OUTPUT_LDR, else linear float4. */
+/* Shade's 15 arguments (23 with HAS_TEXTURING: CLS_TEX_INPUTS before the
+ * output), written once for shade_pixels and shade_pixels_x8 (the host sets
+ * them by position: keep the order). The output is RGBA8 with
+ * SHADE_OUTPUT_LDR, else linear float4. */
 #define CLS_SHADE_INPUTS                                                                                          \
   global const float4 *positions, global const float4 *normals, global const float4 *clip,                      \
       global const ClsTriangle *triangles, global const ClsObject *objects, global const ClsMaterial *materials, \
       global const ClsLight *lights, constant ClsFrame *frame, global const float4 *poly_colour,                 \
       global const float4 *poly_normals, global const float4 *vertex_lit, global const ClsSetup *setup,           \
-      global const uint *shadow_mask
+      global const uint *shadow_mask CLS_TEX_INPUTS
 #define CLS_SHADE_INPUT_NAMES                                                                                \
   positions, normals, clip, triangles, objects, materials, lights, frame, poly_colour, poly_normals, vertex_lit, \
-      setup, shadow_mask
+      setup, shadow_mask CLS_TEX_INPUT_NAMES
 #if SHADE_OUTPUT_LDR
 #define CLS_SHADE_OUTPUT global uchar4* out
 #else
@@ -53,8 +54,22 @@ CLS_INLINE float3 screen_barycentrics(constant ClsFrame* frame, float4 c0, float
   return (float3)(1.0f - b1 - b2, b1, b2);
 }
 
+/* The same weights' derivatives per pixel column and row (constant over the
+ * triangle): (∂b1/∂x, ∂b1/∂y, ∂b2/∂x, ∂b2/∂y), for texture LOD. */
+CLS_INLINE float4 screen_barycentric_derivatives(constant ClsFrame* frame, float4 c0, float4 c1, float4 c2) {
+  float2 s0 = (float2)((c0.x / c0.w * 0.5f + 0.5f) * frame->width, (0.5f - c0.y / c0.w * 0.5f) * frame->height);
+  float2 s1 = (float2)((c1.x / c1.w * 0.5f + 0.5f) * frame->width, (0.5f - c1.y / c1.w * 0.5f) * frame->height);
+  float2 s2 = (float2)((c2.x / c2.w * 0.5f + 0.5f) * frame->width, (0.5f - c2.y / c2.w * 0.5f) * frame->height);
+  float2 e1 = s1 - s0, e2 = s2 - s0;
+  float det = e1.x * e2.y - e1.y * e2.x;
+  if (det == 0.0f) return (float4)(0.0f);
+  return (float4)(e2.y, -e2.x, -e1.y, e1.x) / det;
+}
+
 CLS_INLINE bool crosses_depth_range(float4 c) { return c.z < -c.w || c.z > c.w; }
 #endif
+
+#include "surface_textures.h"
 
 CLS_INLINE float3 shade_visible(uint t, int i, int j, uint shadow, CLS_SHADE_INPUTS) {
   ClsTriangle tri = triangles[t];
@@ -73,14 +88,34 @@ CLS_INLINE float3 shade_visible(uint t, int i, int j, uint shadow, CLS_SHADE_INP
 #else
   (void)shadow;
 #endif
+#if HAS_TEXTURING
+  float kt = 0.0f; /* the kt texture's value; composited once layers are drawn (SPEC §8) */
+  vec3_w1 bumped_N;
+  const int bumped = texture_surface(&s.material, &kt, &bumped_N, obj.shading == CLS_SHADE_PHONG, t, tri, obj, P0, P1,
+                                     P2, s.P, b, i, j, frame, clip, normals, poly_normals CLS_TEX_INPUT_NAMES);
+  (void)kt;
+#endif
   vec3_w1 I;
 #if HAS_FLAT
   if (obj.shading == CLS_SHADE_FLAT) {
-    global const float4* colour = poly_colour + CLS_POLY_COLOUR_STRIDE * tri.polygon + (back ? 1 : 0);
+    global const float4* colour = poly_colour + CLS_POLY_COLOUR_STRIDE * tri.polygon + (back ? CLS_POLY_TERMS : 0);
+#if FLAT_SPLIT
+    /* D and Sp of the polygon, the pixel's Od (a texture or solid texture) */
+    vec3_w1 D = v3_of_w1(colour[0]), Sp = v3_of_w1(colour[1]);
+#if HAS_SHADOWS
+    for (uint k = 0; k < SHADOWED_LIGHTS; ++k) /* the lit shadowed lights' own D_L, Sp_L */
+      if (!((shadow >> k) & 1u)) {
+        D = v3_add_w1(D, v3_of_w1(colour[2 * CLS_POLY_TERMS * (1 + k)]));
+        Sp = v3_add_w1(Sp, v3_of_w1(colour[2 * CLS_POLY_TERMS * (1 + k) + 1]));
+      }
+#endif
+    I = gouraud_colour_w1(D, Sp, &s.material);
+#else
     I = v3_of_w1(colour[0]);
 #if HAS_SHADOWS
     for (uint k = 0; k < SHADOWED_LIGHTS; ++k) /* the lit shadowed lights' own colours */
       if (!((shadow >> k) & 1u)) I = v3_add_w1(I, v3_of_w1(colour[2 * (1 + k)]));
+#endif
 #endif
   } else
 #endif
@@ -117,6 +152,9 @@ CLS_INLINE float3 shade_visible(uint t, int i, int j, uint shadow, CLS_SHADE_INP
 #if HAS_PHONG
     s.N = shading_normal_w1(v3_of_w1(normals[tri.v0]), v3_of_w1(normals[tri.v1]), v3_of_w1(normals[tri.v2]), b,
                             v3_of_w1(poly_normals[tri.polygon]), back);
+#if HAS_BUMP
+    if (bumped) s.N = back ? -bumped_N : bumped_N;
+#endif
     s.V = view_vector_w1(frame, s.P);
     I = surface_colour_w1(illuminate_w1(lights, frame, &s), &s.material);
 #else

@@ -119,6 +119,56 @@ kernel void shade_pixels_x8(CLS_SHADE_PARAMS) {
   ClsSurface_w8 s;
   s.P = v3_blend_w8(P0, P1, P2, b);
   s.material = material_inputs_w8(materials, mat);
+#if HAS_TEXTURING
+  /* The texturing stage (surface_textures.h), once per lane whose material
+   * has a texture, bump or solid texture: its texel fetches are gathers at
+   * either width, so the lanes take turns at width 1 (docs/decisions.md). */
+  int8 bumped = (int8)(0);
+  vec3_w8 bumped_N = v3_of_w8((float4)(0.0f));
+  {
+    int textured[8], any_textured = 0;
+    for (int k = 0; k < 8; ++k) {
+      textured[k] = !background[k] && material_textures[objects[triangles[tri[k]].object].material].any;
+      any_textured |= textured[k];
+    }
+    if (any_textured) {
+      float odx[8], ody[8], odz[8], osx[8], osy[8], osz[8], kd[8], ks[8], px[8], py[8], pz[8], bx[8], by[8], bz[8];
+      float nx[8], ny[8], nz[8];
+      int bl[8];
+      vstore8(s.material.Od.x, 0, odx), vstore8(s.material.Od.y, 0, ody), vstore8(s.material.Od.z, 0, odz);
+      vstore8(s.material.Os.x, 0, osx), vstore8(s.material.Os.y, 0, osy), vstore8(s.material.Os.z, 0, osz);
+      vstore8(s.material.kd, 0, kd), vstore8(s.material.ks, 0, ks);
+      vstore8(s.P.x, 0, px), vstore8(s.P.y, 0, py), vstore8(s.P.z, 0, pz);
+      vstore8(b.x, 0, bx), vstore8(b.y, 0, by), vstore8(b.z, 0, bz);
+      for (int k = 0; k < 8; ++k) {
+        bl[k] = 0;
+        nx[k] = ny[k] = nz[k] = 0.0f;
+        if (!textured[k]) continue;
+        const ClsTriangle t = triangles[tri[k]];
+        const ClsObject ob = objects[t.object];
+        ClsMaterialInputs_w1 m = material_inputs_w1(materials + ob.material);
+        m.Od = (float3)(odx[k], ody[k], odz[k]);
+        m.Os = (float3)(osx[k], osy[k], osz[k]);
+        float kt = 0.0f;
+        float3 N = (float3)(0.0f);
+        bl[k] = texture_surface(&m, &kt, &N, ob.shading == CLS_SHADE_PHONG, tri[k], t, ob, positions[t.v0].xyz,
+                                positions[t.v1].xyz, positions[t.v2].xyz, (float3)(px[k], py[k], pz[k]),
+                                (float3)(bx[k], by[k], bz[k]), i0 + k, j, frame, clip, normals,
+                                poly_normals CLS_TEX_INPUT_NAMES) ? -1 : 0;
+        odx[k] = m.Od.x, ody[k] = m.Od.y, odz[k] = m.Od.z;
+        osx[k] = m.Os.x, osy[k] = m.Os.y, osz[k] = m.Os.z;
+        kd[k] = m.kd, ks[k] = m.ks;
+        nx[k] = N.x, ny[k] = N.y, nz[k] = N.z;
+      }
+      s.material.Od = v3_w8(vload8(0, odx), vload8(0, ody), vload8(0, odz));
+      s.material.Os = v3_w8(vload8(0, osx), vload8(0, osy), vload8(0, osz));
+      s.material.kd = vload8(0, kd);
+      s.material.ks = vload8(0, ks);
+      bumped = vload8(0, bl);
+      bumped_N = v3_w8(vload8(0, nx), vload8(0, ny), vload8(0, nz));
+    }
+  }
+#endif
 #if HAS_SHADOWS
   /* each lane's shadow bits (S_L, SPEC §7); background lanes are 0 */
   uint8 shadow;
@@ -136,6 +186,9 @@ kernel void shade_pixels_x8(CLS_SHADE_PARAMS) {
   if (any(phong)) { /* interpolated normal, the equation per pixel */
     s.N = shading_normal_w8(gather3(normals, v0), gather3(normals, v1), gather3(normals, v2), b,
                             gather3(poly_normals, polygon), back);
+#if HAS_BUMP
+    s.N = v3_select_w8(s.N, v3_select_w8(bumped_N, v3_neg_w8(bumped_N), back), bumped);
+#endif
     s.V = view_vector_w8(frame, s.P);
     I = v3_select_w8(I, surface_colour_w8(illuminate_w8(lights, frame, &s), &s.material), phong);
   }
@@ -194,13 +247,28 @@ kernel void shade_pixels_x8(CLS_SHADE_PARAMS) {
 #endif
 #if HAS_FLAT
   if (any(flat)) { /* the polygon's colour, lit once at its centroid */
-    uint8 c = polygon * (uint)CLS_POLY_COLOUR_STRIDE + select((uint8)(0), (uint8)(1), as_uint8(back));
+    uint8 c = polygon * (uint)CLS_POLY_COLOUR_STRIDE + select((uint8)(0), (uint8)(CLS_POLY_TERMS), as_uint8(back));
+#if FLAT_SPLIT
+    /* D and Sp of the polygon, the pixel's Od (a texture or solid texture) */
+    vec3_w8 D = gather3(poly_colour, c), Sp = gather3(poly_colour, c + 1u);
+#if HAS_SHADOWS
+    for (uint k = 0; k < SHADOWED_LIGHTS; ++k) { /* the lit shadowed lights' own D_L, Sp_L */
+      int8 lit = flat & (as_int8((shadow >> k) & 1u) == 0);
+      if (!any(lit)) continue;
+      uint o = 2 * CLS_POLY_TERMS * (1 + k);
+      D = v3_select_w8(D, v3_add_w8(D, gather3(poly_colour, c + o)), lit);
+      Sp = v3_select_w8(Sp, v3_add_w8(Sp, gather3(poly_colour, c + o + 1u)), lit);
+    }
+#endif
+    vec3_w8 C = gouraud_colour_w8(D, Sp, &s.material);
+#else
     vec3_w8 C = gather3(poly_colour, c);
 #if HAS_SHADOWS
     for (uint k = 0; k < SHADOWED_LIGHTS; ++k) { /* the lit shadowed lights' own colours */
       int8 lit = flat & (as_int8((shadow >> k) & 1u) == 0);
       if (any(lit)) C = v3_select_w8(C, v3_add_w8(C, gather3(poly_colour, c + 2u * (1 + k))), lit);
     }
+#endif
 #endif
     I = v3_select_w8(I, C, flat);
   }

@@ -33,6 +33,7 @@ struct CommonOptions {
   bool no_light_cull = false, no_skip_background = false;
   float light_threshold = 0;
   std::string accumulate = "float";
+  std::string texels = "half";
 };
 
 void add_common(CLI::App* cmd, CommonOptions& o) {
@@ -61,6 +62,9 @@ void add_common(CLI::App* cmd, CommonOptions& o) {
                 "Shade 8-pixel groups that show only background too (measurement; same image)");
   cmd->add_option("--accumulate", o.accumulate, "Precision of the sums over lights: float (default) or double")
       ->check(CLI::IsMember({"float", "double"}));
+  cmd->add_option("--texels", o.texels,
+                  "Device format of colour texture texels: half (default), float, srgb8 (docs/decisions.md)")
+      ->check(CLI::IsMember({"float", "half", "srgb8"}));
 }
 
 Scene load(const CommonOptions& o) {
@@ -81,6 +85,7 @@ KernelOptions kernel_options(const CommonOptions& o) {
   k.light_threshold = o.light_threshold;
   k.skip_background = !o.no_skip_background;
   k.double_accumulation = o.accumulate == "double";
+  parse_texel_format(o.texels, &k.texels);
   return k;
 }
 
@@ -134,6 +139,7 @@ int cmd_render(const CommonOptions& o, const std::string& out_path, const std::s
   rep.passes = median_passes(std::vector<std::vector<PassTime>>(passes.begin() + (repeat > 1 ? 1 : 0), passes.end()));
   rep.layers = last.layers;
   rep.shadows = last.shadows;
+  rep.textures = last.textures;
   if (!last.rgba8.empty())
     write_image_8bit(out_path, last.width, last.height, rgb_from_rgba(last.rgba8));
   else

@@ -86,6 +86,14 @@ std::string report_json(const RenderReport& r) {
                    {"overflow_pixels", r.layers->overflow_pixels},
                    {"overflow_fragments", r.layers->overflow_fragments},
                    {"histogram", r.layers->histogram}};
+  // Only where the backend uploaded textures: other reports are unchanged.
+  if (!r.textures.empty()) {
+    nlohmann::ordered_json textures = nlohmann::ordered_json::array();
+    for (const TextureReport& t : r.textures)
+      textures.push_back({{"file", t.file}, {"width", t.width}, {"height", t.height}, {"levels", t.levels},
+                          {"texel_format", t.format}, {"device_bytes", t.bytes}});
+    j["textures"] = textures;
+  }
   // Only where some light has shadows: other reports are unchanged.
   if (!r.shadows.empty()) {
     std::vector<ShadowStats> lights = r.shadows;

@@ -27,6 +27,7 @@ struct RenderReport {
   std::vector<MeshLoadReport> meshes;                  // what loading did to each object's mesh
   std::optional<LayerStats> layers;                    // transparent layers of the last frame (SPEC §8)
   std::vector<ShadowStats> shadows;                    // per shadowed light, of the last frame (SPEC §7)
+  std::vector<TextureReport> textures;                 // the images the backend uploaded (SPEC §5, §6)
 };
 
 // One line per mesh whose loading changed something (split non-manifold

@@ -44,6 +44,15 @@ struct ShadowStats {
   double bvh_build_ms = 0; // ray casting: the BVH's build (once per scene)
 };
 
+// One texture image on a backend (SPEC §5, §6), for the render report.
+struct TextureReport {
+  std::string file;
+  int width = 0, height = 0;  // level 0
+  int levels = 0;             // MIP levels uploaded (1 for a height map)
+  std::string format;         // texel format: "float", "half", "srgb8"; height maps "float1"
+  size_t bytes = 0;           // device bytes of its levels
+};
+
 struct Frame {
   Image linear;                  // unmapped linear RGB (SPEC §2, before the output mapping)
   int width = 0, height = 0;
@@ -51,6 +60,7 @@ struct Frame {
   std::vector<PassTime> passes;  // in execution order
   std::optional<LayerStats> layers;  // scenes with transparent layers, where the backend counts them
   std::vector<ShadowStats> shadows;  // per shadowed light, in the scene's order of lights
+  std::vector<TextureReport> textures;  // the images the backend uploaded (empty without textures)
 };
 
 }  // namespace clshade

@@ -9,6 +9,10 @@ namespace clshade {
 // Squaring: x^n by binary exponentiation for integer n < 2^16, else Poly.
 enum class PowMethod { Builtin = 0, Powr = 1, Exp2Log2 = 2, Native = 3, Poly = 4, Squaring = 5 };
 
+// The device format of colour texture texels (SPEC §5; docs/decisions.md
+// says which is the default and why). Height maps are always float.
+enum class TexelFormat { Float = 0, Half = 1, Srgb8 = 2 };
+
 struct KernelOptions {
   bool specialise = true;
   PowMethod pow_method = PowMethod::Poly;  // fastest on PoCL; error in tests/opencl/lighting_test.cpp
@@ -34,7 +38,26 @@ struct KernelOptions {
   // D and S summed over ambient and lights in double (double8 in shade_x8);
   // needs cl_khr_fp64 (require_double_accumulation refuses otherwise).
   bool double_accumulation = false;
+  // Colour textures' texels on the device (--texels float|half|srgb8).
+  TexelFormat texels = TexelFormat::Half;
 };
+
+inline const char* texel_format_name(TexelFormat f) {
+  switch (f) {
+    case TexelFormat::Float: return "float";
+    case TexelFormat::Srgb8: return "srgb8";
+    default: return "half";
+  }
+}
+
+inline bool parse_texel_format(const std::string& name, TexelFormat* out) {
+  for (TexelFormat f : {TexelFormat::Float, TexelFormat::Half, TexelFormat::Srgb8})
+    if (name == texel_format_name(f)) {
+      *out = f;
+      return true;
+    }
+  return false;
+}
 
 inline const char* pow_method_name(PowMethod m) {
   switch (m) {

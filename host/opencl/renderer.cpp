@@ -2,6 +2,7 @@
 
 #include "base/errors.h"
 #include "opencl/device_scene.h"
+#include "opencl/device_textures.h"
 #include "opencl/frame_buffers.h"
 #include "opencl/kernel_source.h"
 #include "opencl/passes/output.h"
@@ -23,6 +24,7 @@ struct OpenCLRenderer::Impl {
   Runtime& rt;
   const Features features;  // the scene's; each output's program varies only its `output`
   DeviceScene scene;
+  DeviceTextures textures;  // pyramids and records; empty buffers without textures
   FrameBuffers buffers;
   RasterStream stream;  // the scene's triangles into buffers.vis
   std::unique_ptr<ShadowVolumeScene> volumes;  // casters and edges, when some light counts shadow volumes
@@ -39,6 +41,7 @@ struct OpenCLRenderer::Impl {
       : rt(r),
         features(Features::of(s, g, options, FrameOutput::Rgba8)),
         scene(r.context, s, g, features),
+        textures(r.context, s, g, options.texels),
         buffers(r.context, scene, features),
         stream(r.context,
                RasterInput{buffers.clip, scene.positions, scene.triangles_buffer, scene.objects, scene.frame,
@@ -67,7 +70,7 @@ struct OpenCLRenderer::Impl {
     // after any shadow-volume pass: it replaces only its own lights' mask bits
     if (ShadowRaycastPass::enabled(f))
       v.push_back(std::make_unique<ShadowRaycastPass>(p.program, scene, buffers, stream, *shadow_rays));
-    v.push_back(std::make_unique<ShadePass>(p.program, f, scene, buffers, stream));
+    v.push_back(std::make_unique<ShadePass>(p.program, f, scene, buffers, stream, textures));
     if (ImageMaxPass::enabled(f)) {  // the three together: an 8-bit scale_image frame
       v.push_back(std::make_unique<ImageMaxPass>(p.program, scene, buffers));
       v.push_back(std::make_unique<ImageMaxHostPass>(scene, buffers));
@@ -139,6 +142,7 @@ Frame OpenCLRenderer::render(FrameOutput output) {
     FrameContext context{m.rt.queue, times, frame};
     for (const auto& pass : plan.passes) pass->enqueue(context);
     frame.passes = times.resolve();
+    frame.textures = m.textures.reports;
   } catch (const cl::Error& e) {
     throw RenderError("OpenCL render failed: " + describe(e));
   }

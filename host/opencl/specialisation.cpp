@@ -71,6 +71,22 @@ SceneFeatures scene_features(const Scene& scene) {
     f.gouraud |= o.shading == Shading::Gouraud;
     f.phong |= o.shading == Shading::Phong;
     f.screen_interpolation |= o.shading == Shading::Gouraud && o.interpolation == Interpolation::Screen;
+    // SPEC §5: a textured object's uv is interpolated in screen space in every model
+    const bool textured = !m.textures.empty() || m.bump || m.solid;
+    f.screen_interpolation |= textured && o.interpolation == Interpolation::Screen;
+    for (const Texture& t : m.textures) {
+      f.textures = true;
+      f.filters |= 1u << unsigned(t.filter);
+      f.wraps |= 1u << unsigned(t.wrap);
+      f.mappings |= 1u << unsigned(t.coordinates.mapping);
+    }
+    if (m.bump) {
+      f.bump = true;
+      f.wraps |= 1u << unsigned(m.bump->wrap);
+      f.mappings |= 1u << unsigned(m.bump->coordinates.mapping);
+    }
+    f.solid |= m.solid.has_value();
+    f.flat_split |= o.shading == Shading::Flat && (m.solid || m.texture_for(TextureTarget::Od));
     if (m.ks > 0) {
       f.specular = true;
       f.phong_specular |= m.specular == SpecularModel::Phong;
@@ -154,6 +170,26 @@ std::string Features::defines() const {
   d += fmt::format("#define SHADOWED_LIGHTS {}\n", f.shadowed_lights);
   d += flag("SHADOW_VOLUMES", counts_shadow_volumes());
   d += flag("SHADOW_RAYCAST", casts_shadow_rays());
+  if (textures_surface()) {  // nothing of it for a scene without (its program's text is unchanged)
+    // a single filter, wrap or mapping becomes a constant; --generic compiles all
+    auto mask = [&](const char* name, const char* only, unsigned used, unsigned all) {
+      const unsigned m = s ? used : all;
+      std::string r = fmt::format("#define {} {}\n", name, m);
+      for (unsigned k = 0; k < 8; ++k)
+        if (m == (1u << k)) r += fmt::format("#define {} {}\n", only, k);
+      return r;
+    };
+    d += flag("HAS_TEXTURING", true);
+    d += flag("HAS_TEXTURES", f.textures);
+    d += flag("HAS_BUMP", f.bump);
+    d += flag("HAS_SOLID", f.solid);
+    d += flag("FLAT_SPLIT", f.flat_split);
+    d += fmt::format("#define TEXEL_FORMAT {}\n", int(o.texels));
+    // bump maps sample bilinear through the same footprint
+    d += mask("TEX_FILTERS", "TEX_FILTER_ONLY", f.filters | (f.bump ? 2u : 0u), 15u);
+    d += mask("TEX_WRAPS", "TEX_WRAP_ONLY", f.wraps, 7u);
+    d += mask("TEX_MAPPINGS", "TEX_MAPPING_ONLY", f.mappings, 15u);
+  }
   if (unrolls_lights()) {
     std::string each;
     for (size_t i = 0; i < f.light_kinds.size(); ++i) {
@@ -211,6 +247,18 @@ std::string Features::variant() const {
   if (o.double_accumulation) skips += ":accum=double";
   if (f.shadow_volumes) skips += ":shadows=volumes";
   if (f.shadow_raycast) skips += ":shadows=raycast";
+  if (f.texturing()) {
+    std::string tex;
+    if (f.textures) {
+      static const char* filter[] = {"nearest", "bilinear", "trilinear", "area"};
+      for (unsigned k = 0; k < 4; ++k)
+        if (f.filters & (1u << k)) tex += std::string(tex.empty() ? "" : "+") + filter[k];
+      tex += std::string("/") + texel_format_name(o.texels);
+    }
+    if (f.bump) tex += tex.empty() ? "bump" : "+bump";
+    if (f.solid) tex += tex.empty() ? "solid" : "+solid";
+    skips += ":tex=" + tex;
+  }
   return fmt::format("{}:{}:lights={}:pow={}{}{}{}:tile={}", o.specialise ? "specialised" : "generic", models,
                      unrolls_lights() ? lights : std::to_string(f.light_kinds.size()) + "(loop)",
                      pow_method_name(o.pow_method),

@@ -28,6 +28,12 @@ struct SceneFeatures {
   // Some shadowed light counts shadow volumes (auto, zpass, zfail) / casts rays (raycast).
   bool shadow_volumes = false, shadow_raycast = false;
   int shadowed_lights = 0;  // lights with shadows; light_flags hold each one's mask bit
+  // Textures, bump maps, solid textures (SPEC §5, §6) of the objects' materials;
+  // bit masks of the CLS_FILTER_*, CLS_WRAP_* and CLS_UVMAP_* they use.
+  bool textures = false, bump = false, solid = false;
+  unsigned filters = 0, wraps = 0, mappings = 0;
+  bool flat_split = false;  // a flat object's material has an Od texture or a solid texture
+  bool texturing() const { return textures || bump || solid; }
 };
 
 SceneFeatures scene_features(const Scene& scene);
@@ -86,7 +92,11 @@ struct Features {
   // float4 per vertex in vertex_lit / per polygon in poly_colour: the
   // unshadowed sums, then each shadowed light's own (kernels/lighting.cl).
   size_t vertex_lit_stride() const { return 4 * (1 + size_t(uses.shadowed_lights)); }
-  size_t poly_colour_stride() const { return 2 * (1 + size_t(uses.shadowed_lights)); }
+  size_t poly_colour_stride() const { return 2 * (1 + size_t(uses.shadowed_lights)) * (uses.flat_split ? 2 : 1); }
+  // Shade's texturing stage and its buffers (kernels/surface_textures.h).
+  // Follows the scene in the generic program too (its filters, wraps and
+  // mappings all compiled there).
+  bool textures_surface() const { return uses.texturing(); }
   // The shadow-volume passes run (SPEC §7 counting: auto, zpass, zfail).
   bool counts_shadow_volumes() const { return uses.shadow_volumes; }
   // The ray-cast shadow pass runs ("shadow_method": "raycast").

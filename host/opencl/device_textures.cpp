@@ -1,0 +1,334 @@
+#include "opencl/device_textures.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <glm/gtc/matrix_access.hpp>
+
+#define IMATH_HALF_NO_LOOKUP_TABLE
+#include <Imath/half.h>
+
+#include "base/errors.h"
+#include "geometry/uv_mapping.h"
+#include "opencl/device_records.h"
+#include "opencl/device_scene.h"
+#include "opencl/runtime.h"
+
+namespace clshade::cl_runtime {
+
+// --- the pyramid -----------------------------------------------------------
+
+namespace {
+
+// Source index range and weights of each output cell along one axis: cell i
+// covers [i·n/m, (i+1)·n/m) of the n source cells, each weighted by its overlap.
+struct AxisWeights {
+  std::vector<int> first;                  // first source cell of output cell i
+  std::vector<std::vector<double>> weight; // overlaps, from `first` on
+};
+
+AxisWeights axis_weights(int n, int m) {
+  AxisWeights a;
+  a.first.resize(size_t(m));
+  a.weight.resize(size_t(m));
+  for (int i = 0; i < m; ++i) {
+    // exact rational bounds i·n/m as doubles (n, m < 2^31: the products are exact)
+    const double lo = double(i) * n / m, hi = double(i + 1) * n / m;
+    const int c0 = int(std::floor(lo)), c1 = std::min(n - 1, int(std::ceil(hi)) - 1);
+    a.first[size_t(i)] = c0;
+    for (int c = c0; c <= c1; ++c) a.weight[size_t(i)].push_back(std::min(hi, c + 1.0) - std::max(lo, double(c)));
+  }
+  return a;
+}
+
+}  // namespace
+
+MipLevel downsample(const MipLevel& f) {
+  MipLevel out;
+  out.width = std::max(1, f.width / 2);
+  out.height = std::max(1, f.height / 2);
+  const AxisWeights ax = axis_weights(f.width, out.width), ay = axis_weights(f.height, out.height);
+  // rows first: each source row reduced to out.width columns (double)
+  std::vector<glm::dvec3> rows(size_t(f.height) * size_t(out.width));
+  for (int r = 0; r < f.height; ++r)
+    for (int i = 0; i < out.width; ++i) {
+      glm::dvec3 sum(0);
+      const auto& w = ax.weight[size_t(i)];
+      for (size_t k = 0; k < w.size(); ++k)
+        sum += w[k] * glm::dvec3(f.texels[size_t(r) * size_t(f.width) + size_t(ax.first[size_t(i)]) + k]);
+      rows[size_t(r) * size_t(out.width) + size_t(i)] = sum;
+    }
+  const double area = (double(f.width) / out.width) * (double(f.height) / out.height);
+  out.texels.resize(size_t(out.width) * size_t(out.height));
+  for (int r = 0; r < out.height; ++r)
+    for (int i = 0; i < out.width; ++i) {
+      glm::dvec3 sum(0);
+      const auto& w = ay.weight[size_t(r)];
+      for (size_t k = 0; k < w.size(); ++k)
+        sum += w[k] * rows[(size_t(ay.first[size_t(r)]) + k) * size_t(out.width) + size_t(i)];
+      out.texels[size_t(r) * size_t(out.width) + size_t(i)] = glm::vec3(sum / area);
+    }
+  return out;
+}
+
+std::vector<MipLevel> build_mip_pyramid(const TextureImage& image) {
+  std::vector<MipLevel> levels;
+  levels.push_back(MipLevel{image.width, image.height, image.texels});
+  while (levels.back().width > 1 || levels.back().height > 1) levels.push_back(downsample(levels.back()));
+  return levels;
+}
+
+// --- texel formats ---------------------------------------------------------
+
+double srgb_encode_exact(double v) { return v <= 0.0031308 ? 12.92 * v : 1.055 * std::pow(v, 1.0 / 2.4) - 0.055; }
+double srgb_decode_exact(double c) { return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4); }
+
+uint8_t srgb8_code(float v) {
+  const double c = std::clamp(double(v), 0.0, 1.0);  // NaN is refused by the reader
+  return uint8_t(std::lround(255.0 * srgb_encode_exact(c)));
+}
+
+float half_round_trip(float v) { return float(Imath::half(v)); }
+
+std::vector<float> srgb8_decode_table() {
+  std::vector<float> t(256);
+  for (int c = 0; c < 256; ++c) t[size_t(c)] = float(srgb_decode_exact(c / 255.0));
+  return t;
+}
+
+static void align16(std::vector<uint8_t>& bytes) { bytes.resize((bytes.size() + 15) / 16 * 16, 0); }
+
+template <class T>
+static void append_raw(std::vector<uint8_t>& bytes, const T& value) {
+  const size_t at = bytes.size();
+  bytes.resize(at + sizeof(T));
+  std::memcpy(bytes.data() + at, &value, sizeof(T));
+}
+
+void append_levels(const std::vector<MipLevel>& pyramid, TexelFormat f, std::vector<uint8_t>& bytes,
+                   std::vector<ClsTexLevel>& levels) {
+  for (const MipLevel& lv : pyramid) {
+    align16(bytes);
+    if (bytes.size() > 0xFFFFFFFFull) throw RenderError("the textures need more than 4 GiB of device memory");
+    levels.push_back(ClsTexLevel{lv.width, lv.height, uint32_t(bytes.size()), 0});
+    bytes.reserve(bytes.size() + lv.texels.size() * 16);
+    for (const glm::vec3& t : lv.texels) switch (f) {
+        case TexelFormat::Float:
+          append_raw(bytes, cls_float4{t.x, t.y, t.z, 0.0f});
+          break;
+        case TexelFormat::Half: {
+          const Imath::half h[4] = {Imath::half(t.x), Imath::half(t.y), Imath::half(t.z), Imath::half(0.0f)};
+          append_raw(bytes, h);
+          break;
+        }
+        case TexelFormat::Srgb8: {
+          const uint8_t c[4] = {srgb8_code(t.x), srgb8_code(t.y), srgb8_code(t.z), 255};
+          append_raw(bytes, c);
+          break;
+        }
+      }
+  }
+}
+
+// A height map's level 0: its first channel as stored, one float per texel.
+static void append_height_level(const TextureImage& image, std::vector<uint8_t>& bytes,
+                                std::vector<ClsTexLevel>& levels) {
+  align16(bytes);
+  if (bytes.size() > 0xFFFFFFFFull) throw RenderError("the textures need more than 4 GiB of device memory");
+  levels.push_back(ClsTexLevel{image.width, image.height, uint32_t(bytes.size()), 0});
+  for (const glm::vec3& t : image.texels) append_raw(bytes, t.x);
+}
+
+// --- records ----------------------------------------------------------------
+
+static cls_int cls_axis(PlanarAxis a) {
+  switch (a) {
+    case PlanarAxis::X: return CLS_AXIS_X;
+    case PlanarAxis::Y: return CLS_AXIS_Y;
+    case PlanarAxis::Z: return CLS_AXIS_Z;
+    default: return -1;  // the object's own
+  }
+}
+
+ClsObjectSpace make_object_space(const Object& object, const ObjectRange& range) {
+  const glm::dmat4 M = object.transform.matrix(), inv = glm::inverse(M);
+  ClsObjectSpace s{};
+  for (int r = 0; r < 3; ++r) {
+    s.to_object[r] = f4(glm::row(inv, r));
+    s.normal_to_object[r] = f4(glm::dvec3(glm::column(M, r)));   // rows of Mᵀ: M's columns
+    s.normal_to_world[r] = f4(glm::dvec3(glm::column(inv, r)));  // rows of inverse(M)ᵀ
+  }
+  const MappingBox box{range.box_lo, range.box_hi};
+  s.box_lo = f4(range.box_lo, double(cls_axis(resolve_planar_axis(PlanarAxis::Auto, box))));
+  s.box_hi = f4(range.box_hi);
+  return s;
+}
+
+ClsTexture make_texture_record(const TextureCoordinates& c, Wrap wrap, TextureFilter filter, TextureTarget target) {
+  ClsTexture t{};
+  t.scale_offset = cls_float4{float(c.scale_uv.x), float(c.scale_uv.y), float(c.offset.x), float(c.offset.y)};
+  t.mapping = c.mapping == UvMapping::Uv            ? CLS_UVMAP_UV
+              : c.mapping == UvMapping::Planar      ? CLS_UVMAP_PLANAR
+              : c.mapping == UvMapping::Cylindrical ? CLS_UVMAP_CYLINDRICAL
+                                                    : CLS_UVMAP_SPHERICAL;
+  t.axis = c.mapping == UvMapping::Planar ? cls_axis(c.axis) : CLS_AXIS_Z;
+  t.wrap = wrap == Wrap::Repeat ? CLS_WRAP_REPEAT : wrap == Wrap::Clamp ? CLS_WRAP_CLAMP : CLS_WRAP_MIRROR;
+  t.filter = uint32_t(filter);  // Nearest, Bilinear, Trilinear, Area: CLS_FILTER_*'s order
+  t.target = uint32_t(target);  // Od, Os, kd, ks, kt: CLS_TARGET_*'s order
+  t.bump_scale = 1.0f;
+  return t;
+}
+
+ClsSolid make_solid(const SolidTexture& s) {
+  ClsSolid c{};
+  c.c0 = f4(s.colors[0]);
+  c.c1 = f4(s.colors[1]);
+  c.frequency = float(s.frequency);
+  c.turbulence = float(s.turbulence);
+  c.octaves = s.octaves;
+  c.pattern = uint32_t(s.pattern);  // Marble, Wood, Noise, Turbulence: CLS_PATTERN_*'s order
+  return c;
+}
+
+std::vector<cls_float4> bump_frames(const Scene& scene, const SceneGeometry& g) {
+  std::vector<cls_float4> frames(2 * g.triangles.size(), cls_float4{0, 0, 0, 0});
+  for (size_t o = 0; o < scene.objects.size() && o < g.objects.size(); ++o) {
+    const Object& object = scene.objects[o];
+    const Material& m = scene.materials[size_t(object.material)];
+    if (!m.bump) continue;
+    const ObjectRange& r = g.objects[o];
+    const glm::dmat4 inv = glm::inverse(object.transform.matrix());
+    const UvMapper mapper(m.bump->coordinates, MappingBox{r.box_lo, r.box_hi});
+    const bool periodic_u = m.bump->coordinates.mapping == UvMapping::Cylindrical ||
+                            m.bump->coordinates.mapping == UvMapping::Spherical;
+    const double u_period = m.bump->coordinates.scale_uv.x;  // the seam's jump in the final u
+    for (uint32_t k = 0; k < r.triangle_count; ++k) {
+      const size_t t = r.first_triangle + k;
+      glm::dvec3 p[3];
+      glm::dvec2 uv[3];
+      for (int c = 0; c < 3; ++c) {
+        const DrawVertex& v = g.vertices[g.triangles[t].v[size_t(c)]];
+        p[c] = glm::dvec3(inv * glm::dvec4(v.position, 1.0));
+        uv[c] = mapper.at(p[c], v.uv);
+        if (periodic_u && c > 0 && u_period != 0) {  // within ½ (of the scaled period) of the first u
+          uv[c].x -= u_period * std::round((uv[c].x - uv[0].x) / u_period);
+        }
+      }
+      const glm::dvec3 e1 = p[1] - p[0], e2 = p[2] - p[0];
+      const glm::dvec2 d1 = uv[1] - uv[0], d2 = uv[2] - uv[0];
+      const double det = d1.x * d2.y - d2.x * d1.y;
+      if (!(det != 0) || !std::isfinite(det)) continue;  // singular: w = 0 keeps n̂
+      const glm::dvec3 Pu = (d2.y * e1 - d1.y * e2) / det, Pv = (d1.x * e2 - d2.x * e1) / det;
+      frames[2 * t] = f4(Pu, 1.0);
+      frames[2 * t + 1] = f4(Pv, 1.0);
+    }
+  }
+  return frames;
+}
+
+bool scene_has_texturing(const Scene& scene) {
+  for (const Object& o : scene.objects) {
+    const Material& m = scene.materials[size_t(o.material)];
+    if (!m.textures.empty() || m.bump || m.solid) return true;
+  }
+  return false;
+}
+
+// --- upload -----------------------------------------------------------------
+
+DeviceTextures::DeviceTextures(cl::Context& ctx, const Scene& scene, const SceneGeometry& g, TexelFormat format) {
+  any = scene_has_texturing(scene);
+  std::vector<uint8_t> bytes;
+  std::vector<ClsTexLevel> levels;
+  std::vector<ClsTexture> records;
+  std::vector<ClsMaterialTextures> per_material;
+  std::vector<ClsSolid> solids_host;
+  std::vector<ClsObjectSpace> spaces;
+  std::vector<cls_float4> frames;
+  std::vector<float> uv_host;
+  if (any) {
+    const std::vector<float> table = srgb8_decode_table();  // bytes [0, 1024): srgb8's decode
+    bytes.resize(table.size() * sizeof(float));
+    std::memcpy(bytes.data(), table.data(), bytes.size());
+    // each image once per use: colour (the pyramid) or height (level 0, float)
+    std::vector<int> colour_first(g.images.size(), -1), colour_count(g.images.size(), 0);
+    std::vector<int> height_first(g.images.size(), -1);
+    auto colour_levels = [&](int image) {
+      if (colour_first[size_t(image)] < 0) {
+        const size_t before = bytes.size();
+        colour_first[size_t(image)] = int(levels.size());
+        const TextureImage& im = *g.images[size_t(image)];
+        append_levels(build_mip_pyramid(im), format, bytes, levels);
+        colour_count[size_t(image)] = int(levels.size()) - colour_first[size_t(image)];
+        reports.push_back(TextureReport{im.path, im.width, im.height, colour_count[size_t(image)],
+                                        texel_format_name(format), bytes.size() - before});
+      }
+      return colour_first[size_t(image)];
+    };
+    auto height_level = [&](int image) {
+      if (height_first[size_t(image)] < 0) {
+        const size_t before = bytes.size();
+        height_first[size_t(image)] = int(levels.size());
+        const TextureImage& im = *g.images[size_t(image)];
+        append_height_level(im, bytes, levels);
+        reports.push_back(TextureReport{im.path, im.width, im.height, 1, "float1", bytes.size() - before});
+      }
+      return height_first[size_t(image)];
+    };
+    for (size_t mi = 0; mi < scene.materials.size(); ++mi) {
+      const Material& m = scene.materials[mi];
+      ClsMaterialTextures mt{};
+      for (int& k : mt.texture) k = -1;
+      mt.bump = mt.solid = -1;
+      const MaterialImages* images = mi < g.material_images.size() ? &g.material_images[mi] : nullptr;
+      for (size_t k = 0; k < m.textures.size(); ++k) {
+        const Texture& tex = m.textures[k];
+        if (!images || k >= images->textures.size() || images->textures[k] < 0)
+          throw RenderError("texture " + tex.file + " of material " + m.name + " was not read by the loader");
+        ClsTexture rec = make_texture_record(tex.coordinates, tex.wrap, tex.filter, tex.target);
+        rec.first_level = uint32_t(colour_levels(images->textures[k]));
+        rec.levels = uint32_t(colour_count[size_t(images->textures[k])]);
+        mt.texture[int(tex.target)] = int(records.size());
+        records.push_back(rec);
+      }
+      if (m.bump) {
+        if (!images || images->bump < 0)
+          throw RenderError("bump map " + m.bump->file + " of material " + m.name + " was not read by the loader");
+        ClsTexture rec = make_texture_record(m.bump->coordinates, m.bump->wrap, TextureFilter::Bilinear,
+                                             TextureTarget::Od);
+        rec.first_level = uint32_t(height_level(images->bump));
+        rec.levels = 1;
+        rec.bump_scale = float(m.bump->scale);
+        mt.bump = int(records.size());
+        records.push_back(rec);
+      }
+      if (m.solid) {
+        mt.solid = int(solids_host.size());
+        solids_host.push_back(make_solid(*m.solid));
+      }
+      mt.any = (!m.textures.empty() || m.bump || m.solid) ? 1u : 0u;
+      per_material.push_back(mt);
+    }
+    for (size_t o = 0; o < scene.objects.size(); ++o) spaces.push_back(make_object_space(scene.objects[o], g.objects[o]));
+    frames = cl_runtime::bump_frames(scene, g);
+    uv_host.reserve(2 * g.vertices.size());
+    for (const DrawVertex& v : g.vertices) {
+      uv_host.push_back(float(v.uv.x));
+      uv_host.push_back(float(v.uv.y));
+    }
+  }
+  try {
+    object_space = upload(ctx, spaces);
+    material_textures = upload(ctx, per_material);
+    textures = upload(ctx, records);
+    this->levels = upload(ctx, levels);
+    texels = upload(ctx, bytes);
+    solids = upload(ctx, solids_host);
+    bump_frames = upload(ctx, frames);
+    uvs = upload(ctx, uv_host);
+  } catch (const cl::Error& e) {
+    throw RenderError("uploading the textures to the OpenCL device: " + describe(e));
+  }
+}
+
+}  // namespace clshade::cl_runtime
