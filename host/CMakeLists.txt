@@ -70,6 +70,7 @@ set(CLSHADE_KERNELS
   kernels/shadow_types.h
   kernels/shadow_volumes.cl
   kernels/probes.cl
+  kernels/texture_probes.cl
 )
 set(EMBEDDED_KERNELS_CPP ${CMAKE_BINARY_DIR}/embedded_kernels.cpp)
 string(REPLACE ";" "|" CLSHADE_KERNELS_ARG "${CLSHADE_KERNELS}")

@@ -1,6 +1,6 @@
 /* Bump mapping (SPEC §6), width 1: the chapter's perturbed normal
  *   N′ = N + σ·(Bu·(N × Pv) − Bv·(N × Pu)) / |N|,  N = n̂·|Pu × Pv|,
- * σ = sign((Pu × Pv)·n̂), in object space, with B(u, v) = scale × the height
+ * σ = sign((Pu × Pv)·n̂) (+1 where it is 0), in object space, with B(u, v) = scale × the height
  * map's first channel, bilinear on level 0, and central differences one
  * texel apart: Bu = (B(u + 1/W, v) − B(u − 1/W, v))·W/2 (Bv likewise).
  * Pu, Pv are the triangle's, computed once per triangle on the host
@@ -26,7 +26,7 @@ CLS_INLINE float3 bump_normal(const ClsTexture* tx, ClsTexLevel lv, global const
   const float Bv = (bump_height(tx, lv, texels, uv + (float2)(0.0f, dv)) -
                     bump_height(tx, lv, texels, uv - (float2)(0.0f, dv))) * ((float)lv.height * 0.5f);
   const float3 c = cross(Pu.xyz, Pv.xyz);
-  const float sigma = sign(dot(c, n));
+  const float sigma = dot(c, n) >= 0.0f ? 1.0f : -1.0f; /* +1 on the fence, as the reference */
   const float3 N = length(c) * n + sigma * (Bu * cross(n, Pv.xyz) - Bv * cross(n, Pu.xyz));
   const float len2 = dot(N, N);
   return len2 > 0.0f && isfinite(len2) ? N / sqrt(len2) : n;

@@ -46,7 +46,7 @@ CLS_INLINE float3 texture_colour(const ClsTexture* tx, const ClsTexPixel* px, gl
     float2 corner[4];
     for (int k = 0; k < 4; ++k) corner[k] = centre + tex_corner_change(tx, px, os, uv0, uv1, uv2, &c, k) * size;
     if (!(isfinite(origin.x) && isfinite(origin.y))) return mean;
-    return tex_area(texels, lv0, corner, origin, tx->wrap, mean);
+    return tex_area(texels, lv0, corner, origin, centre, tx->wrap, mean);
   }
 #endif
   const float lambda = c.infinite ? INFINITY : tex_lambda(c.uv_dx, c.uv_dy, lv0);

@@ -127,6 +127,7 @@ CLS_INLINE float3 tex_level_bilinear(global const uchar* texels, ClsTexLevel lv,
 CLS_INLINE float3 tex_trilinear(global const uchar* texels, global const ClsTexLevel* lv, int levels, float2 uv,
                                 float lambda, uint wrap) {
   const int L = levels - 1;
+  if (isnan(lambda)) lambda = INFINITY; /* as the reference: a NaN λ is +∞ */
   if (!(lambda > 0.0f)) return tex_level_bilinear(texels, lv[0], uv, wrap);
   if (lambda >= (float)L) return tex_level_bilinear(texels, lv[L], uv, wrap);
   const float k = floor(lambda), f = lambda - k;
@@ -165,17 +166,34 @@ CLS_INLINE float area_twice(const float2* q, int n) {
   return a;
 }
 
+/* An integer texel coordinate moved by whole periods of the wrap (repeat:
+ * W, mirror: 2W) into [0, period): the same texels, small indices. */
+CLS_INLINE float tex_period_shift(float origin, int n, uint wrap) {
+#ifdef TEX_WRAP_ONLY
+  wrap = TEX_WRAP_ONLY;
+#endif
+  if (wrap == CLS_WRAP_CLAMP) return origin;
+  const float period = (wrap == CLS_WRAP_MIRROR ? 2.0f : 1.0f) * (float)n;
+  float k = fmod(origin, period);
+  return k < 0.0f ? k + period : k;
+}
+
 /* The area filter on level 0: `corner` holds the quadrilateral's corners in
  * (s, t) relative to the integer point `origin` (so small footprints keep
  * their digits); every texel counts with the area of its overlap, divided by
- * the quadrilateral's. A degenerate or oversized footprint (zero area, more
- * than CLS_AREA_MAX_TEXELS texels) takes the mean, `mean` (the last level). */
-CLS_INLINE float3 tex_area(global const uchar* texels, ClsTexLevel lv, const float2* corner, float2 origin, uint wrap,
-                           float3 mean) {
+ * the quadrilateral's (signed: either winding). A footprint with no area
+ * takes the texel under its centre `centre`; one over more than
+ * CLS_AREA_MAX_TEXELS texels the texture's mean, `mean` (the last level). */
+CLS_INLINE float3 tex_area(global const uchar* texels, ClsTexLevel lv, const float2* corner, float2 origin,
+                           float2 centre, uint wrap, float3 mean) {
   float2 lo = fmin(fmin(corner[0], corner[1]), fmin(corner[2], corner[3]));
   float2 hi = fmax(fmax(corner[0], corner[1]), fmax(corner[2], corner[3]));
   const float total = area_twice(corner, 4);
-  if (!(fabs(total) > 0.0f) || !isfinite(total)) return mean;
+  if (!isfinite(total)) return mean;
+  origin = (float2)(tex_period_shift(origin.x, lv.width, wrap), tex_period_shift(origin.y, lv.height, wrap));
+  if (!(fabs(total) > 0.0f))
+    return tex_fetch(texels, lv, tex_wrap(origin.x + floor(centre.x), lv.width, wrap),
+                     tex_wrap(origin.y + floor(centre.y), lv.height, wrap));
   const float r_lo = floor(lo.y), r_hi = floor(hi.y), i_lo = floor(lo.x), i_hi = floor(hi.x);
   if ((r_hi - r_lo + 1.0f) * (i_hi - i_lo + 1.0f) > (float)CLS_AREA_MAX_TEXELS) return mean;
   float3 sum = (float3)(0.0f);

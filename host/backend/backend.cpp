@@ -25,15 +25,6 @@ void refuse_transparency_until_implemented(const Scene& scene) {
 
 namespace {
 
-// Every material a drawn surface uses: each object's and each of its details'.
-template <class F>
-void for_each_used_material(const Scene& scene, F f) {
-  for (const Object& o : scene.objects) {
-    f(scene.materials[size_t(o.material)]);
-    for (const Detail& d : o.details) f(scene.materials[size_t(d.material)]);
-  }
-}
-
 [[noreturn]] void refuse(const Scene& scene, const std::string& place, const char* what, const char* section) {
   throw InputError(scene.path, place,
                    fmt::format("{} are not drawn yet by this backend (SPEC {}); --backend host draws them", what,
@@ -41,24 +32,6 @@ void for_each_used_material(const Scene& scene, F f) {
 }
 
 }  // namespace
-
-void refuse_textures_until_implemented(const Scene& scene) {
-  for_each_used_material(scene, [&](const Material& m) {
-    if (!m.textures.empty()) refuse(scene, "/materials/" + m.name + "/texture", "textures", "§5");
-  });
-}
-
-void refuse_bump_until_implemented(const Scene& scene) {
-  for_each_used_material(scene, [&](const Material& m) {
-    if (m.bump) refuse(scene, "/materials/" + m.name + "/bump", "bump maps", "§6");
-  });
-}
-
-void refuse_solid_until_implemented(const Scene& scene) {
-  for_each_used_material(scene, [&](const Material& m) {
-    if (m.solid) refuse(scene, "/materials/" + m.name + "/solid", "solid textures", "§6");
-  });
-}
 
 void refuse_details_until_implemented(const Scene& scene) {
   for (size_t i = 0; i < scene.objects.size(); ++i)

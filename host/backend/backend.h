@@ -54,13 +54,8 @@ class Backend {
 // kernels capture and composite layers: exit 2 naming the first transparent
 // material an object uses (screen door included).
 void refuse_transparency_until_implemented(const Scene& scene);
-// Surface detail (SPEC §5, §6) likewise, one function per feature so that
-// each is deleted with the kernels that draw it: exit 2 naming the first
-// material (an object's or a detail's) with a texture, a bump map or a solid
-// texture, or the first object with details.
-void refuse_textures_until_implemented(const Scene& scene);
-void refuse_bump_until_implemented(const Scene& scene);
-void refuse_solid_until_implemented(const Scene& scene);
+// Detail polygons (SPEC §6) likewise, deleted with the kernels that draw
+// them: exit 2 naming the first object with details.
 void refuse_details_until_implemented(const Scene& scene);
 
 // kind: "opencl" (device: "platform substring[:device substring]", "" =

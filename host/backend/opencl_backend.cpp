@@ -36,9 +36,6 @@ class OpenCLBackend : public Backend {
   std::unique_ptr<SceneRenderer> load(const Scene& scene, const SceneGeometry& geometry,
                                       const KernelOptions& options) override {
     refuse_transparency_until_implemented(scene);
-    refuse_textures_until_implemented(scene);
-    refuse_bump_until_implemented(scene);
-    refuse_solid_until_implemented(scene);
     refuse_details_until_implemented(scene);
     return std::make_unique<OpenCLSceneRenderer>(rt_, scene, geometry, options);
   }

@@ -1,0 +1,82 @@
+/* Probe kernels of the texturing stage: each runs one kernel-side function
+ * of texture_sampling.h, texture_coords.h, bump.h or solid_noise.h on
+ * arrays of inputs, so tests/opencl/texture_test.cpp can compare it with
+ * the reference's twin (host/reference/, double) on thousands of random
+ * cases. Built only by the tests, into a program with HAS_TEXTURING. */
+#if HAS_TEXTURING
+
+/* One texture sample per work-item: in[k] = (u, v, λ, unused), the
+ * texture record textures[0] says filter and wrap; area reads its four
+ * corners (s, t on level 0, absolute) from quads[4k … 4k+3]. */
+kernel void probe_texture_sample(global const ClsTexture* textures, global const ClsTexLevel* levels,
+                                 global const uchar* texels, global const float4* in, global const float2* quads,
+                                 global float4* out, uint count) {
+  uint k = get_global_id(0);
+  if (k >= count) return;
+  const ClsTexture tx = textures[0];
+  global const ClsTexLevel* lv = levels + tx.first_level;
+  const float2 uv = in[k].xy;
+  float3 c;
+  if (tx.filter == CLS_FILTER_NEAREST) {
+    c = tex_nearest(texels, lv[0], uv.x * (float)lv[0].width, uv.y * (float)lv[0].height, tx.wrap);
+  } else if (tx.filter == CLS_FILTER_BILINEAR) {
+    c = tex_level_bilinear(texels, lv[0], uv, tx.wrap);
+  } else if (tx.filter == CLS_FILTER_TRILINEAR) {
+    c = tex_trilinear(texels, lv, (int)tx.levels, uv, in[k].z, tx.wrap);
+  } else {
+    const float3 mean = tex_fetch(texels, lv[tx.levels - 1], 0, 0);
+    float2 centre = 0.25f * (quads[4 * k] + quads[4 * k + 1] + quads[4 * k + 2] + quads[4 * k + 3]);
+    float2 origin = floor(centre), corner[4];
+    for (int q = 0; q < 4; ++q) corner[q] = quads[4 * k + q] - origin;
+    c = tex_area(texels, lv[0], corner, origin, centre - origin, tx.wrap, mean);
+  }
+  out[k] = (float4)(c, 0.0f);
+}
+
+/* Level of detail and coordinates at a pixel: per work-item a triangle
+ * (world vertices tri[3k … 3k+2], their uv tri_uv[3k … 3k+2]) and a pixel
+ * pix[k]; textures[0] gives mapping and scale, object_space[0] the object.
+ * out[2k] = (u, v, λ, infinite), out[2k+1] = (∂u/∂x, ∂u/∂y, ∂v/∂x, ∂v/∂y). */
+kernel void probe_texture_coord(constant ClsFrame* frame, global const ClsTexture* textures,
+                                global const ClsObjectSpace* object_space, global const ClsTexLevel* levels,
+                                global const float4* tri, global const float2* tri_uv, global const int2* pix,
+                                global float4* out, uint count) {
+  uint k = get_global_id(0);
+  if (k >= count) return;
+  const ClsTexture tx = textures[0];
+  const float3 P0 = tri[3 * k].xyz, P1 = tri[3 * k + 1].xyz, P2 = tri[3 * k + 2].xyz;
+  vec3_w1 o, d;
+  const int i = pix[k].x, j = pix[k].y;
+  pixel_ray_w1(frame, (float)i, (float)j, &o, &d);
+  const vec3_w1 b = ray_barycentrics_w1(o, d, P0, P1, P2, 0);
+  const float3 P = v3_blend_w1(P0, P1, P2, b);
+  const ClsTexPixel px = tex_pixel(frame, object_space, P0, P1, P2, P, b, i, j, 0, b, (float4)(0.0f));
+  const ClsTexCoord c = tex_coord(&tx, &px, object_space, tri_uv[3 * k], tri_uv[3 * k + 1], tri_uv[3 * k + 2]);
+  const float lambda = c.infinite ? INFINITY : tex_lambda(c.uv_dx, c.uv_dy, levels[tx.first_level]);
+  out[2 * k] = (float4)(c.uv, lambda, (float)c.infinite);
+  out[2 * k + 1] = (float4)(c.uv_dx.x, c.uv_dy.x, c.uv_dx.y, c.uv_dy.y);
+}
+
+/* Bump: in[3k] = (n̂, u), in[3k+1] = (Pu, v), in[3k+2] = (Pv, 1, or 0 for
+ * a singular map); out[k] = N′ (object space, unit). */
+kernel void probe_bump_normal(global const ClsTexture* textures, global const ClsTexLevel* levels,
+                              global const uchar* texels, global const float4* in, global float4* out, uint count) {
+  uint k = get_global_id(0);
+  if (k >= count) return;
+  const ClsTexture tx = textures[0];
+  const float4 a = in[3 * k], b = in[3 * k + 1], c = in[3 * k + 2];
+  const float3 n = bump_normal(&tx, levels[tx.first_level], texels, (float2)(a.w, b.w), (float4)(b.xyz, c.w),
+                               (float4)(c.xyz, c.w), a.xyz);
+  out[k] = (float4)(n, 0.0f);
+}
+
+/* Noise, turbulence and the solid colour at p = in[k].xyz (octaves in .w):
+ * out[k] = (noise, turbulence, the solid texture solids[0]'s t, unused). */
+kernel void probe_solid(global const ClsSolid* solids, global const float4* in, global float4* out, uint count) {
+  uint k = get_global_id(0);
+  if (k >= count) return;
+  const float3 p = in[k].xyz;
+  out[k] = (float4)(perlin_noise(p), perlin_turbulence(p, (int)in[k].w), solid_pattern_t(solids, p), 0.0f);
+}
+
+#endif

@@ -1,0 +1,608 @@
+// The texturing stage's kernel functions (kernels/texture_sampling.h,
+// texture_coords.h, bump.h, solid_noise.h, through kernels/texture_probes.cl)
+// and the kernels' pyramid builder (host/opencl/device_textures.cpp) against
+// the reference's twins (host/reference/: mip_pyramid, texture_sampler,
+// texture_lod, bump, solid_noise; double, no shared code) on thousands of
+// random inputs. Each check prints its worst error beside its tolerance.
+//
+// The kernels take float inputs; each twin is given the same float values
+// (converted exactly to double), so what is measured is the kernels' own
+// arithmetic, not the rounding of their inputs (docs/accuracy.md states that).
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <cstring>
+#include <cstdio>
+#include <limits>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "geometry/uv_mapping.h"
+#include "opencl/device_records.h"
+#include "opencl/device_textures.h"
+#include "reference/bump.h"
+#include "reference/mip_pyramid.h"
+#include "reference/solid_noise.h"
+#include "reference/texture_lod.h"
+#include "reference/texture_sampler.h"
+#include "scene/camera.h"
+#include "support/kernel_harness.h"
+
+namespace clshade {
+namespace {
+
+using namespace cl_runtime;
+using clshade::testing::buffer_of;
+using clshade::testing::output_buffer;
+using clshade::testing::read_back;
+using clshade::testing::run_1d;
+using clshade::testing::runtime;
+
+struct Worst {
+  std::string what;
+  double tolerance;
+  double value = 0;
+  std::string where;
+  void add(double e, const std::string& at) {
+    if (!(e <= value)) {  // NaN counts as the worst
+      value = std::isnan(e) ? std::numeric_limits<double>::infinity() : e;
+      where = at;
+    }
+  }
+  ~Worst() {
+    std::printf("[worst] %-70s %.3g (tolerance %.3g)%s%s\n", what.c_str(), value, tolerance, where.empty() ? "" : " at ",
+                where.c_str());
+  }
+  bool ok() const { return value <= tolerance; }
+};
+
+double max_abs(const glm::dvec3& a, const glm::dvec3& b) {
+  const glm::dvec3 d = glm::abs(a - b);
+  return std::max({d.x, d.y, d.z});
+}
+
+// A kernel and its arguments, whose buffers it keeps alive until it has run
+// (clSetKernelArg does not retain them).
+struct KernelCall {
+  cl::Kernel kernel;
+  std::vector<cl::Buffer> keep;
+  cl_uint next = 0;
+  KernelCall(cl::Program& p, const char* name) : kernel(p, name) {}
+  template <class T>
+  KernelCall& in(const std::vector<T>& v) { return buffer(buffer_of(v)); }
+  KernelCall& buffer(const cl::Buffer& b) {
+    keep.push_back(b);
+    kernel.setArg(next++, keep.back());
+    return *this;
+  }
+  KernelCall& count(size_t n) {
+    kernel.setArg(next++, cl_uint(n));
+    return *this;
+  }
+  void run(size_t n) { run_1d(kernel, n); }
+};
+
+// A program with every texturing feature (generic: all filters, wraps and
+// mappings) and the probes, for texel format f.
+cl::Program probe_program(TexelFormat f) {
+  Scene scene;
+  Material m;
+  m.textures.push_back(Texture{});
+  m.bump = BumpMap{};
+  m.solid = SolidTexture{};
+  scene.materials.push_back(m);
+  scene.objects.push_back(Object{});
+  KernelOptions o;
+  o.specialise = false;
+  o.texels = f;
+  auto files = render_program_files();
+  files.push_back("texture_probes.cl");
+  const std::string src = assemble_program(program_defines(scene_features(scene), o, false), files);
+  return get_program(runtime(), src, build_options(o));
+}
+
+TextureImage random_image(std::mt19937& rng, int w, int h) {
+  std::uniform_real_distribution<float> u(0, 1);
+  TextureImage im;
+  im.width = w;
+  im.height = h;
+  im.texels.resize(size_t(w) * h);
+  for (auto& t : im.texels) t = glm::vec3(u(rng), u(rng), u(rng));
+  return im;
+}
+
+// The image's pyramid as the kernels read it (format f), and the reference's
+// pyramid of the same image with every level stored as format f stores it.
+struct DeviceImage {
+  std::vector<uint8_t> bytes;
+  std::vector<ClsTexLevel> levels;
+  ref::MipPyramid reference;
+};
+
+double as_stored(double v, TexelFormat f) {
+  const float x = float(v);
+  if (f == TexelFormat::Half) return half_round_trip(x);
+  if (f == TexelFormat::Srgb8) return float(srgb_decode_exact(srgb8_code(x) / 255.0));
+  return x;
+}
+
+DeviceImage device_image(const TextureImage& im, TexelFormat f) {
+  DeviceImage d;
+  const std::vector<float> table = srgb8_decode_table();
+  d.bytes.resize(1024);
+  std::memcpy(d.bytes.data(), table.data(), 1024);
+  append_levels(build_mip_pyramid(im), f, d.bytes, d.levels);
+  d.reference = ref::build_mip_pyramid(im);
+  for (auto& level : d.reference.levels)
+    for (auto& t : level.texels) t = glm::dvec3(as_stored(t.x, f), as_stored(t.y, f), as_stored(t.z, f));
+  return d;
+}
+
+// --- the pyramid -------------------------------------------------------------
+
+TEST(TexturePyramid, MatchesTheReferencesBuilder) {
+  std::mt19937 rng(11);
+  Worst worst{"kernels' pyramid vs reference's (sizes 1x1 … 67x45, 5x3, 1xN, Nx1), float texels", 1e-6};
+  const std::vector<std::pair<int, int>> sizes = {{1, 1}, {5, 3}, {1, 9}, {9, 1}, {2, 2}, {7, 7},
+                                                  {16, 8}, {67, 45}, {64, 64}, {3, 50}, {256, 1}};
+  for (auto [w, h] : sizes) {
+    const TextureImage im = random_image(rng, w, h);
+    const auto mine = build_mip_pyramid(im);
+    const ref::MipPyramid theirs = ref::build_mip_pyramid(im);
+    ASSERT_EQ(mine.size(), theirs.levels.size()) << w << "x" << h;
+    for (size_t k = 0; k < mine.size(); ++k) {
+      ASSERT_EQ(mine[k].width, theirs.levels[k].width);
+      ASSERT_EQ(mine[k].height, theirs.levels[k].height);
+      for (size_t t = 0; t < mine[k].texels.size(); ++t)
+        worst.add(max_abs(glm::dvec3(mine[k].texels[t]), theirs.levels[k].texels[t]),
+                  std::to_string(w) + "x" + std::to_string(h) + " level " + std::to_string(k));
+    }
+  }
+  EXPECT_TRUE(worst.ok());
+}
+
+TEST(TexturePyramid, LevelSizesAndFormatBytes) {
+  std::mt19937 rng(3);
+  const TextureImage im = random_image(rng, 5, 3);
+  const auto p = build_mip_pyramid(im);
+  ASSERT_EQ(p.size(), 3u);  // 5x3, 2x1, 1x1
+  EXPECT_EQ(p[1].width, 2);
+  EXPECT_EQ(p[1].height, 1);
+  for (TexelFormat f : {TexelFormat::Float, TexelFormat::Half, TexelFormat::Srgb8}) {
+    std::vector<uint8_t> bytes;
+    std::vector<ClsTexLevel> levels;
+    append_levels(p, f, bytes, levels);
+    const size_t per = f == TexelFormat::Float ? 16 : f == TexelFormat::Half ? 8 : 4;
+    ASSERT_EQ(levels.size(), 3u);
+    EXPECT_EQ(levels[1].offset % 16, 0u);
+    EXPECT_GE(bytes.size(), levels[2].offset + per);
+    EXPECT_EQ(levels[1].offset, (15 * per + 15) / 16 * 16);
+  }
+}
+
+// --- sampling -------------------------------------------------------------------
+
+struct SampleRun {
+  std::vector<glm::vec4> in;
+  std::vector<glm::vec2> quads;
+};
+
+std::vector<glm::vec4> run_samples(cl::Program& prog, const DeviceImage& d, ClsTexture tx, const SampleRun& r) {
+  const size_t n = r.in.size();
+  cl::Buffer out = output_buffer<glm::vec4>(n);
+  const std::vector<glm::vec2> quads = r.quads.empty() ? std::vector<glm::vec2>(4) : r.quads;
+  KernelCall(prog, "probe_texture_sample")
+      .in(std::vector<ClsTexture>{tx}).in(d.levels).in(d.bytes).in(r.in).in(quads).buffer(out).count(n).run(n);
+  return read_back<glm::vec4>(out, n);
+}
+
+const char* wrap_name(Wrap w) { return w == Wrap::Repeat ? "repeat" : w == Wrap::Clamp ? "clamp" : "mirror"; }
+
+// (u, v) at random, at exact texel centres and edges, negative and huge.
+std::vector<glm::vec4> sample_points(std::mt19937& rng, int w, int h, int n) {
+  std::uniform_real_distribution<float> u01(0, 1), wide(-3, 4), huge(-1e3f, 1e3f);
+  std::uniform_int_distribution<int> pick(0, 3), col(-2 * w, 3 * w), row(-2 * h, 3 * h);
+  std::vector<glm::vec4> v;
+  for (int k = 0; k < n; ++k) {
+    switch (pick(rng)) {
+      case 0: v.push_back({u01(rng), u01(rng), 0, 0}); break;
+      case 1: v.push_back({wide(rng), wide(rng), 0, 0}); break;
+      case 2: v.push_back({huge(rng), huge(rng), 0, 0}); break;
+      default: {  // centres and edges: (i + ½)/W or i/W
+        const float fi = float(col(rng)) + (k % 2 ? 0.5f : 0.0f), fr = float(row(rng)) + (k % 3 ? 0.5f : 0.0f);
+        v.push_back({fi / float(w), fr / float(h), 0, 0});
+      }
+    }
+  }
+  return v;
+}
+
+class TextureSampling : public ::testing::TestWithParam<TexelFormat> {};
+
+TEST_P(TextureSampling, NearestBilinearTrilinearMatchTheReference) {
+  const TexelFormat f = GetParam();
+  cl::Program prog = probe_program(f);
+  std::mt19937 rng(5);
+  const double tol = 2e-6;  // float texel arithmetic on values in [0, 1]
+  for (auto [w, h] : std::vector<std::pair<int, int>>{{16, 8}, {5, 3}, {1, 7}, {37, 1}, {64, 64}}) {
+    const TextureImage im = random_image(rng, w, h);
+    const DeviceImage d = device_image(im, f);
+    for (Wrap wrap : {Wrap::Repeat, Wrap::Clamp, Wrap::Mirror}) {
+      for (TextureFilter filter : {TextureFilter::Nearest, TextureFilter::Bilinear, TextureFilter::Trilinear}) {
+        ClsTexture tx = make_texture_record(TextureCoordinates{}, wrap, filter, TextureTarget::Od);
+        tx.first_level = 0;
+        tx.levels = uint32_t(d.levels.size());
+        SampleRun run;
+        run.in = sample_points(rng, w, h, 3000);
+        std::uniform_real_distribution<float> lambda(-2.0f, float(d.levels.size()) + 2.0f);
+        for (auto& p : run.in) p.z = lambda(rng);
+        run.in[0].z = std::numeric_limits<float>::infinity();
+        run.in[1].z = std::nanf("");
+        run.in[2].z = -std::numeric_limits<float>::infinity();
+        const auto got = run_samples(prog, d, tx, run);
+        static const char* fname[] = {"nearest", "bilinear", "trilinear"};
+        Worst worst{std::string(fname[int(filter)]) + " " + wrap_name(wrap) + " " + std::to_string(w) + "x" +
+                        std::to_string(h) + " (" + texel_format_name(f) + ") vs reference",
+                    tol};
+        for (size_t k = 0; k < run.in.size(); ++k) {
+          const glm::dvec2 uv(run.in[k].x, run.in[k].y);
+          // the kernel forms s = u·W in float: the reference is given that s
+          const double s = double(float(run.in[k].x * float(w))), t = double(float(run.in[k].y * float(h)));
+          glm::dvec3 want;
+          if (filter == TextureFilter::Nearest) want = ref::sample_nearest(d.reference.base(), s, t, wrap);
+          else if (filter == TextureFilter::Bilinear) want = ref::sample_bilinear(d.reference.base(), s, t, wrap);
+          else {
+            // level k at (u·W_k, v·H_k), each formed in float by the kernel
+            const double lam = run.in[k].z;
+            const int L = d.reference.last();
+            auto level = [&](int lv) {
+              const auto& l = d.reference.levels[size_t(lv)];
+              return ref::sample_bilinear(l, double(float(run.in[k].x * float(l.width))),
+                                          double(float(run.in[k].y * float(l.height))), wrap);
+            };
+            if (std::isnan(lam) || lam >= L) want = level(L);
+            else if (!(lam > 0)) want = level(0);
+            else {
+              const int k0 = int(std::floor(lam));
+              const double fr = float(lam) - float(k0);
+              want = (1 - fr) * level(k0) + fr * level(k0 + 1);
+            }
+          }
+          worst.add(max_abs(glm::dvec3(got[k]), want),
+                    "uv (" + std::to_string(uv.x) + ", " + std::to_string(uv.y) + ") λ " + std::to_string(run.in[k].z));
+        }
+        EXPECT_TRUE(worst.ok());
+      }
+    }
+  }
+}
+
+TEST_P(TextureSampling, AreaFilterMatchesTheReference) {
+  const TexelFormat f = GetParam();
+  cl::Program prog = probe_program(f);
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> centre(-40, 40), size_exp(-2, 1.3), jitter(-0.3, 0.3), angle(0, 6.2831853);
+  for (auto [w, h] : std::vector<std::pair<int, int>>{{16, 8}, {5, 3}, {32, 32}}) {
+    const DeviceImage d = device_image(random_image(rng, w, h), f);
+    const ref::AreaFilter area(d.reference.base());
+    for (Wrap wrap : {Wrap::Repeat, Wrap::Clamp, Wrap::Mirror}) {
+      ClsTexture tx = make_texture_record(TextureCoordinates{}, wrap, TextureFilter::Area, TextureTarget::Od);
+      tx.levels = uint32_t(d.levels.size());
+      SampleRun run;
+      std::vector<std::array<glm::dvec2, 4>> quads;
+      for (int k = 0; k < 1500; ++k) {
+        // a random convex quadrilateral: a rotated, stretched square with its corners moved
+        const glm::dvec2 c(centre(rng), centre(rng));
+        const double a = std::pow(10.0, size_exp(rng)), b = std::pow(10.0, size_exp(rng)), th = angle(rng);
+        const glm::dvec2 ex(std::cos(th), std::sin(th)), ey(-std::sin(th), std::cos(th));
+        std::array<glm::dvec2, 4> q;
+        const double sx[4] = {-1, 1, 1, -1}, sy[4] = {-1, -1, 1, 1};
+        for (int i = 0; i < 4; ++i) {
+          const glm::dvec2 p = c + ex * (a * (sx[i] + jitter(rng))) + ey * (b * (sy[i] + jitter(rng)));
+          q[size_t(i)] = glm::dvec2(glm::vec2(p));  // the float corners the kernel gets
+          run.quads.push_back(glm::vec2(p));
+        }
+        quads.push_back(q);
+        run.in.push_back(glm::vec4(0));
+      }
+      const auto got = run_samples(prog, d, tx, run);
+      Worst worst{std::string("area ") + wrap_name(wrap) + " " + std::to_string(w) + "x" + std::to_string(h) + " (" +
+                      texel_format_name(f) + ") vs reference, footprints 0.01 … 20 texels (float sums)",
+                  5e-5};
+      for (size_t k = 0; k < quads.size(); ++k) worst.add(max_abs(glm::dvec3(got[k]), area.mean(quads[k], wrap)),
+                                                          "quad " + std::to_string(k));
+      EXPECT_TRUE(worst.ok());
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Formats, TextureSampling,
+                         ::testing::Values(TexelFormat::Float, TexelFormat::Half, TexelFormat::Srgb8),
+                         [](const auto& info) { return std::string(texel_format_name(info.param)); });
+
+// The formats' own error: what half and srgb8 store against the float texel.
+TEST(TextureFormats, StorageErrorIsWithinItsBound) {
+  std::mt19937 rng(2);
+  std::uniform_real_distribution<float> u(0, 1);
+  Worst half{"half texel vs float, values in [0, 1] (2^-12, half an ulp below 1)", 0x1p-12};
+  Worst srgb{"srgb8 texel vs float, values in [0, 1] (half the code step at 1)", 4.5e-3};
+  for (int k = 0; k < 100000; ++k) {
+    const float v = u(rng);
+    half.add(std::abs(double(half_round_trip(v)) - v), std::to_string(v));
+    srgb.add(std::abs(srgb_decode_exact(srgb8_code(v) / 255.0) - v), std::to_string(v));
+  }
+  EXPECT_TRUE(half.ok());
+  EXPECT_TRUE(srgb.ok());
+  EXPECT_EQ(srgb8_code(0.0f), 0);
+  EXPECT_EQ(srgb8_code(1.0f), 255);
+  EXPECT_EQ(srgb8_code(2.0f), 255);  // clamped
+}
+
+// --- coordinates and λ ------------------------------------------------------------
+
+TEST(TextureCoords, DerivativesAndLambdaMatchTheReference) {
+  cl::Program prog = probe_program(TexelFormat::Float);
+  std::mt19937 rng(21);
+  std::uniform_real_distribution<double> u(-1, 1), dist(2, 40);
+  std::uniform_int_distribution<int> px(0, 319), py(0, 239);
+  Scene scene;
+  scene.image.width = 320;
+  scene.image.height = 240;
+  scene.camera.eye = glm::dvec3(0, 0, 0);
+  scene.camera.target = glm::dvec3(0, 0, -1);
+  scene.camera.fovy = 50;
+  scene.camera.near = 0.1;
+  scene.camera.far = 100;
+  const CameraMatrices cm = camera_matrices(scene.camera, 320, 240);
+  const ClsFrame frame = make_frame(scene, 16);
+  const int W = 256, H = 128;
+  std::vector<ClsTexLevel> levels{ClsTexLevel{W, H, 0, 0}};
+  for (UvMapping mapping : {UvMapping::Uv, UvMapping::Planar, UvMapping::Spherical, UvMapping::Cylindrical}) {
+    Object object;
+    object.transform.translate = glm::dvec3(0.3, -0.2, -8);
+    object.transform.rotate_axis = glm::dvec3(1, 2, 3);
+    object.transform.rotate_degrees = 35;
+    object.transform.scale = glm::dvec3(2, 1.5, 1);
+    ObjectRange range;
+    range.box_lo = glm::dvec3(-1, -1, -0.5);
+    range.box_hi = glm::dvec3(1, 1.2, 0.5);
+    const ClsObjectSpace os = make_object_space(object, range);
+    TextureCoordinates coords;
+    coords.mapping = mapping;
+    coords.axis = mapping == UvMapping::Planar ? PlanarAxis::Z : PlanarAxis::Auto;
+    coords.scale_uv = glm::dvec2(2, 3);
+    coords.offset = glm::dvec2(0.25, -0.5);
+    ClsTexture tx = make_texture_record(coords, Wrap::Repeat, TextureFilter::Trilinear, TextureTarget::Od);
+    tx.levels = 1;
+    const glm::dmat4 M = object.transform.matrix(), inv = glm::inverse(M);
+    const MappingBox box{range.box_lo, range.box_hi};
+    std::vector<glm::vec4> tri;
+    std::vector<glm::vec2> tri_uv;
+    std::vector<glm::ivec2> pix;
+    std::vector<std::array<glm::dvec3, 3>> tris;
+    std::vector<std::array<glm::dvec2, 3>> uvs;
+    const int n = 2000;
+    for (int k = 0; k < n; ++k) {
+      // a triangle around the point a random pixel's ray meets at a random distance
+      const glm::ivec2 p(px(rng), py(rng));
+      const Ray ray = camera_ray(cm, pixel_ndc(p.x, p.y, 320, 240));
+      const glm::dvec3 X = ray.origin + glm::normalize(ray.direction) * dist(rng);
+      std::array<glm::dvec3, 3> P;
+      std::array<glm::dvec2, 3> uv;
+      for (int c = 0; c < 3; ++c) {
+        P[size_t(c)] = glm::dvec3(glm::vec3(X + glm::dvec3(u(rng), u(rng), u(rng))));  // float vertices
+        uv[size_t(c)] = glm::dvec2(glm::vec2(float(u(rng)), float(u(rng))));
+        tri.push_back(glm::vec4(glm::vec3(P[size_t(c)]), 0));
+        tri_uv.push_back(glm::vec2(uv[size_t(c)]));
+      }
+      tris.push_back(P);
+      uvs.push_back(uv);
+      pix.push_back(p);
+    }
+    cl::Buffer out = output_buffer<glm::vec4>(2 * n);
+    KernelCall(prog, "probe_texture_coord")
+        .in(std::vector<ClsFrame>{frame}).in(std::vector<ClsTexture>{tx}).in(std::vector<ClsObjectSpace>{os})
+        .in(levels).in(tri).in(tri_uv).in(pix).buffer(out).count(n).run(n);
+    const auto got = read_back<glm::vec4>(out, 2 * n);
+    static const char* mname[] = {"uv", "planar", "cylindrical", "spherical"};
+    // (u, v): the float ray/plane point at distances up to 40 is off by
+    // ~40·2^-24 along the ray, its barycentrics by that over the triangle's
+    // height, times |Δuv| ≤ 2 and scale_uv ≤ 3 (random, some thin)
+    Worst wuv{std::string(mname[int(mapping)]) + ": (u, v) vs reference", 1e-3};
+    Worst wd{std::string(mname[int(mapping)]) + ": ∂(u, v)/∂(x, y) vs reference, relative to |∂|", 3e-4};
+    Worst wl{std::string(mname[int(mapping)]) + ": λ vs reference (W×H = 256×128)", 3e-4};
+    const UvMapper mapper(coords, box);
+    int grazing = 0;
+    for (int k = 0; k < n; ++k) {
+      const auto& P = tris[size_t(k)];
+      const glm::dvec2 centre(pix[size_t(k)].x + 0.5, pix[size_t(k)].y + 0.5);
+      const auto ab = ref::plane_weights_at(cm, P, centre, 320, 240);
+      if (!ab) continue;
+      const ref::WeightDerivatives wd_ab = ref::plane_weight_derivatives(cm.view_projection, P, *ab, 320, 240);
+      if (!wd_ab.finite) continue;
+      // grazing planes are ill-conditioned in float (the point along the ray
+      // moves by ε/cos): those the renderer meets are measured whole-frame
+      const glm::dvec3 nrm = glm::normalize(glm::cross(P[1] - P[0], P[2] - P[0]));
+      const Ray ray = camera_ray(cm, pixel_ndc(pix[size_t(k)].x, pix[size_t(k)].y, 320, 240));
+      if (std::abs(glm::dot(nrm, glm::normalize(ray.direction))) < 0.2) {
+        ++grazing;
+        continue;
+      }
+      const glm::dvec3 X = P[0] + ab->x * (P[1] - P[0]) + ab->y * (P[2] - P[0]);
+      const glm::dvec3 dXdx = wd_ab.d_dx.x * (P[1] - P[0]) + wd_ab.d_dx.y * (P[2] - P[0]);
+      const glm::dvec3 dXdy = wd_ab.d_dy.x * (P[1] - P[0]) + wd_ab.d_dy.y * (P[2] - P[0]);
+      glm::dvec2 uv, du_dx, du_dy;  // (u, v) and its derivatives, after scale_uv
+      if (mapping == UvMapping::Uv) {
+        const auto& t = uvs[size_t(k)];
+        uv = t[0] + ab->x * (t[1] - t[0]) + ab->y * (t[2] - t[0]);
+        uv = uv * coords.scale_uv + coords.offset;
+        du_dx = (wd_ab.d_dx.x * (t[1] - t[0]) + wd_ab.d_dx.y * (t[2] - t[0])) * coords.scale_uv;
+        du_dy = (wd_ab.d_dy.x * (t[1] - t[0]) + wd_ab.d_dy.y * (t[2] - t[0])) * coords.scale_uv;
+      } else {
+        const glm::dvec3 p = glm::dvec3(inv * glm::dvec4(X, 1));
+        const glm::dmat3 inv3(inv);
+        const ref::MappingJacobian J = ref::mapping_jacobian(mapping, resolve_planar_axis(coords.axis, box), box, p);
+        if (J.infinite) continue;
+        uv = mapper.at(p, glm::dvec2(0));
+        const glm::dvec3 dpx = inv3 * dXdx, dpy = inv3 * dXdy;
+        du_dx = glm::dvec2(glm::dot(J.du, dpx), glm::dot(J.dv, dpx)) * coords.scale_uv;
+        du_dy = glm::dvec2(glm::dot(J.du, dpy), glm::dot(J.dv, dpy)) * coords.scale_uv;
+        if (mapping != UvMapping::Planar) {  // u across the atan2 seam from the float point: a whole turn
+          const double turn = coords.scale_uv.x, du = got[size_t(2 * k)].x - uv.x;
+          uv.x += turn * std::round(du / turn);
+        }
+      }
+      const glm::dvec2 st_dx(du_dx.x * W, du_dx.y * H), st_dy(du_dy.x * W, du_dy.y * H);
+      const double want_lambda = ref::lod_lambda(st_dx, st_dy);
+      const glm::vec4 a = got[size_t(2 * k)], b = got[size_t(2 * k + 1)];
+      const std::string at = "pixel (" + std::to_string(pix[size_t(k)].x) + ", " + std::to_string(pix[size_t(k)].y) + ")";
+      wuv.add(std::max(std::abs(a.x - uv.x), std::abs(a.y - uv.y)), at);
+      const double scale = std::max({glm::length(du_dx), glm::length(du_dy), 1e-30});
+      wd.add(std::max({std::abs(b.x - du_dx.x), std::abs(b.y - du_dy.x), std::abs(b.z - du_dx.y),
+                       std::abs(b.w - du_dy.y)}) / scale, at);
+      wl.add(std::abs(a.z - want_lambda), at);
+    }
+    std::printf("%s: %d of %d triangles grazing (|cos| < 0.2), left out\n", mname[int(mapping)], grazing, n);
+    EXPECT_LT(grazing, n / 4);
+    EXPECT_TRUE(wuv.ok());
+    EXPECT_TRUE(wd.ok());
+    EXPECT_TRUE(wl.ok());
+  }
+}
+
+// --- bump --------------------------------------------------------------------------
+
+TEST(BumpKernel, PerturbedNormalMatchesTheReference) {
+  cl::Program prog = probe_program(TexelFormat::Float);
+  std::mt19937 rng(31);
+  std::uniform_real_distribution<double> u(-1, 1), u01(0, 1);
+  const int W = 32, H = 16;
+  ref::MipLevel height{W, H, {}};
+  std::vector<uint8_t> bytes(1024);
+  std::vector<ClsTexLevel> levels{ClsTexLevel{W, H, 1024, 0}};
+  for (int k = 0; k < W * H; ++k) {
+    const float h = float(u01(rng));
+    height.texels.push_back(glm::dvec3(h));
+    const size_t at = bytes.size();
+    bytes.resize(at + 4);
+    std::memcpy(bytes.data() + at, &h, 4);
+  }
+  for (Wrap wrap : {Wrap::Repeat, Wrap::Clamp, Wrap::Mirror}) {
+    BumpMap bm;
+    bm.scale = 0.05;
+    ClsTexture tx = make_texture_record(bm.coordinates, wrap, TextureFilter::Bilinear, TextureTarget::Od);
+    tx.bump_scale = float(bm.scale);
+    tx.levels = 1;
+    const int n = 3000;
+    std::vector<glm::vec4> in;
+    std::vector<glm::dvec3> ns;
+    std::vector<ref::TriangleTangents> tangents;
+    std::vector<glm::dvec2> uvs;
+    for (int k = 0; k < n; ++k) {
+      const glm::dvec3 nh = glm::dvec3(glm::vec3(glm::normalize(glm::dvec3(u(rng), u(rng), u(rng)))));
+      ref::TriangleTangents t;
+      t.Pu = glm::dvec3(glm::vec3(u(rng), u(rng), u(rng)));
+      t.Pv = glm::dvec3(glm::vec3(u(rng), u(rng), u(rng)));
+      t.singular = k % 50 == 0;
+      const glm::dvec2 uv(float(3 * u(rng)), float(3 * u(rng)));
+      in.push_back(glm::vec4(glm::vec3(nh), float(uv.x)));
+      in.push_back(glm::vec4(glm::vec3(t.Pu), float(uv.y)));
+      in.push_back(glm::vec4(glm::vec3(t.Pv), t.singular ? 0.0f : 1.0f));
+      ns.push_back(nh);
+      tangents.push_back(t);
+      uvs.push_back(uv);
+    }
+    cl::Buffer out = output_buffer<glm::vec4>(n);
+    KernelCall(prog, "probe_bump_normal")
+        .in(std::vector<ClsTexture>{tx}).in(levels).in(bytes).in(in).buffer(out).count(n).run(n);
+    const auto got = read_back<glm::vec4>(out, n);
+    Worst worst{std::string("bump N' (") + wrap_name(wrap) + ", 32x16, scale 0.05) vs reference", 2e-4};
+    for (int k = 0; k < n; ++k) {
+      const glm::dvec2 g = ref::bump_gradient(height, uvs[size_t(k)], bm.scale, wrap);
+      const glm::dvec3 want = ref::perturbed_normal(ns[size_t(k)], tangents[size_t(k)], g);
+      worst.add(max_abs(glm::dvec3(got[size_t(k)]), want), std::to_string(k));
+    }
+    EXPECT_TRUE(worst.ok());
+  }
+}
+
+// --- solid textures ------------------------------------------------------------------
+
+std::vector<glm::vec4> run_solid(cl::Program& prog, const SolidTexture& s, const std::vector<glm::vec4>& in) {
+  cl::Buffer out = output_buffer<glm::vec4>(in.size());
+  KernelCall(prog, "probe_solid").in(std::vector<ClsSolid>{make_solid(s)}).in(in).buffer(out).count(in.size()).run(in.size());
+  return read_back<glm::vec4>(out, in.size());
+}
+
+TEST(SolidKernel, NoiseTurbulenceAndPatternsMatchTheReference) {
+  cl::Program prog = probe_program(TexelFormat::Float);
+  std::mt19937 rng(41);
+  std::uniform_real_distribution<float> u(-300, 300);
+  std::uniform_int_distribution<int> lattice(-1000, 1000);
+  std::vector<glm::vec4> in;
+  for (int k = 0; k < 5000; ++k) in.push_back(glm::vec4(u(rng), u(rng), u(rng), 6));
+  for (int k = 0; k < 500; ++k) in.push_back(glm::vec4(lattice(rng), lattice(rng), lattice(rng), 6));
+  in.push_back(glm::vec4(3.14f, 42.0f, 7.0f, 6));
+  for (SolidPattern pattern : {SolidPattern::Marble, SolidPattern::Wood, SolidPattern::Noise, SolidPattern::Turbulence}) {
+    SolidTexture s;
+    s.pattern = pattern;
+    s.frequency = 0.7;
+    s.turbulence = 2.5;
+    s.octaves = 6;
+    const auto got = run_solid(prog, s, in);
+    static const char* pname[] = {"marble", "wood", "noise", "turbulence"};
+    Worst wn{"noise at random points in ±300 (float p) vs reference", 5e-6};
+    Worst wt{"turbulence, 6 octaves, same points, vs reference", 2e-5};
+    // f·p rounds in float (ulp(700)/2 = 3e-5 per coordinate at the lattice
+    // points' |p| ≤ 1000) and noise changes by at most ~3 per unit along
+    // each axis, times the turbulence weight a = 2.5: a few 1e-4
+    Worst wp{std::string(pname[int(pattern)]) + " t vs reference, same points (f·p rounded)", 5e-4};
+    Worst wl{"noise at lattice points (exactly 0)", 0};
+    for (size_t k = 0; k < in.size(); ++k) {
+      const glm::dvec3 p(in[k]);
+      const std::string at = "(" + std::to_string(p.x) + ", " + std::to_string(p.y) + ", " + std::to_string(p.z) + ")";
+      wn.add(std::abs(got[k].x - ref::perlin_noise(p)), at);
+      wt.add(std::abs(got[k].y - ref::turbulence(p, 6)), at);
+      double want_t = ref::solid_blend(s, p), e = std::abs(got[k].z - want_t);
+      if (pattern == SolidPattern::Wood) e = std::min(e, 1 - e);  // t = r − ⌊r⌋ near a ring's edge
+      wp.add(e, at);
+      if (k >= 5000 && k < 5500) wl.add(std::abs(got[k].x), at);
+    }
+    EXPECT_TRUE(wn.ok() && wt.ok() && wp.ok() && wl.ok());
+    // Perlin's reference value at (3.14, 42, 7): the float point 3.14f is 1e-7 off.
+    EXPECT_NEAR(got.back().x, 0.13691995878400012, 2e-6);
+  }
+}
+
+// Stress: far from the origin the lattice cell and the fractions are still
+// exact for a float p, so noise at the same float p keeps its accuracy; the
+// patterns' sin(f·p.x + …) does not: the float sum is rounded to ulp(f·p.x)/2
+// (0.031 at 1e6), which moves marble's t by up to half that.
+TEST(SolidKernelStress, FarFromTheOrigin) {
+  cl::Program prog = probe_program(TexelFormat::Float);
+  std::mt19937 rng(43);
+  for (double base : {1e4, 1e6}) {
+    std::uniform_real_distribution<double> u(base, base + 10);
+    std::vector<glm::vec4> in;
+    for (int k = 0; k < 3000; ++k) in.push_back(glm::vec4(float(u(rng)), float(u(rng)), float(u(rng)), 6));
+    SolidTexture s;
+    s.pattern = SolidPattern::Marble;
+    s.turbulence = 1;
+    const auto got = run_solid(prog, s, in);
+    const double ulp = std::ldexp(1.0, std::ilogb(base) - 23);
+    Worst wn{"noise at " + std::to_string(int(base)) + " (same float p) vs reference", 5e-6};
+    Worst wm{"marble t at " + std::to_string(int(base)) + " vs reference (bound: ulp(p)/4 + 1e-5)", ulp / 4 + 1e-5};
+    for (size_t k = 0; k < in.size(); ++k) {
+      const glm::dvec3 p(in[k]);
+      wn.add(std::abs(got[k].x - ref::perlin_noise(p)), std::to_string(k));
+      wm.add(std::abs(got[k].z - ref::solid_blend(s, p)), std::to_string(k));
+    }
+    EXPECT_TRUE(wn.ok());
+    EXPECT_TRUE(wm.ok());
+  }
+}
+
+}  // namespace
+}  // namespace clshade
