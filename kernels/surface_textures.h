@@ -103,9 +103,15 @@ CLS_INLINE int texture_surface(ClsMaterialInputs_w1* m, float* kt, float3* N, in
   if (want_normal && mt->bump >= 0) {
     const ClsTexture tx = textures[mt->bump];
     const ClsTexCoord c = tex_coord(&tx, &px, os, uv0, uv1, uv2);
+    /* n̂: the vertex normals brought back to object space (Mᵀ·n, each
+     * renormalised), interpolated and renormalised, as the reference does */
+    global const float4* to_obj = os->normal_to_object;
+    const float3 n = shading_normal_w1(normalize(os_apply3(to_obj, normals[tri.v0].xyz)),
+                                       normalize(os_apply3(to_obj, normals[tri.v1].xyz)),
+                                       normalize(os_apply3(to_obj, normals[tri.v2].xyz)), b,
+                                       normalize(os_apply3(to_obj, poly_normals[tri.polygon].xyz)), 0);
     const float3 n_world = shading_normal_w1(normals[tri.v0].xyz, normals[tri.v1].xyz, normals[tri.v2].xyz, b,
                                              poly_normals[tri.polygon].xyz, 0);
-    const float3 n = normalize(os_apply3(os->normal_to_object, n_world));
     const float3 nb = bump_normal(&tx, tex_levels[tx.first_level], texels, c.uv, bump_frames[2 * t],
                                   bump_frames[2 * t + 1], n);
     const float3 w = os_apply3(os->normal_to_world, nb);

@@ -74,6 +74,19 @@ CLS_INLINE float3 tex_nearest(global const uchar* texels, ClsTexLevel lv, float 
   return tex_fetch(texels, lv, tex_wrap(floor(s), lv.width, wrap), tex_wrap(floor(t), lv.height, wrap));
 }
 
+/* A texel coordinate moved by whole periods of the wrap (repeat: W,
+ * mirror: 2W) into [0, period): the same texels and weights, with the
+ * digits a huge coordinate would lose in s − ½ (fmod is exact). */
+CLS_INLINE float tex_period_shift(float origin, int n, uint wrap) {
+#ifdef TEX_WRAP_ONLY
+  wrap = TEX_WRAP_ONLY;
+#endif
+  if (wrap == CLS_WRAP_CLAMP) return origin;
+  const float period = (wrap == CLS_WRAP_MIRROR ? 2.0f : 1.0f) * (float)n;
+  float k = fmod(origin, period);
+  return k < 0.0f ? k + period : k;
+}
+
 /* The four texels around (s − ½, t − ½) and their weights (OpenGL's rule). */
 typedef struct {
   int i0, i1, r0, r1;
@@ -81,8 +94,8 @@ typedef struct {
 } ClsBilinear;
 
 CLS_INLINE ClsBilinear tex_bilinear_footprint(ClsTexLevel lv, float s, float t, uint wrap) {
-  s = isfinite(s) ? s : 0.0f;
-  t = isfinite(t) ? t : 0.0f;
+  s = tex_period_shift(isfinite(s) ? s : 0.0f, lv.width, wrap);
+  t = tex_period_shift(isfinite(t) ? t : 0.0f, lv.height, wrap);
   const float x = s - 0.5f, y = t - 0.5f, fx = floor(x), fy = floor(y);
   ClsBilinear f;
   f.a = x - fx;
@@ -164,18 +177,6 @@ CLS_INLINE float area_twice(const float2* q, int n) {
     a += p.x * r.y - r.x * p.y;
   }
   return a;
-}
-
-/* An integer texel coordinate moved by whole periods of the wrap (repeat:
- * W, mirror: 2W) into [0, period): the same texels, small indices. */
-CLS_INLINE float tex_period_shift(float origin, int n, uint wrap) {
-#ifdef TEX_WRAP_ONLY
-  wrap = TEX_WRAP_ONLY;
-#endif
-  if (wrap == CLS_WRAP_CLAMP) return origin;
-  const float period = (wrap == CLS_WRAP_MIRROR ? 2.0f : 1.0f) * (float)n;
-  float k = fmod(origin, period);
-  return k < 0.0f ? k + period : k;
 }
 
 /* The area filter on level 0: `corner` holds the quadrilateral's corners in

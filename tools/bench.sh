@@ -26,6 +26,7 @@ if [ ! -f "$data/armadillo.off" ] || [ ! -f "$data/ChineseDragon-10kv.off" ]; th
   tar -xzf /usr/share/doc/libcgal-dev/data.tar.gz -C "$data" --strip-components=2 \
     data/meshes/armadillo.off data/meshes/ChineseDragon-10kv.off
 fi
+python3 tools/bench/make_bench_textures.py "$data"  # the textured armadillo's 2048² images
 for steps in 1 2 3; do
   [ -f "$data/armadillo-loop$steps.ply" ] || build/clshade_subdivide "$data/armadillo.off" "$data/armadillo-loop$steps.ply" --steps "$steps"
 done

@@ -29,116 +29,18 @@
 #include "reference/texture_sampler.h"
 #include "scene/camera.h"
 #include "support/kernel_harness.h"
+#include "support/texture_probe_harness.h"
 
 namespace clshade {
 namespace {
 
 using namespace cl_runtime;
+using namespace clshade::testing;
 using clshade::testing::buffer_of;
 using clshade::testing::output_buffer;
 using clshade::testing::read_back;
 using clshade::testing::run_1d;
 using clshade::testing::runtime;
-
-struct Worst {
-  std::string what;
-  double tolerance;
-  double value = 0;
-  std::string where;
-  void add(double e, const std::string& at) {
-    if (!(e <= value)) {  // NaN counts as the worst
-      value = std::isnan(e) ? std::numeric_limits<double>::infinity() : e;
-      where = at;
-    }
-  }
-  ~Worst() {
-    std::printf("[worst] %-70s %.3g (tolerance %.3g)%s%s\n", what.c_str(), value, tolerance, where.empty() ? "" : " at ",
-                where.c_str());
-  }
-  bool ok() const { return value <= tolerance; }
-};
-
-double max_abs(const glm::dvec3& a, const glm::dvec3& b) {
-  const glm::dvec3 d = glm::abs(a - b);
-  return std::max({d.x, d.y, d.z});
-}
-
-// A kernel and its arguments, whose buffers it keeps alive until it has run
-// (clSetKernelArg does not retain them).
-struct KernelCall {
-  cl::Kernel kernel;
-  std::vector<cl::Buffer> keep;
-  cl_uint next = 0;
-  KernelCall(cl::Program& p, const char* name) : kernel(p, name) {}
-  template <class T>
-  KernelCall& in(const std::vector<T>& v) { return buffer(buffer_of(v)); }
-  KernelCall& buffer(const cl::Buffer& b) {
-    keep.push_back(b);
-    kernel.setArg(next++, keep.back());
-    return *this;
-  }
-  KernelCall& count(size_t n) {
-    kernel.setArg(next++, cl_uint(n));
-    return *this;
-  }
-  void run(size_t n) { run_1d(kernel, n); }
-};
-
-// A program with every texturing feature (generic: all filters, wraps and
-// mappings) and the probes, for texel format f.
-cl::Program probe_program(TexelFormat f) {
-  Scene scene;
-  Material m;
-  m.textures.push_back(Texture{});
-  m.bump = BumpMap{};
-  m.solid = SolidTexture{};
-  scene.materials.push_back(m);
-  scene.objects.push_back(Object{});
-  KernelOptions o;
-  o.specialise = false;
-  o.texels = f;
-  auto files = render_program_files();
-  files.push_back("texture_probes.cl");
-  const std::string src = assemble_program(program_defines(scene_features(scene), o, false), files);
-  return get_program(runtime(), src, build_options(o));
-}
-
-TextureImage random_image(std::mt19937& rng, int w, int h) {
-  std::uniform_real_distribution<float> u(0, 1);
-  TextureImage im;
-  im.width = w;
-  im.height = h;
-  im.texels.resize(size_t(w) * h);
-  for (auto& t : im.texels) t = glm::vec3(u(rng), u(rng), u(rng));
-  return im;
-}
-
-// The image's pyramid as the kernels read it (format f), and the reference's
-// pyramid of the same image with every level stored as format f stores it.
-struct DeviceImage {
-  std::vector<uint8_t> bytes;
-  std::vector<ClsTexLevel> levels;
-  ref::MipPyramid reference;
-};
-
-double as_stored(double v, TexelFormat f) {
-  const float x = float(v);
-  if (f == TexelFormat::Half) return half_round_trip(x);
-  if (f == TexelFormat::Srgb8) return float(srgb_decode_exact(srgb8_code(x) / 255.0));
-  return x;
-}
-
-DeviceImage device_image(const TextureImage& im, TexelFormat f) {
-  DeviceImage d;
-  const std::vector<float> table = srgb8_decode_table();
-  d.bytes.resize(1024);
-  std::memcpy(d.bytes.data(), table.data(), 1024);
-  append_levels(build_mip_pyramid(im), f, d.bytes, d.levels);
-  d.reference = ref::build_mip_pyramid(im);
-  for (auto& level : d.reference.levels)
-    for (auto& t : level.texels) t = glm::dvec3(as_stored(t.x, f), as_stored(t.y, f), as_stored(t.z, f));
-  return d;
-}
 
 // --- the pyramid -------------------------------------------------------------
 
@@ -184,22 +86,6 @@ TEST(TexturePyramid, LevelSizesAndFormatBytes) {
 
 // --- sampling -------------------------------------------------------------------
 
-struct SampleRun {
-  std::vector<glm::vec4> in;
-  std::vector<glm::vec2> quads;
-};
-
-std::vector<glm::vec4> run_samples(cl::Program& prog, const DeviceImage& d, ClsTexture tx, const SampleRun& r) {
-  const size_t n = r.in.size();
-  cl::Buffer out = output_buffer<glm::vec4>(n);
-  const std::vector<glm::vec2> quads = r.quads.empty() ? std::vector<glm::vec2>(4) : r.quads;
-  KernelCall(prog, "probe_texture_sample")
-      .in(std::vector<ClsTexture>{tx}).in(d.levels).in(d.bytes).in(r.in).in(quads).buffer(out).count(n).run(n);
-  return read_back<glm::vec4>(out, n);
-}
-
-const char* wrap_name(Wrap w) { return w == Wrap::Repeat ? "repeat" : w == Wrap::Clamp ? "clamp" : "mirror"; }
-
 // (u, v) at random, at exact texel centres and edges, negative and huge.
 std::vector<glm::vec4> sample_points(std::mt19937& rng, int w, int h, int n) {
   std::uniform_real_distribution<float> u01(0, 1), wide(-3, 4), huge(-1e3f, 1e3f);
@@ -223,7 +109,7 @@ class TextureSampling : public ::testing::TestWithParam<TexelFormat> {};
 
 TEST_P(TextureSampling, NearestBilinearTrilinearMatchTheReference) {
   const TexelFormat f = GetParam();
-  cl::Program prog = probe_program(f);
+  cl::Program prog = texture_probe_program(f);
   std::mt19937 rng(5);
   const double tol = 2e-6;  // float texel arithmetic on values in [0, 1]
   for (auto [w, h] : std::vector<std::pair<int, int>>{{16, 8}, {5, 3}, {1, 7}, {37, 1}, {64, 64}}) {
@@ -281,7 +167,7 @@ TEST_P(TextureSampling, NearestBilinearTrilinearMatchTheReference) {
 
 TEST_P(TextureSampling, AreaFilterMatchesTheReference) {
   const TexelFormat f = GetParam();
-  cl::Program prog = probe_program(f);
+  cl::Program prog = texture_probe_program(f);
   std::mt19937 rng(9);
   std::uniform_real_distribution<double> centre(-40, 40), size_exp(-2, 1.3), jitter(-0.3, 0.3), angle(0, 6.2831853);
   for (auto [w, h] : std::vector<std::pair<int, int>>{{16, 8}, {5, 3}, {32, 32}}) {
@@ -343,7 +229,7 @@ TEST(TextureFormats, StorageErrorIsWithinItsBound) {
 // --- coordinates and λ ------------------------------------------------------------
 
 TEST(TextureCoords, DerivativesAndLambdaMatchTheReference) {
-  cl::Program prog = probe_program(TexelFormat::Float);
+  cl::Program prog = texture_probe_program(TexelFormat::Float);
   std::mt19937 rng(21);
   std::uniform_real_distribution<double> u(-1, 1), dist(2, 40);
   std::uniform_int_distribution<int> px(0, 319), py(0, 239);
@@ -475,7 +361,7 @@ TEST(TextureCoords, DerivativesAndLambdaMatchTheReference) {
 // --- bump --------------------------------------------------------------------------
 
 TEST(BumpKernel, PerturbedNormalMatchesTheReference) {
-  cl::Program prog = probe_program(TexelFormat::Float);
+  cl::Program prog = texture_probe_program(TexelFormat::Float);
   std::mt19937 rng(31);
   std::uniform_real_distribution<double> u(-1, 1), u01(0, 1);
   const int W = 32, H = 16;
@@ -530,14 +416,8 @@ TEST(BumpKernel, PerturbedNormalMatchesTheReference) {
 
 // --- solid textures ------------------------------------------------------------------
 
-std::vector<glm::vec4> run_solid(cl::Program& prog, const SolidTexture& s, const std::vector<glm::vec4>& in) {
-  cl::Buffer out = output_buffer<glm::vec4>(in.size());
-  KernelCall(prog, "probe_solid").in(std::vector<ClsSolid>{make_solid(s)}).in(in).buffer(out).count(in.size()).run(in.size());
-  return read_back<glm::vec4>(out, in.size());
-}
-
 TEST(SolidKernel, NoiseTurbulenceAndPatternsMatchTheReference) {
-  cl::Program prog = probe_program(TexelFormat::Float);
+  cl::Program prog = texture_probe_program(TexelFormat::Float);
   std::mt19937 rng(41);
   std::uniform_real_distribution<float> u(-300, 300);
   std::uniform_int_distribution<int> lattice(-1000, 1000);
@@ -573,34 +453,6 @@ TEST(SolidKernel, NoiseTurbulenceAndPatternsMatchTheReference) {
     EXPECT_TRUE(wn.ok() && wt.ok() && wp.ok() && wl.ok());
     // Perlin's reference value at (3.14, 42, 7): the float point 3.14f is 1e-7 off.
     EXPECT_NEAR(got.back().x, 0.13691995878400012, 2e-6);
-  }
-}
-
-// Stress: far from the origin the lattice cell and the fractions are still
-// exact for a float p, so noise at the same float p keeps its accuracy; the
-// patterns' sin(f·p.x + …) does not: the float sum is rounded to ulp(f·p.x)/2
-// (0.031 at 1e6), which moves marble's t by up to half that.
-TEST(SolidKernelStress, FarFromTheOrigin) {
-  cl::Program prog = probe_program(TexelFormat::Float);
-  std::mt19937 rng(43);
-  for (double base : {1e4, 1e6}) {
-    std::uniform_real_distribution<double> u(base, base + 10);
-    std::vector<glm::vec4> in;
-    for (int k = 0; k < 3000; ++k) in.push_back(glm::vec4(float(u(rng)), float(u(rng)), float(u(rng)), 6));
-    SolidTexture s;
-    s.pattern = SolidPattern::Marble;
-    s.turbulence = 1;
-    const auto got = run_solid(prog, s, in);
-    const double ulp = std::ldexp(1.0, std::ilogb(base) - 23);
-    Worst wn{"noise at " + std::to_string(int(base)) + " (same float p) vs reference", 5e-6};
-    Worst wm{"marble t at " + std::to_string(int(base)) + " vs reference (bound: ulp(p)/4 + 1e-5)", ulp / 4 + 1e-5};
-    for (size_t k = 0; k < in.size(); ++k) {
-      const glm::dvec3 p(in[k]);
-      wn.add(std::abs(got[k].x - ref::perlin_noise(p)), std::to_string(k));
-      wm.add(std::abs(got[k].z - ref::solid_blend(s, p)), std::to_string(k));
-    }
-    EXPECT_TRUE(wn.ok());
-    EXPECT_TRUE(wm.ok());
   }
 }
 

@@ -61,13 +61,28 @@ KernelOptions kernel_options(const BenchVariant& v) {
   if (v.light_threshold) k.light_threshold = float(*v.light_threshold);
   if (v.skip_background) k.skip_background = *v.skip_background;
   if (v.double_accumulation) k.double_accumulation = *v.double_accumulation;
+  if (v.texels) k.texels = *v.texels;
   return k;
+}
+
+void set_texture_filters(Scene& s, TextureFilter filter) {
+  for (auto& m : s.materials)
+    for (auto& t : m.textures) t.filter = filter;
 }
 
 Scene variant_scene(const Scene& scene, const BenchVariant& v) {
   Scene s = scene;
   if (v.shading)
     for (auto& obj : s.objects) obj.shading = *v.shading;
+  if (v.texture_filter) set_texture_filters(s, *v.texture_filter);
+  return s;
+}
+
+// The scene the case's reference draws: its own, or with every texture
+// filtered by the case's reference_filter (the area ground truth).
+Scene reference_scene(const BenchCase& c) {
+  Scene s = c.scene;
+  if (c.reference_filter) set_texture_filters(s, *c.reference_filter);
   return s;
 }
 
@@ -120,7 +135,7 @@ class Runner {
     info.triangles = geometry.triangles.size();
     info.vertices = geometry.vertices.size();
     t0 = Clock::now();
-    const ReferenceFrame reference = render_reference(c.scene, geometry);
+    const ReferenceFrame reference = render_reference(reference_scene(c), geometry);
     info.reference_ms = ms_since(t0);
     log(fmt::format("[{}/{}] {}: {}x{}, {} triangles; loaded in {:.0f} ms, reference in {:.0f} ms", index + 1, count,
                     c.name, info.width, info.height, info.triangles, info.load_ms, info.reference_ms));
@@ -174,7 +189,7 @@ class Runner {
       row.setup_ms = ms_since(t0);
       row.kernel_variant = renderer->variant();
       if (v.name == "default") default_kernel_ = row.kernel_variant;
-      else if (!v.shading && row.kernel_variant == default_kernel_) {
+      else if (!v.shading && !v.texture_filter && row.kernel_variant == default_kernel_) {
         log(fmt::format("    {:<22} (same kernel as default here: not measured)", v.name));
         return std::nullopt;
       }
@@ -193,7 +208,7 @@ class Runner {
       row.frame_max_ms = *std::max_element(times.begin(), times.end());
       row.passes = median_passes(frames);
       const Frame linear = renderer->render(FrameOutput::Linear);
-      set_error(row, compare_with_reference(c.scene, geometry, reference, linear.linear));
+      set_error(row, compare_with_reference(reference_scene(c), geometry, reference, linear.linear));
     } catch (const std::exception& e) {
       row.failure = e.what();
     }

@@ -41,9 +41,16 @@ Shading read_shading(const Field& f) {
   return *shading;
 }
 
+TextureFilter read_texture_filter(const Field& f) {
+  static const char* names[] = {"nearest", "bilinear", "trilinear", "area"};
+  for (int k = 0; k < 4; ++k)
+    if (f.text() == names[k]) return TextureFilter(k);
+  f.fail("unknown texture filter \"" + f.text() + "\"; expected nearest, bilinear, trilinear or area");
+}
+
 BenchVariant read_variant(const Field& f, const std::string& name) {
   f.object({"description", "disables", "pow", "generic", "fast_math", "simd", "tile", "light_cull", "light_threshold",
-            "skip_background", "accumulate", "shading"});
+            "skip_background", "accumulate", "shading", "texels", "texture_filter"});
   BenchVariant v;
   v.name = name;
   auto flag = [&](const char* key, std::optional<bool>& out) {
@@ -75,6 +82,12 @@ BenchVariant read_variant(const Field& f, const std::string& name) {
     v.double_accumulation = a == "double";
   }
   if (auto x = f.get("shading")) v.shading = read_shading(*x);
+  if (auto x = f.get("texels")) {
+    TexelFormat t;
+    x->check(parse_texel_format(x->text(), &t), "unknown texel format \"" + x->text() + "\"; expected float, half or srgb8");
+    v.texels = t;
+  }
+  if (auto x = f.get("texture_filter")) v.texture_filter = read_texture_filter(*x);
   return v;
 }
 
@@ -125,7 +138,8 @@ class SuiteReader {
 
  private:
   void read_case(const Field& f) {
-    f.object({"name", "scene", "overrides", "shading", "lights", "size", "mesh", "variants", "series", "peer"});
+    f.object({"name", "scene", "overrides", "shading", "lights", "size", "mesh", "variants", "series", "peer",
+              "reference_filter"});
     BenchCase base;
     base.group = f.at("name").text();
     const Field scene = f.at("scene");
@@ -146,6 +160,7 @@ class SuiteReader {
       v->check(v->raw().is_boolean(), "expected true or false");
       base.peer = v->raw().get<bool>();
     }
+    if (auto v = f.get("reference_filter")) base.reference_filter = read_texture_filter(*v);
     base.variants.push_back("default");
     if (auto v = f.get("variants")) {
       for (const Field& n : v->elements()) {

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "backend/options.h"
 #include "scene/scene.h"
 #include "base/strict_json.h"
 
@@ -24,6 +25,8 @@ struct BenchVariant {
   std::optional<double> light_threshold;
   std::optional<int> tile;
   std::optional<Shading> shading;          // every object
+  std::optional<TexelFormat> texels;       // colour texture texels on the device (--texels)
+  std::optional<TextureFilter> texture_filter;  // every texture's filter (a scene change)
   std::string description;                 // for the table's legend
   std::string disables;                    // the skip this variant turns off, for "What skipping saves"
 };
@@ -37,6 +40,9 @@ struct BenchCase {
   Scene scene;
   std::vector<std::string> variants;       // names into BenchSuite::variants, "default" first
   bool peer = false;                       // also render with the llvmpipe peer
+  // Textured cases: the reference every variant's error is measured against
+  // draws every texture with this filter (the area filter: the ground truth).
+  std::optional<TextureFilter> reference_filter;
   // The values this case was expanded with (empty when not varied).
   std::string shading, lights, mesh;
 };
