@@ -79,4 +79,18 @@ kernel void probe_solid(global const ClsSolid* solids, global const float4* in, 
   out[k] = (float4)(perlin_noise(p), perlin_turbulence(p, (int)in[k].w), solid_pattern_t(solids, p), 0.0f);
 }
 
+/* Layout check of the texturing records as the kernel compiler sees them. */
+kernel void probe_texture_layout(global uint* out) {
+  out[0] = sizeof(ClsTexLevel);
+  out[1] = sizeof(ClsTexture);
+  out[2] = sizeof(ClsMaterialTextures);
+  out[3] = sizeof(ClsSolid);
+  out[4] = sizeof(ClsObjectSpace);
+  out[5] = __builtin_offsetof(ClsTexture, mapping);
+  out[6] = __builtin_offsetof(ClsTexture, bump_scale);
+  out[7] = __builtin_offsetof(ClsMaterialTextures, bump);
+  out[8] = __builtin_offsetof(ClsSolid, octaves);
+  out[9] = __builtin_offsetof(ClsObjectSpace, box_lo);
+}
+
 #endif

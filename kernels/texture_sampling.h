@@ -74,17 +74,18 @@ CLS_INLINE float3 tex_nearest(global const uchar* texels, ClsTexLevel lv, float 
   return tex_fetch(texels, lv, tex_wrap(floor(s), lv.width, wrap), tex_wrap(floor(t), lv.height, wrap));
 }
 
-/* A texel coordinate moved by whole periods of the wrap (repeat: W,
- * mirror: 2W) into [0, period): the same texels and weights, with the
- * digits a huge coordinate would lose in s − ½ (fmod is exact). */
-CLS_INLINE float tex_period_shift(float origin, int n, uint wrap) {
+/* A texel coordinate at least one period of the wrap (repeat: W, mirror:
+ * 2W) from 0 moved by whole periods to within one (fmod is exact, and keeps
+ * the sign): the same texels and weights, with the digits a huge coordinate
+ * would lose in s − ½. Smaller ones stay as they are (adding a period to a
+ * small negative s would round it). */
+CLS_INLINE float tex_period_shift(float x, int n, uint wrap) {
 #ifdef TEX_WRAP_ONLY
   wrap = TEX_WRAP_ONLY;
 #endif
-  if (wrap == CLS_WRAP_CLAMP) return origin;
+  if (wrap == CLS_WRAP_CLAMP) return x;
   const float period = (wrap == CLS_WRAP_MIRROR ? 2.0f : 1.0f) * (float)n;
-  float k = fmod(origin, period);
-  return k < 0.0f ? k + period : k;
+  return fabs(x) >= period ? fmod(x, period) : x;
 }
 
 /* The four texels around (s − ½, t − ½) and their weights (OpenGL's rule). */

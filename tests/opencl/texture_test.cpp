@@ -12,6 +12,7 @@
 
 #include <array>
 #include <cmath>
+#include <cstddef>
 #include <cstring>
 #include <cstdio>
 #include <limits>
@@ -41,6 +42,20 @@ using clshade::testing::output_buffer;
 using clshade::testing::read_back;
 using clshade::testing::run_1d;
 using clshade::testing::runtime;
+
+// --- layouts ---------------------------------------------------------------------
+
+TEST(TextureRecords, LayoutsMatchTheKernels) {
+  cl::Program prog = texture_probe_program(TexelFormat::Float);
+  cl::Buffer out = output_buffer<cl_uint>(10);
+  KernelCall(prog, "probe_texture_layout").buffer(out).run(1);
+  const auto got = read_back<cl_uint>(out, 10);
+  const std::vector<size_t> want = {sizeof(ClsTexLevel), sizeof(ClsTexture), sizeof(ClsMaterialTextures),
+                                    sizeof(ClsSolid), sizeof(ClsObjectSpace), offsetof(ClsTexture, mapping),
+                                    offsetof(ClsTexture, bump_scale), offsetof(ClsMaterialTextures, bump),
+                                    offsetof(ClsSolid, octaves), offsetof(ClsObjectSpace, box_lo)};
+  for (size_t k = 0; k < want.size(); ++k) EXPECT_EQ(got[k], want[k]) << "entry " << k;
+}
 
 // --- the pyramid -------------------------------------------------------------
 
