@@ -49,22 +49,29 @@ CLS_INLINE float height_fetch(global const uchar* texels, ClsTexLevel lv, int i,
 
 /* An integer index i (held in a float, any size) brought into [0, n − 1]:
  * repeat floor-mod n, clamp, mirror (k = i mod 2n; k < n ? k : 2n − 1 − k).
- * fmod is exact, so every finite i wraps exactly. */
+ * Exact for every finite i: indices within one period (the common case,
+ * bilinear's coordinates having been shifted by whole periods) take no
+ * division, others below 2^24 an integer remainder, larger ones fmod
+ * (exact); fmod on every fetch made a textured frame 2× slower. */
 CLS_INLINE int tex_wrap(float i, int n, uint wrap) {
 #ifdef TEX_WRAP_ONLY
   wrap = TEX_WRAP_ONLY;
 #endif
-  const float fn = (float)n;
-  if (TEX_USES_WRAP(CLS_WRAP_CLAMP) && wrap == CLS_WRAP_CLAMP) return (int)clamp(i, 0.0f, fn - 1.0f);
-  if (TEX_USES_WRAP(CLS_WRAP_MIRROR) && wrap == CLS_WRAP_MIRROR) {
-    float k = fmod(i, 2.0f * fn);
-    if (k < 0.0f) k += 2.0f * fn;
-    int ki = min((int)k, 2 * n - 1);
-    return ki < n ? ki : 2 * n - 1 - ki;
+  if (TEX_USES_WRAP(CLS_WRAP_CLAMP) && wrap == CLS_WRAP_CLAMP) return (int)clamp(i, 0.0f, (float)(n - 1));
+  const int mirror = TEX_USES_WRAP(CLS_WRAP_MIRROR) && wrap == CLS_WRAP_MIRROR;
+  const int period = mirror ? 2 * n : n;
+  int k;
+  if (i >= 0.0f && i < (float)period) {
+    k = (int)i;
+  } else if (fabs(i) < 16777216.0f) {
+    k = (int)i % period;
+    if (k < 0) k += period;
+  } else {
+    float f = fmod(i, (float)period);
+    if (f < 0.0f) f += (float)period;
+    k = min((int)f, period - 1);
   }
-  float k = fmod(i, fn);
-  if (k < 0.0f) k += fn;
-  return min((int)k, n - 1);
+  return mirror && k >= n ? 2 * n - 1 - k : k;
 }
 
 /* Nearest on one level at texel coordinates (s, t): texel ⌊s⌋, ⌊t⌋. */
@@ -85,7 +92,8 @@ CLS_INLINE float tex_period_shift(float x, int n, uint wrap) {
 #endif
   if (wrap == CLS_WRAP_CLAMP) return x;
   const float period = (wrap == CLS_WRAP_MIRROR ? 2.0f : 1.0f) * (float)n;
-  return fabs(x) >= period ? fmod(x, period) : x;
+  if (fabs(x) >= period) x = fmod(x, period); /* rare: a branch, not a select */
+  return x;
 }
 
 /* The four texels around (s − ½, t − ½) and their weights (OpenGL's rule). */
@@ -127,8 +135,11 @@ CLS_INLINE float height_bilinear(global const uchar* texels, ClsTexLevel lv, flo
 CLS_INLINE float tex_lambda(float2 uv_dx, float2 uv_dy, ClsTexLevel lv0) {
   const float2 size = (float2)((float)lv0.width, (float)lv0.height);
   const float2 sx = uv_dx * size, sy = uv_dy * size;
-  const float rho = fmax(sqrt(dot(sx, sx)), sqrt(dot(sy, sy)));
-  return isfinite(rho) ? log2(rho) : INFINITY;
+  const float rho2 = fmax(dot(sx, sx), dot(sy, sy));
+  /* log2 ρ = ½·log2 ρ² by shading_terms.h's polynomial (4e-8) for a normal ρ²;
+   * the library's log2 otherwise (0, denormals: λ → −∞ or very negative) */
+  if (!isfinite(rho2)) return INFINITY;
+  return rho2 >= FLT_MIN ? 0.5f * poly_log2_w1(rho2) : 0.5f * log2(rho2);
 }
 
 /* Bilinear on level k at texture coordinates (u, v): (s, t) = (u·W_k, v·H_k). */
