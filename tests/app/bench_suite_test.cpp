@@ -178,5 +178,25 @@ TEST(BenchFits, LinearSeriesRecovered) {
   EXPECT_NE(csv.find("t3,,,default,clshade,0,0,0,65.0000"), std::string::npos) << csv;
 }
 
+
+// Texture variants (issue 9): the texel format and every texture's filter;
+// a case's reference_filter; bad names refused at their JSON path.
+TEST_F(Suite, TextureVariantsAndReferenceFilter) {
+  const BenchSuite s = parse(R"({ "format": "clshade-bench/1",
+    "variants": { "f": { "texels": "float" }, "n": { "texture_filter": "nearest" } },
+    "cases": [ { "name": "ball", "scene": "scene.json", "reference_filter": "area", "variants": ["f", "n"] } ] })");
+  ASSERT_EQ(s.cases.size(), 1u);
+  EXPECT_EQ(s.cases[0].reference_filter, TextureFilter::Area);
+  EXPECT_EQ(s.variant("f").texels, TexelFormat::Float);
+  EXPECT_FALSE(s.variant("f").texture_filter.has_value());
+  EXPECT_EQ(s.variant("n").texture_filter, TextureFilter::Nearest);
+  EXPECT_EQ(error_of(R"({ "format": "clshade-bench/1", "variants": { "x": { "texels": "rgb9" } },
+    "cases": [ { "name": "b", "scene": "scene.json" } ] })"),
+            "/variants/x/texels: unknown texel format \"rgb9\"; expected float, half or srgb8");
+  EXPECT_EQ(error_of(R"({ "format": "clshade-bench/1",
+    "cases": [ { "name": "b", "scene": "scene.json", "reference_filter": "box" } ] })"),
+            "/cases/0/reference_filter: unknown texture filter \"box\"; expected nearest, bilinear, trilinear or area");
+}
+
 }  // namespace
 }  // namespace clshade
