@@ -53,6 +53,7 @@ DetailCopies append_detail_copies(const Scene& scene, const SceneGeometry& g, De
         o.flags |= CLS_OBJ_DETAIL_COPY;
         it = copy_object.emplace(key, uint32_t(a.objects.size())).first;
         a.objects.push_back(o);
+        out.object_source.push_back(face.object);
       }
       const uint32_t object = it->second;
       const uint32_t polygon = uint32_t(a.centroids.size());
@@ -78,6 +79,7 @@ DetailCopies append_detail_copies(const Scene& scene, const SceneGeometry& g, De
         a.triangles.push_back(ClsTriangle{copy_vertex(base.v0), copy_vertex(base.v1), copy_vertex(base.v2), object,
                                           polygon, 0, 0, 0});
         out.copy_base.push_back(f.first_base + b);
+        out.copy_material.push_back(uint32_t(scene.objects[face.object].details[detail].material));
       }
     }
     out.faces.push_back(f);

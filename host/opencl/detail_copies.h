@@ -36,10 +36,14 @@ struct DetailCopies {
   std::vector<ClsDetailTriangle> triangles;
   std::vector<int32_t> polygon_face;  // per drawn polygon: index into faces, -1 none
   std::vector<uint32_t> copy_base;    // per copy triangle, in order: its base triangle
+  std::vector<uint32_t> copy_material;  // per copy triangle, in order: its detail's material
   // Per copy vertex and copy polygon, in order: the drawn one it copies. A
   // per-vertex or per-polygon array uploaded beside DeviceArrays' (texture
   // coordinates, say) must append these entries' values too.
   std::vector<uint32_t> vertex_source, polygon_source;
+  // Per copy object, in order: the base object it copies (its frame, box and
+  // texture coordinates are the base's; its material the detail's).
+  std::vector<uint32_t> object_source;
 };
 
 // Appends the copies to `arrays` (which hold exactly the drawn scene) and

@@ -48,6 +48,9 @@ DeviceScene::DeviceScene(cl::Context& ctx, const Scene& scene, const SceneGeomet
     triangles = uint32_t(tris.size());
     polygons = uint32_t(cen.size());
     copy_base = std::move(details.copy_base);
+    copy_vertex_source = std::move(details.vertex_source);
+    copy_object_source = std::move(details.object_source);
+    copy_material = std::move(details.copy_material);
     polygon_detail_face = upload(ctx, details.polygon_face);
     detail_faces = upload(ctx, details.faces);
     detail_triangles = upload(ctx, details.triangles);

@@ -46,6 +46,10 @@ struct DeviceScene {
   bool has_details = false;
   cl::Buffer polygon_detail_face, detail_faces, detail_triangles;
   std::vector<uint32_t> copy_base;
+  // DetailCopies' vertex_source and object_source: the per-vertex and
+  // per-object arrays uploaded elsewhere (device_textures.h) extend by them.
+  std::vector<uint32_t> copy_vertex_source, copy_object_source;
+  std::vector<uint32_t> copy_material;  // per copy triangle: its detail's material
   // A visibility key's triangle as the scene knows it: a copy's base.
   uint32_t drawn_triangle(uint32_t t) const { return t < drawn_triangles ? t : copy_base[t - drawn_triangles]; }
 

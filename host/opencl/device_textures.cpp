@@ -190,53 +190,68 @@ ClsSolid make_solid(const SolidTexture& s) {
   return c;
 }
 
+namespace {
+
+// Pu, Pv of drawn triangle t of `object` under material m's bump map (m
+// need not be the object's: a detail's), into frame[0], frame[1].
+void bump_frame(const Scene& scene, const SceneGeometry& g, size_t object, const Material& m, size_t t,
+                cls_float4* frame) {
+  const ObjectRange& r = g.objects[object];
+  const glm::dmat4 inv = glm::inverse(scene.objects[object].transform.matrix());
+  const UvMapper mapper(m.bump->coordinates, MappingBox{r.box_lo, r.box_hi});
+  const bool periodic_u = m.bump->coordinates.mapping == UvMapping::Cylindrical ||
+                          m.bump->coordinates.mapping == UvMapping::Spherical;
+  const double u_period = m.bump->coordinates.scale_uv.x;  // the seam's jump in the final u
+  glm::dvec3 p[3];
+  glm::dvec2 uv[3];
+  for (int c = 0; c < 3; ++c) {
+    const DrawVertex& v = g.vertices[g.triangles[t].v[size_t(c)]];
+    p[c] = glm::dvec3(inv * glm::dvec4(v.position, 1.0));
+    uv[c] = mapper.at(p[c], v.uv);
+    if (periodic_u && c > 0 && u_period != 0) {  // within ½ (of the scaled period) of the first u
+      uv[c].x -= u_period * std::round((uv[c].x - uv[0].x) / u_period);
+    }
+  }
+  const glm::dvec3 e1 = p[1] - p[0], e2 = p[2] - p[0];
+  const glm::dvec2 d1 = uv[1] - uv[0], d2 = uv[2] - uv[0];
+  const double det = d1.x * d2.y - d2.x * d1.y;
+  if (!(det != 0) || !std::isfinite(det)) return;  // singular: w = 0 keeps n̂
+  const glm::dvec3 Pu = (d2.y * e1 - d1.y * e2) / det, Pv = (d1.x * e2 - d2.x * e1) / det;
+  frame[0] = f4(Pu, 1.0);
+  frame[1] = f4(Pv, 1.0);
+}
+
+}  // namespace
+
 std::vector<cls_float4> bump_frames(const Scene& scene, const SceneGeometry& g) {
   std::vector<cls_float4> frames(2 * g.triangles.size(), cls_float4{0, 0, 0, 0});
   for (size_t o = 0; o < scene.objects.size() && o < g.objects.size(); ++o) {
-    const Object& object = scene.objects[o];
-    const Material& m = scene.materials[size_t(object.material)];
+    const Material& m = scene.materials[size_t(scene.objects[o].material)];
     if (!m.bump) continue;
     const ObjectRange& r = g.objects[o];
-    const glm::dmat4 inv = glm::inverse(object.transform.matrix());
-    const UvMapper mapper(m.bump->coordinates, MappingBox{r.box_lo, r.box_hi});
-    const bool periodic_u = m.bump->coordinates.mapping == UvMapping::Cylindrical ||
-                            m.bump->coordinates.mapping == UvMapping::Spherical;
-    const double u_period = m.bump->coordinates.scale_uv.x;  // the seam's jump in the final u
-    for (uint32_t k = 0; k < r.triangle_count; ++k) {
-      const size_t t = r.first_triangle + k;
-      glm::dvec3 p[3];
-      glm::dvec2 uv[3];
-      for (int c = 0; c < 3; ++c) {
-        const DrawVertex& v = g.vertices[g.triangles[t].v[size_t(c)]];
-        p[c] = glm::dvec3(inv * glm::dvec4(v.position, 1.0));
-        uv[c] = mapper.at(p[c], v.uv);
-        if (periodic_u && c > 0 && u_period != 0) {  // within ½ (of the scaled period) of the first u
-          uv[c].x -= u_period * std::round((uv[c].x - uv[0].x) / u_period);
-        }
-      }
-      const glm::dvec3 e1 = p[1] - p[0], e2 = p[2] - p[0];
-      const glm::dvec2 d1 = uv[1] - uv[0], d2 = uv[2] - uv[0];
-      const double det = d1.x * d2.y - d2.x * d1.y;
-      if (!(det != 0) || !std::isfinite(det)) continue;  // singular: w = 0 keeps n̂
-      const glm::dvec3 Pu = (d2.y * e1 - d1.y * e2) / det, Pv = (d1.x * e2 - d2.x * e1) / det;
-      frames[2 * t] = f4(Pu, 1.0);
-      frames[2 * t + 1] = f4(Pv, 1.0);
-    }
+    for (uint32_t k = 0; k < r.triangle_count; ++k)
+      bump_frame(scene, g, o, m, r.first_triangle + k, &frames[2 * (size_t(r.first_triangle) + k)]);
   }
   return frames;
 }
 
 bool scene_has_texturing(const Scene& scene) {
+  auto textured = [&](int material) {
+    const Material& m = scene.materials[size_t(material)];
+    return !m.textures.empty() || m.bump || m.solid;
+  };
   for (const Object& o : scene.objects) {
-    const Material& m = scene.materials[size_t(o.material)];
-    if (!m.textures.empty() || m.bump || m.solid) return true;
+    if (textured(o.material)) return true;
+    for (const Detail& d : o.details)  // a detail's material, drawn on its base's copies (detail_copies.h)
+      if (textured(d.material)) return true;
   }
   return false;
 }
 
 // --- upload -----------------------------------------------------------------
 
-DeviceTextures::DeviceTextures(cl::Context& ctx, const Scene& scene, const SceneGeometry& g, TexelFormat format) {
+DeviceTextures::DeviceTextures(cl::Context& ctx, const Scene& scene, const SceneGeometry& g, const DeviceScene& ds,
+                               TexelFormat format) {
   any = scene_has_texturing(scene);
   std::vector<uint8_t> bytes;
   std::vector<ClsTexLevel> levels;
@@ -311,10 +326,24 @@ DeviceTextures::DeviceTextures(cl::Context& ctx, const Scene& scene, const Scene
     }
     for (size_t o = 0; o < scene.objects.size(); ++o) spaces.push_back(make_object_space(scene.objects[o], g.objects[o]));
     frames = cl_runtime::bump_frames(scene, g);
-    uv_host.reserve(2 * g.vertices.size());
+    uv_host.reserve(2 * (g.vertices.size() + ds.copy_vertex_source.size()));
     for (const DrawVertex& v : g.vertices) {
       uv_host.push_back(float(v.uv.x));
       uv_host.push_back(float(v.uv.y));
+    }
+    // Detail polygons' copies (detail_copies.h): the base's frame, box and
+    // uv; a copy triangle's Pu, Pv under its detail material's bump map.
+    for (uint32_t base : ds.copy_object_source) spaces.push_back(spaces[base]);
+    for (uint32_t v : ds.copy_vertex_source) {
+      uv_host.push_back(float(g.vertices[v].uv.x));
+      uv_host.push_back(float(g.vertices[v].uv.y));
+    }
+    frames.resize(2 * (size_t(ds.drawn_triangles) + ds.copy_base.size()), cls_float4{0, 0, 0, 0});
+    for (size_t c = 0; c < ds.copy_base.size(); ++c) {
+      const uint32_t base = ds.copy_base[c];
+      const uint32_t object = g.triangles[base].object;
+      const Material& m = scene.materials[ds.copy_material[c]];
+      if (m.bump) bump_frame(scene, g, object, m, base, &frames[2 * (size_t(ds.drawn_triangles) + c)]);
     }
   }
   try {

@@ -16,6 +16,7 @@
 
 #include "backend/frame.h"
 #include "backend/options.h"
+#include "opencl/device_scene.h"
 #include "geometry/scene_geometry.h"
 #include "image/texture_image.h"
 #include "kernels/clshade_types.h"
@@ -73,7 +74,10 @@ struct DeviceTextures {
   cl::Buffer object_space, material_textures, textures, levels, texels, solids, bump_frames, uvs;
   std::vector<TextureReport> reports;  // per image, in SceneGeometry::images order
 
-  DeviceTextures(cl::Context& context, const Scene& scene, const SceneGeometry& geometry, TexelFormat format);
+  // `scene_buffers`: the uploaded scene, whose detail copies (detail_copies.h)
+  // the per-vertex, per-object and per-triangle records extend to.
+  DeviceTextures(cl::Context& context, const Scene& scene, const SceneGeometry& geometry,
+                 const DeviceScene& scene_buffers, TexelFormat format);
 };
 
 // The scene's materials have some texture, bump map or solid texture that an object uses.

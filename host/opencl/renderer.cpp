@@ -42,7 +42,7 @@ struct OpenCLRenderer::Impl {
       : rt(r),
         features(Features::of(s, g, options, FrameOutput::Rgba8)),
         scene(r.context, s, g, features),
-        textures(r.context, s, g, options.texels),
+        textures(r.context, s, g, scene, options.texels),
         buffers(r.context, scene, features),
         stream(r.context,
                RasterInput{buffers.clip, scene.positions, scene.triangles_buffer, scene.objects, scene.frame,

@@ -95,6 +95,21 @@ SceneFeatures scene_features(const Scene& scene) {
     for (const Detail& detail : o.details) {  // shaded by the object's model with their own material
       const Material& dm = scene.materials.at(detail.material);
       f.details = true;
+      for (const Texture& t : dm.textures) {  // sampled with the base's coordinates
+        f.textures = true;
+        f.filters |= 1u << unsigned(t.filter);
+        f.wraps |= 1u << unsigned(t.wrap);
+        f.mappings |= 1u << unsigned(t.coordinates.mapping);
+      }
+      if (dm.bump) {
+        f.bump = true;
+        f.wraps |= 1u << unsigned(dm.bump->wrap);
+        f.mappings |= 1u << unsigned(dm.bump->coordinates.mapping);
+      }
+      f.solid |= dm.solid.has_value();
+      const bool detail_textured = !dm.textures.empty() || dm.bump || dm.solid;
+      f.screen_interpolation |= detail_textured && o.interpolation == Interpolation::Screen;
+      f.flat_split |= o.shading == Shading::Flat && (dm.solid || dm.texture_for(TextureTarget::Od));
       if (dm.ks > 0) {
         f.specular = true;
         f.phong_specular |= dm.specular == SpecularModel::Phong;

@@ -83,25 +83,30 @@ TEST(TextureInput, BadTextureFilesExitTwoWithoutOutput) {
   }
 }
 
-TEST(TextureInput, OpenCLRefusesWhatItCannotDrawYet) {
+// Each surface-detail feature renders on both backends (the OpenCL refusals
+// are gone: kernels/surface_textures.h draws them), and `clshade check`
+// holds between them.
+TEST(TextureInput, BothBackendsDrawTexturesBumpMapsAndSolidTextures) {
   const std::string checker = kTextures + "checker.png";
   const struct {
-    std::string name, material, extra, place, what;
+    std::string name, material;
   } cases[] = {
-      {"texture", "{\"texture\": {\"file\": \"" + checker + "\"}}", "", "/materials/m/texture", "textures"},
-      {"bump", "{\"bump\": {\"file\": \"" + checker + "\"}}", "", "/materials/m/bump", "bump maps"},
-      {"solid", R"({"solid": {"pattern": "wood", "colors": [[0.5, 0.3, 0.1], [0.8, 0.6, 0.3]]}})", "",
-       "/materials/m/solid", "solid textures"},
+      {"texture", "{\"texture\": {\"file\": \"" + checker + "\"}}"},
+      {"bump", "{\"bump\": {\"file\": \"" + checker + "\"}}"},
+      {"solid", R"({"solid": {"pattern": "wood", "colors": [[0.5, 0.3, 0.1], [0.8, 0.6, 0.3]]}})"},
   };
   for (const auto& c : cases) {
-    const std::string scene = scene_with(c.name + ".json", c.material, c.extra);
-    expect_refused("render " + scene, temp_dir() / (c.name + ".png"),
-                   {scene, c.place, c.what + " are not drawn yet", "--backend host"});
-    // The host reference takes them (reftex draws them there).
-    const fs::path out = temp_dir() / (c.name + "_host.png");
-    const RunResult r = clshade::testing::run_clshade("render " + scene + " --backend host -o " + out.string());
-    EXPECT_EQ(r.code, 0) << c.name << ": " << r.output;
-    EXPECT_TRUE(fs::exists(out)) << c.name;
+    const std::string scene = scene_with(c.name + ".json", c.material, "");
+    for (const char* backend : {"opencl", "host"}) {
+      const fs::path out = temp_dir() / (c.name + "_" + backend + ".png");
+      fs::remove(out);
+      const RunResult r =
+          clshade::testing::run_clshade("render " + scene + " --backend " + backend + " -o " + out.string());
+      EXPECT_EQ(r.code, 0) << c.name << " on " << backend << ": " << r.output;
+      EXPECT_TRUE(fs::exists(out)) << c.name << " on " << backend;
+    }
+    const RunResult check = clshade::testing::run_clshade("check " + scene);
+    EXPECT_EQ(check.code, 0) << c.name << ": " << check.output;
   }
 }
 

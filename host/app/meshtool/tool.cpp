@@ -240,16 +240,6 @@ class MeshToolRun {
   explicit MeshToolRun(const MeshToolOptions& o) : o_(o), start_(Clock::now()) {
     rep_.backend = o.backend;
     if (!o.scene_path.empty()) chosen_ = from_scene(o);
-    // The preview draws the material's texture per pixel: a backend that
-    // cannot is refused before anything is written.
-    if (chosen_ && !o.preview.empty() && o.backend == "opencl") {
-      Scene preview = chosen_->setup.scene;
-      preview.materials = {chosen_->setup.material};
-      preview.objects = {Object{}};
-      preview.path = o.scene_path;
-      refuse_textures_until_implemented(preview);
-      refuse_solid_until_implemented(preview);
-    }
   }
 
   MeshToolReport run() {
