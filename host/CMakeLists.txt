@@ -62,6 +62,9 @@ set(CLSHADE_KERNELS
   kernels/shadow_raycast.cl
   kernels/shadow_types.h
   kernels/shadow_volumes.cl
+  kernels/layer_types.h
+  kernels/layer_capture.h
+  kernels/layers.cl
   kernels/probes.cl
 )
 set(EMBEDDED_KERNELS_CPP ${CMAKE_BINARY_DIR}/embedded_kernels.cpp)
@@ -80,6 +83,7 @@ add_custom_command(
 clshade_library(clshade_opencl opencl/runtime.cpp opencl/program_cache.cpp
   opencl/kernel_source.cpp opencl/specialisation.cpp opencl/device_records.cpp opencl/device_scene.cpp
   opencl/frame_buffers.cpp opencl/raster_stream.cpp opencl/shadow_bvh.cpp opencl/shadow_geometry.cpp
+  opencl/layer_records.cpp opencl/passes/layers.cpp
   opencl/passes/pass.cpp opencl/passes/vertex_stage.cpp opencl/passes/polygon_stage.cpp opencl/passes/setup.cpp
   opencl/passes/tile_offsets.cpp opencl/passes/raster.cpp opencl/passes/shade.cpp opencl/passes/output.cpp
   opencl/passes/readback.cpp opencl/passes/shadow_volumes.cpp opencl/passes/shadow_raycast.cpp

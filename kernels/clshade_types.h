@@ -52,6 +52,13 @@ typedef int32_t cls_int;
 #define CLS_SHADE_PHONG 2
 #define CLS_OBJ_TWO_SIDED 1u     /* cull "none": back faces drawn and lit with -N */
 #define CLS_OBJ_SCREEN_INTERP 2u /* Gouraud "screen" interpolation */
+/* Transparency (SPEC §8; kernels/layer_types.h): a raster stream's objects
+ * buffer marks what that stream leaves out, and screen-door objects carry
+ * how many Bayer values b (0 … 16) their pattern covers: b < cover. */
+#define CLS_OBJ_NO_RASTER 4u   /* setup skips its triangles in this stream */
+#define CLS_OBJ_SCREEN_DOOR 8u /* raster draws it only where B[j%4][i%4] < cover */
+#define CLS_DOOR_SHIFT 16      /* cover in bits 16..20 of the object's and the setup's flags */
+#define CLS_DOOR_COVER(flags) (((flags) >> CLS_DOOR_SHIFT) & 31u)
 
 #define CLS_SPEC_PHONG 0
 #define CLS_SPEC_BLINN 1
@@ -67,6 +74,7 @@ typedef int32_t cls_int;
 #define CLS_TRI_CLIPPED 1u  /* crosses near/far or the guard band: raster clips again */
 #define CLS_TRI_BACK 2u     /* back-facing (only kept for two-sided objects) */
 #define CLS_TRI_SLIVER 4u   /* height/longest edge below CLS_SLIVER_RATIO: shade takes its point on that edge */
+#define CLS_TRI_SCREEN_DOOR 8u /* its object's CLS_OBJ_SCREEN_DOOR, with the cover in CLS_DOOR_SHIFT's bits */
 #define CLS_SLIVER_RATIO 1e-3f
 
 /* Rasterizer constants: 14 sub-pixel bits, about the resolution of the

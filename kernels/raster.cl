@@ -16,12 +16,29 @@
  * any number of threads.
  *
  * Later stages read the same key: shadow-volume counters compare against its
- * depth, transparency keeps per-pixel fragment lists beside it.
+ * depth; layer_capture (layers.cl) runs the same coverage over the
+ * transparent triangles into per-pixel layers (layer_capture.h), and a
+ * screen-door triangle covers only its Bayer pattern (SPEC §8).
  */
 #pragma OPENCL EXTENSION cl_khr_int64_base_atomics : enable
 #pragma OPENCL EXTENSION cl_khr_int64_extended_atomics : enable
 #ifndef RASTER_COVERAGE_COUNT
 #define RASTER_COVERAGE_COUNT 0
+#endif
+
+#if HAS_LAYERS
+/* SPEC §8: the same coverage into per-pixel layers (layer_capture.h) */
+#include "layer_capture.h"
+#define CLS_LAYER_TARGET_PARAM , const ClsLayerTarget* layers
+#define CLS_LAYER_TARGET_ARG(x) , x
+#else
+#define CLS_LAYER_TARGET_PARAM
+#define CLS_LAYER_TARGET_ARG(x)
+#endif
+
+#if SCREEN_DOOR
+/* SPEC §8's Bayer matrix B[j mod 4][i mod 4], row-major */
+constant uchar cls_bayer[16] = {0, 8, 2, 10, 12, 4, 14, 6, 3, 11, 1, 9, 15, 7, 13, 5};
 #endif
 
 /* Depth bits that order like "nearer is smaller" as unsigned integers. */
@@ -49,7 +66,7 @@ CLS_INLINE long edge_at(int ax, int ay, int bx, int by, long px, long py) {
  * [y0, y1]; the depth comes from `plane` (s itself, or for a clipped
  * triangle's fan the whole triangle's record). */
 CLS_INLINE void raster_rect(const ClsSetup* s, const ClsSetup* plane, int x0, int y0, int x1, int y1, uint tri,
-                        int width, global ulong* vis) {
+                        int width, global ulong* vis CLS_LAYER_TARGET_PARAM) {
   const long one = CLS_SUBPIXEL_ONE, half_px = CLS_SUBPIXEL_ONE / 2;
   long px0 = (long)x0 * one + half_px, py = (long)y0 * one + half_px;
   long e0r = edge_at(s->x1, s->y1, s->x2, s->y2, px0, py) - edge_bias(s->x1, s->y1, s->x2, s->y2);
@@ -60,18 +77,29 @@ CLS_INLINE void raster_rect(const ClsSetup* s, const ClsSetup* plane, int x0, in
   long e1x = -(long)(s->y0 - s->y2) * one, e1y = (long)(s->x0 - s->x2) * one;
   long e2x = -(long)(s->y1 - s->y0) * one, e2y = (long)(s->x1 - s->x0) * one;
   const float dzdx = plane->dzdx, zmin = plane->zmin, zmax = plane->zmax;
+#if SCREEN_DOOR
+  /* a screen-door triangle draws where b < cover (SPEC §8: (b + ½)/16 < 1 − kt) */
+  const uint cover = (plane->flags & CLS_TRI_SCREEN_DOOR) ? CLS_DOOR_COVER(plane->flags) : 16u;
+#endif
   for (int j = y0; j <= y1; ++j) {
     long e0 = e0r, e1 = e1r, e2 = e2r;
     float zrow = plane->z0 + plane->dzdy * (float)(j - plane->by0);
     global ulong* row = vis + (size_t)j * width;
     for (int i = x0; i <= x1; ++i) {
+#if SCREEN_DOOR
+      if ((e0 | e1 | e2) >= 0 && cls_bayer[((j & 3) << 2) | (i & 3)] < cover) {
+#else
       if ((e0 | e1 | e2) >= 0) { /* all three non-negative */
+#endif
         /* clamped: an ill-conditioned (nearly edge-on) plane stays within its triangle's depths */
         float z = clamp(zrow + dzdx * (float)(i - plane->bx0), zmin, zmax);
 #if RASTER_COVERAGE_COUNT
         atom_inc(&row[i]); /* tests: how many triangles cover each centre */
 #else
         ulong key = ((ulong)depth_key_bits(z) << 32) | (ulong)tri;
+#if HAS_LAYERS
+        if (layers) layer_insert(layers, (size_t)j * width + i, key); else
+#endif
         if (key < row[i]) atom_min(&row[i], key);
 #endif
       }
@@ -81,11 +109,12 @@ CLS_INLINE void raster_rect(const ClsSetup* s, const ClsSetup* plane, int x0, in
   }
 }
 
-kernel void raster_tiles(global const ClsSetup* setup, global const uint* offsets, global const uint* pair_triangle,
-                         uint num_pairs, global const float4* clip, global const ClsTriangle* triangles,
-                         constant ClsFrame* frame, global ulong* vis) {
-  uint g = get_global_id(0);
-  if (g >= num_pairs) return;
+/* Pair g of the stream: its triangle's centres in its tile, into vis (or,
+ * with a layer target, into that target's layers). */
+CLS_INLINE void raster_pair(uint g, global const ClsSetup* setup, global const uint* offsets,
+                            global const uint* pair_triangle, global const float4* clip,
+                            global const ClsTriangle* triangles, constant ClsFrame* frame,
+                            global ulong* vis CLS_LAYER_TARGET_PARAM) {
   /* the triangle whose range of pairs holds g (the host's scan wrote it) */
   uint t = pair_triangle[g], k = g - offsets[t];
   ClsSetup s = setup[t];
@@ -95,7 +124,7 @@ kernel void raster_tiles(global const ClsSetup* setup, global const uint* offset
   int rx1 = min(s.bx1, tx * TILE + TILE - 1), ry1 = min(s.by1, ty * TILE + TILE - 1);
   int width = frame->width;
   if (!(s.flags & CLS_TRI_CLIPPED)) {
-    raster_rect(&s, &s, rx0, ry0, rx1, ry1, t, width, vis);
+    raster_rect(&s, &s, rx0, ry0, rx1, ry1, t, width, vis CLS_LAYER_TARGET_ARG(layers));
     return;
   }
   /* rare: rebuild the clipped polygon exactly as setup did, draw its fan */
@@ -108,8 +137,16 @@ kernel void raster_tiles(global const ClsSetup* setup, global const uint* offset
     ClsSetup sub;
     if (!setup_screen_triangle(frame, poly[0], poly[f], poly[f + 1], s.flags, &sub)) continue;
     int ax0 = max(rx0, sub.bx0), ay0 = max(ry0, sub.by0), ax1 = min(rx1, sub.bx1), ay1 = min(ry1, sub.by1);
-    if (ax0 <= ax1 && ay0 <= ay1) raster_rect(&sub, &s, ax0, ay0, ax1, ay1, t, width, vis);
+    if (ax0 <= ax1 && ay0 <= ay1) raster_rect(&sub, &s, ax0, ay0, ax1, ay1, t, width, vis CLS_LAYER_TARGET_ARG(layers));
   }
+}
+
+kernel void raster_tiles(global const ClsSetup* setup, global const uint* offsets, global const uint* pair_triangle,
+                         uint num_pairs, global const float4* clip, global const ClsTriangle* triangles,
+                         constant ClsFrame* frame, global ulong* vis) {
+  uint g = get_global_id(0);
+  if (g >= num_pairs) return;
+  raster_pair(g, setup, offsets, pair_triangle, clip, triangles, frame, vis CLS_LAYER_TARGET_ARG(0));
 }
 
 kernel void clear_visibility(global ulong* vis, uint count) {

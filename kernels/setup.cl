@@ -178,6 +178,14 @@ kernel void setup_triangles(global const float4* clip, global const float4* posi
   float3 P0 = positions[tri.v0].xyz;
   float3 normal = cross(positions[tri.v1].xyz - P0, positions[tri.v2].xyz - P0);
   if (is_sliver_w1(P0, positions[tri.v1].xyz, positions[tri.v2].xyz)) flags |= CLS_TRI_SLIVER;
+#if HAS_LAYERS || SCREEN_DOOR
+  { /* SPEC §8: each stream's objects say what it leaves out and which draw a screen door */
+    const uint object_flags = objects[tri.object].flags;
+    if (object_flags & CLS_OBJ_NO_RASTER) return;
+    if (object_flags & CLS_OBJ_SCREEN_DOOR)
+      flags |= CLS_TRI_SCREEN_DOOR | (object_flags & (31u << CLS_DOOR_SHIFT));
+  }
+#endif
   if (!is_front_facing(frame, P0, normal)) {
     if (!(objects[tri.object].flags & CLS_OBJ_TWO_SIDED)) return; /* back-face culling */
     flags |= CLS_TRI_BACK;

@@ -50,11 +50,6 @@ class Backend {
                                                 VertexShadingInfo* info = nullptr) = 0;
 };
 
-// Transparency (SPEC §8) is drawn by the host reference only until the
-// kernels capture and composite layers: exit 2 naming the first transparent
-// material an object uses (screen door included).
-void refuse_transparency_until_implemented(const Scene& scene);
-
 // kind: "opencl" (device: "platform substring[:device substring]", "" =
 // CLSHADE_DEVICE or PoCL) or "host". Throws RenderError when no device matches.
 std::unique_ptr<Backend> open_backend(const std::string& kind, const std::string& device = "");

@@ -2,6 +2,7 @@
 
 #include "base/errors.h"
 #include "opencl/device_records.h"
+#include "opencl/layer_records.h"
 #include "opencl/runtime.h"
 
 namespace clshade::cl_runtime {
@@ -36,7 +37,10 @@ DeviceScene::DeviceScene(cl::Context& ctx, const Scene& scene, const SceneGeomet
       tris[t] = ClsTriangle{d.v[0], d.v[1], d.v[2], d.object, d.polygon, 0, 0, 0};
     }
     std::vector<ClsObject> objs;
-    for (const auto& o : scene.objects) objs.push_back(make_object(o));
+    for (const auto& o : scene.objects) {
+      objs.push_back(make_object(o));
+      objs.back().flags |= opaque_stream_flags(scene.materials[size_t(o.material)]);  // SPEC §8
+    }
     std::vector<ClsMaterial> mats;
     for (const auto& mt : scene.materials) mats.push_back(make_material(mt));
     std::vector<ClsLight> lts;

@@ -49,6 +49,9 @@ class RasterStream {
   cl::Buffer pair_triangle;   // uint per pair: tile_offsets → raster (grown on demand)
   size_t pair_capacity = 0;
   uint32_t pairs = 0;         // this frame's pairs (tile_offsets → raster)
+  // What its setup and tile_offsets time under (a second stream's differ).
+  const char* setup_name = "setup";
+  const char* tile_offsets_name = "tile_offsets";
 };
 
 }  // namespace clshade::cl_runtime

@@ -4,6 +4,8 @@
 #include "opencl/device_scene.h"
 #include "opencl/frame_buffers.h"
 #include "opencl/kernel_source.h"
+#include "opencl/layer_records.h"
+#include "opencl/passes/layers.h"
 #include "opencl/passes/output.h"
 #include "opencl/passes/pass.h"
 #include "opencl/passes/polygon_stage.h"
@@ -27,6 +29,7 @@ struct OpenCLRenderer::Impl {
   RasterStream stream;  // the scene's triangles into buffers.vis
   std::unique_ptr<ShadowVolumeScene> volumes;  // casters and edges, when some light counts shadow volumes
   std::unique_ptr<DeviceShadowRays> shadow_rays;  // the BVH and raycast lights, when some light casts rays
+  std::unique_ptr<DeviceLayers> layers;  // the layer stream and k-buffer, when some material makes layers
   // One program and pass list per FrameOutput, built on first use.
   struct Plan {
     bool ready = false;
@@ -46,6 +49,7 @@ struct OpenCLRenderer::Impl {
                buffers.vis) {
     if (ShadowVolumesPass::enabled(features)) volumes = std::make_unique<ShadowVolumeScene>(r.context, s, g, features);
     if (features.casts_shadow_rays()) shadow_rays = std::make_unique<DeviceShadowRays>(r.context, s, g, features);
+    if (features.has_layers()) layers = std::make_unique<DeviceLayers>(r.context, s, scene, buffers.clip);
   }
 
   Plan& plan_for(FrameOutput output, BuildInfo* info) {
@@ -62,17 +66,20 @@ struct OpenCLRenderer::Impl {
     if (LightPolygonsPass::enabled(f)) v.push_back(std::make_unique<LightPolygonsPass>(p.program, scene, buffers));
     v.push_back(std::make_unique<ClearPass>(p.program, scene, buffers));
     stream.append_passes(p.program, v);  // setup, tile_offsets, raster
+    // SPEC §8: the transparent fragments in front of vis, before shade clears it
+    if (f.has_layers()) v.push_back(std::make_unique<LayerCapturePass>(p.program, *layers, buffers));
     if (ShadowVolumesPass::enabled(f))
       v.push_back(std::make_unique<ShadowVolumesPass>(p.program, f, *volumes, scene, buffers, stream));
     // after any shadow-volume pass: it replaces only its own lights' mask bits
     if (ShadowRaycastPass::enabled(f))
       v.push_back(std::make_unique<ShadowRaycastPass>(p.program, scene, buffers, stream, *shadow_rays));
     v.push_back(std::make_unique<ShadePass>(p.program, f, scene, buffers, stream));
-    if (ImageMaxPass::enabled(f)) {  // the three together: an 8-bit scale_image frame
+    if (f.has_layers()) v.push_back(std::make_unique<LayerCompositePass>(p.program, scene, buffers, *layers));
+    if (ImageMaxPass::enabled(f)) {  // the two together: an 8-bit scale_image frame
       v.push_back(std::make_unique<ImageMaxPass>(p.program, scene, buffers));
       v.push_back(std::make_unique<ImageMaxHostPass>(scene, buffers));
-      v.push_back(std::make_unique<MapEncodePass>(p.program, scene, buffers));
     }
+    if (MapEncodePass::enabled(f)) v.push_back(std::make_unique<MapEncodePass>(p.program, scene, buffers));
     v.push_back(std::make_unique<ReadbackPass>(f, scene, buffers));
     p.ready = true;
     return p;
@@ -85,6 +92,7 @@ OpenCLRenderer::OpenCLRenderer(Runtime& rt, const Scene& scene, const SceneGeome
   } catch (const cl::Error& e) {
     throw RenderError("querying the OpenCL device's extensions: " + describe(e));
   }
+  check_layer_memory(scene);  // before anything is allocated
   try {
     impl_ = std::make_unique<Impl>(rt, scene, g, options);
   } catch (const cl::Error& e) {
@@ -139,6 +147,7 @@ Frame OpenCLRenderer::render(FrameOutput output) {
     FrameContext context{m.rt.queue, times, frame};
     for (const auto& pass : plan.passes) pass->enqueue(context);
     frame.passes = times.resolve();
+    if (m.layers) frame.layers = m.layers->stats_of_last_frame(m.scene.pixels());
   } catch (const cl::Error& e) {
     throw RenderError("OpenCL render failed: " + describe(e));
   }

@@ -71,6 +71,8 @@ SceneFeatures scene_features(const Scene& scene) {
     f.gouraud |= o.shading == Shading::Gouraud;
     f.phong |= o.shading == Shading::Phong;
     f.screen_interpolation |= o.shading == Shading::Gouraud && o.interpolation == Interpolation::Screen;
+    f.layers |= makes_layers(m);
+    f.screen_door |= is_transparent(m) && !makes_layers(m);
     if (m.ks > 0) {
       f.specular = true;
       f.phong_specular |= m.specular == SpecularModel::Phong;
@@ -154,6 +156,8 @@ std::string Features::defines() const {
   d += fmt::format("#define SHADOWED_LIGHTS {}\n", f.shadowed_lights);
   d += flag("SHADOW_VOLUMES", counts_shadow_volumes());
   d += flag("SHADOW_RAYCAST", casts_shadow_rays());
+  if (has_layers()) d += flag("HAS_LAYERS", true);
+  if (has_screen_door()) d += flag("SCREEN_DOOR", true);
   if (unrolls_lights()) {
     std::string each;
     for (size_t i = 0; i < f.light_kinds.size(); ++i) {
@@ -211,6 +215,8 @@ std::string Features::variant() const {
   if (o.double_accumulation) skips += ":accum=double";
   if (f.shadow_volumes) skips += ":shadows=volumes";
   if (f.shadow_raycast) skips += ":shadows=raycast";
+  if (f.layers) skips += ":layers";
+  if (f.screen_door) skips += ":screendoor";
   return fmt::format("{}:{}:lights={}:pow={}{}{}{}:tile={}", o.specialise ? "specialised" : "generic", models,
                      unrolls_lights() ? lights : std::to_string(f.light_kinds.size()) + "(loop)",
                      pow_method_name(o.pow_method),

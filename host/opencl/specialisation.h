@@ -28,6 +28,8 @@ struct SceneFeatures {
   // Some shadowed light counts shadow volumes (auto, zpass, zfail) / casts rays (raycast).
   bool shadow_volumes = false, shadow_raycast = false;
   int shadowed_lights = 0;  // lights with shadows; light_flags hold each one's mask bit
+  // SPEC §8: some object's material makes layers (interpolated or filtered) / is a screen door.
+  bool layers = false, screen_door = false;
 };
 
 SceneFeatures scene_features(const Scene& scene);
@@ -71,9 +73,20 @@ struct Features {
   // Shade writes linear float4 (hdr): for a linear frame, and for
   // scale_image, whose divisor needs every pixel first. Else it maps and
   // encodes to RGBA8 itself (SHADE_OUTPUT_LDR).
-  bool shade_writes_linear() const { return output == FrameOutput::Linear || uses.mapping == Mapping::ScaleImage; }
-  // An 8-bit scale_image frame: image_max, image_max_host and map_encode run after shade.
-  bool maps_after_shade() const { return output == FrameOutput::Rgba8 && uses.mapping == Mapping::ScaleImage; }
+  // With layers too: they are composited over shade's linear colours.
+  bool shade_writes_linear() const {
+    return output == FrameOutput::Linear || uses.mapping == Mapping::ScaleImage || has_layers();
+  }
+  // An 8-bit frame whose shade wrote linear colours: map_encode runs after
+  // shade (and after layer_composite).
+  bool maps_after_shade() const { return output == FrameOutput::Rgba8 && shade_writes_linear(); }
+  // An 8-bit scale_image frame: image_max and image_max_host before map_encode.
+  bool scales_image() const { return output == FrameOutput::Rgba8 && uses.mapping == Mapping::ScaleImage; }
+  // SPEC §8's layers: the layer stream, layer_capture and layer_composite
+  // run (HAS_LAYERS), shade writes linear colours under them.
+  bool has_layers() const { return uses.layers; }
+  // Screen-door objects: raster tests the Bayer pattern (SCREEN_DOOR).
+  bool has_screen_door() const { return uses.screen_door; }
   // shade_pixels_x8, 8 pixels of a row per work-item (kernels/shade_x8.cl).
   bool shades_8_wide() const { return options.simd; }
   // Shade leaves background in the visibility buffer, so later frames skip clear.

@@ -1,6 +1,8 @@
 // kernels/output.cl: SPEC §2 scale_image for an 8-bit frame, whose divisor
 // (the image's largest channel value, when above 1) needs every pixel
-// shaded first. Other mappings are applied by shade itself.
+// shaded first; and any mapping of an 8-bit frame with transparent layers
+// (SPEC §8), mapped once they are composited. Other frames are mapped by
+// shade itself.
 #pragma once
 #include "opencl/passes/pass.h"
 
@@ -11,7 +13,7 @@ constexpr size_t kImageMaxGroups = 64;  // image_max's work-groups: partial maxi
 // "image_max": image_max, hdr → partial (each work-group's largest channel value).
 class ImageMaxPass : public ScenePass {
  public:
-  static bool enabled(const Features& f) { return f.maps_after_shade(); }
+  static bool enabled(const Features& f) { return f.scales_image(); }
   ImageMaxPass(const cl::Program& program, const DeviceScene& scene, FrameBuffers& buffers)
       : ScenePass(program, "image_max", scene, buffers) {}
   void enqueue(FrameContext& frame) override;
@@ -21,7 +23,7 @@ class ImageMaxPass : public ScenePass {
 // peak exceeds 1), written to the device's ClsFrame.
 class ImageMaxHostPass : public Pass {
  public:
-  static bool enabled(const Features& f) { return f.maps_after_shade(); }
+  static bool enabled(const Features& f) { return f.scales_image(); }
   ImageMaxHostPass(DeviceScene& scene, FrameBuffers& buffers) : scene_(scene), buffers_(buffers) {}
   void enqueue(FrameContext& frame) override;
 

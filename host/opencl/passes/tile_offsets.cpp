@@ -36,7 +36,7 @@ void TileOffsetsPass::enqueue(FrameContext& frame) {
   }
   q.enqueueUnmapMemObject(s.tile_count, counts);
   q.enqueueUnmapMemObject(s.offsets, offs);
-  frame.times.host("tile_offsets", ms_since(t0));
+  frame.times.host(s.tile_offsets_name, ms_since(t0));
 }
 
 }  // namespace clshade::cl_runtime

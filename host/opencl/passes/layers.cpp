@@ -1,0 +1,101 @@
+#include "opencl/passes/layers.h"
+
+#include <algorithm>
+
+#include "kernels/layer_types.h"
+#include "opencl/device_records.h"
+#include "opencl/layer_records.h"
+#include "opencl/passes/setup.h"
+#include "opencl/passes/tile_offsets.h"
+
+namespace clshade::cl_runtime {
+
+namespace {
+
+std::vector<ClsObject> device_objects(const Scene& scene) {
+  std::vector<ClsObject> v;
+  for (const Object& o : scene.objects) v.push_back(make_object(o));
+  return v;
+}
+
+}  // namespace
+
+DeviceLayers::DeviceLayers(cl::Context& ctx, const Scene& scene, const DeviceScene& ds, const cl::Buffer& clip)
+    : capacity(uint32_t(scene.image.max_layers)),
+      objects(upload(ctx, layer_stream_objects(scene, device_objects(scene)))),
+      stream(ctx, RasterInput{clip, ds.positions, ds.triangles_buffer, objects, ds.frame, ds.triangles}, slots) {
+  stream.setup_name = "layer_setup";
+  stream.tile_offsets_name = "layer_tile_offsets";
+  std::vector<ClsLayerMaterial> mats;
+  for (const Material& m : scene.materials) mats.push_back(make_layer_material(m));
+  materials = upload(ctx, mats);
+  const size_t pixels_n = std::max<size_t>(1, ds.pixels());
+  slots = cl::Buffer(ctx, CL_MEM_READ_WRITE, sizeof(cl_ulong) * capacity * pixels_n);
+  counts = cl::Buffer(ctx, CL_MEM_READ_WRITE, sizeof(cl_uint) * pixels_n);
+  pixels = cl::Buffer(ctx, CL_MEM_READ_WRITE, sizeof(cl_uint) * pixels_n);
+  pixel_count = cl::Buffer(ctx, CL_MEM_READ_WRITE | CL_MEM_ALLOC_HOST_PTR, sizeof(cl_uint));
+  counters.assign(CLS_LS_HISTOGRAM + capacity, 0);
+  stats = cl::Buffer(ctx, CL_MEM_READ_WRITE, sizeof(cl_uint) * counters.size());
+  // Empty once; from then on layer_composite resets what it used.
+  cl::CommandQueue q(ctx);
+  q.enqueueFillBuffer(slots, cl_ulong(CLS_BACKGROUND_KEY), 0, sizeof(cl_ulong) * capacity * pixels_n);
+  q.enqueueFillBuffer(counts, cl_uint(0), 0, sizeof(cl_uint) * pixels_n);
+  q.finish();
+}
+
+LayerStats DeviceLayers::stats_of_last_frame(size_t image_pixels) const {
+  LayerStats s;
+  s.max_layers = int(capacity);
+  s.layered_pixels = counters[CLS_LS_LAYERED_PIXELS];
+  s.layers = counters[CLS_LS_LAYERS];
+  s.overflow_pixels = counters[CLS_LS_OVERFLOW_PIXELS];
+  s.overflow_fragments = counters[CLS_LS_OVERFLOW_FRAGMENTS];
+  s.histogram.assign(capacity + 1, 0);
+  s.histogram[0] = image_pixels - s.layered_pixels;
+  for (uint32_t k = 1; k <= capacity; ++k) s.histogram[k] = counters[CLS_LS_HISTOGRAM + k - 1];
+  return s;
+}
+
+LayerCapturePass::LayerCapturePass(const cl::Program& program, DeviceLayers& layers, FrameBuffers& buffers)
+    : kernel_(program, "layer_capture"), layers_(layers), buffers_(buffers) {
+  stream_passes_.push_back(std::make_unique<SetupPass>(program, layers.stream));
+  stream_passes_.push_back(std::make_unique<TileOffsetsPass>(layers.stream));
+}
+
+void LayerCapturePass::enqueue(FrameContext& frame) {
+  DeviceLayers& L = layers_;
+  RasterStream& s = L.stream;
+  frame.queue.enqueueFillBuffer(L.pixel_count, cl_uint(0), 0, sizeof(cl_uint));
+  for (auto& pass : stream_passes_) pass->enqueue(frame);
+  if (s.pairs > 0) {
+    set_args(kernel_, s.setup_, s.offsets, s.pair_triangle, s.pairs, s.input.clip, s.input.triangles, s.input.frame,
+             buffers_.vis, L.slots, L.counts, L.pixels, L.pixel_count, L.capacity);
+    frame.launch("layer_capture", kernel_, s.pairs);
+  }
+  // read while shade runs; composite waits for it
+  frame.queue.enqueueReadBuffer(L.pixel_count, CL_FALSE, 0, sizeof(cl_uint), &L.listed, nullptr, &L.listed_read);
+}
+
+LayerCompositePass::LayerCompositePass(const cl::Program& program, const DeviceScene& scene, FrameBuffers& buffers,
+                                       DeviceLayers& layers)
+    : ScenePass(program, "layer_composite", scene, buffers), layers_(layers) {}
+
+void LayerCompositePass::enqueue(FrameContext& frame) {
+  DeviceLayers& L = layers_;
+  const DeviceScene& s = scene_;
+  const FrameBuffers& b = buffers_;
+  cl::CommandQueue& q = frame.queue;
+  std::fill(L.counters.begin(), L.counters.end(), 0u);
+  q.enqueueFillBuffer(L.stats, cl_uint(0), 0, sizeof(cl_uint) * L.counters.size());
+  L.listed_read.wait();
+  if (L.listed > 0) {
+    // after the composite's own arguments, shade's inputs in shade's order (kernels/shade.cl)
+    set_args(kernel_, L.pixels, L.listed, L.counts, L.slots, L.capacity, L.materials, L.stats, s.positions,
+             s.normals, b.clip, s.triangles_buffer, s.objects, s.materials, s.lights, s.frame, b.poly_colour,
+             s.poly_normals, b.vertex_lit, L.stream.setup(), b.shadow_mask, b.hdr);
+    frame.launch("layer_composite", kernel_, L.listed);
+    q.enqueueReadBuffer(L.stats, CL_TRUE, 0, sizeof(cl_uint) * L.counters.size(), L.counters.data());
+  }
+}
+
+}  // namespace clshade::cl_runtime

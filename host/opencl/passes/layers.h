@@ -1,0 +1,66 @@
+// kernels/layers.cl: transparent layers (SPEC §8), the k-buffer between
+// the opaque raster stream and shade, compositing after shade.
+#pragma once
+#include <CL/opencl.hpp>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "opencl/passes/pass.h"
+#include "opencl/raster_stream.h"
+
+namespace clshade::cl_runtime {
+
+// The layer stream and its buffers, built by the renderer when
+// Features::has_layers(): the layer stream's objects (only layer-making
+// ones drawn), the per-material kt, Ot and mode, and the k-buffer —
+// image.max_layers 64-bit keys per pixel (check_layer_memory bounds it),
+// a count per pixel, the list of layered pixels and the frame's counters.
+struct DeviceLayers {
+  uint32_t capacity = 0;  // image.max_layers
+  cl::Buffer objects, materials;
+  cl::Buffer slots, counts, pixels, pixel_count, stats;
+  RasterStream stream;  // the scene's triangles, the layer-making ones drawn, into the k-buffer
+  // Filled by the passes: how many pixels capture listed (read back before
+  // composite), and the counters of the last frame.
+  uint32_t listed = 0;
+  cl::Event listed_read;
+  std::vector<uint32_t> counters;
+
+  // clip: the frame's clip-space vertices (FrameBuffers::clip).
+  DeviceLayers(cl::Context& context, const Scene& scene, const DeviceScene& device_scene, const cl::Buffer& clip);
+  // The render report's `layers` (SPEC §8) of the last frame.
+  LayerStats stats_of_last_frame(size_t image_pixels) const;
+};
+
+// "layer_setup", "layer_tile_offsets", "layer_capture": the layer stream's
+// setup and tile scan, then layer_capture, the stream's pairs into the
+// k-buffer, in front of the opaque keys of vis. Runs after the opaque
+// raster, before shade (which clears vis), and starts reading how many
+// pixels it listed.
+class LayerCapturePass : public Pass {
+ public:
+  LayerCapturePass(const cl::Program& program, DeviceLayers& layers, FrameBuffers& buffers);
+  void enqueue(FrameContext& frame) override;
+
+ private:
+  std::vector<std::unique_ptr<Pass>> stream_passes_;  // setup, tile_offsets
+  cl::Kernel kernel_;
+  DeviceLayers& layers_;
+  FrameBuffers& buffers_;
+};
+
+// "layer_composite": layer_composite over the listed pixels, after shade
+// wrote the opaque colours into hdr: each layer shaded with shade_visible
+// and composited from the back; then the frame's counters are read.
+class LayerCompositePass : public ScenePass {
+ public:
+  LayerCompositePass(const cl::Program& program, const DeviceScene& scene, FrameBuffers& buffers,
+                     DeviceLayers& layers);
+  void enqueue(FrameContext& frame) override;
+
+ private:
+  DeviceLayers& layers_;
+};
+
+}  // namespace clshade::cl_runtime

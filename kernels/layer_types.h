@@ -1,0 +1,26 @@
+/* Transparency's layouts (SPEC §8), shared by the host
+ * (host/opencl/layer_records.h) and the kernels (layer_capture.h,
+ * layers.cl). C subset, after clshade_types.h. */
+#ifndef CLSHADE_LAYER_TYPES_H
+#define CLSHADE_LAYER_TYPES_H
+
+#define CLS_LAYER_INTERPOLATED 0u /* I = (1 − kt)·I1 + kt·I2 */
+#define CLS_LAYER_FILTERED 1u     /* I = I1 + kt·Ot⊙I2 */
+
+/* Per material: what compositing needs beside the lighting's ClsMaterial. */
+typedef struct CLS_ALIGN16 {
+  cls_float4 Ot_kt; /* rgb: Ot, w: kt */
+  cls_uint mode;    /* CLS_LAYER_* */
+  cls_uint pad0, pad1, pad2;
+} ClsLayerMaterial;
+
+/* The frame's layer counters (layer_composite adds to them; the host reads
+ * and clears them), then the pixels with k layers kept, k = 1 … capacity,
+ * at CLS_LS_HISTOGRAM + k − 1. */
+#define CLS_LS_LAYERED_PIXELS 0
+#define CLS_LS_LAYERS 1
+#define CLS_LS_OVERFLOW_PIXELS 2
+#define CLS_LS_OVERFLOW_FRAGMENTS 3
+#define CLS_LS_HISTOGRAM 4
+
+#endif /* CLSHADE_LAYER_TYPES_H */
