@@ -39,7 +39,7 @@ CLS_INLINE float3 layer_over(ClsLayerMaterial m, float3 near, float3 behind) {
 
 kernel void layer_composite(global const uint* pixels, uint pixel_count, global uint* counts, global ulong* slots,
                             uint capacity, global const ClsLayerMaterial* layer_materials, global uint* stats,
-                            CLS_SHADE_INPUTS, global float4* out) {
+                            global const uint* layer_shadow, CLS_SHADE_INPUTS, global float4* out) {
   uint g = get_global_id(0);
   if (g >= pixel_count) return;
   const uint p = pixels[g];
@@ -52,7 +52,12 @@ kernel void layer_composite(global const uint* pixels, uint pixel_count, global 
   for (uint k = kept; k-- > 0;) {
     const uint t = (uint)slot[k];
     slot[k] = CLS_BACKGROUND_KEY;
-    const float3 near = shade_visible(t, i, j, 0u, CLS_SHADE_INPUT_NAMES);
+#if HAS_SHADOWS
+    const uint shadow = layer_shadow[(size_t)p * capacity + k]; /* layer_shadow_count, layer_shadow_raycast */
+#else
+    const uint shadow = 0u;
+#endif
+    const float3 near = shade_visible(t, i, j, shadow, CLS_SHADE_INPUT_NAMES);
     I = layer_over(layer_materials[objects[triangles[t].object].material], near, I);
   }
   counts[p] = 0u;
@@ -67,3 +72,102 @@ kernel void layer_composite(global const uint* pixels, uint pixel_count, global 
 }
 
 #endif /* HAS_LAYERS */
+
+/* --- shadows per layer (SPEC §7 at each layer's own point) ------------- */
+#if HAS_LAYERS && HAS_SHADOWS
+
+/* The layer's point exactly as shade_visible computes it. */
+CLS_INLINE float3 layer_point(global const float4* positions, global const ClsTriangle* triangles,
+                              global const ClsSetup* setup, constant ClsFrame* frame, uint t, int i, int j,
+                              float3* o, float3* d) {
+  ClsTriangle tri = triangles[t];
+  float3 P0 = positions[tri.v0].xyz, P1 = positions[tri.v1].xyz, P2 = positions[tri.v2].xyz;
+  pixel_ray_w1(frame, (float)i, (float)j, o, d);
+  float3 b = ray_barycentrics_w1(*o, *d, P0, P1, P2, (setup[t].flags & CLS_TRI_SLIVER) != 0);
+  return v3_blend_w1(P0, P1, P2, b);
+}
+
+#if SHADOW_VOLUMES
+/* One volume light's bit for every kept layer of the listed pixels, over the
+ * lists shadow_bin made for that light (the tiles' depth ranges spanned the
+ * layers). A layer's triangle is never drawn by the opaque stream, so its
+ * own caps are in the lists and crossing_count discounts them: no
+ * own_cap_count. Bits outside `keep` and this light's are cleared, as
+ * shadow_count does for the opaque point. */
+kernel void layer_shadow_count(global const uint* pixels, uint pixel_count, global const uint* counts,
+                               global const ulong* slots, uint capacity, global const float4* positions,
+                               global const ClsTriangle* triangles, global const ClsSetup* setup,
+                               constant ClsFrame* frame, global const ClsShadowPolygon* polygons,
+                               global const uint* tile_offset, global const uint* tile_list,
+                               global const int* tile_constant, uint zfail, float eps, uint bit, uint keep,
+                               global uint* layer_shadow) {
+  uint g = get_global_id(0);
+  if (g >= pixel_count) return;
+  const uint p = pixels[g];
+  const int width = frame->width;
+  const int i = (int)(p % (uint)width), j = (int)(p / (uint)width);
+  const uint tile = (uint)(j / TILE) * (uint)frame->tiles_x + (uint)(i / TILE);
+  const uint first = tile_offset[tile], last = tile_offset[tile + 1];
+  const uint kept = min(counts[p], capacity);
+  for (uint k = 0; k < kept; ++k) {
+    const size_t s = (size_t)p * capacity + k;
+    const uint t = (uint)slots[s];
+    float3 o, d;
+    float3 P = layer_point(positions, triangles, setup, frame, t, i, j, &o, &d);
+    int count = tile_constant[tile] + shadow_volume_count(o, d, P, t, polygons, tile_list, first, last, zfail, eps);
+    layer_shadow[s] = (layer_shadow[s] & keep) | (count > 0 ? 1u << bit : 0u);
+  }
+}
+#endif
+
+#if SHADOW_RAYCAST
+/* The ray-cast lights' bits for every kept layer of the listed pixels: the
+ * exact definition (shadow_raycast.cl's cls_occluded) from the layer's own
+ * point, its own triangle skipped; a volume pass's bits kept. */
+kernel void layer_shadow_raycast(global const uint* pixels, uint pixel_count, global const uint* counts,
+                                 global const ulong* slots, uint capacity, global const float4* positions,
+                                 global const ClsTriangle* triangles, global const ClsSetup* setup,
+                                 global const ClsLight* lights, constant ClsFrame* frame,
+                                 global const ClsBvhNode* nodes, uint node_count,
+                                 global const ClsShadowTriangle* casters, global const uint* ray_lights,
+                                 uint ray_light_count, uint ray_bits, float epsilon, global uint* layer_shadow) {
+  uint g = get_global_id(0);
+  if (g >= pixel_count) return;
+  const uint p = pixels[g];
+  const int width = frame->width;
+  const int i = (int)(p % (uint)width), j = (int)(p / (uint)width);
+  const uint kept = min(counts[p], capacity);
+  for (uint k = 0; k < kept; ++k) {
+    const size_t s = (size_t)p * capacity + k;
+    const uint t = (uint)slots[s];
+#if SHADOW_VOLUMES
+    uint word = layer_shadow[s] & ~ray_bits;
+#else
+    uint word = 0u;
+#endif
+    float3 o, d;
+    float3 P = layer_point(positions, triangles, setup, frame, t, i, j, &o, &d);
+    for (uint l = 0; l < ray_light_count && node_count > 0; ++l) {
+      global const ClsLight* light = &lights[ray_lights[l]];
+      float3 dir;
+      float tmin, tmax;
+      if (light->kind == CLS_LIGHT_DIRECTIONAL) {
+        dir = -light->direction.xyz;
+        tmin = epsilon;
+        tmax = FLT_MAX;
+      } else {
+        dir = light->position.xyz - P;
+        float dist = length(dir);
+        tmin = epsilon / dist;
+        tmax = 1.0f - tmin;
+        if (!(tmin < tmax)) continue;
+      }
+      ClsShadowRay r = cls_shadow_ray(P, dir, tmin, tmax);
+      if (cls_occluded(nodes, casters, &r, t, false)) word |= 1u << CLS_LIGHT_SHADOW_BIT(light->flags);
+    }
+    layer_shadow[s] = word;
+  }
+}
+#endif
+
+#endif /* HAS_LAYERS && HAS_SHADOWS */

@@ -308,7 +308,17 @@ CLS_INLINE float key_depth(ulong key) {
 #endif
 }
 
-kernel void shadow_tile_depth(global const ulong* vis, constant ClsFrame* frame, global ClsTileDepth* depth) {
+#if HAS_LAYERS
+/* With transparent layers (SPEC §8) the range spans their depths too: each
+ * layer's point is counted over the same lists (layers.cl). A pixel's kept
+ * layers are sorted, so the first and the last bound them all. */
+#define CLS_TILE_DEPTH_LAYER_PARAMS \
+  , global const ulong *layer_slots, global const uint *layer_counts, uint layer_capacity
+#else
+#define CLS_TILE_DEPTH_LAYER_PARAMS
+#endif
+kernel void shadow_tile_depth(global const ulong* vis, constant ClsFrame* frame,
+                              global ClsTileDepth* depth CLS_TILE_DEPTH_LAYER_PARAMS) {
   uint t = get_global_id(0);
   const int tiles_x = frame->tiles_x, width = frame->width, height = frame->height;
   if (t >= (uint)(tiles_x * frame->tiles_y)) return;
@@ -317,6 +327,16 @@ kernel void shadow_tile_depth(global const ulong* vis, constant ClsFrame* frame,
   for (int j = y0; j < min(height, y0 + TILE); ++j)
     for (int i = x0; i < min(width, x0 + TILE); ++i) {
       ulong key = vis[(size_t)j * width + i];
+#if HAS_LAYERS
+      const size_t p = (size_t)j * width + i;
+      const uint kept = min(layer_counts[p], layer_capacity);
+      if (kept > 0u) {
+        const float z0 = key_depth(layer_slots[p * layer_capacity]);
+        const float z1 = key_depth(layer_slots[p * layer_capacity + kept - 1u]);
+        lo = fmin(lo, fmin(z0, z1));
+        hi = fmax(hi, fmax(z0, z1));
+      }
+#endif
       if (key == CLS_BACKGROUND_KEY) continue;
       float z = key_depth(key);
       lo = fmin(lo, z);

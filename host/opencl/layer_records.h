@@ -27,8 +27,9 @@ uint32_t opaque_stream_flags(const Material& m);
 std::vector<ClsObject> layer_stream_objects(const Scene& scene, std::vector<ClsObject> objects);
 ClsLayerMaterial make_layer_material(const Material& m);
 
-// The k-buffer's memory: 8 bytes per slot (image.max_layers per pixel) and
-// 8 per pixel (its count and its place in the list of layered pixels).
+// The k-buffer's memory: 8 bytes per slot (image.max_layers per pixel), 4
+// more with shadowed lights (the layer's shadow word), and 8 per pixel (its
+// count and its place in the list of layered pixels).
 size_t layer_buffer_bytes(const Scene& scene);
 // The most layer_buffer_bytes the backend allocates: 2 GiB (1920×1080 at
 // the default 16 layers needs 282 MB, at the most, 64, 1.08 GB; 3840×2160

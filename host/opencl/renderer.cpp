@@ -68,11 +68,16 @@ struct OpenCLRenderer::Impl {
     stream.append_passes(p.program, v);  // setup, tile_offsets, raster
     // SPEC §8: the transparent fragments in front of vis, before shade clears it
     if (f.has_layers()) v.push_back(std::make_unique<LayerCapturePass>(p.program, *layers, buffers));
-    if (ShadowVolumesPass::enabled(f))
-      v.push_back(std::make_unique<ShadowVolumesPass>(p.program, f, *volumes, scene, buffers, stream));
+    if (ShadowVolumesPass::enabled(f)) {
+      auto pass = std::make_unique<ShadowVolumesPass>(p.program, f, *volumes, scene, buffers, stream);
+      if (f.has_layers()) pass->count_layers(p.program, *layers);  // each layer's S_L too
+      v.push_back(std::move(pass));
+    }
     // after any shadow-volume pass: it replaces only its own lights' mask bits
     if (ShadowRaycastPass::enabled(f))
       v.push_back(std::make_unique<ShadowRaycastPass>(p.program, scene, buffers, stream, *shadow_rays));
+    if (LayerShadowRaycastPass::enabled(f))
+      v.push_back(std::make_unique<LayerShadowRaycastPass>(p.program, scene, buffers, *layers, *shadow_rays));
     v.push_back(std::make_unique<ShadePass>(p.program, f, scene, buffers, stream));
     if (f.has_layers()) v.push_back(std::make_unique<LayerCompositePass>(p.program, scene, buffers, *layers));
     if (ImageMaxPass::enabled(f)) {  // the two together: an 8-bit scale_image frame

@@ -36,6 +36,8 @@ DeviceLayers::DeviceLayers(cl::Context& ctx, const Scene& scene, const DeviceSce
   pixel_count = cl::Buffer(ctx, CL_MEM_READ_WRITE | CL_MEM_ALLOC_HOST_PTR, sizeof(cl_uint));
   counters.assign(CLS_LS_HISTOGRAM + capacity, 0);
   stats = cl::Buffer(ctx, CL_MEM_READ_WRITE, sizeof(cl_uint) * counters.size());
+  shadow = cl::Buffer(ctx, CL_MEM_READ_WRITE,
+                      sizeof(cl_uint) * (shadowed_light_count(scene) > 0 ? capacity * pixels_n : 1));
   // Empty once; from then on layer_composite resets what it used.
   cl::CommandQueue q(ctx);
   q.enqueueFillBuffer(slots, cl_ulong(CLS_BACKGROUND_KEY), 0, sizeof(cl_ulong) * capacity * pixels_n);
@@ -87,15 +89,30 @@ void LayerCompositePass::enqueue(FrameContext& frame) {
   cl::CommandQueue& q = frame.queue;
   std::fill(L.counters.begin(), L.counters.end(), 0u);
   q.enqueueFillBuffer(L.stats, cl_uint(0), 0, sizeof(cl_uint) * L.counters.size());
-  L.listed_read.wait();
-  if (L.listed > 0) {
+  if (L.listed_pixels() > 0) {
     // after the composite's own arguments, shade's inputs in shade's order (kernels/shade.cl)
-    set_args(kernel_, L.pixels, L.listed, L.counts, L.slots, L.capacity, L.materials, L.stats, s.positions,
+    set_args(kernel_, L.pixels, L.listed, L.counts, L.slots, L.capacity, L.materials, L.stats, L.shadow, s.positions,
              s.normals, b.clip, s.triangles_buffer, s.objects, s.materials, s.lights, s.frame, b.poly_colour,
              s.poly_normals, b.vertex_lit, L.stream.setup(), b.shadow_mask, b.hdr);
     frame.launch("layer_composite", kernel_, L.listed);
     q.enqueueReadBuffer(L.stats, CL_TRUE, 0, sizeof(cl_uint) * L.counters.size(), L.counters.data());
   }
+}
+
+LayerShadowRaycastPass::LayerShadowRaycastPass(const cl::Program& program, const DeviceScene& scene,
+                                               FrameBuffers& buffers, DeviceLayers& layers,
+                                               const DeviceShadowRays& rays)
+    : ScenePass(program, "layer_shadow_raycast", scene, buffers), layers_(layers), rays_(rays) {}
+
+void LayerShadowRaycastPass::enqueue(FrameContext& frame) {
+  DeviceLayers& L = layers_;
+  const DeviceScene& s = scene_;
+  const DeviceShadowRays& r = rays_;
+  if (L.listed_pixels() == 0) return;
+  set_args(kernel_, L.pixels, L.listed, L.counts, L.slots, L.capacity, s.positions, s.triangles_buffer,
+           L.stream.setup(), s.lights, s.frame, r.nodes, r.node_count, r.casters, r.lights, r.light_count, r.bits,
+           r.epsilon, L.shadow);
+  frame.launch("layer_shadow_raycast", kernel_, L.listed);
 }
 
 }  // namespace clshade::cl_runtime

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "opencl/passes/pass.h"
+#include "opencl/passes/shadow_raycast.h"
 #include "opencl/raster_stream.h"
 
 namespace clshade::cl_runtime {
@@ -20,6 +21,11 @@ struct DeviceLayers {
   uint32_t capacity = 0;  // image.max_layers
   cl::Buffer objects, materials;
   cl::Buffer slots, counts, pixels, pixel_count, stats;
+  // uint per slot with shadowed lights (one element without): each kept
+  // layer's shadow word, bit k as in FrameBuffers::shadow_mask; written by
+  // the shadow passes (layer_shadow_count, layer_shadow_raycast), read by
+  // layer_composite.
+  cl::Buffer shadow;
   RasterStream stream;  // the scene's triangles, the layer-making ones drawn, into the k-buffer
   // Filled by the passes: how many pixels capture listed (read back before
   // composite), and the counters of the last frame.
@@ -29,6 +35,8 @@ struct DeviceLayers {
 
   // clip: the frame's clip-space vertices (FrameBuffers::clip).
   DeviceLayers(cl::Context& context, const Scene& scene, const DeviceScene& device_scene, const cl::Buffer& clip);
+  // How many pixels capture listed (waits for their read).
+  uint32_t listed_pixels() { listed_read.wait(); return listed; }
   // The render report's `layers` (SPEC §8) of the last frame.
   LayerStats stats_of_last_frame(size_t image_pixels) const;
 };
@@ -61,6 +69,21 @@ class LayerCompositePass : public ScenePass {
 
  private:
   DeviceLayers& layers_;
+};
+
+// "layer_shadow_raycast": the ray-cast lights' bits of every kept layer
+// (SPEC §7 at the layer's own point, the BVH of DeviceShadowRays); after
+// the shadow passes of the opaque points, before layer_composite.
+class LayerShadowRaycastPass : public ScenePass {
+ public:
+  static bool enabled(const Features& f) { return f.has_layers() && f.casts_shadow_rays(); }
+  LayerShadowRaycastPass(const cl::Program& program, const DeviceScene& scene, FrameBuffers& buffers,
+                         DeviceLayers& layers, const DeviceShadowRays& rays);
+  void enqueue(FrameContext& frame) override;
+
+ private:
+  DeviceLayers& layers_;
+  const DeviceShadowRays& rays_;
 };
 
 }  // namespace clshade::cl_runtime

@@ -109,7 +109,13 @@ void ShadowVolumesPass::enqueue(FrameContext& frame) {
   uint32_t keep = volumes_.raycast_bits;  // the bits this light's count leaves as they are
 
   set_args(tile_depth_, buffers_.vis, scene_.frame, depth_buf_);
+  if (layers_) {  // the ranges span the layers' depths too (HAS_LAYERS)
+    tile_depth_.setArg(3, layers_->slots);
+    tile_depth_.setArg(4, layers_->counts);
+    tile_depth_.setArg(5, layers_->capacity);
+  }
   launch(q, tile_depth_, tiles_, ev, "shadow_tile_depth");
+  const uint32_t layered = layers_ ? layers_->listed_pixels() : 0;
 
   for (const ShadowVolumeScene::VolumeLight& vl : volumes_.lights) {
     ShadowLightStats st;
@@ -205,6 +211,13 @@ void ShadowVolumesPass::enqueue(FrameContext& frame) {
                facing_buf_, volumes_.positions, zfail, eps, cl_uint(vl.bit), cl_uint(keep), buffers_.shadow_mask);
     keep |= 1u << vl.bit;
     launch(q, count_, size_t(tiles_) * tile_ * tile_ / (eight_wide_ ? 8 : 1), ev, "shadow_count");
+    if (layered > 0) {
+      const DeviceLayers& L = *layers_;
+      set_args(layer_count_, L.pixels, layered, L.counts, L.slots, L.capacity, scene_.positions,
+               scene_.triangles_buffer, L.stream.setup(), scene_.frame, polygon_buf_, tile_offset_, tile_list_,
+               tile_constant_, zfail, eps, cl_uint(vl.bit), cl_uint(keep & ~(1u << vl.bit)), L.shadow);
+      launch(q, layer_count_, layered, ev, "layer_shadow_count");
+    }
     last_count_ = C > 0 ? polygons : 0;
     stats_.push_back(st);
   }
@@ -224,6 +237,11 @@ void ShadowVolumesPass::enqueue(FrameContext& frame) {
     r.pairs = st.pairs, r.met = st.met, r.kept = st.kept, r.constant = st.constant;
     frame.frame.shadows.push_back(r);
   }
+}
+
+void ShadowVolumesPass::count_layers(const cl::Program& program, DeviceLayers& layers) {
+  layers_ = &layers;
+  layer_count_ = cl::Kernel(program, "layer_shadow_count");
 }
 
 std::vector<ClsShadowPolygon> ShadowVolumesPass::last_polygons(cl::CommandQueue& q) const {

@@ -4,6 +4,7 @@
 #include <memory>
 #include <vector>
 
+#include "opencl/passes/layers.h"
 #include "opencl/passes/pass.h"
 #include "opencl/raster_stream.h"
 #include "opencl/shadow_geometry.h"
@@ -63,6 +64,9 @@ class ShadowVolumesPass : public Pass {
   const std::vector<ShadowLightStats>& stats() const { return stats_; }
   // The last light's polygons of the last frame (tests: the closed-surface invariant).
   std::vector<ClsShadowPolygon> last_polygons(cl::CommandQueue& queue) const;
+  // SPEC §8: also each kept transparent layer's bits (layer_shadow_count per
+  // light, over the same lists; the tiles' depth ranges span the layers).
+  void count_layers(const cl::Program& program, DeviceLayers& layers);
   uint32_t last_polygon_count() const { return last_count_; }
 
  private:
@@ -80,6 +84,8 @@ class ShadowVolumesPass : public Pass {
   size_t list_capacity_ = 0, pair_capacity_ = 0;
   uint32_t tiles_ = 0, last_count_ = 0;
   std::vector<ShadowLightStats> stats_;
+  DeviceLayers* layers_ = nullptr;
+  cl::Kernel layer_count_;
 };
 
 }  // namespace clshade::cl_runtime
