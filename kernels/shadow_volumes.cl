@@ -52,6 +52,14 @@
  * tests/opencl/shadow_volume_test.cpp (the exact segment test, in double).
  */
 #if SHADOW_VOLUMES
+/* Setup flags of a caster whose near cap stays in the lists even where it
+ * is drawn: a clipped one, and a screen door (SPEC §8), which leaves holes
+ * through which a point behind its cap is seen. */
+#if SCREEN_DOOR
+#define CLS_CAP_LISTED_FLAGS (CLS_TRI_CLIPPED | CLS_TRI_SCREEN_DOOR)
+#else
+#define CLS_CAP_LISTED_FLAGS CLS_TRI_CLIPPED
+#endif
 #include "shadow_types.h"
 #pragma OPENCL EXTENSION cl_khr_global_int32_base_atomics : enable
 
@@ -242,7 +250,7 @@ kernel void shadow_polygons(global const ClsCaster* casters, global const int* f
       float3 n = cross(p[1] - p[0], p[2] - p[0]);
       q.normal = (float4)(n, length(n));
       q.anchor = (float4)(p[0], 1.0f);
-      const bool drawn = tile_count[c.triangle] > 0 && !(setup[c.triangle].flags & CLS_TRI_CLIPPED);
+      const bool drawn = tile_count[c.triangle] > 0 && !(setup[c.triangle].flags & CLS_CAP_LISTED_FLAGS);
       q.flags = CLS_SVP_NEAR | (3u << 2) | flips | (f < 0 ? CLS_SVP_FLIPPED : 0u) | (drawn ? CLS_SVP_DRAWN : 0u);
       polygon_tiles(frame, p, 3, dirs, 0, &q);
     } else {
@@ -710,7 +718,7 @@ kernel void shadow_count(global const ulong* vis, global const float4* positions
     float3 b = ray_barycentrics_w1(o, d, P0, P1, P2, (setup[t].flags & CLS_TRI_SLIVER) != 0);
     float3 P = v3_blend_w1(P0, P1, P2, b);
     int count = constant_count + shadow_volume_count(o, d, P, t, polygons, tile_list, first, last, zfail, eps);
-    if (!zfail && !(setup[t].flags & CLS_TRI_CLIPPED))
+    if (!zfail && !(setup[t].flags & CLS_CAP_LISTED_FLAGS))
       count += own_cap_count(frame, casters, facing, welded, triangle_caster[t], o);
     if (count > 0) m |= 1u << bit;
   }
@@ -776,7 +784,7 @@ kernel void shadow_count_x8(global const ulong* vis, global const float4* positi
     own[l] = t;
     live[l] = -1;
     count[l] = constant_count;
-    if (!zfail && !(setup[t].flags & CLS_TRI_CLIPPED))
+    if (!zfail && !(setup[t].flags & CLS_CAP_LISTED_FLAGS))
       count[l] += own_cap_count(frame, casters, facing, welded, triangle_caster[t], o[l]);
 #if ORTHOGRAPHIC
     rx[l] = o[l].x; ry[l] = o[l].y; rz[l] = o[l].z;
