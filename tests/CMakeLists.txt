@@ -53,6 +53,8 @@ add_dependencies(bench_test clshade)
 clshade_test(stress/stress_test stress)
 set(CLSHADE_TEST_LIBS clshade_opencl clshade_backend clshade_verify)
 clshade_test(stress/shadow_kernel_stress_test stress)
+clshade_test(opencl/layers_test kernel)
+clshade_test(stress/layers_stress_test stress)
 set(CLSHADE_TEST_LIBS clshade_app)
 clshade_test(geometry/displacement_stress_test stress)
 

@@ -677,26 +677,6 @@ TEST(Transparency, DepthCuePerLayer) {
   expect_colour(pixel(f, 20, 25), lower, kFloat, "lower");
 }
 
-// ------------------------------------------------------------- the kernels --
-
-// Until the kernels composite layers, the OpenCL backend refuses a scene
-// whose objects use a transparent material, naming it (exit 2).
-TEST(Transparency, OpenCLRefusalNamesTheMaterial) {
-  World w;
-  w.scene.path = "glass.json";
-  w.add_rect(-1, 1, -1, 1, 1, w.material(ambient_material("solid", dvec3(1))));
-  EXPECT_NO_THROW(refuse_transparency_until_implemented(w.scene));
-  w.add_rect(-1, 1, -1, 1, 2, w.material(ambient_material("door", dvec3(1), 0.5, TransparencyMode::ScreenDoor)));
-  try {
-    refuse_transparency_until_implemented(w.scene);
-    ADD_FAILURE() << "no InputError";
-  } catch (const InputError& e) {
-    const std::string msg = e.what();
-    for (const char* piece : {"glass.json", "/materials/door/kt", "SPEC §8"})
-      EXPECT_NE(msg.find(piece), std::string::npos) << piece << " in " << msg;
-  }
-}
-
 // --------------------------------------------------------- shipped scenes --
 
 // scenes/transparency/: each renders with the reference; the two polygons
