@@ -67,13 +67,25 @@ const char* kPane = R"({{ "mesh": {{ "primitive": "plane", "size": {} }}, "mater
 
 }  // namespace
 
-// Two transparent panes in exactly the same plane, then three: the lower
-// object is nearer (SPEC §1's tie order), in the kernels as in the reference.
+// Coplanar layers (SPEC §1's tie order): the same pane twice with two
+// materials, in both orders, and a transparent pane coincident with an
+// opaque one — identical fragments, an exact tie in float as in double:
+// the lower object is nearer, as in the reference, and swapping the order
+// changes the image. (Coplanar triangles of different shapes get depths
+// from their own planes, which float may round an ulp apart: like opaque
+// surfaces, their order there is float's; docs/accuracy.md.)
 TEST(LayerStress, CoplanarLayersTieByTriangleOrder) {
-  const std::string two = fmt::format(kPane, 3, "a", 0, 0.5, 0) + ",\n" + fmt::format(kPane, 3, "b", 0.5, 0.5, 0);
-  EXPECT_TRUE(check_text(scene_text(two), "coplanar, two").passes(1, 0.001));
-  const std::string three = two + ",\n" + fmt::format(kPane, 2, "c", -0.5, 0.2, 0);
-  EXPECT_TRUE(check_text(scene_text(three), "coplanar, three").passes(1, 0.001));
+  const std::string ab = fmt::format(kPane, 3, "a", 0, 0.5, 0) + ",\n" + fmt::format(kPane, 3, "b", 0, 0.5, 0);
+  const std::string ba = fmt::format(kPane, 3, "b", 0, 0.5, 0) + ",\n" + fmt::format(kPane, 3, "a", 0, 0.5, 0);
+  EXPECT_TRUE(check_text(scene_text(ab), "coplanar a, b").passes(1, 0.001));
+  EXPECT_TRUE(check_text(scene_text(ba), "coplanar b, a").passes(1, 0.001));
+  EXPECT_FALSE(render_linear(scene_text(ab)) == render_linear(scene_text(ba)));
+  const std::string wall = R"(, "wall": { "ka": 0.3, "kd": 0.7, "Od": [0.7, 0.7, 0.2] })";
+  const std::string glass_first = fmt::format(kPane, 3, "c", 0, 0.5, 0) + ",\n" + fmt::format(kPane, 3, "wall", 0, 0.5, 0);
+  const std::string wall_first = fmt::format(kPane, 3, "wall", 0, 0.5, 0) + ",\n" + fmt::format(kPane, 3, "c", 0, 0.5, 0);
+  EXPECT_TRUE(check_text(scene_text(glass_first, wall), "glass on the wall, glass first").passes(1, 0.001));
+  EXPECT_TRUE(check_text(scene_text(wall_first, wall), "glass on the wall, wall first").passes(1, 0.001));
+  EXPECT_FALSE(render_linear(scene_text(glass_first, wall)) == render_linear(scene_text(wall_first, wall)));
 }
 
 // kt = 1 (interpolated): the layer adds nothing, the image is the one
@@ -118,8 +130,8 @@ TEST(LayerStress, SelfIntersectingTransparentMesh) {
   {
     std::ofstream off(path);
     off << "OFF\n8 2 0\n"
-           "-1.5 -0.5 -1  1.5 -0.5 -1  1.5 1.5 1  -1.5 1.5 1\n"
-           "-1.5 -0.5 1  1.5 -0.5 1  1.5 1.5 -1  -1.5 1.5 -1\n"
+           "-1.5 -0.5 -1\n1.5 -0.5 -1\n1.5 1.5 1\n-1.5 1.5 1\n"
+           "-1.5 -0.5 1\n1.5 -0.5 1\n1.5 1.5 -1\n-1.5 1.5 -1\n"
            "4 0 1 2 3\n4 4 5 6 7\n";
   }
   const std::string objects = fmt::format(R"(
