@@ -88,12 +88,16 @@ CLS_INLINE float3 layer_point(global const float4* positions, global const ClsTr
 }
 
 #if SHADOW_VOLUMES
+#define CLS_MAX_LAYERS 64 /* kMaxLayers: image.max_layers is at most this */
+
 /* One volume light's bit for every kept layer of the listed pixels, over the
  * lists shadow_bin made for that light (the tiles' depth ranges spanned the
- * layers). A layer's triangle is never drawn by the opaque stream, so its
- * own caps are in the lists and crossing_count discounts them: no
- * own_cap_count. Bits outside `keep` and this light's are cleared, as
- * shadow_count does for the opaque point. */
+ * layers): shadow_volume_count's sum for each layer's point, with the edge
+ * tests — a function of the pixel's ray alone — done once per polygon for
+ * all the pixel's layers. A layer's triangle is never drawn by the opaque
+ * stream, so its own caps are in the lists and crossing_count discounts
+ * them: no own_cap_count. Bits outside `keep` and this light's are cleared,
+ * as shadow_count does for the opaque point. */
 kernel void layer_shadow_count(global const uint* pixels, uint pixel_count, global const uint* counts,
                                global const ulong* slots, uint capacity, global const float4* positions,
                                global const ClsTriangle* triangles, global const ClsSetup* setup,
@@ -108,14 +112,37 @@ kernel void layer_shadow_count(global const uint* pixels, uint pixel_count, glob
   const int i = (int)(p % (uint)width), j = (int)(p / (uint)width);
   const uint tile = (uint)(j / TILE) * (uint)frame->tiles_x + (uint)(i / TILE);
   const uint first = tile_offset[tile], last = tile_offset[tile + 1];
-  const uint kept = min(counts[p], capacity);
+  const uint kept = min(min(counts[p], capacity), (uint)CLS_MAX_LAYERS);
+  float3 P[CLS_MAX_LAYERS];
+  uint own[CLS_MAX_LAYERS];
+  int count[CLS_MAX_LAYERS];
+  float3 o, d;
+  for (uint k = 0; k < kept; ++k) {
+    own[k] = (uint)slots[(size_t)p * capacity + k];
+    P[k] = layer_point(positions, triangles, setup, frame, own[k], i, j, &o, &d);
+    count[k] = tile_constant[tile];
+  }
+#if ORTHOGRAPHIC
+  const float3 r = o;
+  const float w = 1.0f;
+#else
+  const float3 r = d;
+  const float w = 0.0f;
+#endif
+  for (uint l = first; l < last; ++l) { /* shadow_volume_count's loop, for every layer at once */
+    global const ClsShadowPolygon* q = polygons + tile_list[l];
+    const uint flags = q->flags;
+    const uint edges = CLS_SVP_EDGES(flags);
+    int sgn = edge_sign(q->edge[0], CLS_SVP_FLIP(flags, 0), r, w);
+    if (sgn == 0) continue;
+    bool hit = true;
+    for (uint e = 1; e < edges && hit; ++e) hit = edge_sign(q->edge[e], CLS_SVP_FLIP(flags, e), r, w) == sgn;
+    if (!hit) continue;
+    for (uint k = 0; k < kept; ++k) count[k] += crossing_count(q, sgn, o, P[k], own[k], zfail, eps);
+  }
   for (uint k = 0; k < kept; ++k) {
     const size_t s = (size_t)p * capacity + k;
-    const uint t = (uint)slots[s];
-    float3 o, d;
-    float3 P = layer_point(positions, triangles, setup, frame, t, i, j, &o, &d);
-    int count = tile_constant[tile] + shadow_volume_count(o, d, P, t, polygons, tile_list, first, last, zfail, eps);
-    layer_shadow[s] = (layer_shadow[s] & keep) | (count > 0 ? 1u << bit : 0u);
+    layer_shadow[s] = (layer_shadow[s] & keep) | (count[k] > 0 ? 1u << bit : 0u);
   }
 }
 #endif
