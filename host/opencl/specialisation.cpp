@@ -215,7 +215,7 @@ std::string Features::variant() const {
   if (o.double_accumulation) skips += ":accum=double";
   if (f.shadow_volumes) skips += ":shadows=volumes";
   if (f.shadow_raycast) skips += ":shadows=raycast";
-  if (f.layers) skips += ":layers";
+  if (has_layers()) skips += ":layers";
   if (f.screen_door) skips += ":screendoor";
   return fmt::format("{}:{}:lights={}:pow={}{}{}{}:tile={}", o.specialise ? "specialised" : "generic", models,
                      unrolls_lights() ? lights : std::to_string(f.light_kinds.size()) + "(loop)",

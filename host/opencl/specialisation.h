@@ -83,8 +83,10 @@ struct Features {
   // An 8-bit scale_image frame: image_max and image_max_host before map_encode.
   bool scales_image() const { return output == FrameOutput::Rgba8 && uses.mapping == Mapping::ScaleImage; }
   // SPEC §8's layers: the layer stream, layer_capture and layer_composite
-  // run (HAS_LAYERS), shade writes linear colours under them.
-  bool has_layers() const { return uses.layers; }
+  // run (HAS_LAYERS), shade writes linear colours under them. Not in a
+  // coverage-count frame (the bench's overdraw): there vis holds counts, and
+  // setup, ignoring CLS_OBJ_NO_RASTER, lets raster count the layers' triangles too.
+  bool has_layers() const { return uses.layers && !options.coverage_count; }
   // Screen-door objects: raster tests the Bayer pattern (SCREEN_DOOR).
   bool has_screen_door() const { return uses.screen_door; }
   // shade_pixels_x8, 8 pixels of a row per work-item (kernels/shade_x8.cl).

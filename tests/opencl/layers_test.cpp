@@ -317,3 +317,20 @@ TEST(LayerCapture, OpaqueScenesRunNoLayerPass) {
   EXPECT_FALSE(f.layers.has_value());
   for (const PassTime& p : f.passes) EXPECT_EQ(p.name.find("layer"), std::string::npos) << p.name;
 }
+
+// The bench's overdraw frame (KernelOptions::coverage_count) builds no layer
+// passes: raster counts every triangle over each centre, the transparent
+// ones included (two panes over one: three at every centre they share).
+TEST(LayerCapture, CoverageCountFramesCountTheTransparentTrianglesToo) {
+  World w(16, 16);
+  w.add_rect(-5, 5, -5, 5, 0, w.material(ambient(dvec3(0.5))));
+  w.add_rect(-5, 5, -5, 5, 1, w.material(ambient(dvec3(0.5), 0.5)));
+  w.add_rect(-5, 5, -5, 5, 2, w.material(ambient(dvec3(0.5), 0.5, TransparencyMode::Filtered)));
+  apply_material_defaults(w.scene);
+  KernelOptions o;
+  o.coverage_count = true;
+  OpenCLRenderer r(clshade::testing::runtime(), w.scene, w.g, o);
+  const Frame f = r.render(FrameOutput::Linear);
+  EXPECT_FALSE(f.layers.has_value());
+  for (uint64_t n : r.visibility()) ASSERT_EQ(n, 3u);
+}
