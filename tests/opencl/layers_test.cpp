@@ -334,3 +334,26 @@ TEST(LayerCapture, CoverageCountFramesCountTheTransparentTrianglesToo) {
   EXPECT_FALSE(f.layers.has_value());
   for (uint64_t n : r.visibility()) ASSERT_EQ(n, 3u);
 }
+
+// Frames after the first: composite reset every count and slot it used,
+// shade left vis clear, so a renderer's later frames (and its other
+// output's program) give the first frame's layers and bytes.
+TEST(LayerCapture, LaterFramesRepeatTheFirst) {
+  const Scene scene = load_scene_file(CLSHADE_SOURCE_DIR "/scenes/transparency/nested_spheres.json");
+  const SceneGeometry g = build_scene_geometry(scene);
+  OpenCLRenderer r(clshade::testing::runtime(), scene, g);
+  r.prepare(FrameOutput::Rgba8);
+  const Frame first = r.render(FrameOutput::Rgba8);
+  ASSERT_TRUE(first.layers.has_value());
+  EXPECT_GT(first.layers->layered_pixels, 1000u);
+  for (int k = 0; k < 3; ++k) {
+    const Frame again = r.render(FrameOutput::Rgba8);
+    ASSERT_TRUE(again.layers.has_value());
+    EXPECT_EQ(again.layers->layers, first.layers->layers) << "frame " << k + 2;
+    EXPECT_EQ(again.layers->histogram, first.layers->histogram) << "frame " << k + 2;
+    EXPECT_TRUE(again.rgba8 == first.rgba8) << "frame " << k + 2;
+  }
+  const Frame linear = r.render(FrameOutput::Linear), linear2 = r.render(FrameOutput::Linear);
+  EXPECT_EQ(linear.layers->layers, first.layers->layers);
+  EXPECT_TRUE(linear.linear.rgb == linear2.linear.rgb);
+}
