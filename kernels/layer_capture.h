@@ -18,11 +18,12 @@
 
 typedef struct {
   global const ulong* opaque; /* vis: the nearest opaque key per pixel, background where none */
-  global ulong* slots;        /* capacity keys per pixel, pixel-major; CLS_BACKGROUND_KEY where empty */
+  global ulong* slots;        /* capacity keys per pixel (CLS_LAYER_SLOT); CLS_BACKGROUND_KEY where empty */
   global uint* counts;        /* fragments in front of the opaque surface, per pixel */
   global uint* pixels;        /* the pixels with a layer, in no particular order */
   global uint* pixel_count;   /* how many of them */
   uint capacity;
+  uint plane;                 /* the image's pixel count */
 } ClsLayerTarget;
 
 CLS_INLINE void layer_insert(const ClsLayerTarget* L, size_t p, ulong key) {
@@ -30,12 +31,12 @@ CLS_INLINE void layer_insert(const ClsLayerTarget* L, size_t p, ulong key) {
    * order, as between opaque surfaces (the low bits) */
   if (key >= L->opaque[p]) return;
   if (atomic_inc(&L->counts[p]) == 0u) L->pixels[atomic_inc(L->pixel_count)] = (uint)p;
-  global ulong* slot = L->slots + p * L->capacity;
   for (uint k = 0; k < L->capacity; ++k) {
+    global ulong* slot = L->slots + CLS_LAYER_SLOT(p, k, L->plane);
     /* a plain read first: a slot only decreases, so a value already below
      * the key means the slot keeps it and the key moves on unchanged */
-    if (slot[k] < key) continue;
-    ulong prev = atom_min(&slot[k], key);
+    if (*slot < key) continue;
+    ulong prev = atom_min(slot, key);
     if (prev == CLS_BACKGROUND_KEY) return; /* an empty slot took it */
     key = max(prev, key);
   }

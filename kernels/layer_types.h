@@ -7,6 +7,13 @@
 #define CLS_LAYER_INTERPOLATED 0u /* I = (1 − kt)·I1 + kt·I2 */
 #define CLS_LAYER_FILTERED 1u     /* I = I1 + kt·Ot⊙I2 */
 
+/* Slot k of pixel p in the k-buffer (and its shadow word): slot-major, so
+ * neighbouring pixels' slot k share cache lines — capture walks a tile's
+ * rows, composite the pixels in about the order capture listed them (one
+ * line per pixel and slot pixel-major made both wait on memory). `plane`:
+ * the image's pixel count. */
+#define CLS_LAYER_SLOT(p, k, plane) ((size_t)(k) * (size_t)(plane) + (size_t)(p))
+
 /* Per material: what compositing needs beside the lighting's ClsMaterial. */
 typedef struct CLS_ALIGN16 {
   cls_float4 Ot_kt; /* rgb: Ot, w: kt */

@@ -19,6 +19,7 @@
  * layers and overflow. Host twin: host/reference/compositing.cpp.
  */
 #if HAS_LAYERS
+#include "layer_types.h"
 
 kernel void layer_capture(global const ClsSetup* setup, global const uint* offsets, global const uint* pair_triangle,
                           uint num_pairs, global const float4* clip, global const ClsTriangle* triangles,
@@ -26,7 +27,7 @@ kernel void layer_capture(global const ClsSetup* setup, global const uint* offse
                           global uint* counts, global uint* pixels, global uint* pixel_count, uint capacity) {
   uint g = get_global_id(0);
   if (g >= num_pairs) return;
-  ClsLayerTarget target = {vis, slots, counts, pixels, pixel_count, capacity};
+  ClsLayerTarget target = {vis, slots, counts, pixels, pixel_count, capacity, (uint)(frame->width * frame->height)};
   raster_pair(g, setup, offsets, pair_triangle, clip, triangles, frame, 0, &target);
 }
 
@@ -47,13 +48,14 @@ kernel void layer_composite(global const uint* pixels, uint pixel_count, global 
   const int i = (int)(p % (uint)width), j = (int)(p / (uint)width);
   const uint fragments = counts[p];
   const uint kept = min(fragments, capacity);
-  global ulong* slot = slots + (size_t)p * capacity;
+  const uint plane = (uint)(width * frame->height);
   float3 I = out[p].xyz; /* the opaque surface's colour, or the background */
   for (uint k = kept; k-- > 0;) {
-    const uint t = (uint)slot[k];
-    slot[k] = CLS_BACKGROUND_KEY;
+    const size_t s = CLS_LAYER_SLOT(p, k, plane);
+    const uint t = (uint)slots[s];
+    slots[s] = CLS_BACKGROUND_KEY;
 #if HAS_SHADOWS
-    const uint shadow = layer_shadow[(size_t)p * capacity + k]; /* layer_shadow_count, layer_shadow_raycast */
+    const uint shadow = layer_shadow[s]; /* layer_shadow_count, layer_shadow_raycast */
 #else
     const uint shadow = 0u;
 #endif
@@ -118,7 +120,7 @@ kernel void layer_shadow_count(global const uint* pixels, uint pixel_count, glob
   int count[CLS_MAX_LAYERS];
   float3 o, d;
   for (uint k = 0; k < kept; ++k) {
-    own[k] = (uint)slots[(size_t)p * capacity + k];
+    own[k] = (uint)slots[CLS_LAYER_SLOT(p, k, width * frame->height)];
     P[k] = layer_point(positions, triangles, setup, frame, own[k], i, j, &o, &d);
     count[k] = tile_constant[tile];
   }
@@ -141,7 +143,7 @@ kernel void layer_shadow_count(global const uint* pixels, uint pixel_count, glob
     for (uint k = 0; k < kept; ++k) count[k] += crossing_count(q, sgn, o, P[k], own[k], zfail, eps);
   }
   for (uint k = 0; k < kept; ++k) {
-    const size_t s = (size_t)p * capacity + k;
+    const size_t s = CLS_LAYER_SLOT(p, k, width * frame->height);
     layer_shadow[s] = (layer_shadow[s] & keep) | (count[k] > 0 ? 1u << bit : 0u);
   }
 }
@@ -165,7 +167,7 @@ kernel void layer_shadow_raycast(global const uint* pixels, uint pixel_count, gl
   const int i = (int)(p % (uint)width), j = (int)(p / (uint)width);
   const uint kept = min(counts[p], capacity);
   for (uint k = 0; k < kept; ++k) {
-    const size_t s = (size_t)p * capacity + k;
+    const size_t s = CLS_LAYER_SLOT(p, k, width * frame->height);
     const uint t = (uint)slots[s];
 #if SHADOW_VOLUMES
     uint word = layer_shadow[s] & ~ray_bits;

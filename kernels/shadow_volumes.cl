@@ -317,6 +317,7 @@ CLS_INLINE float key_depth(ulong key) {
 }
 
 #if HAS_LAYERS
+#include "layer_types.h" /* CLS_LAYER_SLOT */
 /* With transparent layers (SPEC §8) the range spans their depths too: each
  * layer's point is counted over the same lists (layers.cl). A pixel's kept
  * layers are sorted, so the first and the last bound them all. */
@@ -339,8 +340,8 @@ kernel void shadow_tile_depth(global const ulong* vis, constant ClsFrame* frame,
       const size_t p = (size_t)j * width + i;
       const uint kept = min(layer_counts[p], layer_capacity);
       if (kept > 0u) {
-        const float z0 = key_depth(layer_slots[p * layer_capacity]);
-        const float z1 = key_depth(layer_slots[p * layer_capacity + kept - 1u]);
+        const float z0 = key_depth(layer_slots[CLS_LAYER_SLOT(p, 0u, width * height)]);
+        const float z1 = key_depth(layer_slots[CLS_LAYER_SLOT(p, kept - 1u, width * height)]);
         lo = fmin(lo, fmin(z0, z1));
         hi = fmax(hi, fmax(z0, z1));
       }
