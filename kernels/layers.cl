@@ -20,6 +20,7 @@
  */
 #if HAS_LAYERS
 #include "layer_types.h"
+#define CLS_MAX_LAYERS 64 /* kMaxLayers: image.max_layers is at most this */
 
 kernel void layer_capture(global const ClsSetup* setup, global const uint* offsets, global const uint* pair_triangle,
                           uint num_pairs, global const float4* clip, global const ClsTriangle* triangles,
@@ -49,13 +50,19 @@ kernel void layer_composite(global const uint* pixels, uint pixel_count, global 
   const uint fragments = counts[p];
   const uint kept = min(fragments, capacity);
   const uint plane = (uint)(width * frame->height);
-  float3 I = out[p].xyz; /* the opaque surface's colour, or the background */
-  for (uint k = kept; k-- > 0;) {
+  /* every key first, then the shading: the slots' cache misses overlap
+   * instead of waiting one by one between layers */
+  uint tri[CLS_MAX_LAYERS];
+  for (uint k = 0; k < kept && k < CLS_MAX_LAYERS; ++k) {
     const size_t s = CLS_LAYER_SLOT(p, k, plane);
-    const uint t = (uint)slots[s];
+    tri[k] = (uint)slots[s];
     slots[s] = CLS_BACKGROUND_KEY;
+  }
+  float3 I = out[p].xyz; /* the opaque surface's colour, or the background */
+  for (uint k = min(kept, (uint)CLS_MAX_LAYERS); k-- > 0;) {
+    const uint t = tri[k];
 #if HAS_SHADOWS
-    const uint shadow = layer_shadow[s]; /* layer_shadow_count, layer_shadow_raycast */
+    const uint shadow = layer_shadow[CLS_LAYER_SLOT(p, k, plane)]; /* layer_shadow_count, layer_shadow_raycast */
 #else
     const uint shadow = 0u;
 #endif
@@ -90,7 +97,6 @@ CLS_INLINE float3 layer_point(global const float4* positions, global const ClsTr
 }
 
 #if SHADOW_VOLUMES
-#define CLS_MAX_LAYERS 64 /* kMaxLayers: image.max_layers is at most this */
 
 /* One volume light's bit for every kept layer of the listed pixels, over the
  * lists shadow_bin made for that light (the tiles' depth ranges spanned the
