@@ -52,6 +52,14 @@
  * tests/opencl/shadow_volume_test.cpp (the exact segment test, in double).
  */
 #if SHADOW_VOLUMES
+/* Setup flags of a caster whose near cap stays in the lists even where it
+ * is drawn: a clipped one, and a screen door (SPEC §8), which leaves holes
+ * through which a point behind its cap is seen. */
+#if SCREEN_DOOR
+#define CLS_CAP_LISTED_FLAGS (CLS_TRI_CLIPPED | CLS_TRI_SCREEN_DOOR)
+#else
+#define CLS_CAP_LISTED_FLAGS CLS_TRI_CLIPPED
+#endif
 #include "shadow_types.h"
 #pragma OPENCL EXTENSION cl_khr_global_int32_base_atomics : enable
 
@@ -242,7 +250,7 @@ kernel void shadow_polygons(global const ClsCaster* casters, global const int* f
       float3 n = cross(p[1] - p[0], p[2] - p[0]);
       q.normal = (float4)(n, length(n));
       q.anchor = (float4)(p[0], 1.0f);
-      const bool drawn = tile_count[c.triangle] > 0 && !(setup[c.triangle].flags & CLS_TRI_CLIPPED);
+      const bool drawn = tile_count[c.triangle] > 0 && !(setup[c.triangle].flags & CLS_CAP_LISTED_FLAGS);
       q.flags = CLS_SVP_NEAR | (3u << 2) | flips | (f < 0 ? CLS_SVP_FLIPPED : 0u) | (drawn ? CLS_SVP_DRAWN : 0u);
       polygon_tiles(frame, p, 3, dirs, 0, &q);
     } else {
@@ -308,7 +316,18 @@ CLS_INLINE float key_depth(ulong key) {
 #endif
 }
 
-kernel void shadow_tile_depth(global const ulong* vis, constant ClsFrame* frame, global ClsTileDepth* depth) {
+#if HAS_LAYERS
+#include "layer_types.h" /* CLS_LAYER_SLOT */
+/* With transparent layers (SPEC §8) the range spans their depths too: each
+ * layer's point is counted over the same lists (layers.cl). A pixel's kept
+ * layers are sorted, so the first and the last bound them all. */
+#define CLS_TILE_DEPTH_LAYER_PARAMS \
+  , global const ulong *layer_slots, global const uint *layer_counts, uint layer_capacity
+#else
+#define CLS_TILE_DEPTH_LAYER_PARAMS
+#endif
+kernel void shadow_tile_depth(global const ulong* vis, constant ClsFrame* frame,
+                              global ClsTileDepth* depth CLS_TILE_DEPTH_LAYER_PARAMS) {
   uint t = get_global_id(0);
   const int tiles_x = frame->tiles_x, width = frame->width, height = frame->height;
   if (t >= (uint)(tiles_x * frame->tiles_y)) return;
@@ -317,6 +336,16 @@ kernel void shadow_tile_depth(global const ulong* vis, constant ClsFrame* frame,
   for (int j = y0; j < min(height, y0 + TILE); ++j)
     for (int i = x0; i < min(width, x0 + TILE); ++i) {
       ulong key = vis[(size_t)j * width + i];
+#if HAS_LAYERS
+      const size_t p = (size_t)j * width + i;
+      const uint kept = min(layer_counts[p], layer_capacity);
+      if (kept > 0u) {
+        const float z0 = key_depth(layer_slots[CLS_LAYER_SLOT(p, 0u, width * height)]);
+        const float z1 = key_depth(layer_slots[CLS_LAYER_SLOT(p, kept - 1u, width * height)]);
+        lo = fmin(lo, fmin(z0, z1));
+        hi = fmax(hi, fmax(z0, z1));
+      }
+#endif
       if (key == CLS_BACKGROUND_KEY) continue;
       float z = key_depth(key);
       lo = fmin(lo, z);
@@ -690,7 +719,7 @@ kernel void shadow_count(global const ulong* vis, global const float4* positions
     float3 b = ray_barycentrics_w1(o, d, P0, P1, P2, (setup[t].flags & CLS_TRI_SLIVER) != 0);
     float3 P = v3_blend_w1(P0, P1, P2, b);
     int count = constant_count + shadow_volume_count(o, d, P, t, polygons, tile_list, first, last, zfail, eps);
-    if (!zfail && !(setup[t].flags & CLS_TRI_CLIPPED))
+    if (!zfail && !(setup[t].flags & CLS_CAP_LISTED_FLAGS))
       count += own_cap_count(frame, casters, facing, welded, triangle_caster[t], o);
     if (count > 0) m |= 1u << bit;
   }
@@ -756,7 +785,7 @@ kernel void shadow_count_x8(global const ulong* vis, global const float4* positi
     own[l] = t;
     live[l] = -1;
     count[l] = constant_count;
-    if (!zfail && !(setup[t].flags & CLS_TRI_CLIPPED))
+    if (!zfail && !(setup[t].flags & CLS_CAP_LISTED_FLAGS))
       count[l] += own_cap_count(frame, casters, facing, welded, triangle_caster[t], o[l]);
 #if ORTHOGRAPHIC
     rx[l] = o[l].x; ry[l] = o[l].y; rz[l] = o[l].z;

@@ -87,6 +87,8 @@ SceneFeatures scene_features(const Scene& scene) {
     }
     f.solid |= m.solid.has_value();
     f.flat_split |= o.shading == Shading::Flat && (m.solid || m.texture_for(TextureTarget::Od));
+    f.layers |= makes_layers(m);
+    f.screen_door |= is_transparent(m) && !makes_layers(m);
     if (m.ks > 0) {
       f.specular = true;
       f.phong_specular |= m.specular == SpecularModel::Phong;
@@ -216,6 +218,8 @@ std::string Features::defines() const {
     d += mask("TEX_WRAPS", "TEX_WRAP_ONLY", f.wraps, 7u);
     d += mask("TEX_MAPPINGS", "TEX_MAPPING_ONLY", f.mappings, 15u);
   }
+  if (has_layers()) d += flag("HAS_LAYERS", true);
+  if (has_screen_door()) d += flag("SCREEN_DOOR", true);
   if (unrolls_lights()) {
     std::string each;
     for (size_t i = 0; i < f.light_kinds.size(); ++i) {
@@ -286,6 +290,8 @@ std::string Features::variant() const {
     if (f.solid) tex += tex.empty() ? "solid" : "+solid";
     skips += ":tex=" + tex;
   }
+  if (has_layers()) skips += ":layers";
+  if (f.screen_door) skips += ":screendoor";
   return fmt::format("{}:{}:lights={}:pow={}{}{}{}:tile={}", o.specialise ? "specialised" : "generic", models,
                      unrolls_lights() ? lights : std::to_string(f.light_kinds.size()) + "(loop)",
                      pow_method_name(o.pow_method),

@@ -1,0 +1,208 @@
+/* Transparent layers (SPEC §8): capture and compositing. Compiled only
+ * under HAS_LAYERS (some object's material is interpolated or filtered with
+ * kt > 0); an opaque-only scene's program holds none of this.
+ *
+ * layer_capture: the layer stream's triangle-tile pairs (the transparent
+ * triangles, through the same setup and tile_offsets as the opaque ones),
+ * drawn by raster.cl's raster_pair into the k-buffer (layer_capture.h)
+ * after the opaque visibility is known and before shade clears it.
+ *
+ * layer_composite: one work-item per pixel that has a layer (the list
+ * capture made, so its cost follows the layered area, not the image). Its
+ * kept layers (the nearest min(count, capacity), already sorted nearest
+ * first) are each shaded by shade.cl's shade_visible — the layer's own
+ * triangle, material, model, lights and depth cue at its own distance — and
+ * composited from the back over the opaque colour shade wrote:
+ * interpolated I = (1 − kt)·I1 + kt·I2, filtered I = I1 + kt·Ot⊙I2. Then
+ * the pixel's count and slots are reset for the next frame (only the
+ * layered pixels are ever touched), and the frame's counters get its
+ * layers and overflow. Host twin: host/reference/compositing.cpp.
+ */
+#if HAS_LAYERS
+#include "layer_types.h"
+#define CLS_MAX_LAYERS 64 /* kMaxLayers: image.max_layers is at most this */
+
+kernel void layer_capture(global const ClsSetup* setup, global const uint* offsets, global const uint* pair_triangle,
+                          uint num_pairs, global const float4* clip, global const ClsTriangle* triangles,
+                          constant ClsFrame* frame, global const ulong* vis, global ulong* slots,
+                          global uint* counts, global uint* pixels, global uint* pixel_count, uint capacity) {
+  uint g = get_global_id(0);
+  if (g >= num_pairs) return;
+  ClsLayerTarget target = {vis, slots, counts, pixels, pixel_count, capacity, (uint)(frame->width * frame->height)};
+  raster_pair(g, setup, offsets, pair_triangle, clip, triangles, frame, 0, &target);
+}
+
+/* I1 over I2 for one layer of material m. */
+CLS_INLINE float3 layer_over(ClsLayerMaterial m, float3 near, float3 behind) {
+  const float kt = m.Ot_kt.w;
+  if (m.mode == CLS_LAYER_FILTERED) return near + kt * (m.Ot_kt.xyz * behind);
+  return (1.0f - kt) * near + kt * behind;
+}
+
+kernel void layer_composite(global const uint* pixels, uint pixel_count, global uint* counts, global ulong* slots,
+                            uint capacity, global const ClsLayerMaterial* layer_materials, global uint* stats,
+                            global const uint* layer_shadow, CLS_SHADE_INPUTS, global float4* out) {
+  uint g = get_global_id(0);
+  if (g >= pixel_count) return;
+  const uint p = pixels[g];
+  const int width = frame->width;
+  const int i = (int)(p % (uint)width), j = (int)(p / (uint)width);
+  const uint fragments = counts[p];
+  const uint kept = min(fragments, capacity);
+  const uint plane = (uint)(width * frame->height);
+  /* every key first, then the shading: the slots' cache misses overlap
+   * instead of waiting one by one between layers */
+  uint tri[CLS_MAX_LAYERS];
+  for (uint k = 0; k < kept && k < CLS_MAX_LAYERS; ++k) {
+    const size_t s = CLS_LAYER_SLOT(p, k, plane);
+    tri[k] = (uint)slots[s];
+    slots[s] = CLS_BACKGROUND_KEY;
+  }
+  float3 I = out[p].xyz; /* the opaque surface's colour, or the background */
+  for (uint k = min(kept, (uint)CLS_MAX_LAYERS); k-- > 0;) {
+    const uint t = tri[k];
+#if HAS_SHADOWS
+    const uint shadow = layer_shadow[CLS_LAYER_SLOT(p, k, plane)]; /* layer_shadow_count, layer_shadow_raycast */
+#else
+    const uint shadow = 0u;
+#endif
+    const float3 near = shade_visible(t, i, j, shadow, CLS_SHADE_INPUT_NAMES);
+    I = layer_over(layer_materials[objects[triangles[t].object].material], near, I);
+  }
+  counts[p] = 0u;
+  out[p] = (float4)(I, 0.0f);
+  atomic_inc(&stats[CLS_LS_LAYERED_PIXELS]);
+  atomic_add(&stats[CLS_LS_LAYERS], kept);
+  atomic_inc(&stats[CLS_LS_HISTOGRAM + kept - 1u]);
+  if (fragments > capacity) {
+    atomic_inc(&stats[CLS_LS_OVERFLOW_PIXELS]);
+    atomic_add(&stats[CLS_LS_OVERFLOW_FRAGMENTS], fragments - capacity);
+  }
+}
+
+#endif /* HAS_LAYERS */
+
+/* --- shadows per layer (SPEC §7 at each layer's own point) ------------- */
+#if HAS_LAYERS && HAS_SHADOWS
+
+/* The layer's point exactly as shade_visible computes it. */
+CLS_INLINE float3 layer_point(global const float4* positions, global const ClsTriangle* triangles,
+                              global const ClsSetup* setup, constant ClsFrame* frame, uint t, int i, int j,
+                              float3* o, float3* d) {
+  ClsTriangle tri = triangles[t];
+  float3 P0 = positions[tri.v0].xyz, P1 = positions[tri.v1].xyz, P2 = positions[tri.v2].xyz;
+  pixel_ray_w1(frame, (float)i, (float)j, o, d);
+  float3 b = ray_barycentrics_w1(*o, *d, P0, P1, P2, (setup[t].flags & CLS_TRI_SLIVER) != 0);
+  return v3_blend_w1(P0, P1, P2, b);
+}
+
+#if SHADOW_VOLUMES
+
+/* One volume light's bit for every kept layer of the listed pixels, over the
+ * lists shadow_bin made for that light (the tiles' depth ranges spanned the
+ * layers): shadow_volume_count's sum for each layer's point, with the edge
+ * tests — a function of the pixel's ray alone — done once per polygon for
+ * all the pixel's layers. A layer's triangle is never drawn by the opaque
+ * stream, so its own caps are in the lists and crossing_count discounts
+ * them: no own_cap_count. Bits outside `keep` and this light's are cleared,
+ * as shadow_count does for the opaque point. */
+kernel void layer_shadow_count(global const uint* pixels, uint pixel_count, global const uint* counts,
+                               global const ulong* slots, uint capacity, global const float4* positions,
+                               global const ClsTriangle* triangles, global const ClsSetup* setup,
+                               constant ClsFrame* frame, global const ClsShadowPolygon* polygons,
+                               global const uint* tile_offset, global const uint* tile_list,
+                               global const int* tile_constant, uint zfail, float eps, uint bit, uint keep,
+                               global uint* layer_shadow) {
+  uint g = get_global_id(0);
+  if (g >= pixel_count) return;
+  const uint p = pixels[g];
+  const int width = frame->width;
+  const int i = (int)(p % (uint)width), j = (int)(p / (uint)width);
+  const uint tile = (uint)(j / TILE) * (uint)frame->tiles_x + (uint)(i / TILE);
+  const uint first = tile_offset[tile], last = tile_offset[tile + 1];
+  const uint kept = min(min(counts[p], capacity), (uint)CLS_MAX_LAYERS);
+  float3 P[CLS_MAX_LAYERS];
+  uint own[CLS_MAX_LAYERS];
+  int count[CLS_MAX_LAYERS];
+  float3 o, d;
+  for (uint k = 0; k < kept; ++k) {
+    own[k] = (uint)slots[CLS_LAYER_SLOT(p, k, width * frame->height)];
+    P[k] = layer_point(positions, triangles, setup, frame, own[k], i, j, &o, &d);
+    count[k] = tile_constant[tile];
+  }
+#if ORTHOGRAPHIC
+  const float3 r = o;
+  const float w = 1.0f;
+#else
+  const float3 r = d;
+  const float w = 0.0f;
+#endif
+  for (uint l = first; l < last; ++l) { /* shadow_volume_count's loop, for every layer at once */
+    global const ClsShadowPolygon* q = polygons + tile_list[l];
+    const uint flags = q->flags;
+    const uint edges = CLS_SVP_EDGES(flags);
+    int sgn = edge_sign(q->edge[0], CLS_SVP_FLIP(flags, 0), r, w);
+    if (sgn == 0) continue;
+    bool hit = true;
+    for (uint e = 1; e < edges && hit; ++e) hit = edge_sign(q->edge[e], CLS_SVP_FLIP(flags, e), r, w) == sgn;
+    if (!hit) continue;
+    for (uint k = 0; k < kept; ++k) count[k] += crossing_count(q, sgn, o, P[k], own[k], zfail, eps);
+  }
+  for (uint k = 0; k < kept; ++k) {
+    const size_t s = CLS_LAYER_SLOT(p, k, width * frame->height);
+    layer_shadow[s] = (layer_shadow[s] & keep) | (count[k] > 0 ? 1u << bit : 0u);
+  }
+}
+#endif
+
+#if SHADOW_RAYCAST
+/* The ray-cast lights' bits for every kept layer of the listed pixels: the
+ * exact definition (shadow_raycast.cl's cls_occluded) from the layer's own
+ * point, its own triangle skipped; a volume pass's bits kept. */
+kernel void layer_shadow_raycast(global const uint* pixels, uint pixel_count, global const uint* counts,
+                                 global const ulong* slots, uint capacity, global const float4* positions,
+                                 global const ClsTriangle* triangles, global const ClsSetup* setup,
+                                 global const ClsLight* lights, constant ClsFrame* frame,
+                                 global const ClsBvhNode* nodes, uint node_count,
+                                 global const ClsShadowTriangle* casters, global const uint* ray_lights,
+                                 uint ray_light_count, uint ray_bits, float epsilon, global uint* layer_shadow) {
+  uint g = get_global_id(0);
+  if (g >= pixel_count) return;
+  const uint p = pixels[g];
+  const int width = frame->width;
+  const int i = (int)(p % (uint)width), j = (int)(p / (uint)width);
+  const uint kept = min(counts[p], capacity);
+  for (uint k = 0; k < kept; ++k) {
+    const size_t s = CLS_LAYER_SLOT(p, k, width * frame->height);
+    const uint t = (uint)slots[s];
+#if SHADOW_VOLUMES
+    uint word = layer_shadow[s] & ~ray_bits;
+#else
+    uint word = 0u;
+#endif
+    float3 o, d;
+    float3 P = layer_point(positions, triangles, setup, frame, t, i, j, &o, &d);
+    for (uint l = 0; l < ray_light_count && node_count > 0; ++l) {
+      global const ClsLight* light = &lights[ray_lights[l]];
+      float3 dir;
+      float tmin, tmax;
+      if (light->kind == CLS_LIGHT_DIRECTIONAL) {
+        dir = -light->direction.xyz;
+        tmin = epsilon;
+        tmax = FLT_MAX;
+      } else {
+        dir = light->position.xyz - P;
+        float dist = length(dir);
+        tmin = epsilon / dist;
+        tmax = 1.0f - tmin;
+        if (!(tmin < tmax)) continue;
+      }
+      ClsShadowRay r = cls_shadow_ray(P, dir, tmin, tmax);
+      if (cls_occluded(nodes, casters, &r, t, false)) word |= 1u << CLS_LIGHT_SHADOW_BIT(light->flags);
+    }
+    layer_shadow[s] = word;
+  }
+}
+#endif
+
+#endif /* HAS_LAYERS && HAS_SHADOWS */
