@@ -110,6 +110,20 @@ TEST(TextureInput, BothBackendsDrawTexturesBumpMapsAndSolidTextures) {
   }
 }
 
+// A kt texture (SPEC §5) is drawn by the reference; the kernels' layers
+// and screen doors would take the material's constant kt, so the OpenCL
+// backend refuses it, naming the texture.
+TEST(TextureInput, OpenCLRefusesKtTextures) {
+  const std::string checker = kTextures + "checker.png";
+  const std::string scene =
+      scene_with("kt_texture.json", "{\"texture\": {\"file\": \"" + checker + "\", \"target\": \"kt\"}}", "");
+  expect_refused("render " + scene, temp_dir() / "kt.png", {scene, "/materials/m/texture", "\"kt\" texture"});
+  const fs::path out = temp_dir() / "kt_host.png";
+  const RunResult r = clshade::testing::run_clshade("render " + scene + " --backend host -o " + out.string());
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(out));
+}
+
 TEST(TextureInput, MeshToolRefusesWhatItCannotBake) {
   const std::string mesh = write_file("tri.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
   const std::string checker = kTextures + "checker.png";
