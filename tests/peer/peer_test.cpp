@@ -364,3 +364,46 @@ TEST(PeerShadows, ZPassFailsWithTheEyeInsideAVolume) {
     EXPECT_TRUE(j["error"].is_null());
   }
 }
+
+// Surface detail (tools/peer/gl_surface_detail.h, shaders/surface_detail.glsl):
+// the texture scenes of scenes/texturing/ that the peer can draw. Solid
+// textures and bump maps are computed per fragment as the reference does and
+// pass the check rule; textures are filtered by GL with its own implicit LOD
+// (screen-space differences per 2×2 quad, not the analytic derivatives of
+// SPEC §5), so the perspective scene's error is bounded, not exact — these
+// are the numbers the bench reports beside its time.
+TEST(PeerSurfaceDetail, SolidAndBumpPassTexturesAreBounded) {
+  struct Case {
+    const char* scene;
+    bool exact;         // passes the check rule
+    double smooth_max;  // else: the largest difference away from discontinuities
+  };
+  for (const Case& c : {Case{"solid", true, 0}, Case{"bump", true, 0}, Case{"perspective", false, 0.05}}) {
+    SCOPED_TRACE(c.scene);
+    const std::string scene = kSource + "/scenes/texturing/" + c.scene + ".json";
+    const fs::path png = temp_dir() / (std::string("detail_") + c.scene + ".png");
+    const json j = run_with_report(scene + " --repeat 2 -o " + png.string(), std::string("detail_") + c.scene);
+    ASSERT_FALSE(j.is_null());
+    const json& e = j["error"];
+    std::printf("[peer texturing/%s] smooth: max %.3g RMSE %.3g, worst 8-bit difference %d\n", c.scene,
+                e["smooth"]["max_abs"].get<double>(), e["smooth"]["rmse"].get<double>(),
+                e["worst_smooth_8bit"].get<int>());
+    if (c.exact) {
+      EXPECT_TRUE(passes_rule(e)) << e.dump();
+    } else {
+      EXPECT_LT(e["smooth"]["max_abs"].get<double>(), c.smooth_max) << e.dump();
+      EXPECT_GT(e["smooth"]["max_abs"].get<double>(), 1e-4) << "GL's LOD is not SPEC's: expected a visible difference";
+    }
+  }
+}
+
+// What OpenGL has no equivalent of is refused, naming the material: the
+// chapter's area filter.
+TEST(PeerSurfaceDetail, AreaFilterIsRefused) {
+  const fs::path out = temp_dir() / "area.png";
+  fs::remove(out);
+  const RunResult r = run_peer(kSource + "/scenes/texturing/minification.json -o " + out.string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("area"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(out));
+}

@@ -12,6 +12,7 @@ void delete_texture(GLuint id) { glDeleteTextures(1, &id); }
 void delete_renderbuffer(GLuint id) { glDeleteRenderbuffers(1, &id); }
 void delete_framebuffer(GLuint id) { glDeleteFramebuffers(1, &id); }
 void delete_program(GLuint id) { glDeleteProgram(id); }
+void delete_sampler(GLuint id) { glDeleteSamplers(1, &id); }
 
 namespace {
 
@@ -24,6 +25,7 @@ const char* stage_name(GLenum stage) {
     default: return "shader";
   }
 }
+
 
 std::string legend(const StageSource& s) {
   std::string out;

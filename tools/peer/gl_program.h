@@ -39,12 +39,14 @@ void delete_texture(GLuint id);
 void delete_renderbuffer(GLuint id);
 void delete_framebuffer(GLuint id);
 void delete_program(GLuint id);
+void delete_sampler(GLuint id);
 using GlBuffer = GlName<delete_buffer>;
 using GlVertexArray = GlName<delete_vertex_array>;
 using GlTexture = GlName<delete_texture>;
 using GlRenderbuffer = GlName<delete_renderbuffer>;
 using GlFramebuffer = GlName<delete_framebuffer>;
 using GlProgram = GlName<delete_program>;
+using GlSampler = GlName<delete_sampler>;
 
 // One stage's source: the pieces in order (shader_source.h), and for error
 // logs the name of each piece (GLSL's #line numbers pieces 0, 1, ...).

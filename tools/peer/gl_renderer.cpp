@@ -91,7 +91,7 @@ GlRenderer::GlRenderer(const Scene& scene, const SceneGeometry& geometry, bool c
   // The frame's programs: 8-bit output, or linear + the scale_image passes;
   // with shadows, linear passes per light + the mapping pass.
   if (!shadowed)
-    for (const Draw& d : gl_scene_.draws()) program_for(variant_of(scene, scene.objects[d.object], !scale_image_));
+    for (const Draw& d : gl_scene_.draws()) program_for(variant_of(scene, scene.objects[d.object], !scale_image_, d.detail.texture_axes, d.detail.bump_axis));
   if (scale_image_ || shadowed) {
     make_linear_target();
     image_max_ = build_program(image_max_program(scene), "image_max.comp");
@@ -106,7 +106,7 @@ GlRenderer::GlRenderer(const Scene& scene, const SceneGeometry& geometry, bool c
   }
   if (shadowed) {
     for (const Draw& d : gl_scene_.draws()) {
-      SurfaceVariant v = variant_of(scene, scene.objects[d.object], false);
+      SurfaceVariant v = variant_of(scene, scene.objects[d.object], false, d.detail.texture_axes, d.detail.bump_axis);
       v.pass = LightPass::Unshadowed;
       program_for(v);
       v.pass = LightPass::OneLight;
@@ -185,9 +185,39 @@ void GlRenderer::make_linear_target() {
   linear_target_ = make_framebuffer({}, id, depth_.get(), "linear");
 }
 
+// The uniforms and texture units of shaders/surface_detail.glsl for one draw.
+void GlRenderer::bind_detail(GLuint program, const DrawDetail& d) {
+  auto at = [&](const char* name) { return glGetUniformLocation(program, name); };
+  glUniformMatrix4fv(at("u_world_to_object"), 1, GL_FALSE, d.world_to_object.data());
+  glUniformMatrix3fv(at("u_normal_to_object"), 1, GL_FALSE, d.normal_to_object.data());
+  glUniformMatrix3fv(at("u_normal_to_world"), 1, GL_FALSE, d.normal_to_world.data());
+  glUniform3fv(at("u_box_lo"), 1, d.box_lo.data());
+  glUniform3fv(at("u_box_hi"), 1, d.box_hi.data());
+  GLuint unit = 0;
+  auto bind = [&](const DetailTexture& t) {
+    glBindTextureUnit(unit, t.texture);
+    glBindSampler(unit, t.sampler);
+    glUniform1i(at(t.uniform.c_str()), GLint(unit));
+    glUniform4fv(at((t.uniform + "_xf").c_str()), 1, t.xf.data());
+    ++unit;
+  };
+  for (const DetailTexture& t : d.textures) bind(t);
+  if (d.bump) {
+    bind(d.bump_map);
+    glUniform2fv(at("u_bump_size"), 1, d.bump_size.data());
+    glUniform1f(at("u_bump_scale"), d.bump_scale);
+  }
+  if (d.solid) {
+    glUniform3fv(at("u_solid_c0"), 1, d.solid_c0.data());
+    glUniform3fv(at("u_solid_c1"), 1, d.solid_c1.data());
+    glUniform1f(at("u_solid_f"), d.solid_f);
+    glUniform1f(at("u_solid_a"), d.solid_a);
+  }
+}
+
 void GlRenderer::draw_surfaces(bool ldr, Program* only, LightPass pass, int light) {
   for (const Draw& d : gl_scene_.draws()) {
-    SurfaceVariant v = variant_of(scene_, scene_.objects[d.object], ldr);
+    SurfaceVariant v = variant_of(scene_, scene_.objects[d.object], ldr, d.detail.texture_axes, d.detail.bump_axis);
     v.pass = pass;
     v.light = light;
     Program& p = only ? *only : program_for(v);
@@ -200,6 +230,7 @@ void GlRenderer::draw_surfaces(bool ldr, Program* only, LightPass pass, int ligh
     glUniform1f(p.n, d.n);
     glUniform1i(p.two_sided, d.cull ? 0 : 1);
     glUniform1i(p.first_triangle, GLint(d.first_triangle));
+    if (!v.detail.empty()) bind_detail(p.program.get(), d.detail);
     gl_scene_.draw(d);
   }
 }

@@ -70,6 +70,7 @@ class GlRenderer {
   Program& program_for(const SurfaceVariant& v);  // built on first use
   Program make_program(const std::vector<StageSource>& stages, const std::string& what);
   void draw_surfaces(bool ldr, Program* only = nullptr, LightPass pass = LightPass::All, int light = -1);
+  static void bind_detail(GLuint program, const DrawDetail& d);
   // The shadowed frame's passes into shadow_target_ (the linear image).
   void base_pass();
   void build_volume(size_t k);  // CPU: shadow_volumes.h, then the upload

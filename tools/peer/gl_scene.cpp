@@ -95,11 +95,12 @@ GlScene::GlScene(const Scene& scene, const SceneGeometry& g) : frame_(frame_bloc
   for (const Light& l : scene.lights) lights_.push_back(light_block(l));
   if (lights_.empty()) lights_.push_back(LightStd140{});  // LIGHT_ARRAY_SIZE is at least 1
 
-  std::vector<float> smooth;  // position, vertex normal
-  smooth.reserve(g.vertices.size() * 6);
+  std::vector<float> smooth;  // position, vertex normal, texture coordinates
+  smooth.reserve(g.vertices.size() * 8);
   for (const DrawVertex& v : g.vertices)
-    for (double x : {v.position.x, v.position.y, v.position.z, v.normal.x, v.normal.y, v.normal.z})
+    for (double x : {v.position.x, v.position.y, v.position.z, v.normal.x, v.normal.y, v.normal.z, v.uv.x, v.uv.y})
       smooth.push_back(float(x));
+  detail_ = std::make_unique<GlSurfaceDetail>(scene, g);
   std::vector<uint32_t> indices;
   indices.reserve(g.triangles.size() * 3);
   std::vector<std::array<float, 4>> triangle_normals;
@@ -125,6 +126,7 @@ GlScene::GlScene(const Scene& scene, const SceneGeometry& g) : frame_(frame_bloc
     d.kd = float(m.kd);
     d.ks = float(m.ks);
     d.n = float(m.n);
+    d.detail = detail_->for_object(uint32_t(o));
     d.count = GLsizei(3 * r.triangle_count);
     if (d.indexed) {
       d.first = GLint(3 * r.first_triangle);
@@ -146,11 +148,15 @@ GlScene::GlScene(const Scene& scene, const SceneGeometry& g) : frame_(frame_bloc
   triangle_normals_ = make_buffer(triangle_normals);
   light_block_ = make_buffer(lights_);
   frame_block_ = make_buffer(std::vector<FrameStd140>{frame_});
-  smooth_vao_ = make_vertex_array(smooth_vertices_.get(), 24, 2, indices_.get());
+  smooth_vao_ = make_vertex_array(smooth_vertices_.get(), 32, 2, indices_.get());
+  glEnableVertexArrayAttrib(smooth_vao_.get(), 3);  // a_uv
+  glVertexArrayAttribFormat(smooth_vao_.get(), 3, 2, GL_FLOAT, GL_FALSE, 24);
+  glVertexArrayAttribBinding(smooth_vao_.get(), 3, 0);
   flat_vao_ = make_vertex_array(flat_vertices_.get(), 36, 3, 0);
   glBindBufferBase(GL_UNIFORM_BUFFER, 0, light_block_.get());
   glBindBufferBase(GL_UNIFORM_BUFFER, 1, frame_block_.get());
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 3, triangle_normals_.get());
+  detail_->bind();
   check_gl("uploading the geometry");
 }
 

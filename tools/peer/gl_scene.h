@@ -10,10 +10,12 @@
 // test "less" an exact tie goes to the lower object, then face (SPEC §1).
 #pragma once
 #include <array>
+#include <memory>
 #include <vector>
 
 #include "geometry/scene_geometry.h"
 #include "gl_program.h"
+#include "gl_surface_detail.h"
 #include "scene/scene.h"
 #include "shader_source.h"
 
@@ -39,6 +41,7 @@ struct Draw {
   Shading shading = Shading::Phong;
   std::array<float, 3> Od{}, Os{};
   float ka = 0, kd = 0, ks = 0, n = 0;
+  DrawDetail detail;           // textures, bump map, solid texture (Phong objects)
 };
 
 class GlScene {
@@ -56,6 +59,7 @@ class GlScene {
   FrameStd140 frame_{};
   std::vector<LightStd140> lights_;
   std::vector<Draw> draws_;
+  std::unique_ptr<GlSurfaceDetail> detail_;
   GlBuffer smooth_vertices_, indices_, flat_vertices_, triangle_normals_, light_block_, frame_block_;
   GlVertexArray smooth_vao_, flat_vao_;
 };

@@ -79,9 +79,41 @@ std::string variant_defines(const SurfaceVariant& v) {
                      int(v.shading), int(v.specular), v.screen ? 1 : 0, v.ldr ? 1 : 0);
 }
 
+int axis_code(PlanarAxis a) { return a == PlanarAxis::X ? 0 : a == PlanarAxis::Y ? 1 : 2; }
+
+// The #defines of shaders/surface_detail.glsl for a Phong object's material;
+// `axes` are the object's resolved planar axes per texture (Auto decided on
+// its box by the caller through resolve_planar_axis).
+std::string detail_defines(const Scene& scene, const Material& m, const std::vector<PlanarAxis>& axes,
+                           PlanarAxis bump_axis, bool screen) {
+  std::string d;
+  const char* names[] = {"OD", "OS", "KD", "KS", "KT"};
+  for (size_t k = 0; k < m.textures.size(); ++k) {
+    const Texture& t = m.textures[k];
+    const std::string place = "/materials/" + m.name + "/texture";
+    if (t.target == TextureTarget::kt)
+      throw InputError(scene.path, place, "the llvmpipe peer draws no kt textures (no transparency)");
+    if (t.filter == TextureFilter::Area)
+      throw InputError(scene.path, place, "the llvmpipe peer has no \"area\" filter (OpenGL has none)");
+    const char* n = names[int(t.target)];
+    d += fmt::format("#define DETAIL_TEX_{} 1\n#define TEX_{}_MAPPING {}\n#define TEX_{}_AXIS {}\n", n, n,
+                     int(t.coordinates.mapping), n, axis_code(axes.at(k)));
+  }
+  if (m.solid)
+    d += fmt::format("#define DETAIL_SOLID {}\n#define SOLID_OCTAVES {}\n", int(m.solid->pattern), m.solid->octaves);
+  if (m.bump)
+    d += fmt::format("#define DETAIL_BUMP 1\n#define BUMP_MAPPING {}\n#define BUMP_AXIS {}\n",
+                     int(m.bump->coordinates.mapping), axis_code(bump_axis));
+  if (d.empty()) return d;
+  if (!m.solid) d += "#define DETAIL_SOLID -1\n";
+  if (screen) d += "#define DETAIL_UV_SCREEN 1\n";
+  return "#define SURFACE_DETAIL 1\n" + d;
+}
+
 }  // namespace
 
-SurfaceVariant variant_of(const Scene& scene, const Object& object, bool ldr) {
+SurfaceVariant variant_of(const Scene& scene, const Object& object, bool ldr, const std::vector<PlanarAxis>& axes,
+                          PlanarAxis bump_axis) {
   const Material& m = scene.materials[object.material];
   SurfaceVariant v;
   v.shading = object.shading;
@@ -89,6 +121,12 @@ SurfaceVariant variant_of(const Scene& scene, const Object& object, bool ldr) {
                : m.specular == SpecularModel::Blinn ? SpecularTerm::Blinn : SpecularTerm::Phong;
   v.screen = object.shading == Shading::Gouraud && object.interpolation == Interpolation::Screen;
   v.ldr = ldr;
+  if (!m.textures.empty() || m.solid || m.bump) {
+    if (object.shading != Shading::Phong)
+      throw InputError(scene.path, "/materials/" + m.name,
+                       "the llvmpipe peer draws textures, solid textures and bump maps on Phong objects only");
+    v.detail = detail_defines(scene, m, axes, bump_axis, object.interpolation == Interpolation::Screen);
+  }
   return v;
 }
 
@@ -97,10 +135,14 @@ std::vector<StageSource> surface_program(const Scene& scene, const SurfaceVarian
                 "SHADE_* in frame.glsl");
   static_assert(int(LightPass::All) == 0 && int(LightPass::Unshadowed) == 1 && int(LightPass::OneLight) == 2,
                 "PASS_* in frame.glsl");
-  const std::string d = scene_defines(scene, v.pass, v.light) + variant_defines(v);
+  const std::string d = scene_defines(scene, v.pass, v.light) + variant_defines(v) + v.detail;
   std::vector<StageSource> stages{stage(GL_VERTEX_SHADER, d, {"frame.glsl", "lighting.glsl", "surface.vert"})};
   if (v.screen) stages.push_back(stage(GL_GEOMETRY_SHADER, d, {"surface.geom"}));
-  stages.push_back(stage(GL_FRAGMENT_SHADER, d, {"frame.glsl", "lighting.glsl", "output.glsl", "surface.frag"}));
+  if (v.detail.empty())
+    stages.push_back(stage(GL_FRAGMENT_SHADER, d, {"frame.glsl", "lighting.glsl", "output.glsl", "surface.frag"}));
+  else
+    stages.push_back(
+        stage(GL_FRAGMENT_SHADER, d, {"frame.glsl", "surface_detail.glsl", "lighting.glsl", "output.glsl", "surface.frag"}));
   return stages;
 }
 

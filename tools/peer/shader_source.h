@@ -4,6 +4,7 @@
 // features as constants, projection, depth cue, mapping, encoding) and per
 // surface program (shading model, specular model, interpolation, output).
 #pragma once
+#include <string>
 #include <tuple>
 #include <vector>
 
@@ -29,13 +30,22 @@ struct SurfaceVariant {
   bool ldr = true;      // mapped, encoded 8-bit values; else linear
   LightPass pass = LightPass::All;
   int light = -1;       // LightPass::OneLight: the light's index
+  // Phong surfaces with textures, a solid texture or a bump map: the
+  // #defines of shaders/surface_detail.glsl (empty: none of it compiled).
+  std::string detail;
   bool operator<(const SurfaceVariant& o) const {
-    return std::tie(shading, specular, screen, ldr, pass, light) <
-           std::tie(o.shading, o.specular, o.screen, o.ldr, o.pass, o.light);
+    return std::tie(shading, specular, screen, ldr, pass, light, detail) <
+           std::tie(o.shading, o.specular, o.screen, o.ldr, o.pass, o.light, o.detail);
   }
 };
 
-SurfaceVariant variant_of(const Scene& scene, const Object& object, bool ldr);
+// Throws InputError for surface detail the peer does not draw (textures,
+// solid textures or bump maps on flat and Gouraud objects; the area filter;
+// kt textures).
+// `axes`: the object's planar axis per texture of its material, resolved on
+// its box (tools/peer/gl_scene.h Draw::texture_axes), `bump_axis` its bump map's.
+SurfaceVariant variant_of(const Scene& scene, const Object& object, bool ldr,
+                          const std::vector<PlanarAxis>& axes = {}, PlanarAxis bump_axis = PlanarAxis::Z);
 
 // More lights than this are looped over at run time (as the kernels do).
 constexpr size_t kMaxUnrolledLights = 16;

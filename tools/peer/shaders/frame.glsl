@@ -69,3 +69,19 @@ uniform float u_ks;
 uniform float u_n;
 uniform bool u_two_sided;    /* cull none: back faces drawn, lit with -N */
 uniform int u_first_triangle; /* the draw's first global triangle index (gl_PrimitiveID counts from 0) */
+
+/* The material values lighting.glsl reads: the uniforms, unless
+ * surface_detail.glsl (textured and solid-textured Phong surfaces) has
+ * pointed them at the values it computes per fragment. */
+#ifndef SURFACE_DETAIL
+#define SURFACE_DETAIL 0
+#endif
+#ifndef DETAIL_UV_SCREEN
+#define DETAIL_UV_SCREEN 0
+#endif
+#ifndef MAT_OD
+#define MAT_OD u_Od
+#define MAT_OS u_Os
+#define MAT_KD u_kd
+#define MAT_KS u_ks
+#endif

@@ -69,11 +69,11 @@ void accumulate_light(inout LightSum acc, int i, int kind, int flags, vec3 P, ve
   float NoL = dot(N, L);
   if (!(NoL > 0.0) || weight == 0.0) return; /* Lambert's max(N·L, 0); no highlight there either */
   vec3 Ip = lights[i].intensity.xyz * weight;
-  acc.D += Ip * (u_kd * NoL);
+  acc.D += Ip * (MAT_KD * NoL);
 #if SPECULAR == SPEC_PHONG
-  acc.S += Ip * (u_ks * phong_specular(N, L, V, NoL, u_n));
+  acc.S += Ip * (MAT_KS * phong_specular(N, L, V, NoL, u_n));
 #elif SPECULAR == SPEC_BLINN
-  acc.S += Ip * (u_ks * blinn_specular(N, L, V, u_n));
+  acc.S += Ip * (MAT_KS * blinn_specular(N, L, V, u_n));
 #endif
 }
 
@@ -103,7 +103,7 @@ LightSum illuminate(vec3 P, vec3 N, vec3 V) {
   return acc;
 }
 
-vec3 surface_colour(LightSum s) { return u_Od * s.D + u_Os * s.S; }
+vec3 surface_colour(LightSum s) { return MAT_OD * s.D + MAT_OS * s.S; }
 
 /* V at P: toward the eye, or the constant direction of an orthographic camera. */
 vec3 view_vector(vec3 P) {

@@ -43,6 +43,9 @@ void main() {
   vec3 n = f_normal;
   float len2 = dot(n, n);
   vec3 N = len2 > 0.0 ? n * inversesqrt(len2) : triangle_normal[u_first_triangle + gl_PrimitiveID].xyz;
+#if SURFACE_DETAIL
+  N = apply_surface_detail(P, N); /* surface_detail.glsl: the material at P, the bumped normal */
+#endif
   if (back) N = -N;
   I = surface_colour(illuminate(P, N, view_vector(P)));
 #endif

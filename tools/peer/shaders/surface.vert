@@ -11,6 +11,7 @@
 layout(location = 0) in vec3 a_position;
 layout(location = 1) in vec3 a_normal;   /* flat: the polygon's normal */
 layout(location = 2) in vec3 a_centroid; /* flat only */
+layout(location = 3) in vec2 a_uv;       /* the mesh's texture coordinates (smooth objects) */
 
 #if SCREEN_INTERP
 /* a geometry shader follows and adds the screen-space copies */
@@ -33,6 +34,11 @@ invariant gl_Position;
 out vec3 V_POSITION;
 #if SHADING == SHADE_PHONG
 out vec3 f_normal;
+#if SURFACE_DETAIL && DETAIL_UV_SCREEN
+noperspective out vec2 f_uv; /* "interpolation": "screen" (triangles through the near plane too) */
+#elif SURFACE_DETAIL
+out vec2 f_uv;
+#endif
 #elif SHADING == SHADE_GOURAUD
 out vec3 V_D0, V_S0, V_D1, V_S1; /* front side, back side (-N) */
 #else
@@ -44,6 +50,9 @@ void main() {
   V_POSITION = a_position;
 #if SHADING == SHADE_PHONG
   f_normal = a_normal;
+#if SURFACE_DETAIL
+  f_uv = a_uv;
+#endif
 #elif SHADING == SHADE_GOURAUD
   vec3 V = view_vector(a_position);
   LightSum front = illuminate(a_position, a_normal, V);
