@@ -407,3 +407,41 @@ TEST(PeerSurfaceDetail, AreaFilterIsRefused) {
   EXPECT_NE(r.output.find("area"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(out));
 }
+
+// Transparency by depth peeling (tools/peer/gl_transparency.h): every
+// scene of scenes/transparency/ without shadowed lights passes the check
+// rule against the reference — the chapter's two polygons, nested spheres,
+// the overflow scene (max_layers peels, the nearest kept) and screen door;
+// shadows on layers are refused, naming the scene.
+TEST(PeerTransparency, DepthPeelingMatchesTheReference) {
+  size_t drawn = 0;
+  for (const auto& e : fs::directory_iterator(kSource + "/scenes/transparency")) {
+    if (e.path().extension() != ".json") continue;
+    const std::string name = e.path().stem().string();
+    SCOPED_TRACE(name);
+    const clshade::Scene scene = clshade::load_scene_file(e.path().string());
+    const fs::path png = temp_dir() / ("transparency_" + name + ".png");
+    fs::remove(png);
+    if (clshade::has_layers(scene) && clshade::shadowed_light_count(scene) > 0) {
+      const RunResult r = run_peer(e.path().string() + " -o " + png.string());
+      EXPECT_EQ(r.code, 2) << r.output;
+      EXPECT_NE(r.output.find("shadows on transparent layers"), std::string::npos) << r.output;
+      EXPECT_FALSE(fs::exists(png));
+      continue;
+    }
+    const json j = run_with_report(e.path().string() + " --repeat 2 -o " + png.string(), "transparency_" + name);
+    ASSERT_FALSE(j.is_null());
+    const json& err = j["error"];
+    std::printf("[peer transparency/%s] all: max %.3g, %d values off by >1; smooth: worst 8-bit %d; frame %.2f ms\n",
+                name.c_str(), err["all"]["max_abs"].get<double>(), err["all"]["count_8bit_off"].get<int>(),
+                err["worst_smooth_8bit"].get<int>(), j["frame_ms"].get<double>());
+    // Away from discontinuities the rule holds exactly. At edges GL's coverage
+    // differs from ours as on every scene, but here a pixel is on an edge if
+    // any of its layers' silhouettes crosses it: the overflow scene's stack
+    // of 6 quads puts 0.13 % of values there, so the share allowed is 0.5 %.
+    EXPECT_LE(err["worst_smooth_8bit"].get<int>(), kTolerance) << err.dump();
+    EXPECT_LT(err["all"]["share_8bit_off"].get<double>(), 0.005) << err.dump();
+    ++drawn;
+  }
+  EXPECT_GE(drawn, 4u);
+}

@@ -13,7 +13,7 @@ message(STATUS "llvmpipe peer: building ${CMAKE_BINARY_DIR}/llvmpipe_peer (EGL $
 set(CLSHADE_PEER_SHADERS
   shaders/frame.glsl shaders/lighting.glsl shaders/output.glsl shaders/surface_detail.glsl
   shaders/surface.vert shaders/surface.geom shaders/surface.frag shaders/surface_id.frag
-  shaders/fullscreen.vert shaders/map_encode.frag shaders/image_max.comp
+  shaders/fullscreen.vert shaders/map_encode.frag shaders/layer_composite.frag shaders/image_max.comp
   shaders/shadow_volume.vert shaders/shadow_volume.geom shaders/shadow_volume.frag)
 set(peer_embedded ${CMAKE_CURRENT_BINARY_DIR}/embedded_shaders.cpp)
 list(TRANSFORM CLSHADE_PEER_SHADERS PREPEND tools/peer/ OUTPUT_VARIABLE peer_shader_paths)
@@ -26,7 +26,7 @@ add_custom_command(
   COMMENT "Embedding the llvmpipe peer's GLSL" VERBATIM)
 
 add_executable(llvmpipe_peer
-  peer_main.cpp egl_context.cpp gl_program.cpp shader_source.cpp gl_scene.cpp gl_surface_detail.cpp gl_renderer.cpp
+  peer_main.cpp egl_context.cpp gl_program.cpp shader_source.cpp gl_scene.cpp gl_surface_detail.cpp gl_transparency.cpp gl_renderer.cpp
   peer_reference.cpp peer_report.cpp shadow_volumes.cpp shadow_ray_test.cpp shadow_check.cpp ${peer_embedded})
 target_compile_options(llvmpipe_peer PRIVATE -Wall -Wextra)
 target_compile_definitions(llvmpipe_peer PRIVATE GL_GLEXT_PROTOTYPES EGL_EGLEXT_PROTOTYPES)

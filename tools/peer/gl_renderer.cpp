@@ -87,12 +87,23 @@ GlRenderer::GlRenderer(const Scene& scene, const SceneGeometry& geometry, bool c
   for (size_t i = 0; i < scene.lights.size(); ++i)
     if (scene.lights[i].shadows) shadowed_lights_.push_back(int(i));
   const bool shadowed = !shadowed_lights_.empty();
+  layers_ = has_layers(scene);
+  if (layers_ && shadowed)
+    throw InputError(scene.path, "", "the llvmpipe peer draws no shadows on transparent layers (SPEC §7, §8)");
 
   // The frame's programs: 8-bit output, or linear + the scale_image passes;
   // with shadows, linear passes per light + the mapping pass.
-  if (!shadowed)
-    for (const Draw& d : gl_scene_.draws()) program_for(variant_of(scene, scene.objects[d.object], !scale_image_, d.detail.texture_axes, d.detail.bump_axis));
-  if (scale_image_ || shadowed) {
+  if (!shadowed)  // a transparent frame is linear until map_encode
+    for (const Draw& d : gl_scene_.draws())
+      program_for(variant_of(scene, scene.objects[d.object], !scale_image_ && !layers_, d.detail.texture_axes,
+                             d.detail.bump_axis));
+  if (layers_) {
+    peel_ = std::make_unique<PeelTargets>(width_, height_);
+    layer_composite_ = build_program(layer_composite_program(scene, false), "layer_composite.frag");
+    layer_final_ = build_program(layer_composite_program(scene, true), "layer_composite.frag (final)");
+    glGenQueries(1, &peel_query_);
+  }
+  if (scale_image_ || shadowed || layers_) {
     make_linear_target();
     image_max_ = build_program(image_max_program(scene), "image_max.comp");
     map_encode_ = build_program(map_encode_program(scene), "map_encode.frag");
@@ -144,6 +155,10 @@ GlRenderer::GlRenderer(const Scene& scene, const SceneGeometry& geometry, bool c
   glCullFace(GL_BACK);
   glPixelStorei(GL_PACK_ALIGNMENT, 4);
   check_gl("setting up the render targets and programs");
+}
+
+GlRenderer::~GlRenderer() {
+  if (peel_query_) glDeleteQueries(1, &peel_query_);
 }
 
 GlRenderer::Program GlRenderer::make_program(const std::vector<StageSource>& stages, const std::string& what) {
@@ -215,8 +230,11 @@ void GlRenderer::bind_detail(GLuint program, const DrawDetail& d) {
   }
 }
 
-void GlRenderer::draw_surfaces(bool ldr, Program* only, LightPass pass, int light) {
+void GlRenderer::draw_surfaces(bool ldr, Program* only, LightPass pass, int light, DrawFilter filter,
+                               bool first_peel) {
   for (const Draw& d : gl_scene_.draws()) {
+    if ((filter == DrawFilter::Opaque && d.transparency == 2) || (filter == DrawFilter::Layers && d.transparency != 2))
+      continue;
     SurfaceVariant v = variant_of(scene_, scene_.objects[d.object], ldr, d.detail.texture_axes, d.detail.bump_axis);
     v.pass = pass;
     v.light = light;
@@ -231,6 +249,15 @@ void GlRenderer::draw_surfaces(bool ldr, Program* only, LightPass pass, int ligh
     glUniform1i(p.two_sided, d.cull ? 0 : 1);
     glUniform1i(p.first_triangle, GLint(d.first_triangle));
     if (!v.detail.empty()) bind_detail(p.program.get(), d.detail);
+    if (v.transparency != 0 && !only) {
+      const GLuint id = p.program.get();
+      glUniform1f(glGetUniformLocation(id, "u_kt"), d.kt);
+      if (v.transparency == 2) {
+        glUniform3fv(glGetUniformLocation(id, "u_Ot"), 1, d.Ot.data());
+        glUniform1i(glGetUniformLocation(id, "u_filtered"), d.filtered ? 1 : 0);
+        glUniform1i(glGetUniformLocation(id, "u_first_peel"), first_peel ? 1 : 0);
+      }
+    }
     gl_scene_.draw(d);
   }
 }
@@ -418,6 +445,64 @@ uint64_t GlRenderer::volume_fragments(size_t k) {
   return n;
 }
 
+// Depth peeling (gl_transparency.h): the opaque pass, then one peel and one
+// accumulation per layer until max_layers or a peel that draws nothing,
+// then the opaque colour behind everything, into linear_target_.
+void GlRenderer::transparent_linear(std::vector<PassTime>* passes, Clock::time_point& t) {
+  PeelTargets& pt = *peel_;
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, pt.opaque.get());
+  glClearColor(background_linear_[0], background_linear_[1], background_linear_[2], 1.0f);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  draw_surfaces(false, nullptr, LightPass::All, -1, DrawFilter::Opaque);
+  add_pass(passes, "opaque", t);
+  const float zero[4] = {0, 0, 0, 0}, one[4] = {1, 1, 1, 1};
+  glClearNamedFramebufferfv(pt.accumulate[0].get(), GL_COLOR, 0, zero);
+  glClearNamedFramebufferfv(pt.accumulate[0].get(), GL_COLOR, 1, one);
+  int current = 0;
+  last_peels_ = 0;
+  for (int k = 0; k < scene_.image.max_layers; ++k) {
+    const int target = k % 2;
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, pt.peel[target].get());
+    glClearBufferfv(GL_COLOR, 0, zero);
+    glClearBufferfv(GL_COLOR, 1, one);
+    glClear(GL_DEPTH_BUFFER_BIT);
+    glBindTextureUnit(6, pt.opaque_depth.get());
+    glBindTextureUnit(7, pt.peel_depth[1 - target].get());
+    glBeginQuery(GL_ANY_SAMPLES_PASSED, peel_query_);
+    draw_surfaces(false, nullptr, LightPass::All, -1, DrawFilter::Layers, k == 0);
+    glEndQuery(GL_ANY_SAMPLES_PASSED);
+    ++last_peels_;
+    GLuint any = 0;
+    glGetQueryObjectuiv(peel_query_, GL_QUERY_RESULT, &any);  // waits for the peel: the price of stopping early
+    add_pass(passes, fmt::format("peel{}", k), t);
+    if (!any) break;
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, pt.accumulate[1 - current].get());
+    glDisable(GL_DEPTH_TEST);
+    glDisable(GL_CULL_FACE);
+    glUseProgram(layer_composite_.get());
+    glBindTextureUnit(0, pt.C[current].get());
+    glBindTextureUnit(1, pt.T[current].get());
+    glBindTextureUnit(2, pt.layer.get());
+    glBindTextureUnit(3, pt.layer_transmittance.get());
+    glBindVertexArray(empty_vao_.get());
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+    glEnable(GL_DEPTH_TEST);
+    current = 1 - current;
+    add_pass(passes, fmt::format("accumulate{}", k), t);
+  }
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, linear_target_.get());
+  glDisable(GL_DEPTH_TEST);
+  glDisable(GL_CULL_FACE);
+  glUseProgram(layer_final_.get());
+  glBindTextureUnit(0, pt.C[current].get());
+  glBindTextureUnit(1, pt.T[current].get());
+  glBindTextureUnit(2, pt.opaque_colour.get());
+  glBindVertexArray(empty_vao_.get());
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+  glEnable(GL_DEPTH_TEST);
+  add_pass(passes, "composite", t);
+}
+
 void GlRenderer::map_encode_pass(std::vector<PassTime>* passes, Clock::time_point& t) {
   if (scale_image_) {
     const uint32_t zero = 0;
@@ -441,6 +526,16 @@ void GlRenderer::map_encode_pass(std::vector<PassTime>* passes, Clock::time_poin
 
 void GlRenderer::frame(std::vector<uint8_t>& rgba, std::vector<PassTime>* passes) {
   auto t = Clock::now();
+  if (layers_) {
+    gl_scene_.upload_uniforms();
+    transparent_linear(passes, t);
+    map_encode_pass(passes, t);
+    read_rgba8(ldr_target_.get(), rgba);
+    glFinish();
+    add_pass(passes, "readback", t);
+    check_gl("rendering a transparent frame");
+    return;
+  }
   if (!shadowed_lights_.empty()) {
     gl_scene_.upload_uniforms();
     shadowed_linear(passes, t);
@@ -469,7 +564,10 @@ void GlRenderer::frame(std::vector<uint8_t>& rgba, std::vector<PassTime>* passes
 Image GlRenderer::linear_frame() {
   make_linear_target();
   gl_scene_.upload_uniforms();
-  if (!shadowed_lights_.empty()) {
+  if (layers_) {
+    auto t = Clock::now();
+    transparent_linear(nullptr, t);
+  } else if (!shadowed_lights_.empty()) {
     auto t = Clock::now();
     shadowed_linear(nullptr, t);
   } else {

@@ -25,6 +25,7 @@
 #include "geometry/scene_geometry.h"
 #include "gl_program.h"
 #include "gl_scene.h"
+#include "gl_transparency.h"
 #include "image/image.h"
 #include "scene/scene.h"
 #include "base/timing.h"
@@ -38,6 +39,9 @@ class GlRenderer {
   // Set-up: uploads, the frame's programs, render targets. Throws RenderError.
   // closed_volumes: ShadowCasters' closed form for closed meshes.
   GlRenderer(const Scene& scene, const SceneGeometry& geometry, bool closed_volumes = false);
+  ~GlRenderer();
+  GlRenderer(const GlRenderer&) = delete;
+  GlRenderer& operator=(const GlRenderer&) = delete;
 
   // One frame; rgba gets W·H·4 bytes, row 0 the top row. With `passes`, a
   // diagnostics frame: glFinish after each pass, whose times are appended.
@@ -54,6 +58,8 @@ class GlRenderer {
   const std::vector<int>& shadowed_lights() const { return shadowed_lights_; }
   // CPU time building and uploading every shadowed light's volume in the last frame.
   double last_volume_ms() const { return last_volume_ms_; }
+  // Transparent scenes: the depth-peeling passes of the last frame.
+  int last_peels() const { return last_peels_; }
   const ShadowCasters* casters() const { return casters_.get(); }
   const std::vector<ShadowVolume>& volumes() const { return volumes_; }
   // Untimed: the stencil count of shadowed light k (an index into
@@ -69,7 +75,12 @@ class GlRenderer {
   };
   Program& program_for(const SurfaceVariant& v);  // built on first use
   Program make_program(const std::vector<StageSource>& stages, const std::string& what);
-  void draw_surfaces(bool ldr, Program* only = nullptr, LightPass pass = LightPass::All, int light = -1);
+  // Which draws a pass issues: all, the opaque ones (screen door included), or the layer-making ones.
+  enum class DrawFilter { All, Opaque, Layers };
+  void draw_surfaces(bool ldr, Program* only = nullptr, LightPass pass = LightPass::All, int light = -1,
+                     DrawFilter filter = DrawFilter::All, bool first_peel = false);
+  // The transparent frame (gl_transparency.h) into linear_target_.
+  void transparent_linear(std::vector<PassTime>* passes, Clock::time_point& t);
   static void bind_detail(GLuint program, const DrawDetail& d);
   // The shadowed frame's passes into shadow_target_ (the linear image).
   void base_pass();
@@ -93,6 +104,13 @@ class GlRenderer {
   GlFramebuffer ldr_target_, linear_target_;
   GlBuffer peak_;
   GlVertexArray empty_vao_;  // the full-screen pass has no vertex data; core GL still wants a VAO
+
+  // Scenes with layer-making materials only (SPEC §8): depth peeling.
+  bool layers_ = false;
+  std::unique_ptr<PeelTargets> peel_;
+  GlProgram layer_composite_, layer_final_;
+  GLuint peel_query_ = 0;
+  int last_peels_ = 0;  // peels the last frame drew (the last one may have found nothing)
 
   // Shadowed lights only.
   std::vector<int> shadowed_lights_;

@@ -127,6 +127,10 @@ GlScene::GlScene(const Scene& scene, const SceneGeometry& g) : frame_(frame_bloc
     d.ks = float(m.ks);
     d.n = float(m.n);
     d.detail = detail_->for_object(uint32_t(o));
+    d.transparency = !is_transparent(m) ? 0 : makes_layers(m) ? 2 : 1;
+    d.kt = float(m.kt);
+    d.Ot = f3(m.Ot);
+    d.filtered = m.transparency == TransparencyMode::Filtered;
     d.count = GLsizei(3 * r.triangle_count);
     if (d.indexed) {
       d.first = GLint(3 * r.first_triangle);

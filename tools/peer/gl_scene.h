@@ -42,6 +42,10 @@ struct Draw {
   std::array<float, 3> Od{}, Os{};
   float ka = 0, kd = 0, ks = 0, n = 0;
   DrawDetail detail;           // textures, bump map, solid texture (Phong objects)
+  int transparency = 0;        // SurfaceVariant::transparency: 0 opaque, 1 screen door, 2 makes layers
+  float kt = 0;
+  std::array<float, 3> Ot{};
+  bool filtered = false;
 };
 
 class GlScene {

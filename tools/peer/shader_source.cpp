@@ -75,8 +75,9 @@ StageSource stage(GLenum kind, const std::string& defines, const std::vector<std
 }
 
 std::string variant_defines(const SurfaceVariant& v) {
-  return fmt::format("#define SHADING {}\n#define SPECULAR {}\n#define SCREEN_INTERP {}\n#define OUTPUT_LDR {}\n",
-                     int(v.shading), int(v.specular), v.screen ? 1 : 0, v.ldr ? 1 : 0);
+  return fmt::format(
+      "#define SHADING {}\n#define SPECULAR {}\n#define SCREEN_INTERP {}\n#define OUTPUT_LDR {}\n#define TRANSPARENCY {}\n",
+      int(v.shading), int(v.specular), v.screen ? 1 : 0, v.ldr ? 1 : 0, v.transparency);
 }
 
 int axis_code(PlanarAxis a) { return a == PlanarAxis::X ? 0 : a == PlanarAxis::Y ? 1 : 2; }
@@ -121,6 +122,7 @@ SurfaceVariant variant_of(const Scene& scene, const Object& object, bool ldr, co
                : m.specular == SpecularModel::Blinn ? SpecularTerm::Blinn : SpecularTerm::Phong;
   v.screen = object.shading == Shading::Gouraud && object.interpolation == Interpolation::Screen;
   v.ldr = ldr;
+  if (is_transparent(m)) v.transparency = makes_layers(m) ? 2 : 1;
   if (!m.textures.empty() || m.solid || m.bump) {
     if (object.shading != Shading::Phong)
       throw InputError(scene.path, "/materials/" + m.name,
@@ -158,6 +160,11 @@ std::vector<StageSource> map_encode_program(const Scene& scene) {
   const std::string d = scene_defines(scene);
   return {stage(GL_VERTEX_SHADER, d, {"fullscreen.vert"}),
           stage(GL_FRAGMENT_SHADER, d, {"frame.glsl", "output.glsl", "map_encode.frag"})};
+}
+
+std::vector<StageSource> layer_composite_program(const Scene& scene, bool final) {
+  const std::string d = scene_defines(scene) + fmt::format("#define FINAL {}\n", final ? 1 : 0);
+  return {stage(GL_VERTEX_SHADER, d, {"fullscreen.vert"}), stage(GL_FRAGMENT_SHADER, d, {"layer_composite.frag"})};
 }
 
 std::vector<StageSource> image_max_program(const Scene& scene) {

@@ -33,9 +33,12 @@ struct SurfaceVariant {
   // Phong surfaces with textures, a solid texture or a bump map: the
   // #defines of shaders/surface_detail.glsl (empty: none of it compiled).
   std::string detail;
+  // SPEC §8: 0 opaque, 1 screen door (the Bayer coverage test), 2 a
+  // depth-peeling pass over layer-making objects (shaders/surface.frag).
+  int transparency = 0;
   bool operator<(const SurfaceVariant& o) const {
-    return std::tie(shading, specular, screen, ldr, pass, light, detail) <
-           std::tie(o.shading, o.specular, o.screen, o.ldr, o.pass, o.light, o.detail);
+    return std::tie(shading, specular, screen, ldr, pass, light, detail, transparency) <
+           std::tie(o.shading, o.specular, o.screen, o.ldr, o.pass, o.light, o.detail, o.transparency);
   }
 };
 
@@ -53,6 +56,8 @@ constexpr size_t kMaxUnrolledLights = 16;
 std::vector<StageSource> surface_program(const Scene& scene, const SurfaceVariant& v);
 std::vector<StageSource> surface_id_program(const Scene& scene);
 std::vector<StageSource> map_encode_program(const Scene& scene);
+// Depth peeling's accumulation of one layer, or (final) the opaque colour behind all.
+std::vector<StageSource> layer_composite_program(const Scene& scene, bool final);
 std::vector<StageSource> image_max_program(const Scene& scene);
 // The stencil pass's volumes (shaders/shadow_volume.vert, .frag); with
 // geometry_stage, a pass-through geometry stage as surface.geom has (the near

@@ -24,7 +24,40 @@ layout(std430, binding = 3) readonly buffer TriangleNormals { vec4 triangle_norm
 
 layout(location = 0) out vec4 o_colour;
 
+/* Transparency (SPEC §8; TRANSPARENCY from shader_source.cpp): 1, a
+ * screen-door object, opaque where its Bayer threshold (b + ½)/16 is below
+ * 1 − kt and absent elsewhere; 2, one depth-peeling pass over the
+ * layer-making objects (tools/peer/gl_transparency.h): the fragment must lie
+ * in front of the opaque surface and behind the previous peel's layer, and
+ * writes its front-to-back contribution and transmittance. */
+#ifndef TRANSPARENCY
+#define TRANSPARENCY 0
+#endif
+#if TRANSPARENCY != 0
+uniform float u_kt;
+#endif
+#if TRANSPARENCY == 1
+const int BAYER[16] = int[16](0, 8, 2, 10, 12, 4, 14, 6, 3, 11, 1, 9, 15, 7, 13, 5);
+#elif TRANSPARENCY == 2
+uniform vec3 u_Ot;
+uniform bool u_filtered;
+uniform bool u_first_peel;
+layout(binding = 6) uniform sampler2D u_opaque_depth;
+layout(binding = 7) uniform sampler2D u_previous_depth;
+layout(location = 1) out vec4 o_transmittance;
+#endif
+
 void main() {
+#if TRANSPARENCY == 1
+  /* gl_FragCoord counts rows from the image's top row (clip y is negated) */
+  ivec2 ij = ivec2(gl_FragCoord.xy);
+  if (!((float(BAYER[4 * (ij.y & 3) + (ij.x & 3)]) + 0.5) / 16.0 < 1.0 - u_kt)) discard;
+#elif TRANSPARENCY == 2
+  ivec2 ij = ivec2(gl_FragCoord.xy);
+  float z = gl_FragCoord.z;
+  if (!(z < texelFetch(u_opaque_depth, ij, 0).r)) discard;
+  if (!u_first_peel && !(z > texelFetch(u_previous_depth, ij, 0).r)) discard;
+#endif
   vec3 P = f_position;
   bool back = !gl_FrontFacing;
   vec3 I;
@@ -52,7 +85,11 @@ void main() {
 #if DEPTH_CUE
   I = apply_depth_cue(I, dot(P - eye.xyz, forward.xyz));
 #endif
-#if OUTPUT_LDR
+#if TRANSPARENCY == 2
+  /* front to back: C += T ⊙ contribution, T ⊙= transmittance */
+  o_colour = vec4(u_filtered ? I : (1.0 - u_kt) * I, 1.0);
+  o_transmittance = vec4(u_filtered ? u_kt * u_Ot : vec3(u_kt), 1.0);
+#elif OUTPUT_LDR
   o_colour = map_encode(I, 1.0);
 #else
   o_colour = vec4(I, 1.0);
