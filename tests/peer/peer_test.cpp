@@ -364,3 +364,84 @@ TEST(PeerShadows, ZPassFailsWithTheEyeInsideAVolume) {
     EXPECT_TRUE(j["error"].is_null());
   }
 }
+
+// Surface detail (tools/peer/gl_surface_detail.h, shaders/surface_detail.glsl):
+// the texture scenes of scenes/texturing/ that the peer can draw. Solid
+// textures and bump maps are computed per fragment as the reference does and
+// pass the check rule; textures are filtered by GL with its own implicit LOD
+// (screen-space differences per 2×2 quad, not the analytic derivatives of
+// SPEC §5), so the perspective scene's error is bounded, not exact — these
+// are the numbers the bench reports beside its time.
+TEST(PeerSurfaceDetail, SolidAndBumpPassTexturesAreBounded) {
+  struct Case {
+    const char* scene;
+    bool exact;         // passes the check rule
+    double smooth_max;  // else: the largest difference away from discontinuities
+  };
+  for (const Case& c : {Case{"solid", true, 0}, Case{"bump", true, 0}, Case{"perspective", false, 0.05}}) {
+    SCOPED_TRACE(c.scene);
+    const std::string scene = kSource + "/scenes/texturing/" + c.scene + ".json";
+    const fs::path png = temp_dir() / (std::string("detail_") + c.scene + ".png");
+    const json j = run_with_report(scene + " --repeat 2 -o " + png.string(), std::string("detail_") + c.scene);
+    ASSERT_FALSE(j.is_null());
+    const json& e = j["error"];
+    std::printf("[peer texturing/%s] smooth: max %.3g RMSE %.3g, worst 8-bit difference %d\n", c.scene,
+                e["smooth"]["max_abs"].get<double>(), e["smooth"]["rmse"].get<double>(),
+                e["worst_smooth_8bit"].get<int>());
+    if (c.exact) {
+      EXPECT_TRUE(passes_rule(e)) << e.dump();
+    } else {
+      EXPECT_LT(e["smooth"]["max_abs"].get<double>(), c.smooth_max) << e.dump();
+      EXPECT_GT(e["smooth"]["max_abs"].get<double>(), 1e-4) << "GL's LOD is not SPEC's: expected a visible difference";
+    }
+  }
+}
+
+// What OpenGL has no equivalent of is refused, naming the material: the
+// chapter's area filter.
+TEST(PeerSurfaceDetail, AreaFilterIsRefused) {
+  const fs::path out = temp_dir() / "area.png";
+  fs::remove(out);
+  const RunResult r = run_peer(kSource + "/scenes/texturing/minification.json -o " + out.string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("area"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+// Transparency by depth peeling (tools/peer/gl_transparency.h): every
+// scene of scenes/transparency/ without shadowed lights passes the check
+// rule against the reference — the chapter's two polygons, nested spheres,
+// the overflow scene (max_layers peels, the nearest kept) and screen door;
+// shadows on layers are refused, naming the scene.
+TEST(PeerTransparency, DepthPeelingMatchesTheReference) {
+  size_t drawn = 0;
+  for (const auto& e : fs::directory_iterator(kSource + "/scenes/transparency")) {
+    if (e.path().extension() != ".json") continue;
+    const std::string name = e.path().stem().string();
+    SCOPED_TRACE(name);
+    const clshade::Scene scene = clshade::load_scene_file(e.path().string());
+    const fs::path png = temp_dir() / ("transparency_" + name + ".png");
+    fs::remove(png);
+    if (clshade::has_layers(scene) && clshade::shadowed_light_count(scene) > 0) {
+      const RunResult r = run_peer(e.path().string() + " -o " + png.string());
+      EXPECT_EQ(r.code, 2) << r.output;
+      EXPECT_NE(r.output.find("shadows on transparent layers"), std::string::npos) << r.output;
+      EXPECT_FALSE(fs::exists(png));
+      continue;
+    }
+    const json j = run_with_report(e.path().string() + " --repeat 2 -o " + png.string(), "transparency_" + name);
+    ASSERT_FALSE(j.is_null());
+    const json& err = j["error"];
+    std::printf("[peer transparency/%s] all: max %.3g, %d values off by >1; smooth: worst 8-bit %d; frame %.2f ms\n",
+                name.c_str(), err["all"]["max_abs"].get<double>(), err["all"]["count_8bit_off"].get<int>(),
+                err["worst_smooth_8bit"].get<int>(), j["frame_ms"].get<double>());
+    // Away from discontinuities the rule holds exactly. At edges GL's coverage
+    // differs from ours as on every scene, but here a pixel is on an edge if
+    // any of its layers' silhouettes crosses it: the overflow scene's stack
+    // of 6 quads puts 0.13 % of values there, so the share allowed is 0.5 %.
+    EXPECT_LE(err["worst_smooth_8bit"].get<int>(), kTolerance) << err.dump();
+    EXPECT_LT(err["all"]["share_8bit_off"].get<double>(), 0.005) << err.dump();
+    ++drawn;
+  }
+  EXPECT_GE(drawn, 4u);
+}
