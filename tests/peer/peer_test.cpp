@@ -82,8 +82,13 @@ std::vector<std::string> shipped_scenes() {
   std::vector<std::string> out;
   for (const auto& e : fs::directory_iterator(kSource + "/scenes"))
     // a *_fails scene is wrong by design (z-pass with the eye in a volume: PeerShadows.ZPassFailsWithTheEyeInsideAVolume covers it)
-    if (e.path().extension() == ".json" && e.path().stem().string().find("_fails") == std::string::npos)
-      out.push_back(e.path().stem().string());
+    if (e.path().extension() == ".json" && e.path().stem().string().find("_fails") == std::string::npos) {
+      // detail polygons are not drawn by the peer (PeerSurfaceDetail.DetailsAreRefused)
+      const clshade::Scene s = clshade::load_scene_file(e.path().string());
+      bool details = false;
+      for (const clshade::Object& o : s.objects) details |= !o.details.empty();
+      if (!details) out.push_back(e.path().stem().string());
+    }
   std::sort(out.begin(), out.end());
   out.insert(out.begin(), "builtin");  // no scene argument: the built-in default scene
   return out;
@@ -444,4 +449,14 @@ TEST(PeerTransparency, DepthPeelingMatchesTheReference) {
     ++drawn;
   }
   EXPECT_GE(drawn, 4u);
+}
+
+// Detail polygons are refused (exit 2, naming the object), not drawn wrongly.
+TEST(PeerSurfaceDetail, DetailsAreRefused) {
+  const fs::path out = temp_dir() / "house.png";
+  fs::remove(out);
+  const RunResult r = run_peer(kSource + "/scenes/details_house.json -o " + out.string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("/details"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(out));
 }

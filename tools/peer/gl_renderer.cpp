@@ -88,6 +88,10 @@ GlRenderer::GlRenderer(const Scene& scene, const SceneGeometry& geometry, bool c
     if (scene.lights[i].shadows) shadowed_lights_.push_back(int(i));
   const bool shadowed = !shadowed_lights_.empty();
   layers_ = has_layers(scene);
+  for (size_t o = 0; o < scene.objects.size(); ++o)  // a GL program would draw them as decals; not done here
+    if (!scene.objects[o].details.empty())
+      throw InputError(scene.path, "/objects/" + std::to_string(o) + "/details",
+                       "the llvmpipe peer draws no detail polygons (SPEC §6)");
   if (layers_ && shadowed)
     throw InputError(scene.path, "", "the llvmpipe peer draws no shadows on transparent layers (SPEC §7, §8)");
 
