@@ -63,6 +63,36 @@ static unsigned light_kind(LightType t) {
   }
 }
 
+namespace {
+
+// What one material shading object o adds: its own, or a detail's (shaded
+// by o's model with its own material, textures sampled with o's coordinates).
+void add_material(SceneFeatures& f, const Object& o, const Material& m) {
+  // SPEC §5: a textured object's uv is interpolated in screen space in every model
+  const bool textured = !m.textures.empty() || m.bump || m.solid;
+  f.screen_interpolation |= textured && o.interpolation == Interpolation::Screen;
+  for (const Texture& t : m.textures) {
+    f.textures = true;
+    f.filters |= 1u << unsigned(t.filter);
+    f.wraps |= 1u << unsigned(t.wrap);
+    f.mappings |= 1u << unsigned(t.coordinates.mapping);
+  }
+  if (m.bump) {
+    f.bump = true;
+    f.wraps |= 1u << unsigned(m.bump->wrap);
+    f.mappings |= 1u << unsigned(m.bump->coordinates.mapping);
+  }
+  f.solid |= m.solid.has_value();
+  f.flat_split |= o.shading == Shading::Flat && (m.solid || m.texture_for(TextureTarget::Od));
+  if (m.ks > 0) {
+    f.specular = true;
+    f.phong_specular |= m.specular == SpecularModel::Phong;
+    f.blinn_specular |= m.specular == SpecularModel::Blinn;
+  }
+}
+
+}  // namespace
+
 SceneFeatures scene_features(const Scene& scene) {
   SceneFeatures f;
   for (const auto& o : scene.objects) {
@@ -71,52 +101,12 @@ SceneFeatures scene_features(const Scene& scene) {
     f.gouraud |= o.shading == Shading::Gouraud;
     f.phong |= o.shading == Shading::Phong;
     f.screen_interpolation |= o.shading == Shading::Gouraud && o.interpolation == Interpolation::Screen;
-    // SPEC §5: a textured object's uv is interpolated in screen space in every model
-    const bool textured = !m.textures.empty() || m.bump || m.solid;
-    f.screen_interpolation |= textured && o.interpolation == Interpolation::Screen;
-    for (const Texture& t : m.textures) {
-      f.textures = true;
-      f.filters |= 1u << unsigned(t.filter);
-      f.wraps |= 1u << unsigned(t.wrap);
-      f.mappings |= 1u << unsigned(t.coordinates.mapping);
-    }
-    if (m.bump) {
-      f.bump = true;
-      f.wraps |= 1u << unsigned(m.bump->wrap);
-      f.mappings |= 1u << unsigned(m.bump->coordinates.mapping);
-    }
-    f.solid |= m.solid.has_value();
-    f.flat_split |= o.shading == Shading::Flat && (m.solid || m.texture_for(TextureTarget::Od));
     f.layers |= makes_layers(m);
     f.screen_door |= is_transparent(m) && !makes_layers(m);
-    if (m.ks > 0) {
-      f.specular = true;
-      f.phong_specular |= m.specular == SpecularModel::Phong;
-      f.blinn_specular |= m.specular == SpecularModel::Blinn;
-    }
-    for (const Detail& detail : o.details) {  // shaded by the object's model with their own material
-      const Material& dm = scene.materials.at(detail.material);
+    add_material(f, o, m);
+    for (const Detail& detail : o.details) {
       f.details = true;
-      for (const Texture& t : dm.textures) {  // sampled with the base's coordinates
-        f.textures = true;
-        f.filters |= 1u << unsigned(t.filter);
-        f.wraps |= 1u << unsigned(t.wrap);
-        f.mappings |= 1u << unsigned(t.coordinates.mapping);
-      }
-      if (dm.bump) {
-        f.bump = true;
-        f.wraps |= 1u << unsigned(dm.bump->wrap);
-        f.mappings |= 1u << unsigned(dm.bump->coordinates.mapping);
-      }
-      f.solid |= dm.solid.has_value();
-      const bool detail_textured = !dm.textures.empty() || dm.bump || dm.solid;
-      f.screen_interpolation |= detail_textured && o.interpolation == Interpolation::Screen;
-      f.flat_split |= o.shading == Shading::Flat && (dm.solid || dm.texture_for(TextureTarget::Od));
-      if (dm.ks > 0) {
-        f.specular = true;
-        f.phong_specular |= dm.specular == SpecularModel::Phong;
-        f.blinn_specular |= dm.specular == SpecularModel::Blinn;
-      }
+      add_material(f, o, scene.materials.at(detail.material));
     }
   }
   f.depth_cue = scene.depth_cue.has_value();
