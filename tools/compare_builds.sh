@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Renders every shipped scene (scenes/*.json and the default scene) with two
+# Renders every shipped scene (scenes/*.json, scenes/texturing/*.json,
+# scenes/transparency/*.json and the default scene) with two
 # clshade binaries — the kernels 8-wide (default) and --no-simd, as PNG (8-bit,
 # mapped) and EXR (linear float), and the host reference (--backend host) as
 # EXR — and compares the files' pixels value for value. Used to show
@@ -14,11 +15,12 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 old=$(realpath "$1"); new=$(realpath "$2"); out=${3:-build/compare_builds}
 rm -rf "$out"; mkdir -p "$out/old" "$out/new"
-scenes=(default scenes/*.json)
+scenes=(default scenes/*.json scenes/texturing/*.json scenes/transparency/*.json)
 status=0
 new_scenes=()
 for scene in "${scenes[@]}"; do
-  name=$(basename "$scene" .json)
+  # scenes/texturing/bump.json -> texturing_bump; top-level scenes keep their name
+  name=${scene#scenes/}; name=${name%.json}; name=${name//\//_}
   arg=(); [ "$scene" = default ] || arg=("$scene")
   old_rc=0; "$old" render "${arg[@]}" -q -o "$out/old/$name.probe.png" 2>/dev/null || old_rc=$?
   if [ $old_rc -eq 2 ]; then
