@@ -32,8 +32,21 @@ target_compile_definitions(clshade_geometry PUBLIC _USE_MATH_DEFINES)
 
 # Linear images, the output mapping and encoding (SPEC §2), image files.
 # Texture and height-map files and their level-0 sampler (SPEC §5, §6).
-clshade_library(clshade_image image/image.cpp image/image_io.cpp image/texture_file.cpp image/texture_image.cpp image/texture_image_cache.cpp image/texel_sampler.cpp)
-target_link_libraries(clshade_image PUBLIC clshade_scene PkgConfig::OIIO)
+# PNG output is written with libpng; everything else goes through
+# OpenImageIO in libclshade_oiio.so, opened with dlopen on first use
+# (image/oiio_module.h: linking OpenImageIO costs every process its ~260
+# libraries at start-up, docs/performance.md "Start-up").
+clshade_library(clshade_image image/image.cpp image/image_io.cpp image/png_file.cpp image/oiio.cpp
+  image/texture_file.cpp image/texture_image.cpp image/texture_image_cache.cpp image/texel_sampler.cpp)
+find_package(PNG REQUIRED)
+target_link_libraries(clshade_image PUBLIC clshade_scene PRIVATE PNG::PNG ${CMAKE_DL_LIBS})
+target_compile_definitions(clshade_image PRIVATE CLSHADE_MODULE_DIR="${CMAKE_BINARY_DIR}")
+add_library(clshade_oiio MODULE image/oiio_module.cpp)
+target_include_directories(clshade_oiio PRIVATE ${CMAKE_SOURCE_DIR}/host)
+target_compile_options(clshade_oiio PRIVATE -Wall -Wextra -fvisibility=hidden)
+target_link_libraries(clshade_oiio PRIVATE PkgConfig::OIIO)
+set_target_properties(clshade_oiio PROPERTIES PREFIX "lib" LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+add_dependencies(clshade_image clshade_oiio)
 
 # The host reference backend: scan lines and the equation in double.
 clshade_library(clshade_reference reference/illumination.cpp reference/scanline.cpp reference/renderer.cpp

@@ -9,7 +9,9 @@ function(clshade_test path label)
   get_filename_component(name ${path} NAME_WE)
   add_executable(${name} ${path}.cpp ${ARGN})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(${name} PRIVATE GTest::gtest_main ${CLSHADE_TEST_LIBS})
+  # Tests write their fixtures with OpenImageIO directly (clshade itself
+  # loads it only when needed, image/oiio.h).
+  target_link_libraries(${name} PRIVATE GTest::gtest_main ${CLSHADE_TEST_LIBS} PkgConfig::OIIO)
   target_compile_definitions(${name} PRIVATE
     CLSHADE_SOURCE_DIR="${CMAKE_SOURCE_DIR}" CLSHADE_BINARY_DIR="${CMAKE_BINARY_DIR}")
   gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)

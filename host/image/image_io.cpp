@@ -1,10 +1,10 @@
-// Image files through OpenImageIO. Writes are atomic (SPEC §9: nothing
+// Image files: PNG output with libpng (image/png_file.h), everything else
+// through OpenImageIO, loaded on first use (image/oiio.h). Writes are atomic (SPEC §9: nothing
 // half-written is left behind): the data goes to `<dir>/.<name>.tmp-<pid>`
 // in the target's folder, which is renamed over the target only once the file
 // is complete and closed; on any failure the temporary is removed.
 #include "image/image_io.h"
 
-#include <OpenImageIO/imageio.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -15,6 +15,8 @@
 #include <string>
 
 #include "base/errors.h"
+#include "image/oiio.h"
+#include "image/png_file.h"
 
 namespace clshade {
 
@@ -70,26 +72,21 @@ std::string output_datetime(const std::string& path) {
   return text;
 }
 
-// Writes RGB pixels of `type` to the temporary, then renames it over `path`.
-void write_atomically(const std::string& path, const Format& format, int width, int height,
-                      OIIO::TypeDesc type, const void* pixels) {
+// Writes RGB pixels (floats or bytes) to the temporary, then renames it over `path`.
+void write_atomically(const std::string& path, const Format& format, int width, int height, bool is_float,
+                      const void* pixels) {
   const fs::path tmp = temporary_path(path);
   auto fail = [&](const std::string& why) {
     std::error_code ignored;
     fs::remove(tmp, ignored);
     throw RenderError("cannot write " + path + ": " + why);
   };
-  auto out = OIIO::ImageOutput::create(format.oiio_name);
-  if (!out) fail(OIIO::geterror());
-  OIIO::ImageSpec spec(width, height, 3, type);
-  spec.attribute("DateTime", output_datetime(path));
-  if (!out->open(tmp.string(), spec)) fail(out->geterror());
-  if (!out->write_image(type, pixels)) {
-    const std::string why = out->geterror();
-    out->close();
-    fail(why);
-  }
-  if (!out->close()) fail(out->geterror());
+  const std::string datetime = output_datetime(path);
+  std::string why;
+  const bool png = !is_float && std::string(format.oiio_name) == "png";
+  const bool ok = png ? write_png_rgb8(tmp.string(), width, height, static_cast<const uint8_t*>(pixels), datetime, &why)
+                      : oiio().write(tmp.string(), format.oiio_name, width, height, is_float, pixels, datetime, &why);
+  if (!ok) fail(why);
   std::error_code ec;
   fs::rename(tmp, path, ec);
   if (ec) fail(ec.message());
@@ -103,16 +100,16 @@ void write_image(const std::string& path, const Image& linear, const ImageSettin
   const Format format = format_for(path);
   if (format.kind == FileKind::EightBit) {
     const std::vector<uint8_t> bytes = encode_8bit(apply_mapping(linear, settings.mapping), settings.encoding);
-    write_atomically(path, format, linear.width, linear.height, OIIO::TypeDesc::UINT8, bytes.data());
+    write_atomically(path, format, linear.width, linear.height, false, bytes.data());
     return;
   }
   // SPEC §2: float files keep the linear values; only scale_image, which
   // changes every value by one factor, is applied to them.
   if (settings.mapping == Mapping::ScaleImage) {
     const Image mapped = apply_mapping(linear, settings.mapping);
-    write_atomically(path, format, linear.width, linear.height, OIIO::TypeDesc::FLOAT, mapped.rgb.data());
+    write_atomically(path, format, linear.width, linear.height, true, mapped.rgb.data());
   } else {
-    write_atomically(path, format, linear.width, linear.height, OIIO::TypeDesc::FLOAT, linear.rgb.data());
+    write_atomically(path, format, linear.width, linear.height, true, linear.rgb.data());
   }
 }
 
@@ -120,21 +117,17 @@ void write_image_8bit(const std::string& path, int width, int height, const std:
   if (rgb.size() != size_t(width) * height * 3)
     throw RenderError("cannot write " + path + ": pixel data does not match " + std::to_string(width) +
                       "x" + std::to_string(height) + " RGB");
-  write_atomically(path, format_for(path), width, height, OIIO::TypeDesc::UINT8, rgb.data());
+  write_atomically(path, format_for(path), width, height, false, rgb.data());
 }
 
 Image read_image(const std::string& path) {
-  auto in = OIIO::ImageInput::open(path);
-  if (!in) throw InputError(path, "", "cannot read image: " + OIIO::geterror());
-  const OIIO::ImageSpec& spec = in->spec();
-  const int channels = spec.nchannels;
+  std::string why;
+  const std::unique_ptr<oiio_module::FileInput> in = oiio().open(path, false, &why);
+  if (!in) throw InputError(path, "", "cannot read image: " + why);
+  const oiio_module::FileHeader& spec = in->header();
+  const int channels = spec.channels;
   std::vector<float> all(size_t(spec.width) * spec.height * channels);
-  if (!in->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, all.data())) {
-    const std::string why = in->geterror();
-    in->close();
-    throw InputError(path, "", "cannot read image: " + why);
-  }
-  in->close();
+  if (!in->read_float(channels, all.data(), &why)) throw InputError(path, "", "cannot read image: " + why);
   // RGB as stored; a grey image (with or without alpha) is replicated.
   Image image(spec.width, spec.height);
   for (size_t p = 0; p < size_t(spec.width) * spec.height; ++p)

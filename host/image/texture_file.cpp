@@ -8,8 +8,8 @@
 #include <unistd.h>
 #include <memory>
 #include <fmt/format.h>
-#include <OpenImageIO/imageio.h>
 #include "base/errors.h"
+#include "image/oiio.h"
 
 namespace clshade {
 namespace {
@@ -50,18 +50,17 @@ std::string first_line(const std::string& message) {
   return line.empty() ? std::string("no reason given") : line;
 }
 
-std::unique_ptr<OIIO::ImageInput> open_checked(const std::string& path, TextureHeader& header) {
+std::unique_ptr<oiio_module::FileInput> open_checked(const std::string& path, TextureHeader& header) {
   std::error_code ec;
   if (!fs::exists(path, ec)) throw InputError(path, "", "no such file");
   if (!fs::is_regular_file(path, ec)) throw InputError(path, "", "not a regular file");
   if (fs::file_size(path, ec) == 0) throw InputError(path, "", "the file is empty");
   // Alpha is ignored (SPEC §5): colours as stored, never premultiplied by
   // the reader (OpenImageIO's PNG and TIFF readers would multiply by alpha).
-  OIIO::ImageSpec config;
-  config.attribute("oiio:UnassociatedAlpha", 1);
-  auto in = OIIO::ImageInput::open(path, &config);
-  if (!in) throw InputError(path, "", "cannot read the image: " + first_line(OIIO::geterror()));
-  const OIIO::ImageSpec& spec = in->spec();
+  std::string why;
+  auto in = oiio().open(path, true, &why);
+  if (!in) throw InputError(path, "", "cannot read the image: " + first_line(why));
+  const oiio_module::FileHeader& spec = in->header();
   if (spec.width <= 0 || spec.height <= 0)
     throw InputError(path, "", fmt::format("the image is empty ({}×{} texels)", spec.width, spec.height));
   if (spec.depth > 1) throw InputError(path, "", fmt::format("a volume image ({} deep); expected 2D", spec.depth));
@@ -70,16 +69,14 @@ std::unique_ptr<OIIO::ImageInput> open_checked(const std::string& path, TextureH
     throw InputError(path, "",
                      fmt::format("the image is {}×{} texels, over the budget of {} texels (8192×8192)", spec.width,
                                  spec.height, kMaxTextureTexels));
-  if (spec.nchannels < 1) throw InputError(path, "", "the image has no channels");
+  if (spec.channels < 1) throw InputError(path, "", "the image has no channels");
   header.width = spec.width;
   header.height = spec.height;
-  header.channels = spec.nchannels;
-  header.format = in->format_name();
-  const OIIO::TypeDesc type = spec.format;
-  header.is_float = type.is_floating_point();
-  header.bits = spec.get_int_attribute("oiio:BitsPerSample", int(type.size() * 8));
-  if (type.basetype == OIIO::TypeDesc::UINT8) header.integer_max = 255;
-  if (type.basetype == OIIO::TypeDesc::UINT16) header.integer_max = 65535;
+  header.channels = spec.channels;
+  header.format = spec.format;
+  header.is_float = spec.is_float;
+  header.bits = spec.bits;
+  header.integer_max = spec.integer_max;
   return in;
 }
 
@@ -99,9 +96,9 @@ std::vector<float> read_texture_channels(const std::string& path, int channels, 
   std::vector<float> top_down(size_t(header.width) * size_t(header.height) * size_t(n));
   // Subimage 0, level 0, channels [0, n), converted to float: integer
   // formats come out as value / max, in [0, 1].
-  if (!in->read_image(0, 0, 0, n, OIIO::TypeDesc::FLOAT, top_down.data()))
-    throw InputError(path, "", "cannot read the pixels (truncated or corrupt?): " + first_line(in->geterror()));
-  in->close();
+  std::string why;
+  if (!in->read_float(n, top_down.data(), &why))
+    throw InputError(path, "", "cannot read the pixels (truncated or corrupt?): " + first_line(why));
   return top_down;
 }
 

@@ -1,13 +1,13 @@
 #include "app/batch/contact_sheet.h"
 
-#include <OpenImageIO/imagebuf.h>
-#include <OpenImageIO/imagebufalgo.h>
+#include <OpenImageIO/oiioversion.h>
 
 #include <algorithm>
 #include <cmath>
 
 #include "base/errors.h"
 #include "image/image_io.h"
+#include "image/oiio.h"
 
 namespace clshade {
 namespace {
@@ -16,20 +16,19 @@ int line_height(int font_size) { return int(std::ceil(1.3 * font_size)); }
 
 int count_lines(const std::string& s) { return s.empty() ? 0 : 1 + int(std::count(s.begin(), s.end(), '\n')); }
 
-OIIO::ImageBuf read_rgb(const std::string& path) {
-  OIIO::ImageBuf in(path);
-  if (!in.read(0, 0, true, OIIO::TypeDesc::FLOAT))
-    throw RenderError("contact sheet: cannot read " + path + ": " + in.geterror());
-  if (in.nchannels() == 3) return in;
-  const int n = in.nchannels();
-  const int order[3] = {0, n >= 3 ? 1 : 0, n >= 3 ? 2 : 0};  // grey is replicated, alpha dropped
-  return OIIO::ImageBufAlgo::channels(in, 3, order);
+Image read_rgb(const std::string& path) {
+  try {
+    return read_image(path);  // grey is replicated, alpha dropped
+  } catch (const InputError& e) {
+    throw RenderError(std::string("contact sheet: ") + e.what());
+  }
 }
 
 int text_width(const std::string& text, int size, const std::string& font) {
-  const OIIO::ROI r = OIIO::ImageBufAlgo::text_size(text, size, font);
-  if (!r.defined()) throw RenderError("contact sheet: cannot draw text with the font " + font + ": " + OIIO::geterror());
-  return r.width();
+  std::string why;
+  const int w = oiio().text_width(text, size, font, &why);
+  if (w < 0) throw RenderError("contact sheet: cannot draw text with the font " + font + ": " + why);
+  return w;
 }
 
 // Without a size in the spec: the largest size (at most a sixth of the tile
@@ -46,11 +45,12 @@ int auto_font_size(const SheetJob& s, int cell_w, int cell_h) {
   return size;
 }
 
-void draw_text(OIIO::ImageBuf& dst, int x, int y, const std::string& text, int size, const ContactSheetSpec& spec) {
+void draw_text(oiio_module::Canvas& dst, int x, int y, const std::string& text, int size,
+               const ContactSheetSpec& spec) {
   const float colour[3] = {float(spec.text_color.x), float(spec.text_color.y), float(spec.text_color.z)};
-  if (!OIIO::ImageBufAlgo::render_text(dst, x, y, text, size, spec.font, colour, OIIO::ImageBufAlgo::TextAlignX::Center,
-                                       OIIO::ImageBufAlgo::TextAlignY::Top))
-    throw RenderError("contact sheet: cannot draw text with the font " + spec.font + ": " + dst.geterror());
+  std::string why;
+  if (!dst.draw_text(x, y, text, size, spec.font, colour, &why))
+    throw RenderError("contact sheet: cannot draw text with the font " + spec.font + ": " + why);
 }
 
 }  // namespace
@@ -75,34 +75,33 @@ SheetLayout sheet_layout(const ContactSheetSpec& spec, int tiles, int cell_w, in
 }
 
 void write_contact_sheet(const SheetJob& s, const std::vector<std::string>& images) {
-  std::vector<OIIO::ImageBuf> tiles;
+  std::vector<Image> tiles;
   int cell_w = 1, cell_h = 1, lines = 0;
   for (const auto& path : images) {
     tiles.push_back(read_rgb(path));
-    cell_w = std::max(cell_w, tiles.back().spec().width);
-    cell_h = std::max(cell_h, tiles.back().spec().height);
+    cell_w = std::max(cell_w, tiles.back().width);
+    cell_h = std::max(cell_h, tiles.back().height);
   }
   for (const auto& label : s.labels) lines = std::max(lines, count_lines(label));
   const bool text = lines > 0 || !s.spec.title.empty();
   const int font_size = s.spec.font_size ? s.spec.font_size : text ? auto_font_size(s, cell_w, cell_h) : 12;
   const SheetLayout l = sheet_layout(s.spec, int(tiles.size()), cell_w, cell_h, lines, font_size);
 
-  OIIO::ImageBuf sheet(OIIO::ImageSpec(l.width, l.height, 3, OIIO::TypeDesc::FLOAT));
   const float bg[3] = {float(s.spec.background.x), float(s.spec.background.y), float(s.spec.background.z)};
-  OIIO::ImageBufAlgo::fill(sheet, bg);
+  const std::unique_ptr<oiio_module::Canvas> sheet = oiio().canvas(l.width, l.height, bg);
   const int p = s.spec.padding;
-  if (!s.spec.title.empty()) draw_text(sheet, l.width / 2, p, s.spec.title, l.title_size, s.spec);
+  if (!s.spec.title.empty()) draw_text(*sheet, l.width / 2, p, s.spec.title, l.title_size, s.spec);
+  std::string why;
   for (std::size_t i = 0; i < tiles.size(); ++i) {
     const int row = int(i) / l.columns, col = int(i) % l.columns;
     const int x0 = p + col * (cell_w + p), y0 = l.title_h + p + row * (cell_h + l.label_h + p);
-    const OIIO::ImageSpec& t = tiles[i].spec();
-    if (!OIIO::ImageBufAlgo::paste(sheet, x0 + (cell_w - t.width) / 2, y0 + (cell_h - t.height) / 2, 0, 0, tiles[i]))
-      throw RenderError("contact sheet: cannot place " + images[i] + ": " + sheet.geterror());
-    if (!s.labels[i].empty()) draw_text(sheet, x0 + cell_w / 2, y0 + cell_h, s.labels[i], l.font_size, s.spec);
+    const Image& t = tiles[i];
+    if (!sheet->paste(x0 + (cell_w - t.width) / 2, y0 + (cell_h - t.height) / 2, t.width, t.height, t.rgb.data(), &why))
+      throw RenderError("contact sheet: cannot place " + images[i] + ": " + why);
+    if (!s.labels[i].empty()) draw_text(*sheet, x0 + cell_w / 2, y0 + cell_h, s.labels[i], l.font_size, s.spec);
   }
-  std::vector<uint8_t> rgb(std::size_t(l.width) * l.height * 3);
-  if (!sheet.get_pixels(OIIO::ROI::All(), OIIO::TypeDesc::UINT8, rgb.data()))
-    throw RenderError("contact sheet: " + sheet.geterror());
+  std::vector<uint8_t> rgb;
+  if (!sheet->get_rgb8(&rgb, &why)) throw RenderError("contact sheet: " + why);
   write_image_8bit(s.output, l.width, l.height, rgb);
 }
 
