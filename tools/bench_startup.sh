@@ -1,43 +1,65 @@
 #!/usr/bin/env bash
-# Start-up cost (docs/performance.md, "Start-up"): the median wall time of
-# 21 runs (after 3 warm-ups) of
+# Start-up cost (docs/performance.md, "Start-up"): wall time and CPU time
+# (user + system, from wait4) of whole processes, the median of RUNS runs
+# (default 21, after 3 warm-ups) of
 #   - clshade_empty_main: an empty main linked as clshade is, the floor set
-#     by loading its shared libraries (OpenImageIO brings 250 of them);
+#     by loading its shared libraries;
 #   - clshade --help: that plus parsing the command line;
 #   - clshade render of the built-in default scene at 640×480 to PNG, warm
 #     program cache: the issue's "small render" goal (at most 0.25 s, or the
 #     empty main's time + 50 ms where the libraries alone prevent 0.25 s).
+# With BASELINE=path/to/old/clshade the same processes of that build run
+# interleaved with these (old, new, old, new, ...), so both see the same
+# load; its folder must hold its clshade_empty_main too. The machine's load
+# average is printed before and after: on a shared machine wall times mean
+# little without it, CPU times are the fairer comparison.
 # Prints a table and writes build/bench/startup.md. CLSHADE=path/to/clshade
 # picks the binary (its folder must hold clshade_empty_main).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bin=${CLSHADE:-build/clshade}
 [ -n "${CLSHADE:-}" ] || tools/build.sh
-empty=$(dirname "$bin")/clshade_empty_main
 out=${BENCH_DIR:-build}/bench
 mkdir -p "$out"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-median_ms() {  # command...: the median wall time of 21 runs, in ms
-  for _ in 1 2 3; do "$@" > /dev/null 2>&1; done
-  for _ in $(seq 21); do
-    local t0 t1
-    t0=$(date +%s%N)
-    "$@" > /dev/null 2>&1
-    t1=$(date +%s%N)
-    echo $(((t1 - t0) / 1000))
-  done | sort -n | sed -n 11p | awk '{printf "%.1f", $1 / 1000}'
-}
-e=$(median_ms "$empty")
-h=$(median_ms "$bin" --help)
-r=$(median_ms "$bin" render -o "$tmp/default.png")
-libs=$(ldd "$bin" | wc -l)
-{
-  echo "| process | median wall ms |"
-  echo "|---|---|"
-  echo "| empty main, clshade's $libs shared libraries | $e |"
-  echo "| clshade --help | $h |"
-  echo "| clshade render (default scene, 640×480 PNG, warm cache) | $r |"
-  echo
-  echo "render − empty main: $(awk -v r="$r" -v e="$e" 'BEGIN { printf "%.1f", r - e }') ms (goal: at most 250 ms, or at most 50 ms over the empty main)"
-} | tee "$out/startup.md"
+python3 - "$bin" "${BASELINE:-}" "${RUNS:-21}" "$tmp" <<'EOF' | tee "$out/startup.md"
+import os, statistics, subprocess, sys, time
+new, old, runs, tmp = sys.argv[1], sys.argv[2], int(sys.argv[3]), sys.argv[4]
+builds = [("old", old), ("new", new)] if old else [("", new)]
+
+def commands(binary):
+    empty = os.path.join(os.path.dirname(binary), "clshade_empty_main")
+    return [("empty main", [empty] if os.path.exists(empty) else None), ("clshade --help", [binary, "--help"]),
+            ("render default scene 640×480 PNG", [binary, "render", "--width", "640", "--height", "480",
+                                                  "-o", os.path.join(tmp, "default.png")])]
+
+def run(argv):  # (wall ms, CPU ms) of one process
+    t0 = time.perf_counter()
+    p = subprocess.Popen(argv, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    _, status, usage = os.wait4(p.pid, 0)
+    wall = (time.perf_counter() - t0) * 1000
+    if os.waitstatus_to_exitcode(status) != 0: sys.exit(f"{argv} failed")
+    return wall, (usage.ru_utime + usage.ru_stime) * 1000
+
+load_before = os.getloadavg()[0]
+results = {}
+for i, (label, argv) in enumerate(commands(new)):
+    for r in range(3 + runs):
+        for name, binary in builds:
+            argv = commands(binary)[i][1]
+            if argv is None: continue  # an older build without an empty main
+            sample = run(argv)
+            if r >= 3: results.setdefault((label, name), []).append(sample)
+load_after = os.getloadavg()[0]
+libs = {name: subprocess.run(["ldd", b], capture_output=True, text=True).stdout.count("\n") for name, b in builds}
+print(f"median of {runs} runs; load average {load_before:.1f} before, {load_after:.1f} after "
+      f"({os.cpu_count()} cores); shared libraries: " + ", ".join(f"{n or 'clshade'} {c}" for n, c in libs.items()))
+print()
+print("| process | build | median wall ms | median CPU ms |")
+print("|---|---|---|---|")
+for (label, name), samples in results.items():
+    wall = statistics.median(s[0] for s in samples)
+    cpu = statistics.median(s[1] for s in samples)
+    print(f"| {label} | {name or '—'} | {wall:.1f} | {cpu:.1f} |")
+EOF

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fmt/format.h>
+#include <future>
 #include <optional>
 
 #include "verify/check.h"
@@ -89,9 +90,19 @@ KernelOptions kernel_options(const CommonOptions& o) {
   return k;
 }
 
+// Opening the device (for PoCL: loading and relocating its LLVM, querying
+// the CPU: ~60 ms) needs nothing of the scene, so it runs on a second thread
+// while the scene is read and its geometry built (docs/performance.md,
+// "Start-up"). An error in the scene still wins: it is thrown first, and the
+// future's destructor waits for the device.
+std::future<std::unique_ptr<Backend>> open_backend_async(const std::string& backend, const std::string& device) {
+  return std::async(std::launch::async, [backend, device] { return open_backend(backend, device); });
+}
+
 int cmd_render(const CommonOptions& o, const std::string& out_path, const std::string& backend,
                const std::string& report_path, int repeat, bool quiet) {
   auto t_load = Clock::now();
+  std::future<std::unique_ptr<Backend>> opening = open_backend_async(backend, o.device);
   Scene scene = load(o);
   SceneGeometry geometry = build_scene_geometry(scene);
   RenderReport rep;
@@ -118,7 +129,7 @@ int cmd_render(const CommonOptions& o, const std::string& out_path, const std::s
   const bool float_out = is_float_format(out_path);  // also validates the extension
   const FrameOutput kind = float_out ? FrameOutput::Linear : FrameOutput::Rgba8;
   auto t_setup = Clock::now();
-  const std::unique_ptr<Backend> device = open_backend(backend, o.device);
+  const std::unique_ptr<Backend> device = opening.get();
   const std::unique_ptr<SceneRenderer> renderer = device->load(scene, geometry, kernel_options(o));
   renderer->prepare(kind);
   rep.setup_ms = ms_since(t_setup);
@@ -163,9 +174,10 @@ void print_stats(const char* label, const ErrorStats& s) {
 }
 
 int cmd_check(const CommonOptions& o, int tolerance, double max_share, const std::string& images_dir) {
+  std::future<std::unique_ptr<Backend>> opening = open_backend_async("opencl", o.device);
   Scene scene = load(o);
   SceneGeometry geometry = build_scene_geometry(scene);
-  const std::unique_ptr<Backend> device = open_backend("opencl", o.device);
+  const std::unique_ptr<Backend> device = opening.get();
   CheckResult r = check_scene(*device, scene, geometry, kernel_options(o));
   std::printf("check %s: %dx%d, %zu triangles, kernels %s (%.1f ms) vs reference (%.1f ms)\n",
               o.scene_path.empty() ? "(default scene)" : o.scene_path.c_str(), scene.image.width,
