@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <future>
 #include <optional>
 #include <sys/resource.h>
 #include <fmt/format.h>
@@ -243,6 +244,10 @@ class MeshToolRun {
   }
 
   MeshToolReport run() {
+    // The kernels' device (PoCL: its LLVM, the CPU query) opens on a second
+    // thread while the mesh is read; nothing of it depends on the mesh.
+    if (o_.backend == "opencl" || o_.check)
+      opening_ = std::async(std::launch::async, [device = o_.device] { return open_backend("opencl", device); });
     {
       LoadedMesh mesh = load();
       const VertexLayout layout = lay_out(mesh);
@@ -328,7 +333,7 @@ class MeshToolRun {
 
   std::vector<glm::vec3> light_on_device(const PolyMesh& mesh, const VertexLayout& layout, double& shade_ms) {
     const auto t0 = Clock::now();
-    backend_ = open_backend("opencl", o_.device);
+    backend_ = opening_.get();  // the time it still took after the mesh was ready
     rep_.times.device_ms = ms_since(t0);
     VertexShadingInfo info;
     shade_ms = 0;
@@ -384,6 +389,7 @@ class MeshToolRun {
   NormalOptions normals_;
   std::vector<uint32_t> shadows_;     // per vertex, its shadow bits (empty without shadowed lights)
   std::vector<glm::dvec3> od_;        // per vertex, a baked Od (empty without an Od texture or solid texture)
+  std::future<std::unique_ptr<Backend>> opening_;  // the OpenCL backend, opened while the mesh loads
   std::unique_ptr<Backend> backend_;  // the one --check or the preview opened
   MeshToolReport rep_;
 };
