@@ -18,7 +18,7 @@ struct RenderReport {
   double load_ms = 0;         // scene file and meshes
   double setup_ms = 0;        // backend set-up: uploads and program build (OpenCL)
   double build_ms = 0;        // program build alone
-  std::string program_cache;  // "memory", "disk" or "built"
+  std::string program_cache;  // "memory", "disk", "driver" or "built" (BuildInfo::source)
   double first_frame_ms = 0;  // the first frame, set-up included
   double frame_ms = 0;        // median of the warm repeats (the first frame when there is one render)
   int repeats = 0;

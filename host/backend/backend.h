@@ -19,7 +19,7 @@ namespace clshade {
 
 struct ProgramInfo {
   double build_ms = 0;  // the build or the cache fetch
-  std::string cache;    // "memory", "disk" or "built"; empty where no program is built
+  std::string cache;    // "memory", "disk", "driver" or "built"; empty where no program is built
 };
 
 // One scene, uploaded: renders frames of it. Keeps references to the Scene

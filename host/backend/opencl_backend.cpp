@@ -18,7 +18,7 @@ class OpenCLSceneRenderer : public SceneRenderer {
   void prepare(FrameOutput output) override { renderer_.prepare(output); }
   ProgramInfo program_info() const override {
     const cl_runtime::BuildInfo& b = renderer_.build_info();
-    return {b.build_ms, b.from_memory ? "memory" : b.from_disk ? "disk" : "built"};
+    return {b.build_ms, b.source()};
   }
   Frame render(FrameOutput output) override { return renderer_.render(output); }
   std::string variant() const override { return renderer_.variant(); }

@@ -42,7 +42,7 @@ struct VertexShadingInfo {
   double build_ms = 0;        // program build or cache fetch (0 on the host)
   double kernel_ms = 0;       // device profiling, summed over chunks
   double shade_ms = 0;        // everything after the build
-  std::string program_cache;  // "memory", "disk" or "built"; empty on the host
+  std::string program_cache;  // "memory", "disk", "driver" or "built"; empty on the host
 };
 
 }  // namespace clshade

@@ -79,6 +79,17 @@ std::string cache_directory() {
   return "";
 }
 
+bool driver_caches_programs(const Runtime& rt) {
+  // PoCL keys its cache on the source, the options and the device, as clshade
+  // does. Asked for CL_PROGRAM_BINARIES it compiles every kernel of the
+  // program once more, for a dynamic local size clshade never launches with:
+  // 1.7 s of CPU for the armadillo's program, 40 % of its cold first frame,
+  // while a warm clshade cache saves only ~15 ms over PoCL's own.
+  if (rt.platform.getInfo<CL_PLATFORM_NAME>().find("Portable Computing Language") == std::string::npos) return false;
+  const char* kernel_cache = std::getenv("POCL_KERNEL_CACHE");
+  return !kernel_cache || std::string(kernel_cache) != "0";
+}
+
 cl::Program get_program(Runtime& rt, const std::string& source, const std::string& options, BuildInfo* info) {
   const auto t0 = Clock::now();
   const std::string key_text = rt.device_description() + "\n" + rt.platform.getInfo<CL_PLATFORM_VERSION>() +
@@ -104,7 +115,8 @@ cl::Program get_program(Runtime& rt, const std::string& source, const std::strin
       return finish(it->second);
     }
   }
-  const std::string dir = cache_directory();
+  bi.driver_cache = driver_caches_programs(rt);
+  const std::string dir = bi.driver_cache ? std::string() : cache_directory();
   const fs::path bin_path = dir.empty() ? fs::path() : fs::path(dir) / (key + ".bin");
   const fs::path key_path = dir.empty() ? fs::path() : fs::path(dir) / (key + ".key");
   cl::Program program;

@@ -93,7 +93,7 @@ struct VertexLighter {
     BuildInfo build;
     kernel = cl::Kernel(get_program(rt, src, build_options(options), &build), "light_vertices");
     if (!info) return;
-    info->program_cache = build.from_memory ? "memory" : build.from_disk ? "disk" : "built";
+    info->program_cache = build.source();
     info->variant = variant_name(features, options);
   }
 

@@ -256,11 +256,12 @@ TEST(Cli, CheckFailsBeyondTolerance) {
   EXPECT_NE(r.output.find("FAIL"), std::string::npos) << r.output;
 }
 
-// A second process finds the program in the disk cache instead of building.
+// A second process finds the program in the disk cache instead of building
+// (with PoCL's own cache off: clshade's is for drivers without one).
 TEST(Cli, WarmRunUsesTheProgramCache) {
   const fs::path cache = temp_dir() / "program_cache";
   fs::remove_all(cache);
-  const std::string env = "CLSHADE_CACHE_DIR=" + cache.string();
+  const std::string env = "POCL_KERNEL_CACHE=0 CLSHADE_CACHE_DIR=" + cache.string();
   const std::string scene = write_file("cache.json", kGoodScene);
   std::string kinds[2];
   for (int k = 0; k < 2; ++k) {
@@ -271,4 +272,26 @@ TEST(Cli, WarmRunUsesTheProgramCache) {
   }
   EXPECT_EQ(kinds[0], "built");
   EXPECT_EQ(kinds[1], "disk");
+}
+
+// With PoCL's cache on, clshade leaves programs to it: nothing is written to
+// clshade's folder (asking PoCL for the binary would compile every kernel
+// once more), and PoCL's folder holds the program after the first run.
+TEST(Cli, PoclKeepsItsOwnProgramCache) {
+  const fs::path cache = temp_dir() / "program_cache_skipped", pocl = temp_dir() / "pocl_cache";
+  fs::remove_all(cache);
+  fs::remove_all(pocl);
+  const std::string env = "POCL_CACHE_DIR=" + pocl.string() + " CLSHADE_CACHE_DIR=" + cache.string();
+  const std::string scene = write_file("pocl_cache.json", kGoodScene);
+  const fs::path rep = temp_dir() / "pocl_cache.json.report";
+  RunResult r = run("render " + scene + " -o " + (temp_dir() / "pocl_cache.png").string() + " --report " + rep.string(), env);
+  ASSERT_EQ(r.code, 0) << r.output;
+  const nlohmann::json report = nlohmann::json::parse(read_bytes(rep));
+  if (report["device"].get<std::string>().find("Portable Computing Language") == std::string::npos)
+    GTEST_SKIP() << "not PoCL: " << report["device"];
+  EXPECT_EQ(report["program_cache"], "driver");
+  EXPECT_FALSE(fs::exists(cache));
+  bool has_program = false;
+  for (const auto& e : fs::recursive_directory_iterator(pocl)) has_program |= e.path().filename() == "program.bc";
+  EXPECT_TRUE(has_program);
 }

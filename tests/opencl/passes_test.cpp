@@ -136,7 +136,7 @@ TEST(Backend, OpenCLBackendGivesTheRenderersFrames) {
   const std::unique_ptr<SceneRenderer> r = cl->load(scene, geometry);
   r->prepare(FrameOutput::Rgba8);
   const std::string cache = r->program_info().cache;
-  EXPECT_TRUE(cache == "memory" || cache == "disk" || cache == "built") << cache;
+  EXPECT_TRUE(cache == "memory" || cache == "disk" || cache == "driver" || cache == "built") << cache;
   OpenCLRenderer direct(clshade::testing::runtime(), scene, geometry);
   EXPECT_EQ(r->render(FrameOutput::Rgba8).rgba8, direct.render(FrameOutput::Rgba8).rgba8);
   EXPECT_EQ(r->variant(), direct.variant());
