@@ -9,9 +9,7 @@ function(clshade_test path label)
   get_filename_component(name ${path} NAME_WE)
   add_executable(${name} ${path}.cpp ${ARGN})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  # Tests write their fixtures with OpenImageIO directly (clshade itself
-  # loads it only when needed, image/oiio.h).
-  target_link_libraries(${name} PRIVATE GTest::gtest_main ${CLSHADE_TEST_LIBS} PkgConfig::OIIO)
+  target_link_libraries(${name} PRIVATE GTest::gtest_main ${CLSHADE_TEST_LIBS})
   target_compile_definitions(${name} PRIVATE
     CLSHADE_SOURCE_DIR="${CMAKE_SOURCE_DIR}" CLSHADE_BINARY_DIR="${CMAKE_BINARY_DIR}")
   gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
@@ -96,3 +94,9 @@ endif()
 # docs/cluster.md): as root; skipped, saying why, otherwise.
 add_test(NAME slurm_cluster COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cluster/slurm_test.sh $<TARGET_FILE:clshade>)
 set_tests_properties(slurm_cluster PROPERTIES LABELS cluster SKIP_RETURN_CODE 77 TIMEOUT 240)
+
+# These tests write or read their fixtures with OpenImageIO directly;
+# clshade itself loads it only when needed (host/image/oiio.h).
+foreach(test cli_test meshtool_bake_test texture_image_test png_file_test displacement_test displacement_stress_test)
+  target_link_libraries(${test} PRIVATE PkgConfig::OIIO)
+endforeach()
