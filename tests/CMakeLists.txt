@@ -26,6 +26,7 @@ clshade_test(geometry/texture_geometry_test unit)
 set(CLSHADE_TEST_LIBS clshade_image)
 clshade_test(image/image_test unit)
 clshade_test(image/texture_image_test unit)
+clshade_test(image/png_file_test unit)
 set(CLSHADE_TEST_LIBS clshade_verify)
 clshade_test(reference/reference_test unit)
 set(CLSHADE_TEST_LIBS clshade_reference)
@@ -93,3 +94,9 @@ endif()
 # docs/cluster.md): as root; skipped, saying why, otherwise.
 add_test(NAME slurm_cluster COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cluster/slurm_test.sh $<TARGET_FILE:clshade>)
 set_tests_properties(slurm_cluster PROPERTIES LABELS cluster SKIP_RETURN_CODE 77 TIMEOUT 240)
+
+# These tests write or read their fixtures with OpenImageIO directly;
+# clshade itself loads it only when needed (host/image/oiio.h).
+foreach(test cli_test meshtool_bake_test texture_image_test png_file_test displacement_test displacement_stress_test)
+  target_link_libraries(${test} PRIVATE PkgConfig::OIIO)
+endforeach()
