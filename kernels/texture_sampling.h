@@ -191,43 +191,86 @@ CLS_INLINE float area_twice(const float2* q, int n) {
   return a;
 }
 
-/* The area filter on level 0: `corner` holds the quadrilateral's corners in
- * (s, t) relative to the integer point `origin` (so small footprints keep
- * their digits); every texel counts with the area of its overlap, divided by
- * the quadrilateral's (signed: either winding). A footprint with no area
- * takes the texel under its centre `centre`; one over more than
- * CLS_AREA_MAX_TEXELS texels the texture's mean, `mean` (the last level). */
-CLS_INLINE float3 tex_area(global const uchar* texels, ClsTexLevel lv, const float2* corner, float2 origin,
-                           float2 centre, uint wrap, float3 mean) {
-  float2 lo = fmin(fmin(corner[0], corner[1]), fmin(corner[2], corner[3]));
-  float2 hi = fmax(fmax(corner[0], corner[1]), fmax(corner[2], corner[3]));
-  const float total = area_twice(corner, 4);
-  if (!isfinite(total)) return mean;
-  origin = (float2)(tex_period_shift(origin.x, lv.width, wrap), tex_period_shift(origin.y, lv.height, wrap));
-  if (!(fabs(total) > 0.0f))
-    return tex_fetch(texels, lv, tex_wrap(origin.x + floor(centre.x), lv.width, wrap),
-                     tex_wrap(origin.y + floor(centre.y), lv.height, wrap));
-  const float r_lo = floor(lo.y), r_hi = floor(hi.y), i_lo = floor(lo.x), i_hi = floor(hi.x);
-  if ((r_hi - r_lo + 1.0f) * (i_hi - i_lo + 1.0f) > (float)CLS_AREA_MAX_TEXELS) return mean;
+/* The integral of level 0 over the polygon q[0 … n−1] (n ≤ 4), weighted by
+ * its winding number, times 2: every texel row, then every texel of it,
+ * clipped exactly. */
+CLS_INLINE float3 tex_area_sum(global const uchar* texels, ClsTexLevel lv, const float2* q, int n, float2 origin,
+                               uint wrap) {
+  float2 lo = q[0], hi = q[0];
+  for (int k = 1; k < n; ++k) {
+    lo = fmin(lo, q[k]);
+    hi = fmax(hi, q[k]);
+  }
   float3 sum = (float3)(0.0f);
   float2 strip_a[16], strip[16], cell_a[16], cell[16]; /* a quadrilateral crosses a line at most 4 times */
-  for (float r = r_lo; r <= r_hi; r += 1.0f) {
-    int n = area_clip(corner, 4, strip_a, 1, r, 1.0f);
-    n = area_clip(strip_a, n, strip, 1, r + 1.0f, -1.0f);
-    if (n < 3) continue;
+  for (float r = floor(lo.y); r <= floor(hi.y); r += 1.0f) {
+    int m = area_clip(q, n, strip_a, 1, r, 1.0f);
+    m = area_clip(strip_a, m, strip, 1, r + 1.0f, -1.0f);
+    if (m < 3) continue;
     float c_lo = strip[0].x, c_hi = strip[0].x;
-    for (int k = 1; k < n; ++k) {
+    for (int k = 1; k < m; ++k) {
       c_lo = fmin(c_lo, strip[k].x);
       c_hi = fmax(c_hi, strip[k].x);
     }
     const int row = tex_wrap(origin.y + r, lv.height, wrap);
     for (float i = floor(c_lo); i <= floor(c_hi); i += 1.0f) {
-      int m = area_clip(strip, n, cell_a, 0, i, 1.0f);
-      m = area_clip(cell_a, m, cell, 0, i + 1.0f, -1.0f);
-      if (m < 3) continue;
-      sum += area_twice(cell, m) * tex_fetch(texels, lv, tex_wrap(origin.x + i, lv.width, wrap), row);
+      int c = area_clip(strip, m, cell_a, 0, i, 1.0f);
+      c = area_clip(cell_a, c, cell, 0, i + 1.0f, -1.0f);
+      if (c < 3) continue;
+      sum += area_twice(cell, c) * tex_fetch(texels, lv, tex_wrap(origin.x + i, lv.width, wrap), row);
     }
   }
+  return sum;
+}
+
+CLS_INLINE float area_orient(float2 a, float2 b, float2 c) { return (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x); }
+
+/* Whether segments ab and cd cross (each strictly on either side of the
+ * other's line); *x the crossing. */
+CLS_INLINE int area_crossing(float2 a, float2 b, float2 c, float2 d, float2* x) {
+  const float oc = area_orient(a, b, c), od = area_orient(a, b, d);
+  const float oa = area_orient(c, d, a), ob = area_orient(c, d, b);
+  if (!(oc * od < 0.0f && oa * ob < 0.0f)) return 0;
+  *x = c + (d - c) * (oc / (oc - od));
+  return 1;
+}
+
+/* The area filter on level 0: `corner` holds the quadrilateral's corners in
+ * (s, t) relative to the integer point `origin` (so small footprints keep
+ * their digits); every texel counts with the area of its overlap, divided by
+ * the quadrilateral's (either winding). A self-intersecting quadrilateral
+ * (two opposite edges cross) is its two triangles, each counted positively,
+ * as the reference does (reference/texture_sampler.h). A footprint with no
+ * area takes the texel under its centre `centre`; one over more than
+ * CLS_AREA_MAX_TEXELS texels the texture's mean, `mean` (the last level). */
+CLS_INLINE float3 tex_area(global const uchar* texels, ClsTexLevel lv, const float2* corner, float2 origin,
+                           float2 centre, uint wrap, float3 mean) {
+  float2 lo = fmin(fmin(corner[0], corner[1]), fmin(corner[2], corner[3]));
+  float2 hi = fmax(fmax(corner[0], corner[1]), fmax(corner[2], corner[3]));
+  float2 part[2][4], x;
+  int n[2] = {4, 0};
+  if (area_crossing(corner[0], corner[1], corner[2], corner[3], &x)) {
+    part[0][0] = corner[0], part[0][1] = x, part[0][2] = corner[3];
+    part[1][0] = x, part[1][1] = corner[1], part[1][2] = corner[2];
+    n[0] = n[1] = 3;
+  } else if (area_crossing(corner[1], corner[2], corner[3], corner[0], &x)) {
+    part[0][0] = corner[0], part[0][1] = corner[1], part[0][2] = x;
+    part[1][0] = x, part[1][1] = corner[2], part[1][2] = corner[3];
+    n[0] = n[1] = 3;
+  } else {
+    for (int k = 0; k < 4; ++k) part[0][k] = corner[k];
+  }
+  const float a0 = area_twice(part[0], n[0]), a1 = n[1] ? area_twice(part[1], n[1]) : 0.0f;
+  const float total = fabs(a0) + fabs(a1);
+  if (!isfinite(total)) return mean;
+  origin = (float2)(tex_period_shift(origin.x, lv.width, wrap), tex_period_shift(origin.y, lv.height, wrap));
+  if (!(total > 0.0f))
+    return tex_fetch(texels, lv, tex_wrap(origin.x + floor(centre.x), lv.width, wrap),
+                     tex_wrap(origin.y + floor(centre.y), lv.height, wrap));
+  const float r_lo = floor(lo.y), r_hi = floor(hi.y), i_lo = floor(lo.x), i_hi = floor(hi.x);
+  if ((r_hi - r_lo + 1.0f) * (i_hi - i_lo + 1.0f) > (float)CLS_AREA_MAX_TEXELS) return mean;
+  float3 sum = sign(a0) * tex_area_sum(texels, lv, part[0], n[0], origin, wrap);
+  if (n[1]) sum += sign(a1) * tex_area_sum(texels, lv, part[1], n[1], origin, wrap);
   return sum / total;
 }
 #endif

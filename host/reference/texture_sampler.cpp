@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
+
 #include "image/texel_sampler.h"
 
 namespace clshade::ref {
@@ -106,38 +108,37 @@ glm::dvec3 AreaFilter::row_integral(int r, double a, double b, Wrap wrap) const 
   return row_prefix(r, b, wrap) - row_prefix(r, a, wrap);
 }
 
-glm::dvec3 AreaFilter::mean(const std::array<glm::dvec2, 4>& quad_in, Wrap wrap) const {
-  std::array<glm::dvec2, 4> q = quad_in;
-  for (const glm::dvec2& c : q)
-    if (!std::isfinite(c.x) || !std::isfinite(c.y)) return texture_mean();
-  glm::dvec2 lo = q[0], hi = q[0];
-  for (const glm::dvec2& c : q) {
-    lo = glm::min(lo, c);
-    hi = glm::max(hi, c);
-  }
-  if (wrap != Wrap::Clamp) {  // whole periods change nothing; keep the numbers small
-    const glm::dvec2 shift(std::floor(lo.x / period_s(wrap)) * period_s(wrap),
-                           std::floor(lo.y / period_t(wrap)) * period_t(wrap));
-    for (glm::dvec2& c : q) c -= shift;
-    lo -= shift;
-    hi -= shift;
-  }
-  double area = 0;
-  for (int k = 0; k < 4; ++k) {
-    const glm::dvec2 &a = q[size_t(k)], &b = q[size_t((k + 1) % 4)];
-    area += (a.x - lo.x) * (b.y - lo.y) - (b.x - lo.x) * (a.y - lo.y);
-  }
-  area *= 0.5;
-  const double extent = (hi.x - lo.x) + (hi.y - lo.y);
-  if (!(std::abs(area) > 1e-12 * extent * extent)) {
-    const glm::dvec2 c = 0.25 * (q[0] + q[1] + q[2] + q[3]);
-    return sample_nearest(level_, c.x, c.y, wrap);
-  }
-  // F(s, t) = ∫_{x_ref}^{s} f(ξ, t) dξ, x_ref the box's left edge (small values).
-  const double x_ref = std::floor(lo.x);
+namespace {
+
+double orientation(const glm::dvec2& a, const glm::dvec2& b, const glm::dvec2& c) {
+  return (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
+}
+
+// Where segments ab and cd cross (each end strictly on either side of the
+// other's line); empty where they do not.
+std::optional<glm::dvec2> crossing(const glm::dvec2& a, const glm::dvec2& b, const glm::dvec2& c, const glm::dvec2& d) {
+  const double oc = orientation(a, b, c), od = orientation(a, b, d);
+  const double oa = orientation(c, d, a), ob = orientation(c, d, b);
+  if (!(oc * od < 0 && oa * ob < 0)) return std::nullopt;
+  return c + (d - c) * (oc / (oc - od));
+}
+
+}  // namespace
+
+std::vector<std::vector<glm::dvec2>> footprint_parts(const std::array<glm::dvec2, 4>& q) {
+  // Of a quadrilateral's two pairs of opposite edges at most one can cross.
+  if (const auto x = crossing(q[0], q[1], q[2], q[3])) return {{q[0], *x, q[3]}, {*x, q[1], q[2]}};
+  if (const auto x = crossing(q[1], q[2], q[3], q[0])) return {{q[0], q[1], *x}, {*x, q[2], q[3]}};
+  return {{q[0], q[1], q[2], q[3]}};
+}
+
+glm::dvec3 AreaFilter::boundary_integral(const std::vector<glm::dvec2>& polygon, double x_ref, Wrap wrap) const {
+  // ∮ F dt with F(s, t) = ∫_{x_ref}^{s} f(ξ, t) dξ: the integral of f over the
+  // polygon, weighted by its winding number (positive counter-clockwise).
   glm::dvec3 loop(0);
-  for (int k = 0; k < 4; ++k) {
-    const glm::dvec2 A = q[size_t(k)], B = q[size_t((k + 1) % 4)];
+  const size_t n = polygon.size();
+  for (size_t k = 0; k < n; ++k) {
+    const glm::dvec2 A = polygon[k], B = polygon[(k + 1) % n];
     if (A.y == B.y) continue;  // dt = 0: no contribution
     const double dir = B.y > A.y ? 1.0 : -1.0;
     double ya = A.y;
@@ -170,7 +171,49 @@ glm::dvec3 AreaFilter::mean(const std::array<glm::dvec2, 4>& quad_in, Wrap wrap)
       ya = yb;
     }
   }
-  return loop / area;
+  return loop;
+}
+
+glm::dvec3 AreaFilter::mean(const std::array<glm::dvec2, 4>& quad_in, Wrap wrap) const {
+  std::array<glm::dvec2, 4> q = quad_in;
+  for (const glm::dvec2& c : q)
+    if (!std::isfinite(c.x) || !std::isfinite(c.y)) return texture_mean();
+  glm::dvec2 lo = q[0], hi = q[0];
+  for (const glm::dvec2& c : q) {
+    lo = glm::min(lo, c);
+    hi = glm::max(hi, c);
+  }
+  if (wrap != Wrap::Clamp) {  // whole periods change nothing; keep the numbers small
+    const glm::dvec2 shift(std::floor(lo.x / period_s(wrap)) * period_s(wrap),
+                           std::floor(lo.y / period_t(wrap)) * period_t(wrap));
+    for (glm::dvec2& c : q) c -= shift;
+    lo -= shift;
+    hi -= shift;
+  }
+  // Each part counts positively, whatever its winding: the weights are the
+  // areas the footprint covers, so the result is a mean of texels.
+  const std::vector<std::vector<glm::dvec2>> parts = footprint_parts(q);
+  std::vector<double> part_area;
+  double area = 0;
+  for (const auto& part : parts) {
+    double a = 0;
+    for (size_t k = 0; k < part.size(); ++k) {
+      const glm::dvec2 &u = part[k], &v = part[(k + 1) % part.size()];
+      a += (u.x - lo.x) * (v.y - lo.y) - (v.x - lo.x) * (u.y - lo.y);
+    }
+    part_area.push_back(0.5 * a);
+    area += 0.5 * std::abs(a);
+  }
+  const double extent = (hi.x - lo.x) + (hi.y - lo.y);
+  if (!(area > 1e-12 * extent * extent)) {
+    const glm::dvec2 c = 0.25 * (q[0] + q[1] + q[2] + q[3]);
+    return sample_nearest(level_, c.x, c.y, wrap);
+  }
+  const double x_ref = std::floor(lo.x);  // F's origin: the box's left edge (small values)
+  glm::dvec3 sum(0);
+  for (size_t k = 0; k < parts.size(); ++k)
+    if (part_area[k] != 0) sum += (part_area[k] > 0 ? 1.0 : -1.0) * boundary_integral(parts[k], x_ref, wrap);
+  return sum / area;
 }
 
 }  // namespace clshade::ref

@@ -39,12 +39,22 @@ glm::dvec3 sample_trilinear(const MipPyramid& pyramid, const glm::dvec2& uv, dou
 // prefix sums (built once) give F at a piece's start. Repeat and mirror
 // shift the quadrilateral by whole periods first, so uv of 1e6 keeps the
 // precision of uv near 0. The result is divided by the quadrilateral's
-// signed area, so either winding gives the same value; a self-intersecting
-// footprint weighs each part by its winding number. A footprint with
+// area, so either winding gives the same value. A self-intersecting
+// footprint (a "bow-tie": two opposite edges cross, where a computed
+// mapping bends a footprint thinner than its bend) is the two triangles
+// meeting at the crossing, each counted positively: the weights are the
+// areas it covers, so the result stays a mean of texels (with winding
+// numbers the two parts cancel, and the quotient of two near-zero areas
+// took values far outside the texture's range). A footprint with
 // (nearly) no area — a degenerate uv triangle — takes the texel under its
 // centroid (the limit of the mean), and one with a non-finite corner the
 // texture's mean (the horizon rule is the caller's: it passes no
 // quadrilateral there and takes pyramid.mean()).
+// The parts a footprint quadrilateral covers: itself when it is simple
+// (convex or not), else its two triangles on either side of the point where
+// two opposite edges cross (at most one pair can).
+std::vector<std::vector<glm::dvec2>> footprint_parts(const std::array<glm::dvec2, 4>& quad);
+
 class AreaFilter {
  public:
   explicit AreaFilter(const MipLevel& level0);
@@ -54,6 +64,8 @@ class AreaFilter {
   glm::dvec3 texture_mean() const;
 
  private:
+  // ∮ F dt around `polygon` from x_ref: its integral weighted by winding number.
+  glm::dvec3 boundary_integral(const std::vector<glm::dvec2>& polygon, double x_ref, Wrap wrap) const;
   double period_s(Wrap w) const;
   double period_t(Wrap w) const;
   // ∫_a^b f_r(ξ) dξ along row r (a wrapped row index), columns wrapped by `wrap`.

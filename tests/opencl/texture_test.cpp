@@ -219,6 +219,56 @@ TEST_P(TextureSampling, AreaFilterMatchesTheReference) {
   }
 }
 
+// Self-intersecting footprints (a computed mapping bending a thin one):
+// the kernel's two triangles against the reference's (each counted
+// positively), on the same float corners.
+TEST_P(TextureSampling, AreaFilterSelfIntersectingMatchesTheReference) {
+  const TexelFormat f = GetParam();
+  cl::Program prog = texture_probe_program(f);
+  std::mt19937 rng(10);
+  std::uniform_real_distribution<double> centre(-40, 40), size_exp(-1, 1.3), thin(0.003, 1), jitter(-0.3, 0.3),
+      angle(0, 6.2831853);
+  for (auto [w, h] : std::vector<std::pair<int, int>>{{16, 8}, {32, 32}}) {
+    const DeviceImage d = device_image(random_image(rng, w, h), f);
+    const ref::AreaFilter area(d.reference.base());
+    for (Wrap wrap : {Wrap::Repeat, Wrap::Clamp, Wrap::Mirror}) {
+      ClsTexture tx = make_texture_record(TextureCoordinates{}, wrap, TextureFilter::Area, TextureTarget::Od);
+      tx.levels = uint32_t(d.levels.size());
+      SampleRun run;
+      std::vector<std::array<glm::dvec2, 4>> quads;
+      std::vector<double> aspect;
+      while (quads.size() < 1500) {
+        // a rotated, stretched square (down to 0.3 % as wide as long) with corners 1 and 2 swapped
+        const glm::dvec2 c(centre(rng), centre(rng));
+        const double a = std::pow(10.0, size_exp(rng)), b = a * thin(rng), th = angle(rng);
+        const glm::dvec2 ex(std::cos(th), std::sin(th)), ey(-std::sin(th), std::cos(th));
+        std::array<glm::dvec2, 4> q;
+        const double sx[4] = {-1, 1, 1, -1}, sy[4] = {-1, -1, 1, 1};
+        for (int i = 0; i < 4; ++i)
+          q[size_t(i)] = glm::dvec2(glm::vec2(c + ex * (a * (sx[i] + jitter(rng))) + ey * (b * (sy[i] + jitter(rng)))));
+        std::swap(q[1], q[2]);
+        if (ref::footprint_parts(q).size() != 2) continue;
+        for (const glm::dvec2& p : q) run.quads.push_back(glm::vec2(p));
+        quads.push_back(q);
+        aspect.push_back(a / b);
+        run.in.push_back(glm::vec4(0));
+      }
+      const auto got = run_samples(prog, d, tx, run);
+      // The crossing is where two nearly parallel edges meet: the corners'
+      // float rounding moves it by about ε·length·(length/width), so the
+      // tolerance grows with the aspect: 5e-5 up to 10:1, 2e-4 up to 333:1.
+      const std::string what = std::string("area ") + wrap_name(wrap) + " " + std::to_string(w) + "x" +
+                               std::to_string(h) + " (" + texel_format_name(f) + ") vs reference, self-intersecting ";
+      Worst stout{what + "footprints up to 10:1", 5e-5}, thin_worst{what + "footprints 10:1 … 333:1", 2e-4};
+      for (size_t k = 0; k < quads.size(); ++k)
+        (aspect[k] <= 10 ? stout : thin_worst)
+            .add(max_abs(glm::dvec3(got[k]), area.mean(quads[k], wrap)), "quad " + std::to_string(k));
+      EXPECT_TRUE(stout.ok());
+      EXPECT_TRUE(thin_worst.ok());
+    }
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Formats, TextureSampling,
                          ::testing::Values(TexelFormat::Float, TexelFormat::Half, TexelFormat::Srgb8),
                          [](const auto& info) { return std::string(texel_format_name(info.param)); });

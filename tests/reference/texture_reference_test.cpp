@@ -334,6 +334,63 @@ TEST(AreaFilter, ClosedFormsConstantRectanglesAndSymmetry) {
   EXPECT_NEAR(f_checker.mean({dvec2(INFINITY, 0), dvec2(1, 0), dvec2(1, 1), dvec2(0, 1)}, Wrap::Repeat).x, 0.5, 1e-15);
 }
 
+// A self-intersecting footprint (two opposite edges cross: a computed
+// mapping bending a thin footprint) covers its two triangles, each counted
+// positively: a mean of texels. With winding numbers the parts cancel; on the
+// textured armadillo that gave means up to 18 from texels in [0, 1].
+TEST(AreaFilter, SelfIntersectingFootprintIsTheAreaItCovers) {
+  // Texels 0 left of s = 4, 1 right of it. Edges 0–1 and 2–3 cross at (3, 1.1/3):
+  // the left triangle (area 0.2) lies on 0, the right one (0.8) has 0.75 on 1.
+  const MipLevel half = make_level(8, 1, [](int i, int) { return dvec3(i < 4 ? 0 : 1); });
+  const AreaFilter f_half(half);
+  const std::array<dvec2, 4> bow{dvec2(1, 0.1), dvec2(7, 0.9), dvec2(7, 0.5), dvec2(1, 0.3)};
+  const auto parts = footprint_parts(bow);
+  ASSERT_EQ(parts.size(), 2u);
+  EXPECT_NEAR(parts[0][1].x, 3.0, 1e-14);
+  EXPECT_NEAR(parts[0][1].y, 1.1 / 3, 1e-14);
+  EXPECT_NEAR(std::abs(polygon_area(parts[0])) + std::abs(polygon_area(parts[1])), 1.0, 1e-14);
+  for (Wrap wrap : kWraps) EXPECT_NEAR(f_half.mean(bow, wrap).x, 0.75, 1e-14) << int(wrap);  // winding numbers: 0.75 / 0.6
+  std::array<dvec2, 4> other = bow;  // the other pair of edges crossing: the same footprint from corner 1
+  std::rotate(other.begin(), other.begin() + 1, other.end());
+  EXPECT_EQ(footprint_parts(other).size(), 2u);
+  EXPECT_NEAR(f_half.mean(other, Wrap::Clamp).x, 0.75, 1e-14);
+  // A simple quadrilateral, convex or not, is its own single part.
+  EXPECT_EQ(footprint_parts({dvec2(0, 0), dvec2(4, 0), dvec2(1, 1), dvec2(0, 4)}).size(), 1u);
+
+  // Random bow-ties (a convex quad with two corners swapped), thin ones
+  // too: within the texels' range, and the parts' integrals by clipping.
+  std::mt19937 rng(12);
+  std::uniform_real_distribution<double> U(0, 1), C(-20, 20), R(0.01, 10), A(0, 2 * M_PI);
+  const MipLevel l = make_level(13, 9, [&](int, int) { return dvec3(U(rng), U(rng), U(rng)); });
+  const AreaFilter filter(l);
+  Worst worst{"area filter, self-intersecting quads vs per-part cell clipping", 1e-10};
+  int outside = 0, tested = 0;
+  for (int n = 0; n < 3000; ++n) {
+    const dvec2 c(C(rng), C(rng));
+    const double rx = R(rng), ry = R(rng) * (n % 3 == 0 ? 0.01 : 1.0);
+    std::array<double, 4> ang{A(rng), A(rng), A(rng), A(rng)};
+    std::sort(ang.begin(), ang.end());
+    std::array<dvec2, 4> quad;
+    for (int k = 0; k < 4; ++k) quad[size_t(k)] = c + dvec2(rx * std::cos(ang[size_t(k)]), ry * std::sin(ang[size_t(k)]));
+    std::swap(quad[1], quad[2]);
+    const auto p = footprint_parts(quad);
+    ASSERT_EQ(p.size(), 2u);
+    const double a0 = std::abs(polygon_area(p[0])), a1 = std::abs(polygon_area(p[1]));
+    if (a0 + a1 < 1e-3) continue;
+    const Wrap wrap = kWraps[n % 3];
+    auto part_integral = [&](const std::vector<dvec2>& part, double a) {
+      return a == 0 ? dvec3(0) : brute_area_mean(l, {part[0], part[1], part[2], part[2]}, wrap) * a;
+    };
+    const dvec3 got = filter.mean(quad, wrap);
+    worst.add(max_abs(got - (part_integral(p[0], a0) + part_integral(p[1], a1)) / (a0 + a1)));
+    ++tested;
+    for (int k = 0; k < 3; ++k) outside += got[k] < -1e-12 || got[k] > 1 + 1e-12;
+  }
+  worst.check();
+  EXPECT_GT(tested, 2500);
+  EXPECT_EQ(outside, 0);
+}
+
 TEST(AreaFilter, FarCoordinatesKeepTheirPrecision) {
   std::mt19937 rng(6);
   std::uniform_real_distribution<double> U(0, 1);
