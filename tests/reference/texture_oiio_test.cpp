@@ -99,7 +99,9 @@ TEST(TrilinearAgainstOiio, IntegerLambdaAgrees) {
   const OiioTexture tex(64);
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> uv(-1.5, 2.5);
-X
+  // OpenImageIO forms s = u·W in float: at |u| ≤ 2.5 on 64 texels its
+  // rounding is 2^-24·160 ≈ 1e-5 texels, times a texel step of at most 1.
+  const double tolerance = 1e-5;
   for (Wrap wrap : kWraps) {
     double worst = 0;
     for (int n = 0; n < 3000; ++n) {
