@@ -1,17 +1,26 @@
 // The reference's texture functions at the edges of their range (label
 // stress): 1×1, 1×8192 and 8192×1 textures, uv of 1e6, λ far beyond the
-// last level, degenerate uv triangles, solid textures at 1e4 and 1e6.
+// last level, degenerate uv triangles, solid textures at 1e4 and 1e6, a
+// displacement that folds the surface through itself.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
 #include <random>
 
+#include <filesystem>
+#include <fstream>
+#include <unistd.h>
+
+#include "geometry/scene_geometry.h"
+#include "image/image_io.h"
 #include "reference/bump.h"
 #include "reference/mip_pyramid.h"
 #include "reference/solid_noise.h"
 #include "reference/texture_lod.h"
+#include "reference/renderer.h"
 #include "reference/texture_sampler.h"
+#include "scene/loader.h"
 
 using namespace clshade;
 using namespace clshade::ref;
@@ -149,3 +158,43 @@ TEST(TextureStress, SolidTexturesAtTenThousandAndAMillion) {
 }
 
 }  // namespace
+
+// A displacement that folds the surface: an icosphere pushed inward by 1.5
+// radii on a checkerboard height map, so its pits pass through the centre
+// and come out the far side. Geometry and reference stay finite: every
+// normal a unit vector, the triangle count 20·4^2·4^3, some faces turned
+// inside out, and every pixel of the frame finite and in range.
+TEST(TextureStress, DisplacementThatFoldsTheSurface) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("clshade_fold_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  std::vector<uint8_t> rgb;
+  for (int r = 0; r < 32; ++r)
+    for (int i = 0; i < 64; ++i)
+      for (int c = 0; c < 3; ++c) rgb.push_back(((i / 8 + r / 8) % 2) ? 255 : 0);
+  write_image_8bit((dir / "checks.png").string(), 64, 32, rgb);
+  std::ofstream(dir / "fold.json") << R"({ "format": "clshade-scene/1",
+    "image": { "width": 96, "height": 72 },
+    "camera": { "eye": [0, 0.5, 4], "target": [0, 0, 0], "fovy": 40 },
+    "lights": [ { "type": "point", "position": [3, 3, 3] } ],
+    "materials": { "m": { "kd": 0.7, "ks": 0.3, "n": 20 } },
+    "objects": [ { "mesh": { "primitive": "sphere", "subdivisions": 2 }, "material": "m", "shading": "phong",
+      "displacement": { "file": "checks.png", "mapping": "spherical", "scale": -1.5, "subdivide": 3 } } ] })";
+  const Scene scene = load_scene_file((dir / "fold.json").string());
+  const SceneGeometry g = build_scene_geometry(scene);
+  EXPECT_EQ(g.triangles.size(), size_t(20 * 16 * 64));
+  size_t inside_out = 0;
+  for (const DrawTriangle& t : g.triangles) {
+    const dvec3 a = g.vertices[t.v[0]].position, b = g.vertices[t.v[1]].position, c = g.vertices[t.v[2]].position;
+    if (glm::dot(glm::cross(b - a, c - a), a + b + c) < 0) ++inside_out;
+  }
+  for (const auto& v : g.vertices) {
+    ASSERT_TRUE(std::isfinite(v.normal.x) && std::isfinite(v.normal.y) && std::isfinite(v.normal.z));
+    EXPECT_NEAR(glm::length(v.normal), 1.0, 1e-9);
+  }
+  EXPECT_GT(inside_out, g.triangles.size() / 10) << "the map should fold the surface";
+  const ReferenceFrame f = render_reference(scene, g);
+  for (float x : f.frame.linear.rgb) ASSERT_TRUE(std::isfinite(x) && x >= 0 && x <= 2);
+  std::printf("[ fold     ] %zu of %zu displaced triangles inside out, frame finite\n", inside_out, g.triangles.size());
+  fs::remove_all(dir);
+}
