@@ -38,10 +38,15 @@ def main():
         r["front"] = not any(o is not r and o["frame_ms"] <= t and o["error"]["all"]["rmse"] <= e and
                              (o["frame_ms"] < t or o["error"]["all"]["rmse"] < e) for o in rows)
     fig, ax = plt.subplots(figsize=(7.5, 5))
-    for r in rows:
+    placed = []
+    for r in sorted(rows, key=lambda r: r["frame_ms"]):
         x, y = r["frame_ms"], max(r["error"]["all"]["rmse"], 1e-9)
         ax.scatter([x], [y], s=50 if r["front"] else 25, color="tab:blue" if r["front"] else "tab:gray", zorder=3)
-        ax.annotate(NAMES.get(r["variant"], r["variant"]), (x, y), fontsize=8, xytext=(4, 4), textcoords="offset points")
+        # Labels of points with the same error stacked downwards.
+        near = sum(1 for px, py in placed if abs(py / y - 1) < 0.05)
+        placed.append((x, y))
+        ax.annotate(NAMES.get(r["variant"], r["variant"]), (x, y), fontsize=8, xytext=(4, 4 - 11 * near),
+                    textcoords="offset points")
     front = sorted((r["frame_ms"], max(r["error"]["all"]["rmse"], 1e-9)) for r in rows if r["front"])
     ax.step([p[0] for p in front], [p[1] for p in front], where="post", color="tab:blue", lw=1.2, zorder=2,
             label="Pareto front")
@@ -60,8 +65,8 @@ def main():
              "worst 8-bit away from discontinuities | on the front |", "|---|---|---|---|---|---|"]
     for r in sorted(rows, key=lambda r: r["frame_ms"]):
         e = r["error"]
-        lines.append(f"| {NAMES.get(r['variant'], r['variant'])} | {r['frame_ms']:.1f} | {e['all']['rmse']:.3g} | "
-                     f"{e['smooth']['rmse']:.3g} | {e['worst_smooth_8bit']} | {'yes' if r['front'] else ''} |")
+        lines.append(f"| {NAMES.get(r['variant'], r['variant'])} | {r['frame_ms']:.1f} | {e['all']['rmse']:.4g} | "
+                     f"{e['smooth']['rmse']:.4g} | {e['worst_smooth_8bit']} | {'yes' if r['front'] else ''} |")
     (out / "filters.md").write_text("\n".join(lines) + "\n")
     print(f"wrote {out / 'filters_time_vs_error.png'} and {out / 'filters.md'}")
 
