@@ -99,6 +99,7 @@ set_tests_properties(slurm_cluster PROPERTIES LABELS cluster SKIP_RETURN_CODE 77
 
 # These tests write or read their fixtures with OpenImageIO directly;
 # clshade itself loads it only when needed (host/image/oiio.h).
-foreach(test cli_test meshtool_bake_test texture_image_test png_file_test displacement_test displacement_stress_test)
+foreach(test cli_test meshtool_bake_test texture_image_test png_file_test displacement_test displacement_stress_test
+        texture_oiio_test)
   target_link_libraries(${test} PRIVATE PkgConfig::OIIO)
 endforeach()
