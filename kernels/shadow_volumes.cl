@@ -738,6 +738,39 @@ CLS_INLINE int8 edge_sign_x8(float4 plane, uint flip, float8 rx, float8 ry, floa
   return select(select((int8)(tie), (int8)(-1), v < 0.0f), (int8)(1), v > 0.0f);
 }
 
+/* crossing_count for eight lanes at once (hit: the lanes whose rays meet
+ * the polygon, −1; s: their common edge sign). The dot products are the
+ * scalar ones written out with contraction off, which is what dot() is on
+ * PoCL, so every lane gets crossing_count's value bit for bit (tested
+ * against shadow_count). */
+CLS_INLINE int8 crossing_count_x8(global const ClsShadowPolygon* q, int8 s, int8 hit, float8 OX, float8 OY,
+                                  float8 OZ, float8 PX, float8 PY, float8 PZ, uint8 own, uint zfail, float eps) {
+#pragma OPENCL FP_CONTRACT OFF
+  const uint flags = q->flags;
+  const int8 c = -s * q->weight; /* +m entering, −m leaving */
+  const int8 positive = s > 0;
+  const uint kind = CLS_SVP_KIND(flags);
+  if (kind == CLS_SVP_FAR) { /* at t = +∞ where s agrees with det[δ]; behind every P */
+    if (!zfail) return (int8)(0);
+    const int8 far_positive = (int8)((flags & CLS_SVP_FAR_POSITIVE) != 0 ? -1 : 0);
+    return select((int8)(0), -c, hit & (positive == far_positive));
+  }
+  const float3 n = q->normal.xyz, A = q->anchor.xyz;
+  const float8 g = n.x * (A.x - OX) + n.y * (A.y - OY) + n.z * (A.z - OZ);
+  /* the line meets it in front of the origin */
+  const int8 live = hit & select(g < 0.0f, g > 0.0f, positive);
+  if (!any(live)) return (int8)(0);
+  const float8 fP = n.x * (PX - A.x) + n.y * (PY - A.y) + n.z * (PZ - A.z);
+  /* P's own cap: z-pass does not cross it, z-fail does; a volume the ray
+   * leaves at P is P's own, discounted */
+  const int8 own_cap = kind == CLS_SVP_NEAR ? (((uint8)(q->triangle) == own) | (fabs(fP) <= eps * q->normal.w))
+                                            : (int8)(0);
+  const int8 own_value = zfail ? -max(c, (int8)(0)) : min(c, (int8)(0));
+  const int8 front = (fP != 0.0f) & ((fP > 0.0f) == positive);
+  const int8 crossed = zfail ? select(-c, (int8)(0), front) : select((int8)(0), c, front);
+  return select((int8)(0), select(crossed, own_value, own_cap), live);
+}
+
 /* shadow_count for 8 pixels of a tile's row per work-item: the polygons'
  * edges are tested on all 8 rays at once and most polygons of a list miss
  * all 8, so a list is read once per 8 pixels; the lanes a polygon meets go
@@ -760,7 +793,7 @@ kernel void shadow_count_x8(global const ulong* vis, global const float4* positi
   if (i0 >= width || j >= frame->height) return;
   const uint first = tile_offset[tile], last = tile_offset[tile + 1];
   const int constant_count = tile_constant[tile];
-  float3 o[8], P[8];
+  float ox[8], oy[8], oz[8], px[8], py[8], pz[8];
   uint own[8];
   int count[8];
   float rx[8], ry[8], rz[8];
@@ -770,7 +803,7 @@ kernel void shadow_count_x8(global const ulong* vis, global const float4* positi
     live[l] = 0;
     count[l] = 0;
     own[l] = 0xFFFFFFFFu;
-    o[l] = P[l] = (float3)(0.0f);
+    ox[l] = oy[l] = oz[l] = px[l] = py[l] = pz[l] = 0.0f;
     rx[l] = ry[l] = rz[l] = 0.0f;
     if (i >= width) continue;
     const ulong key = vis[(size_t)j * width + i];
@@ -778,17 +811,19 @@ kernel void shadow_count_x8(global const ulong* vis, global const float4* positi
     const uint t = (uint)key;
     ClsTriangle tri = triangles[t];
     float3 P0 = positions[tri.v0].xyz, P1 = positions[tri.v1].xyz, P2 = positions[tri.v2].xyz;
-    float3 d;
-    pixel_ray_w1(frame, (float)i, (float)j, &o[l], &d);
-    float3 b = ray_barycentrics_w1(o[l], d, P0, P1, P2, (setup[t].flags & CLS_TRI_SLIVER) != 0);
-    P[l] = v3_blend_w1(P0, P1, P2, b);
+    float3 o, d;
+    pixel_ray_w1(frame, (float)i, (float)j, &o, &d);
+    float3 b = ray_barycentrics_w1(o, d, P0, P1, P2, (setup[t].flags & CLS_TRI_SLIVER) != 0);
+    float3 P = v3_blend_w1(P0, P1, P2, b);
+    ox[l] = o.x; oy[l] = o.y; oz[l] = o.z;
+    px[l] = P.x; py[l] = P.y; pz[l] = P.z;
     own[l] = t;
     live[l] = -1;
     count[l] = constant_count;
     if (!zfail && !(setup[t].flags & CLS_CAP_LISTED_FLAGS))
-      count[l] += own_cap_count(frame, casters, facing, welded, triangle_caster[t], o[l]);
+      count[l] += own_cap_count(frame, casters, facing, welded, triangle_caster[t], o);
 #if ORTHOGRAPHIC
-    rx[l] = o[l].x; ry[l] = o[l].y; rz[l] = o[l].z;
+    rx[l] = o.x; ry[l] = o.y; rz[l] = o.z;
 #else
     rx[l] = d.x; ry[l] = d.y; rz[l] = d.z;
 #endif
@@ -799,7 +834,11 @@ kernel void shadow_count_x8(global const ulong* vis, global const float4* positi
   const float w = 0.0f;
 #endif
   const float8 RX = vload8(0, rx), RY = vload8(0, ry), RZ = vload8(0, rz);
+  const float8 OX = vload8(0, ox), OY = vload8(0, oy), OZ = vload8(0, oz);
+  const float8 PX = vload8(0, px), PY = vload8(0, py), PZ = vload8(0, pz);
+  const uint8 OWN = vload8(0, own);
   const int8 LIVE = vload8(0, live);
+  int8 COUNT = vload8(0, count);
   const uint group = 1u << (k & 31u); /* this work-item's run of 8 (row_groups) */
   for (uint n = first; n < last; ++n) {
     if (!(tile_groups[n] & group)) continue;
@@ -810,12 +849,9 @@ kernel void shadow_count_x8(global const ulong* vis, global const float4* positi
     for (uint e = 1; e < edges && any(hit); ++e)
       hit &= edge_sign_x8(q->edge[e], CLS_SVP_FLIP(flags, e), RX, RY, RZ, w) == s;
     if (!any(hit)) continue;
-    int sl[8], hl[8];
-    vstore8(s, 0, sl);
-    vstore8(hit, 0, hl);
-    for (int l = 0; l < 8; ++l)
-      if (hl[l]) count[l] += crossing_count(q, sl[l], o[l], P[l], own[l], zfail, eps);
+    COUNT += crossing_count_x8(q, s, hit, OX, OY, OZ, PX, PY, PZ, OWN, zfail, eps);
   }
+  vstore8(COUNT, 0, count);
   for (int l = 0; l < 8 && i0 + l < width; ++l) {
     const size_t p = (size_t)j * width + i0 + l;
     mask[p] = (mask[p] & keep) | (live[l] && count[l] > 0 ? 1u << bit : 0u);
