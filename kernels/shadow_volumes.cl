@@ -326,30 +326,46 @@ CLS_INLINE float key_depth(ulong key) {
 #else
 #define CLS_TILE_DEPTH_LAYER_PARAMS
 #endif
-kernel void shadow_tile_depth(global const ulong* vis, constant ClsFrame* frame,
-                              global ClsTileDepth* depth CLS_TILE_DEPTH_LAYER_PARAMS) {
+/* Each tile's range and, where the tile's runs of 8 fit the list entries'
+ * run bits (row_groups), each run's: pixel row r, run h at r·TILE/8 + h. */
+#define CLS_TILE_RUNS (TILE * TILE / 8)
+#if TILE % 8 == 0 && CLS_TILE_RUNS <= 32
+#define CLS_RUN_DEPTHS 1
+#else
+#define CLS_RUN_DEPTHS 0
+#endif
+kernel void shadow_tile_depth(global const ulong* vis, constant ClsFrame* frame, global ClsTileDepth* depth,
+                              global ClsTileDepth* run_depth CLS_TILE_DEPTH_LAYER_PARAMS) {
   uint t = get_global_id(0);
   const int tiles_x = frame->tiles_x, width = frame->width, height = frame->height;
   if (t >= (uint)(tiles_x * frame->tiles_y)) return;
   int x0 = (int)(t % (uint)tiles_x) * TILE, y0 = (int)(t / (uint)tiles_x) * TILE;
   float lo = INFINITY, hi = -INFINITY;
-  for (int j = y0; j < min(height, y0 + TILE); ++j)
-    for (int i = x0; i < min(width, x0 + TILE); ++i) {
-      ulong key = vis[(size_t)j * width + i];
+  for (int j = y0; j < y0 + TILE; ++j)
+    for (int h = 0; h < TILE / 8; ++h) {
+      float rlo = INFINITY, rhi = -INFINITY;
+      for (int i = x0 + 8 * h; j < height && i < min(width, x0 + 8 * h + 8); ++i) {
+        ulong key = vis[(size_t)j * width + i];
 #if HAS_LAYERS
-      const size_t p = (size_t)j * width + i;
-      const uint kept = min(layer_counts[p], layer_capacity);
-      if (kept > 0u) {
-        const float z0 = key_depth(layer_slots[CLS_LAYER_SLOT(p, 0u, width * height)]);
-        const float z1 = key_depth(layer_slots[CLS_LAYER_SLOT(p, kept - 1u, width * height)]);
-        lo = fmin(lo, fmin(z0, z1));
-        hi = fmax(hi, fmax(z0, z1));
-      }
+        const size_t p = (size_t)j * width + i;
+        const uint kept = min(layer_counts[p], layer_capacity);
+        if (kept > 0u) {
+          const float z0 = key_depth(layer_slots[CLS_LAYER_SLOT(p, 0u, width * height)]);
+          const float z1 = key_depth(layer_slots[CLS_LAYER_SLOT(p, kept - 1u, width * height)]);
+          rlo = fmin(rlo, fmin(z0, z1));
+          rhi = fmax(rhi, fmax(z0, z1));
+        }
 #endif
-      if (key == CLS_BACKGROUND_KEY) continue;
-      float z = key_depth(key);
-      lo = fmin(lo, z);
-      hi = fmax(hi, z);
+        if (key == CLS_BACKGROUND_KEY) continue;
+        float z = key_depth(key);
+        rlo = fmin(rlo, z);
+        rhi = fmax(rhi, z);
+      }
+#if CLS_RUN_DEPTHS
+      run_depth[t * CLS_TILE_RUNS + (uint)((j - y0) * (TILE / 8) + h)] = (ClsTileDepth){rlo, rhi};
+#endif
+      lo = fmin(lo, rlo);
+      hi = fmax(hi, rhi);
     }
   depth[t].lo = lo;
   depth[t].hi = hi;
@@ -419,6 +435,22 @@ CLS_INLINE void polygon_screen(constant ClsFrame* frame, global const ClsShadowP
 #endif
 }
 
+/* Whether the polygon's plane, between depths zlo and zhi (key units) over
+ * some pixels, lies beyond every visible point of `td` (z-pass culls it)
+ * or before all of them (z-fail culls it), with margins for rounding and
+ * SPEC §7's ε. */
+CLS_INLINE void depth_sides(float zlo, float zhi, ClsTileDepth td, float eps, bool* beyond_all, bool* before_all) {
+#if ORTHOGRAPHIC
+  const float lo_margin = 1e-4f * fabs(td.lo) + 2.0f * eps, hi_margin = 1e-4f * fabs(td.hi) + 2.0f * eps;
+  *beyond_all = zlo > td.hi + hi_margin;
+  *before_all = zhi < td.lo - lo_margin;
+#else
+  /* nearer is larger: beyond every visible point, before all of them */
+  *beyond_all = zhi < td.lo * (1.0f - 1e-4f) - eps * td.lo * td.lo;
+  *before_all = zlo > td.hi * (1.0f + 1e-4f) + eps * td.hi * td.hi;
+#endif
+}
+
 CLS_INLINE int classify_tile(constant ClsFrame* frame, global const ClsShadowPolygon* q, const ClsPolygonScreen* ps,
                              int tx, int ty, ClsTileDepth td, uint zfail, uint cull, float eps,
                              int* constant_count) {
@@ -450,14 +482,8 @@ CLS_INLINE int classify_tile(constant ClsFrame* frame, global const ClsShadowPol
   if (!ps->depth_known) return CLS_TILE_PIXELS;
   const float zhi = ps->za + fmax(ps->zb * i0, ps->zb * i1) + fmax(ps->zc * j0, ps->zc * j1);
   const float zlo = ps->za + fmin(ps->zb * i0, ps->zb * i1) + fmin(ps->zc * j0, ps->zc * j1);
-#if ORTHOGRAPHIC
-  const float lo_margin = 1e-4f * fabs(td.lo) + 2.0f * eps, hi_margin = 1e-4f * fabs(td.hi) + 2.0f * eps;
-  const bool beyond_all = zlo > td.hi + hi_margin, before_all = zhi < td.lo - lo_margin;
-#else
-  /* nearer is larger: beyond every visible point, before all of them */
-  const bool beyond_all = zhi < td.lo * (1.0f - 1e-4f) - eps * td.lo * td.lo;
-  const bool before_all = zlo > td.hi * (1.0f + 1e-4f) + eps * td.hi * td.hi;
-#endif
+  bool beyond_all, before_all;
+  depth_sides(zlo, zhi, td, eps, &beyond_all, &before_all);
   const bool in_front_of_origin = zlo > 0.0f;
   if (cull && (zfail ? before_all : beyond_all)) return CLS_TILE_CULLED;
   if (!full) return CLS_TILE_PIXELS;
@@ -483,10 +509,13 @@ CLS_INLINE int classify_tile(constant ClsFrame* frame, global const ClsShadowPol
 
 /* Which runs of 8 pixels of a tile's rows (bit row·TILE/8 + run, for
  * shadow_count_x8) some ray of which may meet the polygon, by the same
- * generous margins as the tile's own test; all bits where a tile has more
- * than 32 runs. */
-CLS_INLINE uint row_groups(const ClsPolygonScreen* ps, uint edges, int tx, int ty) {
-#if TILE % 8 == 0 && TILE * TILE / 8 <= 32
+ * generous margins as the tile's own test, and, with depth culling, whose
+ * own depth range does not rule it out as the tile's does (a tile across a
+ * silhouette spans near and far points; most of its runs hold only one of
+ * them); all bits where a tile has more than 32 runs. */
+CLS_INLINE uint row_groups(const ClsPolygonScreen* ps, uint edges, int tx, int ty,
+                           global const ClsTileDepth* run_depth, uint zfail, uint cull, float eps) {
+#if CLS_RUN_DEPTHS
   uint groups = 0;
   for (int r = 0; r < TILE; ++r) {
     const float j = (float)(ty * TILE + r);
@@ -498,7 +527,18 @@ CLS_INLINE uint row_groups(const ClsPolygonScreen* ps, uint edges, int tx, int t
         can_pos = can_pos && a + fmax(b * i0, b * i1) >= -m;
         can_neg = can_neg && a + fmin(b * i0, b * i1) <= m;
       }
-      if (can_pos || can_neg) groups |= 1u << (r * (TILE / 8) + h);
+      if (!(can_pos || can_neg)) continue;
+      const uint bit = (uint)(r * (TILE / 8) + h);
+      const ClsTileDepth rd = run_depth[bit];
+      if (rd.lo > rd.hi) continue; /* background only: no lane counts */
+      if (cull && ps->depth_known) {
+        const float za = ps->za + ps->zc * j;
+        const float zhi = za + fmax(ps->zb * i0, ps->zb * i1), zlo = za + fmin(ps->zb * i0, ps->zb * i1);
+        bool beyond_all, before_all;
+        depth_sides(zlo, zhi, rd, eps, &beyond_all, &before_all);
+        if (zfail ? before_all : beyond_all) continue;
+      }
+      groups |= 1u << bit;
     }
   }
   return groups;
@@ -514,7 +554,8 @@ CLS_INLINE uint row_groups(const ClsPolygonScreen* ps, uint edges, int tx, int t
  * counts the light's pairs (stats: CLS_SVS_*). In z-pass a drawn near cap is
  * left out (CLS_SVP_DRAWN). */
 kernel void shadow_bin(global const ClsShadowPolygon* polygons, uint count, global const ClsTileDepth* tile_depth,
-                       constant ClsFrame* frame, uint zfail, uint cull, float eps, global uint* tile_count,
+                       global const ClsTileDepth* run_depth, constant ClsFrame* frame, uint zfail, uint cull,
+                       uint spans_on, float eps, global uint* tile_count,
                        global int* tile_constant, global uint4* pairs_out, uint capacity, global uint* stats) {
   uint s = get_global_id(0);
   if (s >= count) return;
@@ -528,8 +569,13 @@ kernel void shadow_bin(global const ClsShadowPolygon* polygons, uint count, glob
    * of tiles the columns some ray of which may meet the polygon (a long
    * sliver's bounding box holds many more): for edge signs all +1, every
    * edge's maximum over the tile must reach −M, for all −1 its minimum +M,
-   * and each is monotonic in the column (a bound rounded outward: floor for
-   * the first column, ceil for the last). classify_tile then decides each
+   * and each is monotonic in the column. M is twice classify_tile's margin
+   * m: the spans must hold every tile classify_tile's float test admits,
+   * and the extra m (1e-5 of the edge's terms, in tiles m/|b·T|) is far
+   * above the rounding of the bound and its division (about 1e-7 of them),
+   * so each bound is then rounded inward to whole columns (ceil for the
+   * first, floor for the last; rounding outward kept about one tile too
+   * many at each end of a sliver's span). classify_tile then decides each
    * tile of the spans. */
   const uint edges = CLS_SVP_EDGES(q->flags);
   ClsPolygonScreen ps;
@@ -540,22 +586,25 @@ kernel void shadow_bin(global const ClsShadowPolygon* polygons, uint count, glob
     const float j0 = (float)(ty * TILE), j1 = j0 + T - 1.0f;
     float plo = (float)tx0, phi = (float)tx1, nlo = (float)tx0, nhi = (float)tx1; /* s = +1, s = −1 */
     for (uint e = 0; e < edges; ++e) {
-      const float a = ps.ea[e], b = ps.eb[e], m = ps.em[e];
+      const float a = ps.ea[e], b = ps.eb[e], M = 2.0f * ps.em[e];
       const float rmax = a + fmax(ps.ec[e] * j0, ps.ec[e] * j1), rmin = a + fmin(ps.ec[e] * j0, ps.ec[e] * j1);
-      /* max over the tile ≥ −m: b > 0: rmax + b·(T·tx + T − 1) ≥ −m; b < 0: rmax + b·T·tx ≥ −m */
-      if (b > 0.0f) plo = fmax(plo, floor((-m - rmax - b * (T - 1.0f)) / (b * T)));
-      else if (b < 0.0f) phi = fmin(phi, ceil((-m - rmax) / (b * T)));
-      else if (rmax < -m) phi = -1.0f;
-      /* min over the tile ≤ m: b > 0: rmin + b·T·tx ≤ m; b < 0: rmin + b·(T·tx + T − 1) ≤ m */
-      if (b > 0.0f) nhi = fmin(nhi, ceil((m - rmin) / (b * T)));
-      else if (b < 0.0f) nlo = fmax(nlo, floor((m - rmin - b * (T - 1.0f)) / (b * T)));
-      else if (rmin > m) nhi = -1.0f;
+      /* max over the tile ≥ −M: b > 0: rmax + b·(T·tx + T − 1) ≥ −M; b < 0: rmax + b·T·tx ≥ −M */
+      if (b > 0.0f) plo = fmax(plo, ceil((-M - rmax - b * (T - 1.0f)) / (b * T)));
+      else if (b < 0.0f) phi = fmin(phi, floor((-M - rmax) / (b * T)));
+      else if (rmax < -M) phi = -1.0f;
+      /* min over the tile ≤ M: b > 0: rmin + b·T·tx ≤ M; b < 0: rmin + b·(T·tx + T − 1) ≤ M */
+      if (b > 0.0f) nhi = fmin(nhi, floor((M - rmin) / (b * T)));
+      else if (b < 0.0f) nlo = fmax(nlo, ceil((M - rmin - b * (T - 1.0f)) / (b * T)));
+      else if (rmin > M) nhi = -1.0f;
     }
     /* the union of the two spans, as one or two column ranges */
     int spans[4] = {(int)fmax(plo, (float)tx0), (int)fmin(phi, (float)tx1), (int)fmax(nlo, (float)tx0),
                     (int)fmin(nhi, (float)tx1)};
     if (!(plo <= phi)) { spans[0] = 1; spans[1] = 0; }
     if (!(nlo <= nhi)) { spans[2] = 1; spans[3] = 0; }
+    if (!spans_on) { /* every tile of the box (tests: the spans hold every tile met) */
+      spans[0] = tx0; spans[1] = tx1; spans[2] = 1; spans[3] = 0;
+    }
     if (spans[0] <= spans[1] && spans[2] <= spans[3] && spans[2] <= spans[1] + 1 && spans[0] <= spans[3] + 1) {
       spans[0] = min(spans[0], spans[2]); spans[1] = max(spans[1], spans[3]);
       spans[2] = 1; spans[3] = 0;
@@ -578,7 +627,7 @@ kernel void shadow_bin(global const ClsShadowPolygon* polygons, uint count, glob
         } else {
           atomic_inc(&tile_count[t]);
           uint slot = atomic_inc(&stats[CLS_SVS_SLOTS]);
-          if (slot < capacity) pairs_out[slot] = (uint4)(t, s, row_groups(&ps, edges, tx, ty), 0u);
+          if (slot < capacity) pairs_out[slot] = (uint4)(t, s, row_groups(&ps, edges, tx, ty, run_depth + t * CLS_TILE_RUNS, zfail, cull, eps), 0u);
         }
       }
   }

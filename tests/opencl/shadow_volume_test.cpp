@@ -593,6 +593,28 @@ TEST(ShadowVolume, DepthCullingChangesNoBit) {
   }
 }
 
+// The tile rows' column spans (rounded inward, with twice the tile test's
+// margin) hold every tile the tile test admits: binning each polygon over
+// its whole box meets and keeps the same pairs and gives the same mask.
+TEST(ShadowVolume, RowSpansHoldEveryTileMet) {
+  for (ShadowMethod m : {ShadowMethod::ZPass, ShadowMethod::ZFail}) {
+    TestScene t = sphere_scene(point_light({1.5, 4, 1}, m));
+    add_mesh(t.scene, t.geometry, soup(60, 0.2, 0.4, 1.8, 21));
+    ShadowVolumeOptions box;
+    box.row_spans = false;
+    Rig spans(t.scene, t.geometry), whole(t.scene, t.geometry, box);
+    const std::vector<uint32_t> a = spans.render(), b = whole.render();
+    EXPECT_EQ(a, b) << method_name(m);
+    const ShadowLightStats &sa = spans.shadow->stats()[0], &sb = whole.shadow->stats()[0];
+    std::printf("[row spans, %s] %llu pairs in the spans, %llu in the boxes; %llu met, %llu kept\n", method_name(m),
+                (unsigned long long)sa.pairs, (unsigned long long)sb.pairs, (unsigned long long)sa.met,
+                (unsigned long long)sa.kept);
+    EXPECT_EQ(sa.met, sb.met) << method_name(m);
+    EXPECT_EQ(sa.kept, sb.kept) << method_name(m);
+    EXPECT_LT(sa.pairs, sb.pairs) << "the spans should leave out some tiles of the boxes here";
+  }
+}
+
 // shadow_count_x8 gives shadow_count's mask bit for bit.
 TEST(ShadowVolume, EightWideCountsTheSame) {
   std::vector<std::pair<const char*, TestScene>> cases;

@@ -84,6 +84,9 @@ ShadowVolumesPass::ShadowVolumesPass(const cl::Program& program, const Features&
   plane_buf_ = buffer(sizeof(cls_float4) * (2 * E + V));
   polygon_buf_ = buffer(sizeof(ClsShadowPolygon) * (2 * C + E));
   depth_buf_ = buffer(sizeof(ClsTileDepth) * tiles_);
+  // each tile's runs of 8 pixels (shadow_count_x8's work-items), where they fit a list entry's 32 run bits
+  const size_t runs = features.options.tile % 8 == 0 && tile_ * tile_ / 8 <= 32 ? tile_ * tile_ / 8 : 0;
+  run_depth_buf_ = buffer(sizeof(ClsTileDepth) * tiles_ * runs);
   tile_count_ = buffer(sizeof(cl_uint) * tiles_, CL_MEM_ALLOC_HOST_PTR);
   tile_offset_ = buffer(sizeof(cl_uint) * (tiles_ + 1), CL_MEM_ALLOC_HOST_PTR);
   tile_fill_ = buffer(sizeof(cl_uint) * tiles_);
@@ -108,11 +111,11 @@ void ShadowVolumesPass::enqueue(FrameContext& frame) {
   stats_.clear();
   uint32_t keep = volumes_.raycast_bits;  // the bits this light's count leaves as they are
 
-  set_args(tile_depth_, buffers_.vis, scene_.frame, depth_buf_);
+  set_args(tile_depth_, buffers_.vis, scene_.frame, depth_buf_, run_depth_buf_);
   if (layers_) {  // the ranges span the layers' depths too (HAS_LAYERS)
-    tile_depth_.setArg(3, layers_->slots);
-    tile_depth_.setArg(4, layers_->counts);
-    tile_depth_.setArg(5, layers_->capacity);
+    tile_depth_.setArg(4, layers_->slots);
+    tile_depth_.setArg(5, layers_->counts);
+    tile_depth_.setArg(6, layers_->capacity);
   }
   launch(q, tile_depth_, tiles_, ev, "shadow_tile_depth");
   const uint32_t layered = layers_ ? layers_->listed_pixels() : 0;
@@ -146,7 +149,7 @@ void ShadowVolumesPass::enqueue(FrameContext& frame) {
       launch(q, polygons_, polygons, ev, "shadow_geometry");
     }
     // binning: the pairs and counts, the scan (host), the lists
-    const cl_uint zfail = st.zfail, cull = options_.depth_cull;
+    const cl_uint zfail = st.zfail, cull = options_.depth_cull, spans = options_.row_spans;
     const cl_uint bin_items = C > 0 ? polygons : 0;
     double host_ms = 0;
     uint32_t slots = 0;
@@ -159,7 +162,7 @@ void ShadowVolumesPass::enqueue(FrameContext& frame) {
       }
       q.enqueueFillBuffer(stats_buf_, zero, 0, sizeof(cl_uint) * CLS_SVS_COUNT, nullptr, &e);
       ev.add("shadow_bin", e);
-      set_args(bin_, polygon_buf_, bin_items, depth_buf_, scene_.frame, zfail, cull, eps, tile_count_, tile_constant_,
+      set_args(bin_, polygon_buf_, bin_items, depth_buf_, run_depth_buf_, scene_.frame, zfail, cull, spans, eps, tile_count_, tile_constant_,
                pair_buf_, cl_uint(pair_capacity_), stats_buf_);
       if (bin_items) launch(q, bin_, bin_items, ev, "shadow_bin");
       q.finish();

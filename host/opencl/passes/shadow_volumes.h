@@ -30,6 +30,7 @@ struct ShadowVolumeScene {
 
 struct ShadowVolumeOptions {
   bool depth_cull = true;  // skip polygon-tile pairs by the tiles' depth bounds (tests and measurements turn it off)
+  bool row_spans = true;   // bin a polygon only into its tile rows' column spans, not its whole box (tests turn it off)
   bool eight_wide = true;  // shadow_count_x8 where the tile is a multiple of 8 and the kernels run 8-wide
 };
 
@@ -79,7 +80,7 @@ class ShadowVolumesPass : public Pass {
   const uint32_t tile_;
   const bool eight_wide_;
   cl::Kernel facing_, edges_, planes_, polygons_, tile_depth_, bin_, scatter_, count_;
-  cl::Buffer facing_buf_, multiplicity_, plane_buf_, polygon_buf_, depth_buf_, tile_count_, tile_constant_,
+  cl::Buffer facing_buf_, multiplicity_, plane_buf_, polygon_buf_, depth_buf_, run_depth_buf_, tile_count_, tile_constant_,
       tile_offset_, tile_fill_, tile_list_, tile_groups_, stats_buf_, pair_buf_;
   size_t list_capacity_ = 0, pair_capacity_ = 0;
   uint32_t tiles_ = 0, last_count_ = 0;
