@@ -327,15 +327,17 @@ CLS_INLINE float key_depth(ulong key) {
 #define CLS_TILE_DEPTH_LAYER_PARAMS
 #endif
 /* Each tile's range and, where the tile's runs of 8 fit the list entries'
- * run bits (row_groups), each run's: pixel row r, run h at r·TILE/8 + h. */
+ * run bits (row_groups: TILE 8 or 16), each run's: per tile 2·CLS_TILE_RUNS
+ * floats, the runs' lo then their hi, each run h's TILE rows together (so
+ * row_groups loads a run's rows as one vector). */
 #define CLS_TILE_RUNS (TILE * TILE / 8)
-#if TILE % 8 == 0 && CLS_TILE_RUNS <= 32
+#if TILE == 8 || TILE == 16
 #define CLS_RUN_DEPTHS 1
 #else
 #define CLS_RUN_DEPTHS 0
 #endif
 kernel void shadow_tile_depth(global const ulong* vis, constant ClsFrame* frame, global ClsTileDepth* depth,
-                              global ClsTileDepth* run_depth CLS_TILE_DEPTH_LAYER_PARAMS) {
+                              global float* run_depth CLS_TILE_DEPTH_LAYER_PARAMS) {
   uint t = get_global_id(0);
   const int tiles_x = frame->tiles_x, width = frame->width, height = frame->height;
   if (t >= (uint)(tiles_x * frame->tiles_y)) return;
@@ -362,7 +364,9 @@ kernel void shadow_tile_depth(global const ulong* vis, constant ClsFrame* frame,
         rhi = fmax(rhi, z);
       }
 #if CLS_RUN_DEPTHS
-      run_depth[t * CLS_TILE_RUNS + (uint)((j - y0) * (TILE / 8) + h)] = (ClsTileDepth){rlo, rhi};
+      global float* runs = run_depth + (size_t)t * (2 * CLS_TILE_RUNS) + h * TILE + (j - y0);
+      runs[0] = rlo;
+      runs[CLS_TILE_RUNS] = rhi;
 #endif
       lo = fmin(lo, rlo);
       hi = fmax(hi, rhi);
@@ -439,17 +443,21 @@ CLS_INLINE void polygon_screen(constant ClsFrame* frame, global const ClsShadowP
  * some pixels, lies beyond every visible point of `td` (z-pass culls it)
  * or before all of them (z-fail culls it), with margins for rounding and
  * SPEC §7's ε. */
-CLS_INLINE void depth_sides(float zlo, float zhi, ClsTileDepth td, float eps, bool* beyond_all, bool* before_all) {
+/* A macro, so that row_groups runs it on a vector of rows. */
 #if ORTHOGRAPHIC
-  const float lo_margin = 1e-4f * fabs(td.lo) + 2.0f * eps, hi_margin = 1e-4f * fabs(td.hi) + 2.0f * eps;
-  *beyond_all = zlo > td.hi + hi_margin;
-  *before_all = zhi < td.lo - lo_margin;
+#define CLS_DEPTH_SIDES(zlo, zhi, lo, hi, eps, beyond_all, before_all)          \
+  do {                                                                          \
+    (beyond_all) = (zlo) > (hi) + (1e-4f * fabs(hi) + 2.0f * (eps));            \
+    (before_all) = (zhi) < (lo) - (1e-4f * fabs(lo) + 2.0f * (eps));            \
+  } while (0)
 #else
-  /* nearer is larger: beyond every visible point, before all of them */
-  *beyond_all = zhi < td.lo * (1.0f - 1e-4f) - eps * td.lo * td.lo;
-  *before_all = zlo > td.hi * (1.0f + 1e-4f) + eps * td.hi * td.hi;
+/* nearer is larger: beyond every visible point, before all of them */
+#define CLS_DEPTH_SIDES(zlo, zhi, lo, hi, eps, beyond_all, before_all)          \
+  do {                                                                          \
+    (beyond_all) = (zhi) < (lo) * (1.0f - 1e-4f) - (eps) * (lo) * (lo);         \
+    (before_all) = (zlo) > (hi) * (1.0f + 1e-4f) + (eps) * (hi) * (hi);         \
+  } while (0)
 #endif
-}
 
 CLS_INLINE int classify_tile(constant ClsFrame* frame, global const ClsShadowPolygon* q, const ClsPolygonScreen* ps,
                              int tx, int ty, ClsTileDepth td, uint zfail, uint cull, float eps,
@@ -483,7 +491,7 @@ CLS_INLINE int classify_tile(constant ClsFrame* frame, global const ClsShadowPol
   const float zhi = ps->za + fmax(ps->zb * i0, ps->zb * i1) + fmax(ps->zc * j0, ps->zc * j1);
   const float zlo = ps->za + fmin(ps->zb * i0, ps->zb * i1) + fmin(ps->zc * j0, ps->zc * j1);
   bool beyond_all, before_all;
-  depth_sides(zlo, zhi, td, eps, &beyond_all, &before_all);
+  CLS_DEPTH_SIDES(zlo, zhi, td.lo, td.hi, eps, beyond_all, before_all);
   const bool in_front_of_origin = zlo > 0.0f;
   if (cull && (zfail ? before_all : beyond_all)) return CLS_TILE_CULLED;
   if (!full) return CLS_TILE_PIXELS;
@@ -512,34 +520,60 @@ CLS_INLINE int classify_tile(constant ClsFrame* frame, global const ClsShadowPol
  * generous margins as the tile's own test, and, with depth culling, whose
  * own depth range does not rule it out as the tile's does (a tile across a
  * silhouette spans near and far points; most of its runs hold only one of
- * them); all bits where a tile has more than 32 runs. */
-CLS_INLINE uint row_groups(const ClsPolygonScreen* ps, uint edges, int tx, int ty,
-                           global const ClsTileDepth* run_depth, uint zfail, uint cull, float eps) {
+ * them); all bits where a tile has more than 32 runs. A tile's rows are one
+ * vector (float16 for TILE 16, float8 for TILE 8), one run at a time. */
 #if CLS_RUN_DEPTHS
+#if TILE == 16
+#define ROWS_F float16
+#define ROWS_I int16
+#define ROWS_U uint16
+#define ROWS_LOAD vload16
+#define ROWS_IOTA (float16)(0.0f, 1.0f, 2.0f, 3.0f, 4.0f, 5.0f, 6.0f, 7.0f, 8.0f, 9.0f, 10.0f, 11.0f, 12.0f, 13.0f, 14.0f, 15.0f)
+#define ROWS_BITS (uint16)(0u, 2u, 4u, 6u, 8u, 10u, 12u, 14u, 16u, 18u, 20u, 22u, 24u, 26u, 28u, 30u) /* row · TILE/8 */
+#else
+#define ROWS_F float8
+#define ROWS_I int8
+#define ROWS_U uint8
+#define ROWS_LOAD vload8
+#define ROWS_IOTA (float8)(0.0f, 1.0f, 2.0f, 3.0f, 4.0f, 5.0f, 6.0f, 7.0f)
+#define ROWS_BITS (uint8)(0u, 1u, 2u, 3u, 4u, 5u, 6u, 7u)
+#endif
+CLS_INLINE uint or_lanes(ROWS_U v) {
+#if TILE == 16
+  const uint8 v8 = v.lo | v.hi;
+#else
+  const uint8 v8 = v;
+#endif
+  const uint4 v4 = v8.lo | v8.hi;
+  const uint2 v2 = v4.lo | v4.hi;
+  return v2.x | v2.y;
+}
+#endif
+
+CLS_INLINE uint row_groups(const ClsPolygonScreen* ps, uint edges, int tx, int ty, global const float* run_depth,
+                           uint zfail, uint cull, float eps) {
+#if CLS_RUN_DEPTHS
+  const ROWS_F J = (float)(ty * TILE) + ROWS_IOTA;
   uint groups = 0;
-  for (int r = 0; r < TILE; ++r) {
-    const float j = (float)(ty * TILE + r);
-    for (int h = 0; h < TILE / 8; ++h) {
-      const float i0 = (float)(tx * TILE + 8 * h), i1 = i0 + 7.0f;
-      bool can_pos = true, can_neg = true;
-      for (uint e = 0; e < edges; ++e) {
-        const float a = ps->ea[e] + ps->ec[e] * j, b = ps->eb[e], m = ps->em[e];
-        can_pos = can_pos && a + fmax(b * i0, b * i1) >= -m;
-        can_neg = can_neg && a + fmin(b * i0, b * i1) <= m;
-      }
-      if (!(can_pos || can_neg)) continue;
-      const uint bit = (uint)(r * (TILE / 8) + h);
-      const ClsTileDepth rd = run_depth[bit];
-      if (rd.lo > rd.hi) continue; /* background only: no lane counts */
-      if (cull && ps->depth_known) {
-        const float za = ps->za + ps->zc * j;
-        const float zhi = za + fmax(ps->zb * i0, ps->zb * i1), zlo = za + fmin(ps->zb * i0, ps->zb * i1);
-        bool beyond_all, before_all;
-        depth_sides(zlo, zhi, rd, eps, &beyond_all, &before_all);
-        if (zfail ? before_all : beyond_all) continue;
-      }
-      groups |= 1u << bit;
+  for (int h = 0; h < TILE / 8; ++h) {
+    const float i0 = (float)(tx * TILE + 8 * h), i1 = i0 + 7.0f;
+    ROWS_I can_pos = (ROWS_I)(-1), can_neg = (ROWS_I)(-1);
+    for (uint e = 0; e < edges; ++e) {
+      const ROWS_F a = ps->ea[e] + ps->ec[e] * J;
+      const float b = ps->eb[e], m = ps->em[e];
+      can_pos &= a + fmax(b * i0, b * i1) >= -m;
+      can_neg &= a + fmin(b * i0, b * i1) <= m;
     }
+    const ROWS_F lo = ROWS_LOAD(0, run_depth + h * TILE), hi = ROWS_LOAD(0, run_depth + CLS_TILE_RUNS + h * TILE);
+    ROWS_I ok = (can_pos | can_neg) & (lo <= hi); /* a run of background only: no lane counts */
+    if (cull && ps->depth_known) {
+      const ROWS_F za = ps->za + ps->zc * J;
+      const ROWS_F zhi = za + fmax(ps->zb * i0, ps->zb * i1), zlo = za + fmin(ps->zb * i0, ps->zb * i1);
+      ROWS_I beyond_all, before_all;
+      CLS_DEPTH_SIDES(zlo, zhi, lo, hi, eps, beyond_all, before_all);
+      ok &= ~(zfail ? before_all : beyond_all);
+    }
+    groups |= or_lanes(select((ROWS_U)(0u), (ROWS_U)(1u) << (ROWS_BITS + (uint)h), ok));
   }
   return groups;
 #else
@@ -554,7 +588,7 @@ CLS_INLINE uint row_groups(const ClsPolygonScreen* ps, uint edges, int tx, int t
  * counts the light's pairs (stats: CLS_SVS_*). In z-pass a drawn near cap is
  * left out (CLS_SVP_DRAWN). */
 kernel void shadow_bin(global const ClsShadowPolygon* polygons, uint count, global const ClsTileDepth* tile_depth,
-                       global const ClsTileDepth* run_depth, constant ClsFrame* frame, uint zfail, uint cull,
+                       global const float* run_depth, constant ClsFrame* frame, uint zfail, uint cull,
                        uint spans_on, float eps, global uint* tile_count,
                        global int* tile_constant, global uint4* pairs_out, uint capacity, global uint* stats) {
   uint s = get_global_id(0);
@@ -627,7 +661,7 @@ kernel void shadow_bin(global const ClsShadowPolygon* polygons, uint count, glob
         } else {
           atomic_inc(&tile_count[t]);
           uint slot = atomic_inc(&stats[CLS_SVS_SLOTS]);
-          if (slot < capacity) pairs_out[slot] = (uint4)(t, s, row_groups(&ps, edges, tx, ty, run_depth + t * CLS_TILE_RUNS, zfail, cull, eps), 0u);
+          if (slot < capacity) pairs_out[slot] = (uint4)(t, s, row_groups(&ps, edges, tx, ty, run_depth + (size_t)t * (2 * CLS_TILE_RUNS), zfail, cull, eps), 0u);
         }
       }
   }

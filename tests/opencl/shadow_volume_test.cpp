@@ -158,13 +158,14 @@ struct Rig {
   std::vector<std::unique_ptr<Pass>> passes;
   ShadowVolumesPass* shadow = nullptr;
 
-  static KernelOptions keep() {
+  static KernelOptions keep(int tile) {
     KernelOptions o;
     o.keep_visibility = true;
+    o.tile = tile;
     return o;
   }
-  Rig(const Scene& s, const SceneGeometry& g, ShadowVolumeOptions options = {})
-      : features(Features::of(s, g, keep(), FrameOutput::Linear)),
+  Rig(const Scene& s, const SceneGeometry& g, ShadowVolumeOptions options = {}, int tile = 16)
+      : features(Features::of(s, g, keep(tile), FrameOutput::Linear)),
         scene(runtime().context, s, g, features),
         buffers(runtime().context, scene, features),
         stream(runtime().context,
@@ -624,17 +625,18 @@ TEST(ShadowVolume, EightWideCountsTheSame) {
   ortho.scene.camera.projection = Projection::Orthographic;
   ortho.scene.camera.height = 5;
   cases.push_back({"orthographic", ortho});
-  for (auto& [what, t] : cases) {
-    ShadowVolumeOptions scalar;
-    scalar.eight_wide = false;
-    Rig a(t.scene, t.geometry), b(t.scene, t.geometry, scalar);
-    const std::vector<uint32_t> ma = a.render(), mb = b.render();
-    size_t shadowed = 0;
-    for (uint32_t m : ma) shadowed += m != 0;
-    std::printf("[8-wide, %s] %zu pixels in shadow\n", what, shadowed);
-    EXPECT_GT(shadowed, 100u) << what;
-    EXPECT_EQ(ma, mb) << what;
-  }
+  for (auto& [what, t] : cases)
+    for (int tile : {16, 8}) {  // row_groups' run bits: 16 rows of 2 runs, 8 rows of 1
+      ShadowVolumeOptions scalar;
+      scalar.eight_wide = false;
+      Rig a(t.scene, t.geometry, {}, tile), b(t.scene, t.geometry, scalar, tile);
+      const std::vector<uint32_t> ma = a.render(), mb = b.render();
+      size_t shadowed = 0;
+      for (uint32_t m : ma) shadowed += m != 0;
+      std::printf("[8-wide, %s, tile %d] %zu pixels in shadow\n", what, tile, shadowed);
+      EXPECT_GT(shadowed, 100u) << what;
+      EXPECT_EQ(ma, mb) << what << ", tile " << tile;
+    }
 }
 
 TEST(ShadowVolume, SeveralLightsKeepTheirOwnBits) {

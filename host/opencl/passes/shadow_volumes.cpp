@@ -85,7 +85,7 @@ ShadowVolumesPass::ShadowVolumesPass(const cl::Program& program, const Features&
   polygon_buf_ = buffer(sizeof(ClsShadowPolygon) * (2 * C + E));
   depth_buf_ = buffer(sizeof(ClsTileDepth) * tiles_);
   // each tile's runs of 8 pixels (shadow_count_x8's work-items), where they fit a list entry's 32 run bits
-  const size_t runs = features.options.tile % 8 == 0 && tile_ * tile_ / 8 <= 32 ? tile_ * tile_ / 8 : 0;
+  const size_t runs = tile_ == 8 || tile_ == 16 ? tile_ * tile_ / 8 : 0;
   run_depth_buf_ = buffer(sizeof(ClsTileDepth) * tiles_ * runs);
   tile_count_ = buffer(sizeof(cl_uint) * tiles_, CL_MEM_ALLOC_HOST_PTR);
   tile_offset_ = buffer(sizeof(cl_uint) * (tiles_ + 1), CL_MEM_ALLOC_HOST_PTR);
