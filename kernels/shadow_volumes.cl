@@ -326,30 +326,50 @@ CLS_INLINE float key_depth(ulong key) {
 #else
 #define CLS_TILE_DEPTH_LAYER_PARAMS
 #endif
-kernel void shadow_tile_depth(global const ulong* vis, constant ClsFrame* frame,
-                              global ClsTileDepth* depth CLS_TILE_DEPTH_LAYER_PARAMS) {
+/* Each tile's range and, where the tile's runs of 8 fit the list entries'
+ * run bits (row_groups: TILE 8 or 16), each run's: per tile 2·CLS_TILE_RUNS
+ * floats, the runs' lo then their hi, each run h's TILE rows together (so
+ * row_groups loads a run's rows as one vector). */
+#define CLS_TILE_RUNS (TILE * TILE / 8)
+#if TILE == 8 || TILE == 16
+#define CLS_RUN_DEPTHS 1
+#else
+#define CLS_RUN_DEPTHS 0
+#endif
+kernel void shadow_tile_depth(global const ulong* vis, constant ClsFrame* frame, global ClsTileDepth* depth,
+                              global float* run_depth CLS_TILE_DEPTH_LAYER_PARAMS) {
   uint t = get_global_id(0);
   const int tiles_x = frame->tiles_x, width = frame->width, height = frame->height;
   if (t >= (uint)(tiles_x * frame->tiles_y)) return;
   int x0 = (int)(t % (uint)tiles_x) * TILE, y0 = (int)(t / (uint)tiles_x) * TILE;
   float lo = INFINITY, hi = -INFINITY;
-  for (int j = y0; j < min(height, y0 + TILE); ++j)
-    for (int i = x0; i < min(width, x0 + TILE); ++i) {
-      ulong key = vis[(size_t)j * width + i];
+  for (int j = y0; j < y0 + TILE; ++j)
+    for (int h = 0; h < TILE / 8; ++h) {
+      float rlo = INFINITY, rhi = -INFINITY;
+      for (int i = x0 + 8 * h; j < height && i < min(width, x0 + 8 * h + 8); ++i) {
+        ulong key = vis[(size_t)j * width + i];
 #if HAS_LAYERS
-      const size_t p = (size_t)j * width + i;
-      const uint kept = min(layer_counts[p], layer_capacity);
-      if (kept > 0u) {
-        const float z0 = key_depth(layer_slots[CLS_LAYER_SLOT(p, 0u, width * height)]);
-        const float z1 = key_depth(layer_slots[CLS_LAYER_SLOT(p, kept - 1u, width * height)]);
-        lo = fmin(lo, fmin(z0, z1));
-        hi = fmax(hi, fmax(z0, z1));
-      }
+        const size_t p = (size_t)j * width + i;
+        const uint kept = min(layer_counts[p], layer_capacity);
+        if (kept > 0u) {
+          const float z0 = key_depth(layer_slots[CLS_LAYER_SLOT(p, 0u, width * height)]);
+          const float z1 = key_depth(layer_slots[CLS_LAYER_SLOT(p, kept - 1u, width * height)]);
+          rlo = fmin(rlo, fmin(z0, z1));
+          rhi = fmax(rhi, fmax(z0, z1));
+        }
 #endif
-      if (key == CLS_BACKGROUND_KEY) continue;
-      float z = key_depth(key);
-      lo = fmin(lo, z);
-      hi = fmax(hi, z);
+        if (key == CLS_BACKGROUND_KEY) continue;
+        float z = key_depth(key);
+        rlo = fmin(rlo, z);
+        rhi = fmax(rhi, z);
+      }
+#if CLS_RUN_DEPTHS
+      global float* runs = run_depth + (size_t)t * (2 * CLS_TILE_RUNS) + h * TILE + (j - y0);
+      runs[0] = rlo;
+      runs[CLS_TILE_RUNS] = rhi;
+#endif
+      lo = fmin(lo, rlo);
+      hi = fmax(hi, rhi);
     }
   depth[t].lo = lo;
   depth[t].hi = hi;
@@ -419,6 +439,26 @@ CLS_INLINE void polygon_screen(constant ClsFrame* frame, global const ClsShadowP
 #endif
 }
 
+/* Whether the polygon's plane, between depths zlo and zhi (key units) over
+ * some pixels, lies beyond every visible point of `td` (z-pass culls it)
+ * or before all of them (z-fail culls it), with margins for rounding and
+ * SPEC §7's ε. */
+/* A macro, so that row_groups runs it on a vector of rows. */
+#if ORTHOGRAPHIC
+#define CLS_DEPTH_SIDES(zlo, zhi, lo, hi, eps, beyond_all, before_all)          \
+  do {                                                                          \
+    (beyond_all) = (zlo) > (hi) + (1e-4f * fabs(hi) + 2.0f * (eps));            \
+    (before_all) = (zhi) < (lo) - (1e-4f * fabs(lo) + 2.0f * (eps));            \
+  } while (0)
+#else
+/* nearer is larger: beyond every visible point, before all of them */
+#define CLS_DEPTH_SIDES(zlo, zhi, lo, hi, eps, beyond_all, before_all)          \
+  do {                                                                          \
+    (beyond_all) = (zhi) < (lo) * (1.0f - 1e-4f) - (eps) * (lo) * (lo);         \
+    (before_all) = (zlo) > (hi) * (1.0f + 1e-4f) + (eps) * (hi) * (hi);         \
+  } while (0)
+#endif
+
 CLS_INLINE int classify_tile(constant ClsFrame* frame, global const ClsShadowPolygon* q, const ClsPolygonScreen* ps,
                              int tx, int ty, ClsTileDepth td, uint zfail, uint cull, float eps,
                              int* constant_count) {
@@ -450,14 +490,8 @@ CLS_INLINE int classify_tile(constant ClsFrame* frame, global const ClsShadowPol
   if (!ps->depth_known) return CLS_TILE_PIXELS;
   const float zhi = ps->za + fmax(ps->zb * i0, ps->zb * i1) + fmax(ps->zc * j0, ps->zc * j1);
   const float zlo = ps->za + fmin(ps->zb * i0, ps->zb * i1) + fmin(ps->zc * j0, ps->zc * j1);
-#if ORTHOGRAPHIC
-  const float lo_margin = 1e-4f * fabs(td.lo) + 2.0f * eps, hi_margin = 1e-4f * fabs(td.hi) + 2.0f * eps;
-  const bool beyond_all = zlo > td.hi + hi_margin, before_all = zhi < td.lo - lo_margin;
-#else
-  /* nearer is larger: beyond every visible point, before all of them */
-  const bool beyond_all = zhi < td.lo * (1.0f - 1e-4f) - eps * td.lo * td.lo;
-  const bool before_all = zlo > td.hi * (1.0f + 1e-4f) + eps * td.hi * td.hi;
-#endif
+  bool beyond_all, before_all;
+  CLS_DEPTH_SIDES(zlo, zhi, td.lo, td.hi, eps, beyond_all, before_all);
   const bool in_front_of_origin = zlo > 0.0f;
   if (cull && (zfail ? before_all : beyond_all)) return CLS_TILE_CULLED;
   if (!full) return CLS_TILE_PIXELS;
@@ -483,23 +517,63 @@ CLS_INLINE int classify_tile(constant ClsFrame* frame, global const ClsShadowPol
 
 /* Which runs of 8 pixels of a tile's rows (bit row·TILE/8 + run, for
  * shadow_count_x8) some ray of which may meet the polygon, by the same
- * generous margins as the tile's own test; all bits where a tile has more
- * than 32 runs. */
-CLS_INLINE uint row_groups(const ClsPolygonScreen* ps, uint edges, int tx, int ty) {
-#if TILE % 8 == 0 && TILE * TILE / 8 <= 32
+ * generous margins as the tile's own test, and, with depth culling, whose
+ * own depth range does not rule it out as the tile's does (a tile across a
+ * silhouette spans near and far points; most of its runs hold only one of
+ * them); all bits where a tile has more than 32 runs. A tile's rows are one
+ * vector (float16 for TILE 16, float8 for TILE 8), one run at a time. */
+#if CLS_RUN_DEPTHS
+#if TILE == 16
+#define ROWS_F float16
+#define ROWS_I int16
+#define ROWS_U uint16
+#define ROWS_LOAD vload16
+#define ROWS_IOTA (float16)(0.0f, 1.0f, 2.0f, 3.0f, 4.0f, 5.0f, 6.0f, 7.0f, 8.0f, 9.0f, 10.0f, 11.0f, 12.0f, 13.0f, 14.0f, 15.0f)
+#define ROWS_BITS (uint16)(0u, 2u, 4u, 6u, 8u, 10u, 12u, 14u, 16u, 18u, 20u, 22u, 24u, 26u, 28u, 30u) /* row · TILE/8 */
+#else
+#define ROWS_F float8
+#define ROWS_I int8
+#define ROWS_U uint8
+#define ROWS_LOAD vload8
+#define ROWS_IOTA (float8)(0.0f, 1.0f, 2.0f, 3.0f, 4.0f, 5.0f, 6.0f, 7.0f)
+#define ROWS_BITS (uint8)(0u, 1u, 2u, 3u, 4u, 5u, 6u, 7u)
+#endif
+CLS_INLINE uint or_lanes(ROWS_U v) {
+#if TILE == 16
+  const uint8 v8 = v.lo | v.hi;
+#else
+  const uint8 v8 = v;
+#endif
+  const uint4 v4 = v8.lo | v8.hi;
+  const uint2 v2 = v4.lo | v4.hi;
+  return v2.x | v2.y;
+}
+#endif
+
+CLS_INLINE uint row_groups(const ClsPolygonScreen* ps, uint edges, int tx, int ty, global const float* run_depth,
+                           uint zfail, uint cull, float eps) {
+#if CLS_RUN_DEPTHS
+  const ROWS_F J = (float)(ty * TILE) + ROWS_IOTA;
   uint groups = 0;
-  for (int r = 0; r < TILE; ++r) {
-    const float j = (float)(ty * TILE + r);
-    for (int h = 0; h < TILE / 8; ++h) {
-      const float i0 = (float)(tx * TILE + 8 * h), i1 = i0 + 7.0f;
-      bool can_pos = true, can_neg = true;
-      for (uint e = 0; e < edges; ++e) {
-        const float a = ps->ea[e] + ps->ec[e] * j, b = ps->eb[e], m = ps->em[e];
-        can_pos = can_pos && a + fmax(b * i0, b * i1) >= -m;
-        can_neg = can_neg && a + fmin(b * i0, b * i1) <= m;
-      }
-      if (can_pos || can_neg) groups |= 1u << (r * (TILE / 8) + h);
+  for (int h = 0; h < TILE / 8; ++h) {
+    const float i0 = (float)(tx * TILE + 8 * h), i1 = i0 + 7.0f;
+    ROWS_I can_pos = (ROWS_I)(-1), can_neg = (ROWS_I)(-1);
+    for (uint e = 0; e < edges; ++e) {
+      const ROWS_F a = ps->ea[e] + ps->ec[e] * J;
+      const float b = ps->eb[e], m = ps->em[e];
+      can_pos &= a + fmax(b * i0, b * i1) >= -m;
+      can_neg &= a + fmin(b * i0, b * i1) <= m;
     }
+    const ROWS_F lo = ROWS_LOAD(0, run_depth + h * TILE), hi = ROWS_LOAD(0, run_depth + CLS_TILE_RUNS + h * TILE);
+    ROWS_I ok = (can_pos | can_neg) & (lo <= hi); /* a run of background only: no lane counts */
+    if (cull && ps->depth_known) {
+      const ROWS_F za = ps->za + ps->zc * J;
+      const ROWS_F zhi = za + fmax(ps->zb * i0, ps->zb * i1), zlo = za + fmin(ps->zb * i0, ps->zb * i1);
+      ROWS_I beyond_all, before_all;
+      CLS_DEPTH_SIDES(zlo, zhi, lo, hi, eps, beyond_all, before_all);
+      ok &= ~(zfail ? before_all : beyond_all);
+    }
+    groups |= or_lanes(select((ROWS_U)(0u), (ROWS_U)(1u) << (ROWS_BITS + (uint)h), ok));
   }
   return groups;
 #else
@@ -514,7 +588,8 @@ CLS_INLINE uint row_groups(const ClsPolygonScreen* ps, uint edges, int tx, int t
  * counts the light's pairs (stats: CLS_SVS_*). In z-pass a drawn near cap is
  * left out (CLS_SVP_DRAWN). */
 kernel void shadow_bin(global const ClsShadowPolygon* polygons, uint count, global const ClsTileDepth* tile_depth,
-                       constant ClsFrame* frame, uint zfail, uint cull, float eps, global uint* tile_count,
+                       global const float* run_depth, constant ClsFrame* frame, uint zfail, uint cull,
+                       uint spans_on, float eps, global uint* tile_count,
                        global int* tile_constant, global uint4* pairs_out, uint capacity, global uint* stats) {
   uint s = get_global_id(0);
   if (s >= count) return;
@@ -528,8 +603,13 @@ kernel void shadow_bin(global const ClsShadowPolygon* polygons, uint count, glob
    * of tiles the columns some ray of which may meet the polygon (a long
    * sliver's bounding box holds many more): for edge signs all +1, every
    * edge's maximum over the tile must reach −M, for all −1 its minimum +M,
-   * and each is monotonic in the column (a bound rounded outward: floor for
-   * the first column, ceil for the last). classify_tile then decides each
+   * and each is monotonic in the column. M is twice classify_tile's margin
+   * m: the spans must hold every tile classify_tile's float test admits,
+   * and the extra m (1e-5 of the edge's terms, in tiles m/|b·T|) is far
+   * above the rounding of the bound and its division (about 1e-7 of them),
+   * so each bound is then rounded inward to whole columns (ceil for the
+   * first, floor for the last; rounding outward kept about one tile too
+   * many at each end of a sliver's span). classify_tile then decides each
    * tile of the spans. */
   const uint edges = CLS_SVP_EDGES(q->flags);
   ClsPolygonScreen ps;
@@ -540,22 +620,25 @@ kernel void shadow_bin(global const ClsShadowPolygon* polygons, uint count, glob
     const float j0 = (float)(ty * TILE), j1 = j0 + T - 1.0f;
     float plo = (float)tx0, phi = (float)tx1, nlo = (float)tx0, nhi = (float)tx1; /* s = +1, s = −1 */
     for (uint e = 0; e < edges; ++e) {
-      const float a = ps.ea[e], b = ps.eb[e], m = ps.em[e];
+      const float a = ps.ea[e], b = ps.eb[e], M = 2.0f * ps.em[e];
       const float rmax = a + fmax(ps.ec[e] * j0, ps.ec[e] * j1), rmin = a + fmin(ps.ec[e] * j0, ps.ec[e] * j1);
-      /* max over the tile ≥ −m: b > 0: rmax + b·(T·tx + T − 1) ≥ −m; b < 0: rmax + b·T·tx ≥ −m */
-      if (b > 0.0f) plo = fmax(plo, floor((-m - rmax - b * (T - 1.0f)) / (b * T)));
-      else if (b < 0.0f) phi = fmin(phi, ceil((-m - rmax) / (b * T)));
-      else if (rmax < -m) phi = -1.0f;
-      /* min over the tile ≤ m: b > 0: rmin + b·T·tx ≤ m; b < 0: rmin + b·(T·tx + T − 1) ≤ m */
-      if (b > 0.0f) nhi = fmin(nhi, ceil((m - rmin) / (b * T)));
-      else if (b < 0.0f) nlo = fmax(nlo, floor((m - rmin - b * (T - 1.0f)) / (b * T)));
-      else if (rmin > m) nhi = -1.0f;
+      /* max over the tile ≥ −M: b > 0: rmax + b·(T·tx + T − 1) ≥ −M; b < 0: rmax + b·T·tx ≥ −M */
+      if (b > 0.0f) plo = fmax(plo, ceil((-M - rmax - b * (T - 1.0f)) / (b * T)));
+      else if (b < 0.0f) phi = fmin(phi, floor((-M - rmax) / (b * T)));
+      else if (rmax < -M) phi = -1.0f;
+      /* min over the tile ≤ M: b > 0: rmin + b·T·tx ≤ M; b < 0: rmin + b·(T·tx + T − 1) ≤ M */
+      if (b > 0.0f) nhi = fmin(nhi, floor((M - rmin) / (b * T)));
+      else if (b < 0.0f) nlo = fmax(nlo, ceil((M - rmin - b * (T - 1.0f)) / (b * T)));
+      else if (rmin > M) nhi = -1.0f;
     }
     /* the union of the two spans, as one or two column ranges */
     int spans[4] = {(int)fmax(plo, (float)tx0), (int)fmin(phi, (float)tx1), (int)fmax(nlo, (float)tx0),
                     (int)fmin(nhi, (float)tx1)};
     if (!(plo <= phi)) { spans[0] = 1; spans[1] = 0; }
     if (!(nlo <= nhi)) { spans[2] = 1; spans[3] = 0; }
+    if (!spans_on) { /* every tile of the box (tests: the spans hold every tile met) */
+      spans[0] = tx0; spans[1] = tx1; spans[2] = 1; spans[3] = 0;
+    }
     if (spans[0] <= spans[1] && spans[2] <= spans[3] && spans[2] <= spans[1] + 1 && spans[0] <= spans[3] + 1) {
       spans[0] = min(spans[0], spans[2]); spans[1] = max(spans[1], spans[3]);
       spans[2] = 1; spans[3] = 0;
@@ -578,7 +661,7 @@ kernel void shadow_bin(global const ClsShadowPolygon* polygons, uint count, glob
         } else {
           atomic_inc(&tile_count[t]);
           uint slot = atomic_inc(&stats[CLS_SVS_SLOTS]);
-          if (slot < capacity) pairs_out[slot] = (uint4)(t, s, row_groups(&ps, edges, tx, ty), 0u);
+          if (slot < capacity) pairs_out[slot] = (uint4)(t, s, row_groups(&ps, edges, tx, ty, run_depth + (size_t)t * (2 * CLS_TILE_RUNS), zfail, cull, eps), 0u);
         }
       }
   }
@@ -738,6 +821,39 @@ CLS_INLINE int8 edge_sign_x8(float4 plane, uint flip, float8 rx, float8 ry, floa
   return select(select((int8)(tie), (int8)(-1), v < 0.0f), (int8)(1), v > 0.0f);
 }
 
+/* crossing_count for eight lanes at once (hit: the lanes whose rays meet
+ * the polygon, −1; s: their common edge sign). The dot products are the
+ * scalar ones written out with contraction off, which is what dot() is on
+ * PoCL, so every lane gets crossing_count's value bit for bit (tested
+ * against shadow_count). */
+CLS_INLINE int8 crossing_count_x8(global const ClsShadowPolygon* q, int8 s, int8 hit, float8 OX, float8 OY,
+                                  float8 OZ, float8 PX, float8 PY, float8 PZ, uint8 own, uint zfail, float eps) {
+#pragma OPENCL FP_CONTRACT OFF
+  const uint flags = q->flags;
+  const int8 c = -s * q->weight; /* +m entering, −m leaving */
+  const int8 positive = s > 0;
+  const uint kind = CLS_SVP_KIND(flags);
+  if (kind == CLS_SVP_FAR) { /* at t = +∞ where s agrees with det[δ]; behind every P */
+    if (!zfail) return (int8)(0);
+    const int8 far_positive = (int8)((flags & CLS_SVP_FAR_POSITIVE) != 0 ? -1 : 0);
+    return select((int8)(0), -c, hit & (positive == far_positive));
+  }
+  const float3 n = q->normal.xyz, A = q->anchor.xyz;
+  const float8 g = n.x * (A.x - OX) + n.y * (A.y - OY) + n.z * (A.z - OZ);
+  /* the line meets it in front of the origin */
+  const int8 live = hit & select(g < 0.0f, g > 0.0f, positive);
+  if (!any(live)) return (int8)(0);
+  const float8 fP = n.x * (PX - A.x) + n.y * (PY - A.y) + n.z * (PZ - A.z);
+  /* P's own cap: z-pass does not cross it, z-fail does; a volume the ray
+   * leaves at P is P's own, discounted */
+  const int8 own_cap = kind == CLS_SVP_NEAR ? (((uint8)(q->triangle) == own) | (fabs(fP) <= eps * q->normal.w))
+                                            : (int8)(0);
+  const int8 own_value = zfail ? -max(c, (int8)(0)) : min(c, (int8)(0));
+  const int8 front = (fP != 0.0f) & ((fP > 0.0f) == positive);
+  const int8 crossed = zfail ? select(-c, (int8)(0), front) : select((int8)(0), c, front);
+  return select((int8)(0), select(crossed, own_value, own_cap), live);
+}
+
 /* shadow_count for 8 pixels of a tile's row per work-item: the polygons'
  * edges are tested on all 8 rays at once and most polygons of a list miss
  * all 8, so a list is read once per 8 pixels; the lanes a polygon meets go
@@ -760,7 +876,7 @@ kernel void shadow_count_x8(global const ulong* vis, global const float4* positi
   if (i0 >= width || j >= frame->height) return;
   const uint first = tile_offset[tile], last = tile_offset[tile + 1];
   const int constant_count = tile_constant[tile];
-  float3 o[8], P[8];
+  float ox[8], oy[8], oz[8], px[8], py[8], pz[8];
   uint own[8];
   int count[8];
   float rx[8], ry[8], rz[8];
@@ -770,7 +886,7 @@ kernel void shadow_count_x8(global const ulong* vis, global const float4* positi
     live[l] = 0;
     count[l] = 0;
     own[l] = 0xFFFFFFFFu;
-    o[l] = P[l] = (float3)(0.0f);
+    ox[l] = oy[l] = oz[l] = px[l] = py[l] = pz[l] = 0.0f;
     rx[l] = ry[l] = rz[l] = 0.0f;
     if (i >= width) continue;
     const ulong key = vis[(size_t)j * width + i];
@@ -778,17 +894,19 @@ kernel void shadow_count_x8(global const ulong* vis, global const float4* positi
     const uint t = (uint)key;
     ClsTriangle tri = triangles[t];
     float3 P0 = positions[tri.v0].xyz, P1 = positions[tri.v1].xyz, P2 = positions[tri.v2].xyz;
-    float3 d;
-    pixel_ray_w1(frame, (float)i, (float)j, &o[l], &d);
-    float3 b = ray_barycentrics_w1(o[l], d, P0, P1, P2, (setup[t].flags & CLS_TRI_SLIVER) != 0);
-    P[l] = v3_blend_w1(P0, P1, P2, b);
+    float3 o, d;
+    pixel_ray_w1(frame, (float)i, (float)j, &o, &d);
+    float3 b = ray_barycentrics_w1(o, d, P0, P1, P2, (setup[t].flags & CLS_TRI_SLIVER) != 0);
+    float3 P = v3_blend_w1(P0, P1, P2, b);
+    ox[l] = o.x; oy[l] = o.y; oz[l] = o.z;
+    px[l] = P.x; py[l] = P.y; pz[l] = P.z;
     own[l] = t;
     live[l] = -1;
     count[l] = constant_count;
     if (!zfail && !(setup[t].flags & CLS_CAP_LISTED_FLAGS))
-      count[l] += own_cap_count(frame, casters, facing, welded, triangle_caster[t], o[l]);
+      count[l] += own_cap_count(frame, casters, facing, welded, triangle_caster[t], o);
 #if ORTHOGRAPHIC
-    rx[l] = o[l].x; ry[l] = o[l].y; rz[l] = o[l].z;
+    rx[l] = o.x; ry[l] = o.y; rz[l] = o.z;
 #else
     rx[l] = d.x; ry[l] = d.y; rz[l] = d.z;
 #endif
@@ -799,7 +917,11 @@ kernel void shadow_count_x8(global const ulong* vis, global const float4* positi
   const float w = 0.0f;
 #endif
   const float8 RX = vload8(0, rx), RY = vload8(0, ry), RZ = vload8(0, rz);
+  const float8 OX = vload8(0, ox), OY = vload8(0, oy), OZ = vload8(0, oz);
+  const float8 PX = vload8(0, px), PY = vload8(0, py), PZ = vload8(0, pz);
+  const uint8 OWN = vload8(0, own);
   const int8 LIVE = vload8(0, live);
+  int8 COUNT = vload8(0, count);
   const uint group = 1u << (k & 31u); /* this work-item's run of 8 (row_groups) */
   for (uint n = first; n < last; ++n) {
     if (!(tile_groups[n] & group)) continue;
@@ -810,12 +932,9 @@ kernel void shadow_count_x8(global const ulong* vis, global const float4* positi
     for (uint e = 1; e < edges && any(hit); ++e)
       hit &= edge_sign_x8(q->edge[e], CLS_SVP_FLIP(flags, e), RX, RY, RZ, w) == s;
     if (!any(hit)) continue;
-    int sl[8], hl[8];
-    vstore8(s, 0, sl);
-    vstore8(hit, 0, hl);
-    for (int l = 0; l < 8; ++l)
-      if (hl[l]) count[l] += crossing_count(q, sl[l], o[l], P[l], own[l], zfail, eps);
+    COUNT += crossing_count_x8(q, s, hit, OX, OY, OZ, PX, PY, PZ, OWN, zfail, eps);
   }
+  vstore8(COUNT, 0, count);
   for (int l = 0; l < 8 && i0 + l < width; ++l) {
     const size_t p = (size_t)j * width + i0 + l;
     mask[p] = (mask[p] & keep) | (live[l] && count[l] > 0 ? 1u << bit : 0u);

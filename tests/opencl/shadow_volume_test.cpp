@@ -158,13 +158,14 @@ struct Rig {
   std::vector<std::unique_ptr<Pass>> passes;
   ShadowVolumesPass* shadow = nullptr;
 
-  static KernelOptions keep() {
+  static KernelOptions keep(int tile) {
     KernelOptions o;
     o.keep_visibility = true;
+    o.tile = tile;
     return o;
   }
-  Rig(const Scene& s, const SceneGeometry& g, ShadowVolumeOptions options = {})
-      : features(Features::of(s, g, keep(), FrameOutput::Linear)),
+  Rig(const Scene& s, const SceneGeometry& g, ShadowVolumeOptions options = {}, int tile = 16)
+      : features(Features::of(s, g, keep(tile), FrameOutput::Linear)),
         scene(runtime().context, s, g, features),
         buffers(runtime().context, scene, features),
         stream(runtime().context,
@@ -593,6 +594,28 @@ TEST(ShadowVolume, DepthCullingChangesNoBit) {
   }
 }
 
+// The tile rows' column spans (rounded inward, with twice the tile test's
+// margin) hold every tile the tile test admits: binning each polygon over
+// its whole box meets and keeps the same pairs and gives the same mask.
+TEST(ShadowVolume, RowSpansHoldEveryTileMet) {
+  for (ShadowMethod m : {ShadowMethod::ZPass, ShadowMethod::ZFail}) {
+    TestScene t = sphere_scene(point_light({1.5, 4, 1}, m));
+    add_mesh(t.scene, t.geometry, soup(60, 0.2, 0.4, 1.8, 21));
+    ShadowVolumeOptions box;
+    box.row_spans = false;
+    Rig spans(t.scene, t.geometry), whole(t.scene, t.geometry, box);
+    const std::vector<uint32_t> a = spans.render(), b = whole.render();
+    EXPECT_EQ(a, b) << method_name(m);
+    const ShadowLightStats &sa = spans.shadow->stats()[0], &sb = whole.shadow->stats()[0];
+    std::printf("[row spans, %s] %llu pairs in the spans, %llu in the boxes; %llu met, %llu kept\n", method_name(m),
+                (unsigned long long)sa.pairs, (unsigned long long)sb.pairs, (unsigned long long)sa.met,
+                (unsigned long long)sa.kept);
+    EXPECT_EQ(sa.met, sb.met) << method_name(m);
+    EXPECT_EQ(sa.kept, sb.kept) << method_name(m);
+    EXPECT_LT(sa.pairs, sb.pairs) << "the spans should leave out some tiles of the boxes here";
+  }
+}
+
 // shadow_count_x8 gives shadow_count's mask bit for bit.
 TEST(ShadowVolume, EightWideCountsTheSame) {
   std::vector<std::pair<const char*, TestScene>> cases;
@@ -602,17 +625,18 @@ TEST(ShadowVolume, EightWideCountsTheSame) {
   ortho.scene.camera.projection = Projection::Orthographic;
   ortho.scene.camera.height = 5;
   cases.push_back({"orthographic", ortho});
-  for (auto& [what, t] : cases) {
-    ShadowVolumeOptions scalar;
-    scalar.eight_wide = false;
-    Rig a(t.scene, t.geometry), b(t.scene, t.geometry, scalar);
-    const std::vector<uint32_t> ma = a.render(), mb = b.render();
-    size_t shadowed = 0;
-    for (uint32_t m : ma) shadowed += m != 0;
-    std::printf("[8-wide, %s] %zu pixels in shadow\n", what, shadowed);
-    EXPECT_GT(shadowed, 100u) << what;
-    EXPECT_EQ(ma, mb) << what;
-  }
+  for (auto& [what, t] : cases)
+    for (int tile : {16, 8}) {  // row_groups' run bits: 16 rows of 2 runs, 8 rows of 1
+      ShadowVolumeOptions scalar;
+      scalar.eight_wide = false;
+      Rig a(t.scene, t.geometry, {}, tile), b(t.scene, t.geometry, scalar, tile);
+      const std::vector<uint32_t> ma = a.render(), mb = b.render();
+      size_t shadowed = 0;
+      for (uint32_t m : ma) shadowed += m != 0;
+      std::printf("[8-wide, %s, tile %d] %zu pixels in shadow\n", what, tile, shadowed);
+      EXPECT_GT(shadowed, 100u) << what;
+      EXPECT_EQ(ma, mb) << what << ", tile " << tile;
+    }
 }
 
 TEST(ShadowVolume, SeveralLightsKeepTheirOwnBits) {
