@@ -56,10 +56,12 @@ set(CLSHADE_KERNELS
   kernels/polygon_stage.cl
   kernels/setup.cl
   kernels/raster.cl
+  kernels/texture_lanes.h
   kernels/texture_sampling.h
   kernels/texture_coords.h
   kernels/bump.h
   kernels/solid_noise.h
+  kernels/texture_stage_x8.h
   kernels/surface_textures.h
   kernels/shade.cl
   kernels/shade_x8.cl

@@ -18,12 +18,7 @@
  * LOD derivatives (reftex); tests/opencl/texture_test.cpp.
  * Switches: TEX_MAPPINGS (bit mask of CLS_UVMAP_*), TEX_MAPPING_ONLY.
  */
-#ifndef TEX_MAPPINGS
-#define TEX_MAPPINGS 15
-#endif
-#define TEX_USES_MAPPING(m) ((TEX_MAPPINGS >> (m)) & 1)
-#define CLS_TWO_PI 6.28318530717958648f
-#define CLS_PI 3.14159265358979324f
+/* TEX_MAPPINGS, TEX_USES_MAPPING: kernels/texture_lanes.h */
 
 /* The pixel's four corners, (x, y) offsets from its centre, in order around it. */
 #define CLS_CORNER_X(k) ((k) == 0 || (k) == 3 ? -0.5f : 0.5f)
@@ -112,44 +107,18 @@ CLS_INLINE int tex_axis(const ClsTexture* tx, global const ClsObjectSpace* os) {
   return tx->axis >= 0 ? tx->axis : (int)os->box_lo.w;
 }
 
-/* SPEC §5's computed mappings at object-space p, before scale_uv and offset. */
+/* SPEC §5's computed mappings at object-space p, before scale_uv and offset
+ * (texture_lanes.h: one implementation for both widths). */
 CLS_INLINE float2 computed_uv(uint mapping, int axis, float3 p, float3 lo, float3 hi) {
-#ifdef TEX_MAPPING_ONLY
-  mapping = TEX_MAPPING_ONLY;
-#endif
-  const float3 ext = hi - lo, q = p - 0.5f * (lo + hi);
-  const float v_up = (p.y - lo.y) / ext.y;
-  if (mapping == CLS_UVMAP_PLANAR) {
-    if (axis == CLS_AXIS_Y) return (float2)((p.x - lo.x) / ext.x, (hi.z - p.z) / ext.z);
-    if (axis == CLS_AXIS_X) return (float2)((hi.z - p.z) / ext.z, v_up);
-    return (float2)((p.x - lo.x) / ext.x, v_up);
-  }
-  const float u = 0.5f + atan2(q.x, q.z) / CLS_TWO_PI;
-  if (mapping == CLS_UVMAP_CYLINDRICAL) return (float2)(u, v_up);
-  const float r = length(q);
-  return (float2)(u, r > 0.0f ? 0.5f + asin(clamp(q.y / r, -1.0f, 1.0f)) / CLS_PI : 0.5f);
+  const vec2_w1 uv = computed_uv_w1(mapping, axis, p, lo, hi);
+  return (float2)(uv.x, uv.y);
 }
 
 /* J(p)·dp: the computed mapping's change along the object-space vector dp,
  * before scale_uv; `*infinite` where J is. */
 CLS_INLINE float2 computed_uv_change(uint mapping, int axis, float3 p, float3 lo, float3 hi, float3 dp, int* infinite) {
-#ifdef TEX_MAPPING_ONLY
-  mapping = TEX_MAPPING_ONLY;
-#endif
-  const float3 ext = hi - lo, q = p - 0.5f * (lo + hi);
-  const float dv_up = dp.y / ext.y;
-  if (mapping == CLS_UVMAP_PLANAR) {
-    if (axis == CLS_AXIS_Y) return (float2)(dp.x / ext.x, -dp.z / ext.z);
-    if (axis == CLS_AXIS_X) return (float2)(-dp.z / ext.z, dv_up);
-    return (float2)(dp.x / ext.x, dv_up);
-  }
-  const float rho2 = q.x * q.x + q.z * q.z; /* distance² from the axis */
-  *infinite |= !(rho2 > 0.0f);
-  const float du = (q.z * dp.x - q.x * dp.z) / (CLS_TWO_PI * rho2);
-  if (mapping == CLS_UVMAP_CYLINDRICAL) return (float2)(du, dv_up);
-  /* v = ½ + asin(q.y/r)/π: dv = (r²·dq.y − q.y·(q·dq)) / (π·ρ·r²) */
-  const float r2 = rho2 + q.y * q.y;
-  return (float2)(du, (r2 * dp.y - q.y * dot(q, dp)) / (CLS_PI * sqrt(rho2) * r2));
+  const vec2_w1 duv = computed_uv_change_w1(mapping, axis, p, lo, hi, dp, infinite);
+  return (float2)(duv.x, duv.y);
 }
 
 /* The mesh-uv interpolation's change for a world-space change dP on the plane. */

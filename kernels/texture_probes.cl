@@ -93,4 +93,31 @@ kernel void probe_texture_layout(global uint* out) {
   out[9] = __builtin_offsetof(ClsObjectSpace, box_lo);
 }
 
+/* texture_lanes.h at both widths: per work-item 8 cases (count a multiple
+ * of 8). in[k] = (y, x, p.x, p.y), in2[k] = (p.z, mapping, axis, unused)
+ * with the box of object_space[0]; out[k] = (atan2 width 1, width 8,
+ * u, v width 1), out2[k] = (u, v width 8, unused, unused). */
+kernel void probe_texture_lanes(global const ClsObjectSpace* object_space, global const float4* in,
+                                global const float4* in2, global float4* out, global float4* out2, uint count) {
+  const uint g = get_global_id(0), k0 = 8 * g;
+  if (k0 >= count) return;
+  const float3 lo = object_space->box_lo.xyz, hi = object_space->box_hi.xyz;
+  float y[8], x[8], px[8], py[8], pz[8];
+  for (int k = 0; k < 8; ++k) {
+    const float4 a = in[k0 + k], b = in2[k0 + k];
+    y[k] = a.x, x[k] = a.y, px[k] = a.z, py[k] = a.w, pz[k] = b.x;
+  }
+  const uint mapping = (uint)in2[k0].y; /* one mapping per group of 8 */
+  const int axis = (int)in2[k0].z;
+  const float8 a8 = poly_atan2_w8(vload8(0, y), vload8(0, x));
+  const vec2_w8 uv8 = computed_uv_w8(mapping, axis, v3_w8(vload8(0, px), vload8(0, py), vload8(0, pz)), lo, hi);
+  float a8s[8], u8[8], v8[8];
+  vstore8(a8, 0, a8s), vstore8(uv8.x, 0, u8), vstore8(uv8.y, 0, v8);
+  for (int k = 0; k < 8; ++k) {
+    const vec2_w1 uv1 = computed_uv_w1(mapping, axis, (float3)(px[k], py[k], pz[k]), lo, hi);
+    out[k0 + k] = (float4)(poly_atan2_w1(y[k], x[k]), a8s[k], uv1.x, uv1.y);
+    out2[k0 + k] = (float4)(u8[k], v8[k], 0.0f, 0.0f);
+  }
+}
+
 #endif

@@ -28,18 +28,22 @@
  * than this takes the texture's mean, as one reaching the horizon does. */
 #define CLS_AREA_MAX_TEXELS (1 << 20)
 
-/* A texel of a colour level: linear RGB. */
-CLS_INLINE float3 tex_fetch(global const uchar* texels, ClsTexLevel lv, int i, int r) {
-  const size_t k = (size_t)r * (size_t)lv.width + (size_t)i;
+/* Texel k of the colour level whose first byte is `offset`: linear RGB. */
+CLS_INLINE float3 tex_fetch_at(global const uchar* texels, uint offset, size_t k) {
 #if TEXEL_FORMAT == CLS_TEXELS_HALF
-  return vload_half4(k, (global const half*)(texels + lv.offset)).xyz;
+  return vload_half4(k, (global const half*)(texels + offset)).xyz;
 #elif TEXEL_FORMAT == CLS_TEXELS_SRGB8
-  uchar4 c = ((global const uchar4*)(texels + lv.offset))[k];
+  uchar4 c = ((global const uchar4*)(texels + offset))[k];
   global const float* decode = (global const float*)texels; /* the exact curve at the 256 codes */
   return (float3)(decode[c.x], decode[c.y], decode[c.z]);
 #else
-  return ((global const float4*)(texels + lv.offset))[k].xyz;
+  return ((global const float4*)(texels + offset))[k].xyz;
 #endif
+}
+
+/* A texel of a colour level: linear RGB. */
+CLS_INLINE float3 tex_fetch(global const uchar* texels, ClsTexLevel lv, int i, int r) {
+  return tex_fetch_at(texels, lv.offset, (size_t)r * (size_t)lv.width + (size_t)i);
 }
 
 /* A texel of a height map (one float per texel, never decoded). */
@@ -47,32 +51,14 @@ CLS_INLINE float height_fetch(global const uchar* texels, ClsTexLevel lv, int i,
   return ((global const float*)(texels + lv.offset))[(size_t)r * (size_t)lv.width + (size_t)i];
 }
 
-/* An integer index i (held in a float, any size) brought into [0, n − 1]:
- * repeat floor-mod n, clamp, mirror (k = i mod 2n; k < n ? k : 2n − 1 − k).
- * Exact for every finite i: indices within one period (the common case,
- * bilinear's coordinates having been shifted by whole periods) take no
- * division, others below 2^24 an integer remainder, larger ones fmod
- * (exact); fmod on every fetch made a textured frame 2× slower. */
-CLS_INLINE int tex_wrap(float i, int n, uint wrap) {
-#ifdef TEX_WRAP_ONLY
-  wrap = TEX_WRAP_ONLY;
-#endif
-  if (TEX_USES_WRAP(CLS_WRAP_CLAMP) && wrap == CLS_WRAP_CLAMP) return (int)clamp(i, 0.0f, (float)(n - 1));
-  const int mirror = TEX_USES_WRAP(CLS_WRAP_MIRROR) && wrap == CLS_WRAP_MIRROR;
-  const int period = mirror ? 2 * n : n;
-  int k;
-  if (i >= 0.0f && i < (float)period) {
-    k = (int)i;
-  } else if (fabs(i) < 16777216.0f) {
-    k = (int)i % period;
-    if (k < 0) k += period;
-  } else {
-    float f = fmod(i, (float)period);
-    if (f < 0.0f) f += (float)period;
-    k = min((int)f, period - 1);
-  }
-  return mirror && k >= n ? 2 * n - 1 - k : k;
-}
+/* The arithmetic both widths share: kernels/texture_lanes.h. */
+#define CLS_WIDTH 1
+#include "texture_lanes.h"
+#define CLS_WIDTH 8
+#include "texture_lanes.h"
+
+CLS_INLINE int tex_wrap(float i, int n, uint wrap) { return tex_wrap_w1(i, n, wrap); }
+CLS_INLINE float tex_period_shift(float x, int n, uint wrap) { return tex_period_shift_w1(x, n, wrap); }
 
 /* Nearest on one level at texel coordinates (s, t): texel ⌊s⌋, ⌊t⌋. */
 CLS_INLINE float3 tex_nearest(global const uchar* texels, ClsTexLevel lv, float s, float t, uint wrap) {
@@ -81,39 +67,9 @@ CLS_INLINE float3 tex_nearest(global const uchar* texels, ClsTexLevel lv, float 
   return tex_fetch(texels, lv, tex_wrap(floor(s), lv.width, wrap), tex_wrap(floor(t), lv.height, wrap));
 }
 
-/* A texel coordinate at least one period of the wrap (repeat: W, mirror:
- * 2W) from 0 moved by whole periods to within one (fmod is exact, and keeps
- * the sign): the same texels and weights, with the digits a huge coordinate
- * would lose in s − ½. Smaller ones stay as they are (adding a period to a
- * small negative s would round it). */
-CLS_INLINE float tex_period_shift(float x, int n, uint wrap) {
-#ifdef TEX_WRAP_ONLY
-  wrap = TEX_WRAP_ONLY;
-#endif
-  if (wrap == CLS_WRAP_CLAMP) return x;
-  const float period = (wrap == CLS_WRAP_MIRROR ? 2.0f : 1.0f) * (float)n;
-  if (fabs(x) >= period) x = fmod(x, period); /* rare: a branch, not a select */
-  return x;
-}
-
-/* The four texels around (s − ½, t − ½) and their weights (OpenGL's rule). */
-typedef struct {
-  int i0, i1, r0, r1;
-  float a, b; /* weights of i1 and r1 */
-} ClsBilinear;
-
+typedef Bilinear_w1 ClsBilinear;
 CLS_INLINE ClsBilinear tex_bilinear_footprint(ClsTexLevel lv, float s, float t, uint wrap) {
-  s = tex_period_shift(isfinite(s) ? s : 0.0f, lv.width, wrap);
-  t = tex_period_shift(isfinite(t) ? t : 0.0f, lv.height, wrap);
-  const float x = s - 0.5f, y = t - 0.5f, fx = floor(x), fy = floor(y);
-  ClsBilinear f;
-  f.a = x - fx;
-  f.b = y - fy;
-  f.i0 = tex_wrap(fx, lv.width, wrap);
-  f.i1 = tex_wrap(fx + 1.0f, lv.width, wrap);
-  f.r0 = tex_wrap(fy, lv.height, wrap);
-  f.r1 = tex_wrap(fy + 1.0f, lv.height, wrap);
-  return f;
+  return tex_bilinear_footprint_w1(lv.width, lv.height, s, t, wrap);
 }
 
 CLS_INLINE float3 tex_bilinear(global const uchar* texels, ClsTexLevel lv, float s, float t, uint wrap) {
@@ -130,16 +86,9 @@ CLS_INLINE float height_bilinear(global const uchar* texels, ClsTexLevel lv, flo
   return (1.0f - f.b) * bottom + f.b * top;
 }
 
-/* λ = log2 ρ, ρ = max(√(s_x² + t_x²), √(s_y² + t_y²)) in level-0 texels;
- * uv_dx = ∂(u, v)/∂x, uv_dy = ∂(u, v)/∂y. +∞ where they are not finite. */
+/* λ at level 0 from ∂(u, v)/∂x, ∂(u, v)/∂y (texture_lanes.h). */
 CLS_INLINE float tex_lambda(float2 uv_dx, float2 uv_dy, ClsTexLevel lv0) {
-  const float2 size = (float2)((float)lv0.width, (float)lv0.height);
-  const float2 sx = uv_dx * size, sy = uv_dy * size;
-  const float rho2 = fmax(dot(sx, sx), dot(sy, sy));
-  /* log2 ρ = ½·log2 ρ² by shading_terms.h's polynomial (4e-8) for a normal ρ²;
-   * the library's log2 otherwise (0, denormals: λ → −∞ or very negative) */
-  if (!isfinite(rho2)) return INFINITY;
-  return rho2 >= FLT_MIN ? 0.5f * poly_log2_w1(rho2) : 0.5f * log2(rho2);
+  return tex_lambda_w1(v2_w1(uv_dx.x, uv_dx.y), v2_w1(uv_dy.x, uv_dy.y), (float2)((float)lv0.width, (float)lv0.height));
 }
 
 /* Bilinear on level k at texture coordinates (u, v): (s, t) = (u·W_k, v·H_k). */
@@ -151,14 +100,12 @@ CLS_INLINE float3 tex_level_bilinear(global const uchar* texels, ClsTexLevel lv,
  * ⌊λ⌋ and ⌊λ⌋ + 1 blended by λ − ⌊λ⌋. `lv` points at the image's level 0. */
 CLS_INLINE float3 tex_trilinear(global const uchar* texels, global const ClsTexLevel* lv, int levels, float2 uv,
                                 float lambda, uint wrap) {
-  const int L = levels - 1;
-  if (isnan(lambda)) lambda = INFINITY; /* as the reference: a NaN λ is +∞ */
-  if (!(lambda > 0.0f)) return tex_level_bilinear(texels, lv[0], uv, wrap);
-  if (lambda >= (float)L) return tex_level_bilinear(texels, lv[L], uv, wrap);
-  const float k = floor(lambda), f = lambda - k;
-  const int k0 = (int)k;
-  float3 a = tex_level_bilinear(texels, lv[k0], uv, wrap), b = tex_level_bilinear(texels, lv[k0 + 1], uv, wrap);
-  return (1.0f - f) * a + f * b;
+  float f;
+  int blend;
+  const int k0 = tex_trilinear_level_w1(lambda, levels - 1, &f, &blend);
+  const float3 a = tex_level_bilinear(texels, lv[k0], uv, wrap);
+  if (!blend) return a;
+  return (1.0f - f) * a + f * tex_level_bilinear(texels, lv[k0 + 1], uv, wrap);
 }
 
 #if TEX_USES_FILTER(CLS_FILTER_AREA)
