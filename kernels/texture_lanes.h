@@ -115,11 +115,9 @@ CLS_INLINE real_t W(tex_lambda)(W(vec2) uv_dx, W(vec2) uv_dy, float2 size) {
 
 /* An integer index i (held in a float, any size) brought into [0, n − 1]
  * (n per lane: each lane's level): repeat floor-mod n, clamp, mirror
- * (k = i mod 2n; k < n ? k : 2n − 1 − k). Exact for every finite i:
- * indices within one period (the common case, bilinear's coordinates
- * having been shifted by whole periods) take no division, others below
- * 2^24 an integer remainder, larger ones fmod (exact); fmod on every fetch
- * made a textured frame 2× slower. */
+ * (k = i mod 2n; k < n ? k : 2n − 1 − k). Exact for every finite i
+ * (i is integer-valued: a floor); fmod on every fetch made a textured
+ * frame 2× slower. */
 CLS_INLINE int_t W(tex_wrap)(real_t i, int_t n, uint wrap) {
 #ifdef TEX_WRAP_ONLY
   wrap = TEX_WRAP_ONLY;
@@ -128,18 +126,22 @@ CLS_INLINE int_t W(tex_wrap)(real_t i, int_t n, uint wrap) {
   const int mirror = TEX_USES_WRAP(CLS_WRAP_MIRROR) && wrap == CLS_WRAP_MIRROR;
   const int_t period = mirror ? 2 * n : n;
   const real_t fperiod = CONVERT_REAL(period);
-  const mask_t inside = i >= 0.0f && i < fperiod;
-  int_t k = CONVERT_INT(select((real_t)(0.0f), i, inside));
-  if (!ALL(inside)) {
+  /* within one period either side (bilinear's neighbours, the last
+   * levels' few texels): one addition; farther, below 2^24, an integer
+   * remainder (a division per lane at width 8); beyond that, fmod */
+  const mask_t inside = i >= 0.0f && i < fperiod, near = i >= -fperiod && i < 2.0f * fperiod;
+  const int_t kn = CONVERT_INT(select((real_t)(0.0f), i, near));
+  int_t k = select(kn, select(kn - period, kn + period, kn < 0), !inside);
+  if (!ALL(near)) {
     const mask_t small = fabs(i) < 16777216.0f;
     int_t r = CONVERT_INT(select((real_t)(0.0f), i, small)) % period;
     r = select(r, r + period, r < 0);
-    if (!ALL(inside | small)) {
+    if (!ALL(near | small)) {
       real_t f = fmod(select((real_t)(0.0f), i, !small), fperiod);
       f = select(f, f + fperiod, f < 0.0f);
       r = select(r, min(CONVERT_INT(f), period - 1), !small);
     }
-    k = select(r, k, inside);
+    k = select(r, k, near);
   }
   return mirror ? select(k, 2 * n - 1 - k, k >= n) : k;
 }

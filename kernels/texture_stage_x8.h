@@ -27,7 +27,8 @@ CLS_INLINE vec3_w8 tex_gather_w8(global const uchar* texels, uint8 offset, int8 
 }
 
 /* Each lane's level of the table lv (level[k]; lanes not `live` take
- * level 0, so their fetches stay inside the texture). */
+ * level 0, so their fetches stay inside the texture): sizes by SPEC §5's
+ * rule, W_k = max(1, ⌊W_0 / 2^k⌋), only the offsets read per lane. */
 typedef struct {
   int8 width, height;
   uint8 offset;
@@ -35,18 +36,12 @@ typedef struct {
 
 CLS_INLINE ClsLevels_w8 tex_levels_w8(global const ClsTexLevel* lv, int8 level, int8 live) {
   level = select((int8)(0), level, live);
-#define CLS_LEVEL_W(k) lv[level.s##k].width
-#define CLS_LEVEL_H(k) lv[level.s##k].height
-#define CLS_LEVEL_OFF(k) lv[level.s##k].offset
+  const ClsTexLevel lv0 = lv[0];
   ClsLevels_w8 r;
-#define CLS_LANES8(T, F) (T)(F(0), F(1), F(2), F(3), F(4), F(5), F(6), F(7))
-  r.width = CLS_LANES8(int8, CLS_LEVEL_W);
-  r.height = CLS_LANES8(int8, CLS_LEVEL_H);
-  r.offset = CLS_LANES8(uint8, CLS_LEVEL_OFF);
-#undef CLS_LANES8
-#undef CLS_LEVEL_W
-#undef CLS_LEVEL_H
-#undef CLS_LEVEL_OFF
+  r.width = max((int8)(1), (int8)(lv0.width) >> level);
+  r.height = max((int8)(1), (int8)(lv0.height) >> level);
+  r.offset = (uint8)(lv[level.s0].offset, lv[level.s1].offset, lv[level.s2].offset, lv[level.s3].offset,
+                     lv[level.s4].offset, lv[level.s5].offset, lv[level.s6].offset, lv[level.s7].offset);
   return r;
 }
 
