@@ -8,7 +8,8 @@
  * Phong evaluates the equation. PoCL does not vectorise shade.cl across
  * work-items (float3 values and library calls stop LLVM's loop vectoriser),
  * so this kernel does it by hand: each work-item takes 8 neighbouring pixels
- * of a row, skips them at once when all show background, else gathers each
+ * of a row, skips them at once when all show background, else (in
+ * shade_lanes_x8, which layers.cl shares) gathers each
  * lane's triangle, vertices and material and evaluates the equation on
  * float8 — one AVX register per quantity. Lanes showing background compute
  * with triangle 0 and are discarded. Tests hold both widths to the same
@@ -54,42 +55,21 @@ CLS_INLINE ClsMaterialInputs_w8 material_inputs_w8(global const ClsMaterial* mat
 
 #if SHADE_SIMD
 
-kernel void shade_pixels_x8(CLS_SHADE_PARAMS) {
-  const int W = frame->width, H = frame->height;
-  const int per_row = (W + 7) / 8;
-  const int g = (int)get_global_id(0);
-  const int j = g / per_row;
-  if (j >= H) return;
-  const int i0 = (g % per_row) * 8, n = min(8, W - i0);
-  const size_t p0 = (size_t)j * W + i0;
-  uint tri[8];
-  int any_shown = 0, background[8];
-  for (int k = 0; k < 8; ++k) {
-    ulong key = k < n ? vis[p0 + k] : CLS_BACKGROUND_KEY;
-    background[k] = key == CLS_BACKGROUND_KEY ? -1 : 0;
-    tri[k] = background[k] ? 0u : (uint)key;
-    any_shown |= ~background[k];
-#if SHADE_CLEARS_VISIBILITY
-    /* only where something was drawn: background keys stay as they are,
-     * which spares most of the buffer's write traffic (16 MB at 1080p) */
-    if (!background[k]) vis[p0 + k] = CLS_BACKGROUND_KEY;
-#endif
-  }
-  float4 bg = frame->background;
-#if SKIP_BACKGROUND
-  if (!any_shown) { /* all background: the common case at the image's edges */
-    for (int k = 0; k < n; ++k) {
-#if SHADE_OUTPUT_LDR
-      out[p0 + k] = map_encode_pixel(frame, bg.xyz);
-#else
-      out[p0 + k] = (float4)(bg.xyz, 0.0f);
-#endif
-    }
-    return;
-  }
-#else
-  (void)any_shown; /* measurement variant: such groups are shaded and discarded */
-#endif
+/* The shading of eight lanes, each its own visible point: lane k shows
+ * triangle tri[k] at pixel (pi.sk, pj.sk) with shadow bits shadow.sk (S_L,
+ * SPEC §7), unless background[k] is -1 (0 where shown; such a lane
+ * computes with triangle 0 and its colour is to be discarded). Everything from the gathers to depth
+ * cueing; the caller reads the keys and the shadow words and writes the
+ * colours. *kt: each lane's kt in, replaced where its material has a kt
+ * texture (SPEC §5) — the layers' compositing needs it, shade ignores it.
+ * shade_pixels_x8 calls it for 8 pixels of a row, layers.cl's
+ * layer_composite_x8 for 8 listed pixels' layers. */
+CLS_INLINE vec3_w8 shade_lanes_x8(const uint* tri, const int* background, int8 pi, int8 pj, uint8 shadow, float8* kt,
+                                  CLS_SHADE_INPUTS) {
+  /* per-lane pixel coordinates, for the per-lane paths (texturing, screen weights) */
+  int ii[8], jj[8];
+  vstore8(pi, 0, ii);
+  vstore8(pj, 0, jj);
   /* gather each lane's triangle, vertices, material (vectors built in registers) */
 #define BG_LANE(k) background[k]
 #define TRI(k) (triangles + tri[k])
@@ -113,8 +93,7 @@ kernel void shade_pixels_x8(CLS_SHADE_PARAMS) {
   vec3_w8 P0 = gather3(positions, v0), P1 = gather3(positions, v1), P2 = gather3(positions, v2);
   /* each lane's ray, then the ray/plane barycentrics */
   vec3_w8 o, d;
-  pixel_ray_w8(frame, (float8)((float)i0) + (float8)(0.0f, 1.0f, 2.0f, 3.0f, 4.0f, 5.0f, 6.0f, 7.0f),
-               (float8)((float)j), &o, &d);
+  pixel_ray_w8(frame, convert_float8(pi), convert_float8(pj), &o, &d);
   vec3_w8 b = ray_barycentrics_w8(o, d, P0, P1, P2, sliver);
   ClsSurface_w8 s;
   s.P = v3_blend_w8(P0, P1, P2, b);
@@ -135,6 +114,8 @@ kernel void shade_pixels_x8(CLS_SHADE_PARAMS) {
       float odx[8], ody[8], odz[8], osx[8], osy[8], osz[8], kd[8], ks[8], px[8], py[8], pz[8], bx[8], by[8], bz[8];
       float nx[8], ny[8], nz[8];
       int bl[8];
+      float kt_lane[8];
+      vstore8(*kt, 0, kt_lane);
       vstore8(s.material.Od.x, 0, odx), vstore8(s.material.Od.y, 0, ody), vstore8(s.material.Od.z, 0, odz);
       vstore8(s.material.Os.x, 0, osx), vstore8(s.material.Os.y, 0, osy), vstore8(s.material.Os.z, 0, osz);
       vstore8(s.material.kd, 0, kd), vstore8(s.material.ks, 0, ks);
@@ -149,11 +130,10 @@ kernel void shade_pixels_x8(CLS_SHADE_PARAMS) {
         ClsMaterialInputs_w1 m = material_inputs_w1(materials + ob.material);
         m.Od = (float3)(odx[k], ody[k], odz[k]);
         m.Os = (float3)(osx[k], osy[k], osz[k]);
-        float kt = 0.0f;
         float3 N = (float3)(0.0f);
-        bl[k] = texture_surface(&m, &kt, &N, ob.shading == CLS_SHADE_PHONG, tri[k], t, ob, positions[t.v0].xyz,
+        bl[k] = texture_surface(&m, &kt_lane[k], &N, ob.shading == CLS_SHADE_PHONG, tri[k], t, ob, positions[t.v0].xyz,
                                 positions[t.v1].xyz, positions[t.v2].xyz, (float3)(px[k], py[k], pz[k]),
-                                (float3)(bx[k], by[k], bz[k]), i0 + k, j, frame, clip, normals,
+                                (float3)(bx[k], by[k], bz[k]), ii[k], jj[k], frame, clip, normals,
                                 poly_normals CLS_TEX_INPUT_NAMES) ? -1 : 0;
         odx[k] = m.Od.x, ody[k] = m.Od.y, odz[k] = m.Od.z;
         osx[k] = m.Os.x, osy[k] = m.Os.y, osz[k] = m.Os.z;
@@ -166,20 +146,14 @@ kernel void shade_pixels_x8(CLS_SHADE_PARAMS) {
       s.material.ks = vload8(0, ks);
       bumped = vload8(0, bl);
       bumped_N = v3_w8(vload8(0, nx), vload8(0, ny), vload8(0, nz));
+      *kt = vload8(0, kt_lane);
     }
   }
 #endif
 #if HAS_SHADOWS
-  /* each lane's shadow bits (S_L, SPEC §7); background lanes are 0 */
-  uint8 shadow;
-  if (n == 8) {
-    shadow = vload8(0, shadow_mask + p0);
-  } else {
-    uint lanes[8];
-    for (int k = 0; k < 8; ++k) lanes[k] = k < n ? shadow_mask[p0 + k] : 0u;
-    shadow = vload8(0, lanes);
-  }
   s.shadow = shadow;
+#else
+  (void)shadow;
 #endif
   vec3_w8 I = v3_of_w8((float4)(0.0f));
 #if HAS_PHONG
@@ -211,7 +185,7 @@ kernel void shade_pixels_x8(CLS_SHADE_PARAMS) {
           ClsTriangle t = triangles[tri[k]];
           float4 c0 = clip[t.v0], c1 = clip[t.v1], c2 = clip[t.v2];
           if (!(crosses_depth_range(c0) || crosses_depth_range(c1) || crosses_depth_range(c2))) {
-            w = screen_barycentrics(frame, c0, c1, c2, (float2)((float)(i0 + k) + 0.5f, (float)j + 0.5f));
+            w = screen_barycentrics(frame, c0, c1, c2, (float2)((float)ii[k] + 0.5f, (float)jj[k] + 0.5f));
             use[k] = -1;
           }
         }
@@ -276,6 +250,61 @@ kernel void shade_pixels_x8(CLS_SHADE_PARAMS) {
 #if DEPTH_CUE
   I = apply_depth_cue_w8(frame, I, view_distance_w8(frame, s.P));
 #endif
+  return I;
+}
+
+kernel void shade_pixels_x8(CLS_SHADE_PARAMS) {
+  const int W = frame->width, H = frame->height;
+  const int per_row = (W + 7) / 8;
+  const int g = (int)get_global_id(0);
+  const int j = g / per_row;
+  if (j >= H) return;
+  const int i0 = (g % per_row) * 8, n = min(8, W - i0);
+  const size_t p0 = (size_t)j * W + i0;
+  uint tri[8];
+  int any_shown = 0, background[8];
+  for (int k = 0; k < 8; ++k) {
+    ulong key = k < n ? vis[p0 + k] : CLS_BACKGROUND_KEY;
+    background[k] = key == CLS_BACKGROUND_KEY ? -1 : 0;
+    tri[k] = background[k] ? 0u : (uint)key;
+    any_shown |= ~background[k];
+#if SHADE_CLEARS_VISIBILITY
+    /* only where something was drawn: background keys stay as they are,
+     * which spares most of the buffer's write traffic (16 MB at 1080p) */
+    if (!background[k]) vis[p0 + k] = CLS_BACKGROUND_KEY;
+#endif
+  }
+  float4 bg = frame->background;
+#if SKIP_BACKGROUND
+  if (!any_shown) { /* all background: the common case at the image's edges */
+    for (int k = 0; k < n; ++k) {
+#if SHADE_OUTPUT_LDR
+      out[p0 + k] = map_encode_pixel(frame, bg.xyz);
+#else
+      out[p0 + k] = (float4)(bg.xyz, 0.0f);
+#endif
+    }
+    return;
+  }
+#else
+  (void)any_shown; /* measurement variant: such groups are shaded and discarded */
+#endif
+#if HAS_SHADOWS
+  /* each lane's shadow bits (S_L, SPEC §7); background lanes are 0 */
+  uint8 shadow;
+  if (n == 8) {
+    shadow = vload8(0, shadow_mask + p0);
+  } else {
+    uint lanes[8];
+    for (int k = 0; k < 8; ++k) lanes[k] = k < n ? shadow_mask[p0 + k] : 0u;
+    shadow = vload8(0, lanes);
+  }
+#else
+  uint8 shadow = (uint8)(0);
+#endif
+  float8 kt = (float8)(0.0f); /* the kt textures' values: unused by an opaque pixel */
+  const int8 lane = (int8)(0, 1, 2, 3, 4, 5, 6, 7);
+  vec3_w8 I = shade_lanes_x8(tri, background, (int8)(i0) + lane, (int8)(j), shadow, &kt, CLS_SHADE_INPUT_NAMES);
   I = v3_select_w8(I, v3_of_w8(bg), PER_LANE(int8, BG_LANE));
 #if SHADE_OUTPUT_LDR
   uint8 rgba = map_encode_w8(frame, I);
