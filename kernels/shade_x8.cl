@@ -99,17 +99,27 @@ CLS_INLINE vec3_w8 shade_lanes_x8(const uint* tri, const int* background, int8 p
   s.P = v3_blend_w8(P0, P1, P2, b);
   s.material = material_inputs_w8(materials, mat);
 #if HAS_TEXTURING
-  /* The texturing stage (surface_textures.h), once per lane whose material
-   * has a texture, bump or solid texture: its texel fetches are gathers at
-   * either width, so the lanes take turns at width 1 (docs/decisions.md). */
+  /* The texturing stage: at width 8 (texture_stage_x8.h) where the
+   * textured lanes show one object and it takes the group, else
+   * surface_textures.h once per textured lane (docs/decisions.md). */
   int8 bumped = (int8)(0);
   vec3_w8 bumped_N = v3_of_w8((float4)(0.0f));
   {
-    int textured[8], any_textured = 0;
+    int textured[8], any_textured = 0, one_object = 1;
+    uint object = 0;
     for (int k = 0; k < 8; ++k) {
-      textured[k] = !background[k] && material_textures[objects[triangles[tri[k]].object].material].any;
+      const uint ob = triangles[tri[k]].object;
+      textured[k] = !background[k] && material_textures[objects[ob].material].any ? -1 : 0;
+      if (textured[k] && !any_textured) object = ob;
+      one_object &= !textured[k] || ob == object;
       any_textured |= textured[k];
     }
+#define TEXTURED(k) textured[k]
+    if (any_textured && one_object &&
+        texture_surface_w8(&s.material, kt, PER_LANE(int8, TEXTURED), object, objects[object].material, v0, v1, v2,
+                           P0, P1, P2, s.P, b, o, d, frame, objects CLS_TEX_INPUT_NAMES))
+      any_textured = 0; /* done at width 8 */
+#undef TEXTURED
     if (any_textured) {
       float odx[8], ody[8], odz[8], osx[8], osy[8], osz[8], kd[8], ks[8], px[8], py[8], pz[8], bx[8], by[8], bz[8];
       float nx[8], ny[8], nz[8];
