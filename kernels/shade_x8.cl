@@ -53,6 +53,10 @@ CLS_INLINE ClsMaterialInputs_w8 material_inputs_w8(global const ClsMaterial* mat
   return m;
 }
 
+#if SHADE_SIMD && HAS_TEXTURING
+#include "texture_stage_x8.h"
+#endif
+
 #if SHADE_SIMD
 
 /* The shading of eight lanes, each its own visible point: lane k shows
@@ -116,8 +120,9 @@ CLS_INLINE vec3_w8 shade_lanes_x8(const uint* tri, const int* background, int8 p
     }
 #define TEXTURED(k) textured[k]
     if (any_textured && one_object &&
-        texture_surface_w8(&s.material, kt, PER_LANE(int8, TEXTURED), object, objects[object].material, v0, v1, v2,
-                           P0, P1, P2, s.P, b, o, d, frame, objects CLS_TEX_INPUT_NAMES))
+        texture_surface_w8(&s.material, kt, &bumped, &bumped_N, PER_LANE(int8, TEXTURED), phong, object,
+                           objects[object].material, tri, v0, v1, v2, polygon, P0, P1, P2, s.P, b, o, d, frame,
+                           objects, normals, poly_normals CLS_TEX_INPUT_NAMES))
       any_textured = 0; /* done at width 8 */
 #undef TEXTURED
     if (any_textured) {

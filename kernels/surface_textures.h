@@ -129,8 +129,6 @@ CLS_INLINE int texture_surface(ClsMaterialInputs_w1* m, float* kt, float3* N, in
   return 0;
 }
 
-#include "texture_stage_x8.h"
-
 #else
 #define CLS_TEX_INPUTS
 #define CLS_TEX_INPUT_NAMES
