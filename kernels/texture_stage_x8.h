@@ -235,7 +235,7 @@ CLS_INLINE vec3_w8 bump_normal_w8(const ClsTexture* tx, ClsTexLevel lv, global c
                               v3_scale_w8(v3_sub_w8(v3_scale_w8(v3_cross_w8(n, Pv), Bu), v3_scale_w8(v3_cross_w8(n, Pu), Bv)),
                                           sigma));
   const float8 len2 = v3_dot_w8(N, N);
-  const int8 ok = len2 > 0.0f & isfinite(len2) & !singular;
+  const int8 ok = (len2 > 0.0f) & isfinite(len2) & !singular;
   return v3_select_w8(n, v3_div_w8(N, sqrt(select((float8)(1.0f), len2, ok))), ok);
 }
 #endif
@@ -310,7 +310,7 @@ CLS_INLINE int texture_surface_w8(ClsMaterialInputs_w8* m, float8* kt, int8* bum
     const vec3_w8 nb = bump_normal_w8(&tx, tex_levels[tx.first_level], texels, uv, Pu, Pv, pu_w == 0.0f, n, live);
     const vec3_w8 w = os_apply3_w8(os->normal_to_world, nb);
     const float8 len2 = v3_dot_w8(w, w);
-    const int8 ok = len2 > 0.0f & isfinite(len2);
+    const int8 ok = (len2 > 0.0f) & isfinite(len2);
     *N = v3_select_w8(*N, v3_select_w8(n_world, v3_div_w8(w, sqrt(select((float8)(1.0f), len2, ok))), ok), live);
     *bumped |= live;
   }
