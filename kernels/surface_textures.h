@@ -3,8 +3,9 @@
  * bump map change at the visible point — Od (a texture or a solid texture),
  * Os, kd, ks, kt (scalars the first channel; kt clamped to [0, 1]) and,
  * for Phong, the normal. Width 1: shade.cl calls it once per pixel,
- * shade_x8.cl once per lane whose material has any of them; every shading
- * path samples through this one function. Gouraud and flat then use
+ * shade_x8.cl once per textured lane of a group texture_stage_x8.h does not
+ * take (its width-8 twin, the same texture_lanes.h arithmetic). Gouraud and
+ * flat then use
  * Od ⊙ D + Sp (docs/decisions.md).
  *
  * Compiled only with HAS_TEXTURING (HAS_TEXTURES, HAS_BUMP, HAS_SOLID say

@@ -3,8 +3,9 @@
  * (OpenGL's rule), trilinear over the MIP levels with λ, and the chapter's
  * area filter (the exact overlap of the pixel's quadrilateral with every
  * texel of level 0: slow, the ground truth the others are measured
- * against). Width 1: shade.cl calls it per pixel, shade_x8.cl per textured
- * lane (a texel fetch is a gather either way; docs/decisions.md).
+ * against). Width 1: shade.cl calls it per pixel, shade_x8.cl for lanes it
+ * takes one by one; its arithmetic is texture_lanes.h's, which
+ * texture_stage_x8.h calls at width 8 (docs/decisions.md).
  *
  * Host twins: host/reference/texture_sampler (reftex, double) and the
  * pyramid of host/opencl/device_textures.cpp; tests/opencl/texture_test.cpp
