@@ -91,6 +91,26 @@ TEST_F(Suite, MeshAxisReplacesMeshesWithAbsolutePaths) {
   EXPECT_TRUE(fs::equivalent(mesh, dir_ / "tri.off"));
 }
 
+// Overrides name files relative to the scene file, as the scene does; the
+// effective scene (written beside the results, read by the peer) must keep
+// finding them.
+TEST_F(Suite, OverridesTextureAndBumpPathsBecomeAbsolute) {
+  fs::create_directories(dir_ / "scenes" / "maps");
+  fs::copy_file(dir_ / "scene.json", dir_ / "scenes" / "s.json");
+  // A 2x2 8-bit grey PGM: a file OpenImageIO reads (the loader opens it).
+  std::ofstream(dir_ / "scenes" / "maps" / "h.pgm", std::ios::binary) << "P5\n2 2\n255\n" << std::string(4, '\x80');
+  const BenchSuite s = parse(R"({ "format": "clshade-bench/1",
+    "cases": [ { "name": "t", "scene": "scenes/s.json", "overrides": { "materials": { "m": {
+      "texture": { "file": "maps/h.pgm", "mapping": "spherical" },
+      "bump": { "file": "maps/h.pgm", "mapping": "spherical" } } } } } ] })");
+  ASSERT_EQ(s.cases.size(), 1u);
+  const ojson& m = s.cases[0].scene_json["materials"]["m"];
+  for (const std::string path : {m["texture"]["file"].get<std::string>(), m["bump"]["file"].get<std::string>()}) {
+    EXPECT_TRUE(fs::path(path).is_absolute()) << path;
+    EXPECT_TRUE(fs::equivalent(path, dir_ / "scenes" / "maps" / "h.pgm")) << path;
+  }
+}
+
 TEST_F(Suite, ErrorsNameThePlace) {
   const std::string head = std::string(R"({ "format": "clshade-bench/1", )") + kLights + ", ";
   EXPECT_EQ(error_of(R"({ "format": "clshade-batch/1", "cases": [] })"),

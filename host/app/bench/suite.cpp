@@ -150,7 +150,7 @@ class SuiteReader {
       v->check(v->raw().is_object(), "expected an object (an RFC 7396 merge patch onto the scene)");
       doc.merge_patch(v->raw());
     }
-    absolute_meshes(doc, fs::path(base.scene_path).parent_path().string());
+    absolute_files(doc, fs::path(base.scene_path).parent_path().string());
     if (auto v = f.get("series")) {
       base.series = v->text();
       v->check(base.series == "triangles" || base.series == "pixels",
@@ -248,13 +248,35 @@ class SuiteReader {
     suite_.cases.push_back(std::move(c));
   }
 
-  // The effective scene is written out for the peer: its meshes must resolve
-  // from anywhere.
-  static void absolute_meshes(ojson& doc, const std::string& scene_dir) {
-    if (!doc.contains("objects") || !doc["objects"].is_array()) return;
-    for (auto& obj : doc["objects"])
-      if (obj.is_object() && obj.contains("mesh") && obj["mesh"].is_string())
-        obj["mesh"] = resolve(scene_dir, obj["mesh"].get<std::string>());
+  // The effective scene is written out (for the peer, and beside the case's
+  // results): every file it names — meshes, detail meshes, displacement,
+  // texture and bump maps, whether from the scene or from the case's
+  // overrides, which are written relative to the scene file too — must
+  // resolve from anywhere.
+  static void absolute_files(ojson& doc, const std::string& scene_dir) {
+    const auto absolute = [&](ojson& owner, const char* key) {
+      if (owner.is_object() && owner.contains(key) && owner[key].is_string())
+        owner[key] = resolve(scene_dir, owner[key].get<std::string>());
+    };
+    if (doc.contains("objects") && doc["objects"].is_array())
+      for (auto& obj : doc["objects"]) {
+        if (!obj.is_object()) continue;
+        absolute(obj, "mesh");
+        if (obj.contains("displacement")) absolute(obj["displacement"], "file");
+        if (obj.contains("details") && obj["details"].is_array())
+          for (auto& detail : obj["details"]) absolute(detail, "mesh");
+      }
+    if (doc.contains("materials") && (doc["materials"].is_object() || doc["materials"].is_array()))
+      for (auto& material : doc["materials"]) {
+        if (!material.is_object()) continue;
+        if (material.contains("bump")) absolute(material["bump"], "file");
+        if (!material.contains("texture")) continue;
+        ojson& texture = material["texture"];
+        if (texture.is_array())
+          for (auto& t : texture) absolute(t, "file");
+        else
+          absolute(texture, "file");
+      }
   }
 
   std::string name_, dir_;

@@ -36,7 +36,7 @@ struct BenchCase {
   std::string group;                       // the suite entry's name
   std::string series;                      // "", "triangles" or "pixels": a scaling series
   std::string scene_path;                  // the base scene file
-  ojson scene_json;                        // the effective scene (mesh paths absolute)
+  ojson scene_json;                        // the effective scene (file paths absolute)
   Scene scene;
   std::vector<std::string> variants;       // names into BenchSuite::variants, "default" first
   bool peer = false;                       // also render with the llvmpipe peer
