@@ -4,6 +4,11 @@
 #ifndef CLSHADE_LAYER_TYPES_H
 #define CLSHADE_LAYER_TYPES_H
 
+/* CLS_DOOR_COVER of a screen door whose kt comes from a texture (a
+ * constant cover is at most 16): raster samples kt per centre
+ * (screen_door.h, screen_door.cl). */
+#define CLS_DOOR_TEXTURED 31u
+
 #define CLS_LAYER_INTERPOLATED 0u /* I = (1 − kt)·I1 + kt·I2 */
 #define CLS_LAYER_FILTERED 1u     /* I = I1 + kt·Ot⊙I2 */
 

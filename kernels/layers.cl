@@ -29,7 +29,7 @@ kernel void layer_capture(global const ClsSetup* setup, global const uint* offse
   uint g = get_global_id(0);
   if (g >= num_pairs) return;
   ClsLayerTarget target = {vis, slots, counts, pixels, pixel_count, capacity, (uint)(frame->width * frame->height)};
-  raster_pair(g, setup, offsets, pair_triangle, clip, triangles, frame, 0, &target);
+  raster_pair(g, setup, offsets, pair_triangle, clip, triangles, frame, 0, &target CLS_DOOR_ARG(0));
 }
 
 /* I1 over I2 for one layer of material m. */
@@ -39,6 +39,7 @@ CLS_INLINE float3 layer_over(ClsLayerMaterial m, float3 near, float3 behind) {
   return (1.0f - kt) * near + kt * behind;
 }
 
+#if !SHADE_SIMD
 kernel void layer_composite(global const uint* pixels, uint pixel_count, global uint* counts, global ulong* slots,
                             uint capacity, global const ClsLayerMaterial* layer_materials, global uint* stats,
                             global const uint* layer_shadow, CLS_SHADE_INPUTS, global float4* out) {
@@ -66,8 +67,11 @@ kernel void layer_composite(global const uint* pixels, uint pixel_count, global 
 #else
     const uint shadow = 0u;
 #endif
-    const float3 near = shade_visible(t, i, j, shadow, CLS_SHADE_INPUT_NAMES);
-    I = layer_over(layer_materials[objects[triangles[t].object].material], near, I);
+    ClsLayerMaterial m = layer_materials[objects[triangles[t].object].material];
+    float kt = m.Ot_kt.w; /* replaced by a kt texture's value at the layer's point */
+    const float3 near = shade_visible(t, i, j, shadow, &kt, CLS_SHADE_INPUT_NAMES);
+    m.Ot_kt.w = kt;
+    I = layer_over(m, near, I);
   }
   counts[p] = 0u;
   out[p] = (float4)(I, 0.0f);
@@ -79,6 +83,87 @@ kernel void layer_composite(global const uint* pixels, uint pixel_count, global 
     atomic_add(&stats[CLS_LS_OVERFLOW_FRAGMENTS], fragments - capacity);
   }
 }
+#endif /* !SHADE_SIMD */
+
+#if SHADE_SIMD
+/* layer_composite at width 8: a work-item takes 8 consecutive entries of the
+ * list (capture appended them as it drew a tile's rows, so they are mostly
+ * neighbours, over the same triangles) and walks their layers from the
+ * deepest kept one to the nearest; at depth k a lane whose pixel keeps
+ * fewer than k + 1 layers is masked (shade_lanes_x8's background lanes).
+ * Each step shades the 8 lanes' k-th layers with shade_x8.cl's
+ * shade_lanes_x8 — whose texture stage gives each lane's kt where its
+ * material has a kt texture (SPEC §5) — and composites them over what lies
+ * behind. The same formulas as layer_over, lane by lane. */
+kernel void layer_composite_x8(global const uint* pixels, uint pixel_count, global uint* counts, global ulong* slots,
+                               uint capacity, global const ClsLayerMaterial* layer_materials, global uint* stats,
+                               global const uint* layer_shadow, CLS_SHADE_INPUTS, global float4* out) {
+  const uint first = (uint)get_global_id(0) * 8u;
+  if (first >= pixel_count) return;
+  const uint n = min(8u, pixel_count - first);
+  const int width = frame->width;
+  const uint plane = (uint)(width * frame->height);
+  uint p[8], kept[8], deepest = 0u;
+  int pi[8], pj[8];
+  float bx[8], by[8], bz[8];
+  for (uint k = 0; k < 8u; ++k) {
+    p[k] = pixels[first + (k < n ? k : 0u)]; /* lanes past the list repeat its first pixel, with no layers */
+    pi[k] = (int)(p[k] % (uint)width), pj[k] = (int)(p[k] / (uint)width);
+    const uint fragments = k < n ? counts[p[k]] : 0u;
+    kept[k] = min(min(fragments, capacity), (uint)CLS_MAX_LAYERS);
+    deepest = max(deepest, kept[k]);
+    const float4 behind = out[p[k]]; /* the opaque surface's colour, or the background */
+    bx[k] = behind.x, by[k] = behind.y, bz[k] = behind.z;
+    if (k < n) {
+      counts[p[k]] = 0u;
+      atomic_inc(&stats[CLS_LS_HISTOGRAM + kept[k] - 1u]);
+      if (fragments > capacity) {
+        atomic_inc(&stats[CLS_LS_OVERFLOW_PIXELS]);
+        atomic_add(&stats[CLS_LS_OVERFLOW_FRAGMENTS], fragments - capacity);
+      }
+    }
+  }
+  vec3_w8 I = v3_w8(vload8(0, bx), vload8(0, by), vload8(0, bz));
+  const int8 lane_i = vload8(0, pi), lane_j = vload8(0, pj);
+  uint layers = 0u;
+  for (uint depth = deepest; depth-- > 0u;) {
+    uint tri[8], shadow[8];
+    int background[8], filtered[8];
+    float kt[8], otx[8], oty[8], otz[8];
+    for (uint k = 0; k < 8u; ++k) {
+      const int has = depth < kept[k];
+      const size_t s = CLS_LAYER_SLOT(p[k], depth, plane);
+      background[k] = has ? 0 : -1;
+      tri[k] = has ? (uint)slots[s] : 0u;
+      if (has) slots[s] = CLS_BACKGROUND_KEY;
+#if HAS_SHADOWS
+      shadow[k] = has ? layer_shadow[s] : 0u; /* layer_shadow_count, layer_shadow_raycast */
+#else
+      shadow[k] = 0u;
+#endif
+      const ClsLayerMaterial m = layer_materials[objects[triangles[tri[k]].object].material];
+      kt[k] = m.Ot_kt.w, otx[k] = m.Ot_kt.x, oty[k] = m.Ot_kt.y, otz[k] = m.Ot_kt.z;
+      filtered[k] = m.mode == CLS_LAYER_FILTERED ? -1 : 0;
+      layers += (uint)has;
+    }
+    float8 t = vload8(0, kt);
+    const vec3_w8 near = shade_lanes_x8(tri, background, lane_i, lane_j, vload8(0, shadow), &t, CLS_SHADE_INPUT_NAMES);
+    /* interpolated (1 − kt)·I1 + kt·I2; filtered I1 + kt·Ot⊙I2 */
+    const float8 keep = 1.0f - t;
+    const vec3_w8 mixed = v3_w8(keep * near.x + t * I.x, keep * near.y + t * I.y, keep * near.z + t * I.z);
+    const vec3_w8 tinted = v3_w8(near.x + t * (vload8(0, otx) * I.x), near.y + t * (vload8(0, oty) * I.y),
+                                 near.z + t * (vload8(0, otz) * I.z));
+    I = v3_select_w8(I, v3_select_w8(mixed, tinted, vload8(0, filtered)), ~vload8(0, background));
+  }
+  float ix[8], iy[8], iz[8];
+  vstore8(I.x, 0, ix);
+  vstore8(I.y, 0, iy);
+  vstore8(I.z, 0, iz);
+  for (uint k = 0; k < n; ++k) out[p[k]] = (float4)(ix[k], iy[k], iz[k], 0.0f);
+  atomic_add(&stats[CLS_LS_LAYERED_PIXELS], n);
+  atomic_add(&stats[CLS_LS_LAYERS], layers);
+}
+#endif /* SHADE_SIMD */
 
 #endif /* HAS_LAYERS */
 
@@ -153,6 +238,92 @@ kernel void layer_shadow_count(global const uint* pixels, uint pixel_count, glob
     layer_shadow[s] = (layer_shadow[s] & keep) | (count[k] > 0 ? 1u << bit : 0u);
   }
 }
+
+#if TILE % 8 == 0
+/* layer_shadow_count for 8 consecutive entries of the list per work-item
+ * (the host's choice where shadow_count is 8-wide): the lanes sharing a
+ * tile walk its list once, each polygon's edges tested on their 8 rays at
+ * once by shadow_volumes.cl's edge_sign_x8 (most polygons miss all of
+ * them), and each lane the polygon meets adds crossing_count to every one
+ * of its layers, as layer_shadow_count does — the same bits (tested). The
+ * list is in capture's order, so the 8 entries mostly share one tile;
+ * those that do not take another turn with theirs. */
+kernel void layer_shadow_count_x8(global const uint* pixels, uint pixel_count, global const uint* counts,
+                                  global const ulong* slots, uint capacity, global const float4* positions,
+                                  global const ClsTriangle* triangles, global const ClsSetup* setup,
+                                  constant ClsFrame* frame, global const ClsShadowPolygon* polygons,
+                                  global const uint* tile_offset, global const uint* tile_list,
+                                  global const int* tile_constant, uint zfail, float eps, uint bit, uint keep,
+                                  global uint* layer_shadow) {
+  const uint first_entry = (uint)get_global_id(0) * 8u;
+  if (first_entry >= pixel_count) return;
+  const uint n = min(8u, pixel_count - first_entry);
+  const int width = frame->width;
+  const uint plane = (uint)(width * frame->height);
+  uint p[8], tile[8], kept[8], pending = 0u;
+  float3 o[8];
+  float rx[8], ry[8], rz[8];
+  float3 P[8][CLS_MAX_LAYERS];
+  uint own[8][CLS_MAX_LAYERS];
+  int count[8][CLS_MAX_LAYERS];
+  for (uint l = 0; l < 8u; ++l) {
+    p[l] = pixels[first_entry + (l < n ? l : 0u)];
+    const int i = (int)(p[l] % (uint)width), j = (int)(p[l] / (uint)width);
+    tile[l] = (uint)(j / TILE) * (uint)frame->tiles_x + (uint)(i / TILE);
+    kept[l] = l < n ? min(min(counts[p[l]], capacity), (uint)CLS_MAX_LAYERS) : 0u;
+    if (kept[l] > 0u) pending |= 1u << l;
+    float3 d = (float3)(0.0f);
+    o[l] = (float3)(0.0f);
+    const int constant_count = tile_constant[tile[l]];
+    for (uint k = 0; k < kept[l]; ++k) {
+      own[l][k] = (uint)slots[CLS_LAYER_SLOT(p[l], k, plane)];
+      P[l][k] = layer_point(positions, triangles, setup, frame, own[l][k], i, j, &o[l], &d);
+      count[l][k] = constant_count;
+    }
+#if ORTHOGRAPHIC
+    rx[l] = o[l].x, ry[l] = o[l].y, rz[l] = o[l].z;
+#else
+    rx[l] = d.x, ry[l] = d.y, rz[l] = d.z;
+#endif
+  }
+#if ORTHOGRAPHIC
+  const float w = 1.0f;
+#else
+  const float w = 0.0f;
+#endif
+  const float8 RX = vload8(0, rx), RY = vload8(0, ry), RZ = vload8(0, rz);
+  while (pending) { /* one turn per distinct tile among the lanes */
+    const uint t = tile[31u - clz(pending & (0u - pending))];
+    int live[8];
+    for (uint l = 0; l < 8u; ++l) {
+      live[l] = ((pending >> l) & 1u) && tile[l] == t ? -1 : 0;
+      if (live[l]) pending &= ~(1u << l);
+    }
+    const int8 LIVE = vload8(0, live);
+    const uint last = tile_offset[t + 1];
+    for (uint e0 = tile_offset[t]; e0 < last; ++e0) {
+      global const ClsShadowPolygon* q = polygons + tile_list[e0];
+      const uint flags = q->flags, edges = CLS_SVP_EDGES(flags);
+      const int8 sgn = edge_sign_x8(q->edge[0], CLS_SVP_FLIP(flags, 0), RX, RY, RZ, w);
+      int8 hit = LIVE & (sgn != 0);
+      for (uint e = 1; e < edges && any(hit); ++e)
+        hit &= edge_sign_x8(q->edge[e], CLS_SVP_FLIP(flags, e), RX, RY, RZ, w) == sgn;
+      if (!any(hit)) continue;
+      int sl[8], hl[8];
+      vstore8(sgn, 0, sl);
+      vstore8(hit, 0, hl);
+      for (uint l = 0; l < 8u; ++l)
+        if (hl[l])
+          for (uint k = 0; k < kept[l]; ++k) count[l][k] += crossing_count(q, sl[l], o[l], P[l][k], own[l][k], zfail, eps);
+    }
+  }
+  for (uint l = 0; l < n; ++l)
+    for (uint k = 0; k < kept[l]; ++k) {
+      const size_t s = CLS_LAYER_SLOT(p[l], k, plane);
+      layer_shadow[s] = (layer_shadow[s] & keep) | (count[l][k] > 0 ? 1u << bit : 0u);
+    }
+}
+#endif /* TILE % 8 == 0 */
 #endif
 
 #if SHADOW_RAYCAST

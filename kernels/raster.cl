@@ -36,6 +36,16 @@
 #define CLS_LAYER_TARGET_ARG(x)
 #endif
 
+#if SCREEN_DOOR_KT
+/* SPEC §8 with a kt texture: the test samples kt per centre (screen_door.h) */
+#include "screen_door.h"
+#define CLS_DOOR_PARAM , const ClsDoorInputs* doors
+#define CLS_DOOR_ARG(x) , x
+#else
+#define CLS_DOOR_PARAM
+#define CLS_DOOR_ARG(x)
+#endif
+
 #if SCREEN_DOOR
 /* SPEC §8's Bayer matrix B[j mod 4][i mod 4], row-major */
 constant uchar cls_bayer[16] = {0, 8, 2, 10, 12, 4, 14, 6, 3, 11, 1, 9, 15, 7, 13, 5};
@@ -66,7 +76,7 @@ CLS_INLINE long edge_at(int ax, int ay, int bx, int by, long px, long py) {
  * [y0, y1]; the depth comes from `plane` (s itself, or for a clipped
  * triangle's fan the whole triangle's record). */
 CLS_INLINE void raster_rect(const ClsSetup* s, const ClsSetup* plane, int x0, int y0, int x1, int y1, uint tri,
-                        int width, global ulong* vis CLS_LAYER_TARGET_PARAM) {
+                        int width, global ulong* vis CLS_LAYER_TARGET_PARAM CLS_DOOR_PARAM) {
   const long one = CLS_SUBPIXEL_ONE, half_px = CLS_SUBPIXEL_ONE / 2;
   long px0 = (long)x0 * one + half_px, py = (long)y0 * one + half_px;
   long e0r = edge_at(s->x1, s->y1, s->x2, s->y2, px0, py) - edge_bias(s->x1, s->y1, s->x2, s->y2);
@@ -80,13 +90,24 @@ CLS_INLINE void raster_rect(const ClsSetup* s, const ClsSetup* plane, int x0, in
 #if SCREEN_DOOR
   /* a screen-door triangle draws where b < cover (SPEC §8: (b + ½)/16 < 1 − kt) */
   const uint cover = (plane->flags & CLS_TRI_SCREEN_DOOR) ? CLS_DOOR_COVER(plane->flags) : 16u;
+#if SCREEN_DOOR_KT
+  /* a door with a kt texture: drawn by door_raster alone (with `doors`), its
+   * kt sampled at each covered centre; (b + ½)/16 < 1 − kt as the SPEC says */
+  const int textured = cover == CLS_DOOR_TEXTURED;
+  if (textured != (doors != 0)) return;
+#endif
 #endif
   for (int j = y0; j <= y1; ++j) {
     long e0 = e0r, e1 = e1r, e2 = e2r;
     float zrow = plane->z0 + plane->dzdy * (float)(j - plane->by0);
     global ulong* row = vis + (size_t)j * width;
     for (int i = x0; i <= x1; ++i) {
-#if SCREEN_DOOR
+#if SCREEN_DOOR_KT
+      if ((e0 | e1 | e2) >= 0 &&
+          (textured ? ((float)cls_bayer[((j & 3) << 2) | (i & 3)] + 0.5f) / 16.0f <
+                          1.0f - door_kt_at(doors, tri, plane->flags, i, j)
+                    : cls_bayer[((j & 3) << 2) | (i & 3)] < cover)) {
+#elif SCREEN_DOOR
       if ((e0 | e1 | e2) >= 0 && cls_bayer[((j & 3) << 2) | (i & 3)] < cover) {
 #else
       if ((e0 | e1 | e2) >= 0) { /* all three non-negative */
@@ -114,7 +135,7 @@ CLS_INLINE void raster_rect(const ClsSetup* s, const ClsSetup* plane, int x0, in
 CLS_INLINE void raster_pair(uint g, global const ClsSetup* setup, global const uint* offsets,
                             global const uint* pair_triangle, global const float4* clip,
                             global const ClsTriangle* triangles, constant ClsFrame* frame,
-                            global ulong* vis CLS_LAYER_TARGET_PARAM) {
+                            global ulong* vis CLS_LAYER_TARGET_PARAM CLS_DOOR_PARAM) {
   /* the triangle whose range of pairs holds g (the host's scan wrote it) */
   uint t = pair_triangle[g], k = g - offsets[t];
   ClsSetup s = setup[t];
@@ -124,7 +145,7 @@ CLS_INLINE void raster_pair(uint g, global const ClsSetup* setup, global const u
   int rx1 = min(s.bx1, tx * TILE + TILE - 1), ry1 = min(s.by1, ty * TILE + TILE - 1);
   int width = frame->width;
   if (!(s.flags & CLS_TRI_CLIPPED)) {
-    raster_rect(&s, &s, rx0, ry0, rx1, ry1, t, width, vis CLS_LAYER_TARGET_ARG(layers));
+    raster_rect(&s, &s, rx0, ry0, rx1, ry1, t, width, vis CLS_LAYER_TARGET_ARG(layers) CLS_DOOR_ARG(doors));
     return;
   }
   /* rare: rebuild the clipped polygon exactly as setup did, draw its fan */
@@ -137,7 +158,8 @@ CLS_INLINE void raster_pair(uint g, global const ClsSetup* setup, global const u
     ClsSetup sub;
     if (!setup_screen_triangle(frame, poly[0], poly[f], poly[f + 1], s.flags, &sub)) continue;
     int ax0 = max(rx0, sub.bx0), ay0 = max(ry0, sub.by0), ax1 = min(rx1, sub.bx1), ay1 = min(ry1, sub.by1);
-    if (ax0 <= ax1 && ay0 <= ay1) raster_rect(&sub, &s, ax0, ay0, ax1, ay1, t, width, vis CLS_LAYER_TARGET_ARG(layers));
+    if (ax0 <= ax1 && ay0 <= ay1)
+      raster_rect(&sub, &s, ax0, ay0, ax1, ay1, t, width, vis CLS_LAYER_TARGET_ARG(layers) CLS_DOOR_ARG(doors));
   }
 }
 
@@ -146,7 +168,7 @@ kernel void raster_tiles(global const ClsSetup* setup, global const uint* offset
                          constant ClsFrame* frame, global ulong* vis) {
   uint g = get_global_id(0);
   if (g >= num_pairs) return;
-  raster_pair(g, setup, offsets, pair_triangle, clip, triangles, frame, vis CLS_LAYER_TARGET_ARG(0));
+  raster_pair(g, setup, offsets, pair_triangle, clip, triangles, frame, vis CLS_LAYER_TARGET_ARG(0) CLS_DOOR_ARG(0));
 }
 
 kernel void clear_visibility(global ulong* vis, uint count) {

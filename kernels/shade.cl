@@ -71,7 +71,10 @@ CLS_INLINE bool crosses_depth_range(float4 c) { return c.z < -c.w || c.z > c.w; 
 
 #include "surface_textures.h"
 
-CLS_INLINE float3 shade_visible(uint t, int i, int j, uint shadow, CLS_SHADE_INPUTS) {
+/* The colour of triangle t at pixel (i, j) with shadow bits `shadow`.
+ * *kt: the layer's kt in, replaced where its material has a kt texture
+ * (SPEC §5; layers.cl composites with it, shade ignores it). */
+CLS_INLINE float3 shade_visible(uint t, int i, int j, uint shadow, float* kt, CLS_SHADE_INPUTS) {
   ClsTriangle tri = triangles[t];
   ClsObject obj = objects[tri.object];
   const uint flags = setup[t].flags;
@@ -89,10 +92,10 @@ CLS_INLINE float3 shade_visible(uint t, int i, int j, uint shadow, CLS_SHADE_INP
   (void)shadow;
 #endif
 #if HAS_TEXTURING
-  float kt = 0.0f; /* the kt texture's value; composited once layers are drawn (SPEC §8) */
   vec3_w1 bumped_N;
-  const int bumped = texture_surface(&s.material, &kt, &bumped_N, obj.shading == CLS_SHADE_PHONG, t, tri, obj, P0, P1,
+  const int bumped = texture_surface(&s.material, kt, &bumped_N, obj.shading == CLS_SHADE_PHONG, t, tri, obj, P0, P1,
                                      P2, s.P, b, i, j, frame, clip, normals, poly_normals CLS_TEX_INPUT_NAMES);
+#else
   (void)kt;
 #endif
   vec3_w1 I;
@@ -187,7 +190,8 @@ kernel void shade_pixels(CLS_SHADE_PARAMS) {
 #else
     uint shadow = 0u;
 #endif
-    I = shade_visible((uint)key, i, j, shadow, CLS_SHADE_INPUT_NAMES);
+    float kt = 0.0f; /* the kt texture's value: unused by an opaque pixel */
+    I = shade_visible((uint)key, i, j, shadow, &kt, CLS_SHADE_INPUT_NAMES);
   }
 #if SHADE_OUTPUT_LDR
   out[p] = map_encode_pixel(frame, I);

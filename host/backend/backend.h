@@ -54,10 +54,4 @@ class Backend {
 // CLSHADE_DEVICE or PoCL) or "host". Throws RenderError when no device matches.
 std::unique_ptr<Backend> open_backend(const std::string& kind, const std::string& device = "");
 
-// A texture with target "kt" (SPEC §5) makes its material transparent with
-// a per-pixel kt; the kernels' layers and screen doors use the material's
-// constant kt, so the OpenCL backend refuses one (exit 2, naming the
-// material's texture) rather than draw it wrongly.
-void refuse_kt_textures_until_implemented(const Scene& scene);
-
 }  // namespace clshade

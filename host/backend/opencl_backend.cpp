@@ -35,7 +35,6 @@ class OpenCLBackend : public Backend {
   std::string device() const override { return rt_.device_description(); }
   std::unique_ptr<SceneRenderer> load(const Scene& scene, const SceneGeometry& geometry,
                                       const KernelOptions& options) override {
-    refuse_kt_textures_until_implemented(scene);
     return std::make_unique<OpenCLSceneRenderer>(rt_, scene, geometry, options);
   }
   std::vector<glm::vec3> shade_vertices(const ShadingSetup& setup, const VertexSource& vertices,

@@ -71,7 +71,8 @@ const std::vector<std::string>& render_program_files() {
   static const std::vector<std::string> files = {"lighting.cl", "vertex_stage.cl", "polygon_stage.cl",
                                                  "setup.cl",    "raster.cl",       "output.cl",
                                                  "shadow_raycast.cl", "shade.cl",    "shade_x8.cl",
-                                                 "shadow_volumes.cl", "details.cl", "layers.cl"};
+                                                 "shadow_volumes.cl", "details.cl", "layers.cl",
+                                                 "screen_door.cl"};
   return files;
 }
 

@@ -15,7 +15,10 @@ uint32_t screen_door_cover(double kt) {
 
 uint32_t opaque_stream_flags(const Material& m) {
   if (makes_layers(m)) return CLS_OBJ_NO_RASTER;
-  if (is_transparent(m)) return CLS_OBJ_SCREEN_DOOR | (screen_door_cover(m.kt) << CLS_DOOR_SHIFT);
+  if (is_transparent(m)) {  // a screen door: its cover, or raster samples its kt texture per centre
+    const uint32_t cover = m.texture_for(TextureTarget::kt) ? CLS_DOOR_TEXTURED : screen_door_cover(m.kt);
+    return CLS_OBJ_SCREEN_DOOR | (cover << CLS_DOOR_SHIFT);
+  }
   return 0;
 }
 

@@ -17,6 +17,7 @@
 #include "opencl/passes/shadow_volumes.h"
 #include "opencl/passes/shadow_raycast.h"
 #include "opencl/passes/vertex_stage.h"
+#include "opencl/passes/screen_door.h"
 #include "opencl/raster_stream.h"
 
 namespace clshade {
@@ -70,6 +71,8 @@ struct OpenCLRenderer::Impl {
     if (LightPolygonsPass::enabled(f)) v.push_back(std::make_unique<LightPolygonsPass>(p.program, scene, buffers));
     v.push_back(std::make_unique<ClearPass>(p.program, scene, buffers));
     stream.append_passes(p.program, v);  // setup, tile_offsets, raster
+    if (DoorRasterPass::enabled(f))  // SPEC §8: screen doors with a kt texture, sampled per centre
+      v.push_back(std::make_unique<DoorRasterPass>(p.program, scene, buffers, stream, textures));
     // SPEC §8: the transparent fragments in front of vis, before shade clears it
     if (f.has_layers()) v.push_back(std::make_unique<LayerCapturePass>(p.program, *layers, buffers));
     if (ShadowVolumesPass::enabled(f)) {

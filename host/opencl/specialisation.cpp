@@ -103,6 +103,7 @@ SceneFeatures scene_features(const Scene& scene) {
     f.screen_interpolation |= o.shading == Shading::Gouraud && o.interpolation == Interpolation::Screen;
     f.layers |= makes_layers(m);
     f.screen_door |= is_transparent(m) && !makes_layers(m);
+    f.screen_door_kt |= is_transparent(m) && !makes_layers(m) && m.texture_for(TextureTarget::kt) != nullptr;
     add_material(f, o, m);
     for (const Detail& detail : o.details) {
       f.details = true;
@@ -210,6 +211,7 @@ std::string Features::defines() const {
   }
   if (has_layers()) d += flag("HAS_LAYERS", true);
   if (has_screen_door()) d += flag("SCREEN_DOOR", true);
+  if (has_textured_screen_door()) d += flag("SCREEN_DOOR_KT", true);
   if (unrolls_lights()) {
     std::string each;
     for (size_t i = 0; i < f.light_kinds.size(); ++i) {
@@ -281,7 +283,7 @@ std::string Features::variant() const {
     skips += ":tex=" + tex;
   }
   if (has_layers()) skips += ":layers";
-  if (f.screen_door) skips += ":screendoor";
+  if (f.screen_door) skips += f.screen_door_kt ? ":screendoor+kt" : ":screendoor";
   return fmt::format("{}:{}:lights={}:pow={}{}{}{}:tile={}", o.specialise ? "specialised" : "generic", models,
                      unrolls_lights() ? lights : std::to_string(f.light_kinds.size()) + "(loop)",
                      pow_method_name(o.pow_method),

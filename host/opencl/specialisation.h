@@ -37,6 +37,7 @@ struct SceneFeatures {
   bool texturing() const { return textures || bump || solid; }
   // SPEC §8: some object's material makes layers (interpolated or filtered) / is a screen door.
   bool layers = false, screen_door = false;
+  bool screen_door_kt = false;  // a screen door's kt comes from a texture: raster samples it (door_raster)
 };
 
 SceneFeatures scene_features(const Scene& scene);
@@ -96,6 +97,9 @@ struct Features {
   bool has_layers() const { return uses.layers && !options.coverage_count; }
   // Screen-door objects: raster tests the Bayer pattern (SCREEN_DOOR).
   bool has_screen_door() const { return uses.screen_door; }
+  // A screen door with a kt texture: door_raster draws it, sampling kt at
+  // each covered centre (SCREEN_DOOR_KT, kernels/screen_door.cl).
+  bool has_textured_screen_door() const { return uses.screen_door_kt; }
   // shade_pixels_x8, 8 pixels of a row per work-item (kernels/shade_x8.cl).
   bool shades_8_wide() const { return options.simd; }
   // Shade leaves background in the visibility buffer, so later frames skip clear.

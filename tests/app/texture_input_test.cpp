@@ -110,18 +110,27 @@ TEST(TextureInput, BothBackendsDrawTexturesBumpMapsAndSolidTextures) {
   }
 }
 
-// A kt texture (SPEC §5) is drawn by the reference; the kernels' layers
-// and screen doors would take the material's constant kt, so the OpenCL
-// backend refuses it, naming the texture.
-TEST(TextureInput, OpenCLRefusesKtTextures) {
+// A kt texture (SPEC §5) is drawn by both backends (each layer's kt, and
+// a screen door's Bayer test, per pixel), on an interpolated and on a
+// screen-door material, and the kernels pass check against the reference.
+TEST(TextureInput, BothBackendsDrawKtTextures) {
   const std::string checker = kTextures + "checker.png";
-  const std::string scene =
-      scene_with("kt_texture.json", "{\"texture\": {\"file\": \"" + checker + "\", \"target\": \"kt\"}}", "");
-  expect_refused("render " + scene, temp_dir() / "kt.png", {scene, "/materials/m/texture", "\"kt\" texture"});
-  const fs::path out = temp_dir() / "kt_host.png";
-  const RunResult r = clshade::testing::run_clshade("render " + scene + " --backend host -o " + out.string());
-  EXPECT_EQ(r.code, 0) << r.output;
-  EXPECT_TRUE(fs::exists(out));
+  for (const char* mode : {"interpolated", "screen_door"}) {
+    const std::string scene = scene_with(
+        std::string("kt_texture_") + mode + ".json",
+        "{\"transparency\": \"" + std::string(mode) + "\", \"texture\": {\"file\": \"" + checker +
+            "\", \"target\": \"kt\"}}",
+        "");
+    for (const char* backend : {"opencl", "host"}) {
+      const fs::path out = temp_dir() / (std::string("kt_") + mode + "_" + backend + ".png");
+      const RunResult r =
+          clshade::testing::run_clshade("render " + scene + " --backend " + backend + " -o " + out.string());
+      EXPECT_EQ(r.code, 0) << mode << " on " << backend << ": " << r.output;
+      EXPECT_TRUE(fs::exists(out)) << mode << " on " << backend;
+    }
+    const RunResult check = clshade::testing::run_clshade("check " + scene);
+    EXPECT_EQ(check.code, 0) << mode << ": " << check.output;
+  }
 }
 
 TEST(TextureInput, MeshToolRefusesWhatItCannotBake) {

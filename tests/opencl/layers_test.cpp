@@ -17,6 +17,7 @@
 #include "opencl/layer_records.h"
 #include "opencl/renderer.h"
 #include "reference/compositing.h"
+#include "reference/renderer.h"
 #include "reference/screen_door.h"
 #include "scene/loader.h"
 #include "support/backend_harness.h"
@@ -281,6 +282,68 @@ TEST(LayerShadows, ScreenDoorCasterMatchesTheReference) {
     std::printf("[screen_door shadowed, method %d] worst smooth 8-bit difference %d, %.4f%% off by >1\n", int(method),
                 r.worst_smooth_8bit, 100 * r.comparison.all.share_8bit_off);
     EXPECT_TRUE(r.passes(1, 0.001)) << int(method);
+  }
+}
+
+// kt textures (SPEC §5, §8) on both kinds of transparency, both widths:
+// scenes/transparency/kt_textures.json (a checker kt on an interpolated
+// pane, a ramp kt on a screen door) against the reference under check's
+// rule; and the frame must differ from the same scene with each pane's
+// constant kt, so a kernel that ignored the texture would fail.
+TEST(KtTextures, LayersAndScreenDoorsMatchTheReference) {
+  const Scene scene = load_scene_file(CLSHADE_SOURCE_DIR "/scenes/transparency/kt_textures.json");
+  const SceneGeometry geometry = build_scene_geometry(scene);
+  for (bool simd : {true, false}) {
+    KernelOptions o;
+    o.simd = simd;
+    CheckResult r = check_scene(clshade::testing::opencl_backend(), scene, geometry, o);
+    std::printf("[kt_textures, %s] worst smooth 8-bit difference %d, %.4f%% off by >1, max %.3g\n", r.variant.c_str(),
+                r.worst_smooth_8bit, 100 * r.comparison.all.share_8bit_off, r.comparison.all.max_abs);
+    EXPECT_TRUE(r.passes(1, 0.001)) << r.variant;
+    EXPECT_GT(r.comparison.smooth.values, r.comparison.all.values / 2) << r.variant;
+  }
+  Scene constant = scene;
+  for (Material& m : constant.materials)
+    if (m.texture_for(TextureTarget::kt)) m.textures.clear(), m.kt = 0.5;
+  const SceneGeometry constant_geometry = build_scene_geometry(constant);
+  OpenCLRenderer textured(clshade::testing::runtime(), scene, geometry),
+      flat(clshade::testing::runtime(), constant, constant_geometry);
+  const Frame a = textured.render(FrameOutput::Rgba8), b = flat.render(FrameOutput::Rgba8);
+  size_t differ = 0;
+  for (size_t k = 0; k < a.rgba8.size(); ++k) differ += a.rgba8[k] != b.rgba8[k];
+  EXPECT_GT(differ, a.rgba8.size() / 20) << "the kt textures change a twentieth of the values at least";
+}
+
+// A screen door's kt texture decides visibility (raster samples it per
+// centre, kernels/screen_door.cl): the pixels that show the door are the
+// reference's (a pixel whose threshold lies within float's rounding of its
+// kt may go either way: at most 1 in 1000).
+TEST(KtTextures, ScreenDoorCoverageIsTheReferences) {
+  const Scene scene = load_scene_file(CLSHADE_SOURCE_DIR "/scenes/transparency/kt_textures.json");
+  const SceneGeometry geometry = build_scene_geometry(scene);
+  const ReferenceFrame ref = render_reference(scene, geometry);
+  KernelOptions keep;
+  keep.keep_visibility = true;
+  for (bool simd : {true, false}) {
+    keep.simd = simd;
+    OpenCLRenderer r(clshade::testing::runtime(), scene, geometry, keep);
+    r.render(FrameOutput::Linear);
+    const std::vector<uint64_t> vis = r.visibility();
+    ASSERT_EQ(vis.size(), ref.triangle.size());
+    const ObjectRange& door = geometry.objects.back();  // the last object: the screen door
+    size_t door_pixels = 0, wrong = 0;
+    auto is_door = [&](int64_t t) {
+      return t >= int64_t(door.first_triangle) && t < int64_t(door.first_triangle + door.triangle_count);
+    };
+    for (size_t p = 0; p < vis.size(); ++p) {
+      const int64_t got = vis[p] == CLS_BACKGROUND_KEY ? -1 : int64_t(uint32_t(vis[p]));
+      door_pixels += is_door(ref.triangle[p]);
+      wrong += is_door(got) != is_door(ref.triangle[p]);
+    }
+    std::printf("[kt_textures screen door, simd %d] %zu pixels show the door, %zu disagree with the reference\n",
+                simd, door_pixels, wrong);
+    EXPECT_GT(door_pixels, 2000u);
+    EXPECT_LE(wrong, door_pixels / 1000) << "simd " << simd;
   }
 }
 

@@ -80,8 +80,9 @@ void LayerCapturePass::enqueue(FrameContext& frame) {
 
 LayerCompositePass::LayerCompositePass(const cl::Program& program, const Features& f, const DeviceScene& scene,
                                        FrameBuffers& buffers, DeviceLayers& layers, const DeviceTextures& textures)
-    : ScenePass(program, "layer_composite", scene, buffers),
+    : ScenePass(program, f.shades_8_wide() ? "layer_composite_x8" : "layer_composite", scene, buffers),
       layers_(layers),
+      lanes_(f.shades_8_wide() ? 8 : 1),
       textured_(f.textures_surface()),
       textures_(textures) {}
 
@@ -106,7 +107,7 @@ void LayerCompositePass::enqueue(FrameContext& frame) {
                s.positions, s.normals, b.clip, s.triangles_buffer, s.objects, s.materials, s.lights, s.frame,
                b.poly_colour, s.poly_normals, b.vertex_lit, L.stream.setup(), b.shadow_mask, b.hdr);
     }
-    frame.launch("layer_composite", kernel_, L.listed);
+    frame.launch("layer_composite", kernel_, (L.listed + lanes_ - 1) / lanes_);
     q.enqueueReadBuffer(L.stats, CL_TRUE, 0, sizeof(cl_uint) * L.counters.size(), L.counters.data());
   }
 }

@@ -59,9 +59,11 @@ class LayerCapturePass : public Pass {
   FrameBuffers& buffers_;
 };
 
-// "layer_composite": layer_composite over the listed pixels, after shade
-// wrote the opaque colours into hdr: each layer shaded with shade_visible
-// and composited from the back; then the frame's counters are read.
+// "layer_composite": over the listed pixels, after shade wrote the opaque
+// colours into hdr, each layer shaded and composited from the back —
+// layer_composite_x8 (8 listed pixels per work-item, shade_x8.cl's
+// shade_lanes_x8) or, with --no-simd, layer_composite (one pixel per
+// work-item, shade.cl's shade_visible); then the frame's counters are read.
 class LayerCompositePass : public ScenePass {
  public:
   LayerCompositePass(const cl::Program& program, const Features& f, const DeviceScene& scene, FrameBuffers& buffers,
@@ -70,6 +72,7 @@ class LayerCompositePass : public ScenePass {
 
  private:
   DeviceLayers& layers_;
+  uint32_t lanes_;  // listed pixels per work-item
   bool textured_;  // HAS_TEXTURING: shade's inputs end with the texture buffers
   const DeviceTextures& textures_;
 };

@@ -216,7 +216,7 @@ void ShadowVolumesPass::enqueue(FrameContext& frame) {
       set_args(layer_count_, L.pixels, layered, L.counts, L.slots, L.capacity, scene_.positions,
                scene_.triangles_buffer, L.stream.setup(), scene_.frame, polygon_buf_, tile_offset_, tile_list_,
                tile_constant_, zfail, eps, cl_uint(vl.bit), cl_uint(keep & ~(1u << vl.bit)), L.shadow);
-      launch(q, layer_count_, layered, ev, "layer_shadow_count");
+      launch(q, layer_count_, eight_wide_ ? (layered + 7) / 8 : layered, ev, "layer_shadow_count");
     }
     last_count_ = C > 0 ? polygons : 0;
     stats_.push_back(st);
@@ -241,7 +241,7 @@ void ShadowVolumesPass::enqueue(FrameContext& frame) {
 
 void ShadowVolumesPass::count_layers(const cl::Program& program, DeviceLayers& layers) {
   layers_ = &layers;
-  layer_count_ = cl::Kernel(program, "layer_shadow_count");
+  layer_count_ = cl::Kernel(program, eight_wide_ ? "layer_shadow_count_x8" : "layer_shadow_count");
 }
 
 std::vector<ClsShadowPolygon> ShadowVolumesPass::last_polygons(cl::CommandQueue& q) const {
