@@ -123,6 +123,16 @@ kernel void layer_composite_x8(global const uint* pixels, uint pixel_count, glob
       }
     }
   }
+  /* every key first, then the shading: the slots' cache misses overlap
+   * instead of each step waiting for its own (they were a quarter of the
+   * pass's time when read step by step) */
+  uint keys[CLS_MAX_LAYERS][8];
+  for (uint depth = 0; depth < deepest; ++depth)
+    for (uint k = 0; k < 8u; ++k) {
+      const size_t s = CLS_LAYER_SLOT(p[k], depth, plane);
+      keys[depth][k] = depth < kept[k] ? (uint)slots[s] : 0u;
+      if (depth < kept[k]) slots[s] = CLS_BACKGROUND_KEY;
+    }
   vec3_w8 I = v3_w8(vload8(0, bx), vload8(0, by), vload8(0, bz));
   const int8 lane_i = vload8(0, pi), lane_j = vload8(0, pj);
   uint layers = 0u;
@@ -132,12 +142,10 @@ kernel void layer_composite_x8(global const uint* pixels, uint pixel_count, glob
     float kt[8], otx[8], oty[8], otz[8];
     for (uint k = 0; k < 8u; ++k) {
       const int has = depth < kept[k];
-      const size_t s = CLS_LAYER_SLOT(p[k], depth, plane);
       background[k] = has ? 0 : -1;
-      tri[k] = has ? (uint)slots[s] : 0u;
-      if (has) slots[s] = CLS_BACKGROUND_KEY;
+      tri[k] = keys[depth][k];
 #if HAS_SHADOWS
-      shadow[k] = has ? layer_shadow[s] : 0u; /* layer_shadow_count, layer_shadow_raycast */
+      shadow[k] = has ? layer_shadow[CLS_LAYER_SLOT(p[k], depth, plane)] : 0u; /* layer_shadow_count, _raycast */
 #else
       shadow[k] = 0u;
 #endif
@@ -244,7 +252,8 @@ kernel void layer_shadow_count(global const uint* pixels, uint pixel_count, glob
  * (the host's choice where shadow_count is 8-wide): the lanes sharing a
  * tile walk its list once, each polygon's edges tested on their 8 rays at
  * once by shadow_volumes.cl's edge_sign_x8 (most polygons miss all of
- * them), and each lane the polygon meets adds crossing_count to every one
+ * them; those whose row_groups leave out every lane's run of 8 are not
+ * even read), and each lane the polygon meets adds crossing_count to every one
  * of its layers, as layer_shadow_count does — the same bits (tested). The
  * list is in capture's order, so the 8 entries mostly share one tile;
  * those that do not take another turn with theirs. */
@@ -253,8 +262,8 @@ kernel void layer_shadow_count_x8(global const uint* pixels, uint pixel_count, g
                                   global const ClsTriangle* triangles, global const ClsSetup* setup,
                                   constant ClsFrame* frame, global const ClsShadowPolygon* polygons,
                                   global const uint* tile_offset, global const uint* tile_list,
-                                  global const int* tile_constant, uint zfail, float eps, uint bit, uint keep,
-                                  global uint* layer_shadow) {
+                                  global const uint* tile_groups, global const int* tile_constant, uint zfail,
+                                  float eps, uint bit, uint keep, global uint* layer_shadow) {
   const uint first_entry = (uint)get_global_id(0) * 8u;
   if (first_entry >= pixel_count) return;
   const uint n = min(8u, pixel_count - first_entry);
@@ -300,8 +309,15 @@ kernel void layer_shadow_count_x8(global const uint* pixels, uint pixel_count, g
       if (live[l]) pending &= ~(1u << l);
     }
     const int8 LIVE = vload8(0, live);
+    uint groups = 0u; /* the runs of 8 (row_groups' bits) the live lanes lie in */
+    for (uint l = 0; l < 8u; ++l)
+      if (live[l]) {
+        const uint i = p[l] % (uint)width, j = p[l] / (uint)width;
+        groups |= 1u << (((j % TILE) * (TILE / 8) + (i % TILE) / 8) & 31u);
+      }
     const uint last = tile_offset[t + 1];
     for (uint e0 = tile_offset[t]; e0 < last; ++e0) {
+      if (!(tile_groups[e0] & groups)) continue; /* no ray of the lanes' runs can meet it */
       global const ClsShadowPolygon* q = polygons + tile_list[e0];
       const uint flags = q->flags, edges = CLS_SVP_EDGES(flags);
       const int8 sgn = edge_sign_x8(q->edge[0], CLS_SVP_FLIP(flags, 0), RX, RY, RZ, w);

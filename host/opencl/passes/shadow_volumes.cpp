@@ -213,9 +213,14 @@ void ShadowVolumesPass::enqueue(FrameContext& frame) {
     launch(q, count_, size_t(tiles_) * tile_ * tile_ / (eight_wide_ ? 8 : 1), ev, "shadow_count");
     if (layered > 0) {
       const DeviceLayers& L = *layers_;
-      set_args(layer_count_, L.pixels, layered, L.counts, L.slots, L.capacity, scene_.positions,
-               scene_.triangles_buffer, L.stream.setup(), scene_.frame, polygon_buf_, tile_offset_, tile_list_,
-               tile_constant_, zfail, eps, cl_uint(vl.bit), cl_uint(keep & ~(1u << vl.bit)), L.shadow);
+      if (eight_wide_)  // layer_shadow_count_x8 also skips what tile_groups rule out
+        set_args(layer_count_, L.pixels, layered, L.counts, L.slots, L.capacity, scene_.positions,
+                 scene_.triangles_buffer, L.stream.setup(), scene_.frame, polygon_buf_, tile_offset_, tile_list_,
+                 tile_groups_, tile_constant_, zfail, eps, cl_uint(vl.bit), cl_uint(keep & ~(1u << vl.bit)), L.shadow);
+      else
+        set_args(layer_count_, L.pixels, layered, L.counts, L.slots, L.capacity, scene_.positions,
+                 scene_.triangles_buffer, L.stream.setup(), scene_.frame, polygon_buf_, tile_offset_, tile_list_,
+                 tile_constant_, zfail, eps, cl_uint(vl.bit), cl_uint(keep & ~(1u << vl.bit)), L.shadow);
       launch(q, layer_count_, eight_wide_ ? (layered + 7) / 8 : layered, ev, "layer_shadow_count");
     }
     last_count_ = C > 0 ? polygons : 0;
