@@ -253,8 +253,10 @@ kernel void layer_shadow_count(global const uint* pixels, uint pixel_count, glob
  * tile walk its list once, each polygon's edges tested on their 8 rays at
  * once by shadow_volumes.cl's edge_sign_x8 (most polygons miss all of
  * them; those whose row_groups leave out every lane's run of 8 are not
- * even read), and each lane the polygon meets adds crossing_count to every one
- * of its layers, as layer_shadow_count does — the same bits (tested). The
+ * even read: row_groups is conservative), and each lane the polygon meets
+ * adds crossing_count to every one of its layers, as layer_shadow_count
+ * does: the same integer sums, so the same bits (the glass armadillo's
+ * 8-bit frame is the one-pixel kernel's, byte for byte). The
  * list is in capture's order, so the 8 entries mostly share one tile;
  * those that do not take another turn with theirs. */
 kernel void layer_shadow_count_x8(global const uint* pixels, uint pixel_count, global const uint* counts,
