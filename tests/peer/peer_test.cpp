@@ -417,7 +417,7 @@ TEST(PeerSurfaceDetail, AreaFilterIsRefused) {
 // scene of scenes/transparency/ without shadowed lights passes the check
 // rule against the reference — the chapter's two polygons, nested spheres,
 // the overflow scene (max_layers peels, the nearest kept) and screen door;
-// shadows on layers are refused, naming the scene.
+// shadows on layers and kt textures are refused, naming the scene.
 TEST(PeerTransparency, DepthPeelingMatchesTheReference) {
   size_t drawn = 0;
   for (const auto& e : fs::directory_iterator(kSource + "/scenes/transparency")) {
@@ -427,6 +427,16 @@ TEST(PeerTransparency, DepthPeelingMatchesTheReference) {
     const clshade::Scene scene = clshade::load_scene_file(e.path().string());
     const fs::path png = temp_dir() / ("transparency_" + name + ".png");
     fs::remove(png);
+    const bool kt_texture = std::any_of(scene.materials.begin(), scene.materials.end(), [](const auto& m) {
+      return m.texture_for(clshade::TextureTarget::kt) != nullptr;
+    });
+    if (kt_texture) {  // the peer's shaders sample no kt textures
+      const RunResult r = run_peer(e.path().string() + " -o " + png.string());
+      EXPECT_EQ(r.code, 2) << r.output;
+      EXPECT_NE(r.output.find("draws no kt textures"), std::string::npos) << r.output;
+      EXPECT_FALSE(fs::exists(png));
+      continue;
+    }
     if (clshade::has_layers(scene) && clshade::shadowed_light_count(scene) > 0) {
       const RunResult r = run_peer(e.path().string() + " -o " + png.string());
       EXPECT_EQ(r.code, 2) << r.output;
