@@ -86,10 +86,12 @@ CLS_INLINE ClsTexPixel tex_pixel(constant ClsFrame* frame, global const ClsObjec
 #if ORTHOGRAPHIC
     px.corner[k] = offset - d * (dot(n, offset) / nd); /* the common origin cancels */
 #else
-    const float3 dc = d + offset;
-    const float tc = dot(n, P0 - o) / dot(n, dc);
+    const float tc = dot(n, P0 - o) / dot(n, d + offset);
     px.horizon |= !(tc > 0.0f) || !isfinite(tc);
-    px.corner[k] = tc * dc - t * d;
+    /* tc·(d + offset) − t·d, with tc − t = −tc·(n·offset)/(n·d) formed
+     * exactly: the difference of the two hits lost ε·|P − eye|, more than
+     * the width of a footprint seen nearly edge-on */
+    px.corner[k] = tc * (offset - d * (dot(n, offset) / nd));
 #endif
   }
 #endif
@@ -161,8 +163,8 @@ CLS_INLINE ClsTexCoord tex_coord(const ClsTexture* tx, const ClsTexPixel* px, gl
 #if TEX_USES_FILTER(CLS_FILTER_AREA)
 /* Corner k's (u, v) less the centre's, after scale_uv: through the plane
  * for "uv" (a projective map: straight edges), affine for screen
- * interpolation, the mapping at the corner's point for the computed ones
- * (u brought within ½ of the centre's across the atan2 seam). */
+ * interpolation, the computed mappings' change to the corner's point
+ * without cancellation (computed_uv_delta; u within ½ across the seam). */
 CLS_INLINE float2 tex_corner_change(const ClsTexture* tx, const ClsTexPixel* px, global const ClsObjectSpace* os,
                                     float2 uv0, float2 uv1, float2 uv2, const ClsTexCoord* c, int k) {
   float2 duv;
@@ -177,9 +179,8 @@ CLS_INLINE float2 tex_corner_change(const ClsTexture* tx, const ClsTexPixel* px,
   } else {
     const float3 lo = os->box_lo.xyz, hi = os->box_hi.xyz;
     const int axis = tex_axis(tx, os);
-    const float3 pc = px->p + os_apply3(os->to_object, px->corner[k]);
-    duv = computed_uv(mapping, axis, pc, lo, hi) - computed_uv(mapping, axis, px->p, lo, hi);
-    if (mapping != CLS_UVMAP_PLANAR) duv.x -= rint(duv.x);
+    const vec2_w1 d = computed_uv_delta_w1(mapping, axis, px->p, lo, hi, os_apply3(os->to_object, px->corner[k]));
+    duv = (float2)(d.x, d.y);
   }
   return duv * scale;
 }

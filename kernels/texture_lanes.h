@@ -100,6 +100,35 @@ CLS_INLINE W(vec2) W(computed_uv_change)(uint mapping, int axis, vec3_t p, float
   return W(v2)(du, (r2 * dp.y - qy * q_dp) / (3.14159265358979324f * sqrt(rho2) * r2));
 }
 
+/* The computed mapping's change from p to p + dp, before scale_uv, formed
+ * without either end's (u, v): their difference in float keeps only
+ * ulp(v) of it (1.2e-4 texels at v ≈ 0.9 on 2048 texels), as much as a
+ * long thin area footprint's width. u: the angle from (q.z, q.x) to
+ * (q'.z, q'.x) as atan2 of their cross and dot products (within ±½: across
+ * the atan2 seam the short way); spherical v: the same in the (ρ, q.y)
+ * plane, with ρ' − ρ = (ρ'² − ρ²)/(ρ' + ρ). The cross products come from dp
+ * itself, so the error is ε relative to |dp|, not to |q|. */
+CLS_INLINE W(vec2) W(computed_uv_delta)(uint mapping, int axis, vec3_t p, float3 lo, float3 hi, vec3_t dp) {
+#ifdef TEX_MAPPING_ONLY
+  mapping = TEX_MAPPING_ONLY;
+#endif
+  const float3 ext = hi - lo, mid = 0.5f * (lo + hi);
+  if (mapping == CLS_UVMAP_PLANAR) { /* linear: the change is J·dp */
+    if (axis == CLS_AXIS_Y) return W(v2)(dp.x / ext.x, -dp.z / ext.z);
+    if (axis == CLS_AXIS_X) return W(v2)(-dp.z / ext.z, dp.y / ext.y);
+    return W(v2)(dp.x / ext.x, dp.y / ext.y);
+  }
+  const real_t qx = p.x - mid.x, qy = p.y - mid.y, qz = p.z - mid.z;
+  const real_t qx1 = qx + dp.x, qz1 = qz + dp.z;
+  const real_t du = W(poly_atan2)(qz * dp.x - qx * dp.z, qz * qz1 + qx * qx1) * (1.0f / 6.28318530717958648f);
+  if (mapping == CLS_UVMAP_CYLINDRICAL) return W(v2)(du, dp.y / ext.y);
+  const real_t rho = sqrt(qx * qx + qz * qz), rho1 = sqrt(qx1 * qx1 + qz1 * qz1), rho_sum = rho + rho1;
+  const real_t drho = select((real_t)(0.0f),
+                             (2.0f * (qx * dp.x + qz * dp.z) + dp.x * dp.x + dp.z * dp.z) / rho_sum, rho_sum > 0.0f);
+  const real_t qy1 = qy + dp.y;
+  return W(v2)(du, W(poly_atan2)(rho * dp.y - qy * drho, rho * rho1 + qy * qy1) * (1.0f / 3.14159265358979324f));
+}
+
 /* λ = log2 ρ, ρ = max(√(s_x² + t_x²), √(s_y² + t_y²)) in level-0 texels
  * (size: its width and height); +∞ where they are not finite. log2 ρ =
  * ½·log2 ρ² by shading_terms.h's polynomial (4e-8) for a normal ρ², the

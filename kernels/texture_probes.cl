@@ -120,4 +120,36 @@ kernel void probe_texture_lanes(global const ClsObjectSpace* object_space, globa
   }
 }
 
+/* computed_uv_delta at both widths beside the difference of two
+ * computed_uv (what tex_corner_change formed before): per work-item 8
+ * cases (count a multiple of 8, one mapping and axis per 8) with the box of
+ * object_space[0]. in[k] = (p, mapping), in2[k] = (dp, axis); out[k] =
+ * (Δu, Δv width 1, Δu, Δv width 8), out2[k] = (Δu, Δv by difference, 0, 0). */
+kernel void probe_uv_delta(global const ClsObjectSpace* object_space, global const float4* in,
+                           global const float4* in2, global float4* out, global float4* out2, uint count) {
+  const uint g = get_global_id(0), k0 = 8 * g;
+  if (k0 >= count) return;
+  const float3 lo = object_space->box_lo.xyz, hi = object_space->box_hi.xyz;
+  float p[3][8], dp[3][8];
+  for (int k = 0; k < 8; ++k) {
+    const float4 a = in[k0 + k], b = in2[k0 + k];
+    p[0][k] = a.x, p[1][k] = a.y, p[2][k] = a.z, dp[0][k] = b.x, dp[1][k] = b.y, dp[2][k] = b.z;
+  }
+  const uint mapping = (uint)in[k0].w;
+  const int axis = (int)in2[k0].w;
+  const vec2_w8 d8 = computed_uv_delta_w8(mapping, axis, v3_w8(vload8(0, p[0]), vload8(0, p[1]), vload8(0, p[2])), lo,
+                                          hi, v3_w8(vload8(0, dp[0]), vload8(0, dp[1]), vload8(0, dp[2])));
+  float u8[8], v8[8];
+  vstore8(d8.x, 0, u8), vstore8(d8.y, 0, v8);
+  for (int k = 0; k < 8; ++k) {
+    const float3 pk = (float3)(p[0][k], p[1][k], p[2][k]), dk = (float3)(dp[0][k], dp[1][k], dp[2][k]);
+    const vec2_w1 d1 = computed_uv_delta_w1(mapping, axis, pk, lo, hi, dk);
+    const vec2_w1 a = computed_uv_w1(mapping, axis, pk + dk, lo, hi), b = computed_uv_w1(mapping, axis, pk, lo, hi);
+    float2 diff = (float2)(a.x - b.x, a.y - b.y);
+    if (mapping != CLS_UVMAP_PLANAR) diff.x -= rint(diff.x);
+    out[k0 + k] = (float4)(d1.x, d1.y, u8[k], v8[k]);
+    out2[k0 + k] = (float4)(diff, 0.0f, 0.0f);
+  }
+}
+
 #endif

@@ -157,3 +157,111 @@ TEST(TextureLanes, ComputedMappingsMatchTheHostInDouble) {
     EXPECT_TRUE(w8.ok());
   }
 }
+
+// computed_uv_delta (the area filter's corners, tex_corner_change) against
+// the host's mapping in double at both ends. Its error is stated in units
+// of ε·m (ε = 2^-24, m the mapping's largest change along |dp|: |dp|/(π·ρ)
+// for the angles, |dp|/extent for planar, or |Δ| where larger): relative to
+// the change itself, so a footprint keeps its width to a few ε times its
+// length. The difference of two float mappings, what the kernels formed
+// before, is printed beside it: its error is ulp(v), whatever |dp|.
+TEST(TextureLanes, MappingChangeMatchesTheHostWithoutCancellation) {
+  static cl::Program prog = texture_probe_program(TexelFormat::Float);
+  std::mt19937 rng(11);
+  const glm::dvec3 lo(-0.75, -1.25, -0.5), hi(1.25, 1.75, 0.5);
+  const MappingBox box{lo, hi};
+  const glm::dvec3 c = box.centre();
+  std::uniform_real_distribution<double> x(-1.2, 1.4), y(-1.5, 1.7), z(-0.8, 1.0), unit(-1, 1), expo(-7, -0.5),
+      thin(1, 5);
+  struct Kind {
+    UvMapping mapping;
+    PlanarAxis axis;
+    int cls_axis;
+    const char* name;
+  };
+  const Kind kinds[] = {{UvMapping::Planar, PlanarAxis::Z, 2, "planar z"},
+                        {UvMapping::Planar, PlanarAxis::Y, 1, "planar y"},
+                        {UvMapping::Planar, PlanarAxis::X, 0, "planar x"},
+                        {UvMapping::Cylindrical, PlanarAxis::Z, 2, "cylindrical"},
+                        {UvMapping::Spherical, PlanarAxis::Z, 2, "spherical"}};
+  const ClsObjectSpace os = unit_object_space(lo, hi);
+  auto dir = [&] { return glm::normalize(glm::dvec3(unit(rng), unit(rng), unit(rng)) + glm::dvec3(1e-9)); };
+  for (const Kind& kind : kinds) {
+    std::vector<glm::vec3> p, dp;
+    // random points and changes 1e-7 … 0.3 long in random directions
+    for (int k = 0; k < 16000; ++k) {
+      p.push_back(glm::vec3(float(x(rng)), float(y(rng)), float(z(rng))));
+      dp.push_back(glm::vec3(dir() * std::pow(10.0, expo(rng))));
+    }
+    // long thin footprints: pairs of corners L·a ± w·b, L/w = 10 … 1e5, at
+    // v ≈ 0.9 (q.y/r = sin(0.4π)) where the difference lost the most
+    std::vector<size_t> pairs;
+    for (int k = 0; k < 4000; ++k) {
+      const double phi = 2 * kPi * (unit(rng) + 1) / 2, r = 0.3 + 0.4 * (unit(rng) + 1);
+      const double el = kPi * (0.4 + 0.02 * unit(rng));
+      const glm::dvec3 q(r * std::cos(el) * std::sin(phi), r * std::sin(el), r * std::cos(el) * std::cos(phi));
+      const glm::dvec3 a = dir(), b = glm::normalize(glm::cross(a, dir()));
+      const double L = std::pow(10.0, -2.5 + 2 * (unit(rng) + 1) / 2), w = L * std::pow(10.0, -thin(rng));
+      pairs.push_back(p.size());
+      for (double s : {1.0, -1.0}) {
+        p.push_back(glm::vec3(c + q));
+        dp.push_back(glm::vec3(L * a + s * w * b));
+      }
+    }
+    while (p.size() % 8) p.push_back(p.front()), dp.push_back(dp.front());
+    std::vector<glm::vec4> in, in2;
+    for (size_t k = 0; k < p.size(); ++k) {
+      in.push_back(glm::vec4(p[k], float(uint32_t(kind.mapping))));
+      in2.push_back(glm::vec4(dp[k], float(kind.cls_axis)));
+    }
+    const size_t n = p.size();
+    cl::Buffer out = output_buffer<glm::vec4>(n), out2 = output_buffer<glm::vec4>(n);
+    KernelCall call(prog, "probe_uv_delta");
+    call.in(std::vector<ClsObjectSpace>{os}).in(in).in(in2).buffer(out).buffer(out2).count(n).run(n / 8);
+    const auto got = read_back<glm::vec4>(out, n), old = read_back<glm::vec4>(out2, n);
+    std::vector<glm::dvec2> want(n);
+    std::vector<double> scales(n);
+    const double eps = std::ldexp(1.0, -24);
+    Worst w1{std::string(kind.name) + " width 1 vs host (double), in ε·m", 8};
+    Worst w8{std::string(kind.name) + " width 8 vs host (double), in ε·m", 8};
+    double old_worst_all = 0;
+    for (size_t k = 0; k < n; ++k) {
+      const glm::dvec3 pk(p[k]), dk(dp[k]), q = pk - c;
+      glm::dvec2 d = computed_uv(kind.mapping, kind.axis, box, pk + dk) - computed_uv(kind.mapping, kind.axis, box, pk);
+      if (kind.mapping != UvMapping::Planar) d.x -= std::round(d.x);
+      want[k] = d;
+      const glm::dvec3 ext = hi - lo;
+      const double m = kind.mapping == UvMapping::Planar ? glm::length(dk) / std::min({ext.x, ext.y, ext.z})
+                                                         : glm::length(dk) / (kPi * std::hypot(q.x, q.z));
+      const double scale = scales[k] = eps * std::max({m, std::abs(d.x), std::abs(d.y), 1e-300});
+      auto err = [&](double gu, double gv) { return std::max(std::abs(gu - d.x), std::abs(gv - d.y)) / scale; };
+      char at[160];
+      std::snprintf(at, sizeof at, "p (%.7g, %.7g, %.7g) dp (%.3g, %.3g, %.3g)", p[k].x, p[k].y, p[k].z, dp[k].x,
+                    dp[k].y, dp[k].z);
+      w1.add(err(got[k].x, got[k].y), at);
+      w8.add(err(got[k].z, got[k].w), at);
+      old_worst_all = std::max(old_worst_all, err(old[k].x, old[k].y));
+    }
+    std::printf("[info] %s: the difference of two mappings (before) was off by up to %.3g ε·m\n", kind.name,
+                old_worst_all);
+    // the thin footprints' width (the two corners' difference) in ε·m of
+    // the corners, and relative to the width itself beside the old way's
+    Worst ww{std::string(kind.name) + " long thin footprints (L/w 10 … 1e5): width vs host, in ε·m", 16};
+    double rel = 0, old_rel = 0;
+    for (size_t k : pairs) {
+      const glm::dvec2 w = want[k] - want[k + 1];
+      const double width = std::max({std::abs(w.x), std::abs(w.y), 1e-300});
+      const glm::dvec2 g(got[k].x - got[k + 1].x, got[k].y - got[k + 1].y);
+      const glm::dvec2 o(old[k].x - old[k + 1].x, old[k].y - old[k + 1].y);
+      const double e = std::max(std::abs(g.x - w.x), std::abs(g.y - w.y));
+      ww.add(e / std::max(scales[k], scales[k + 1]), "pair at p " + std::to_string(k));
+      rel = std::max(rel, e / width);
+      old_rel = std::max(old_rel, std::max(std::abs(o.x - w.x), std::abs(o.y - w.y)) / width);
+    }
+    std::printf("[info] %s: thin footprints' width, worst error relative to it %.3g (difference of mappings: %.3g)\n",
+                kind.name, rel, old_rel);
+    EXPECT_TRUE(w1.ok());
+    EXPECT_TRUE(w8.ok());
+    EXPECT_TRUE(ww.ok());
+  }
+}
