@@ -47,6 +47,18 @@ CLS_INLINE float3 os_apply3(global const float4* rows, float3 v) {
   return (float3)(dot(rows[0].xyz, v), dot(rows[1].xyz, v), dot(rows[2].xyz, v));
 }
 
+/* Where the ray from o along d + offset meets the plane n·(X − o) = n·w
+ * (w = P0 − o), less where the ray along d does; *tc the first ray's
+ * parameter. Formed as tc·(offset − d·(n·offset)/(n·d)), i.e. tc·(d +
+ * offset) − t·d with tc − t = −tc·(n·offset)/(n·d) exact: the difference of
+ * the two hits lost ε·|P − eye|, more than the width of a footprint seen
+ * nearly edge-on (twin: texture_test's PixelCornersMatchTheReference). */
+CLS_INLINE float3 plane_corner_change(float3 n, float3 d, float3 offset, float3 w, float* tc) {
+  const float nd = dot(n, d);
+  *tc = dot(n, w) / dot(n, d + offset);
+  return *tc * (offset - d * (dot(n, offset) / nd));
+}
+
 /* The pixel (i, j) on triangle P0 P1 P2 at the point P with perspective
  * barycentrics b; `bs` and `screen_d` the screen-space weights and their
  * derivatives (db1.xy, db2.xy) where the object interpolates in screen space
@@ -86,12 +98,9 @@ CLS_INLINE ClsTexPixel tex_pixel(constant ClsFrame* frame, global const ClsObjec
 #if ORTHOGRAPHIC
     px.corner[k] = offset - d * (dot(n, offset) / nd); /* the common origin cancels */
 #else
-    const float tc = dot(n, P0 - o) / dot(n, d + offset);
+    float tc;
+    px.corner[k] = plane_corner_change(n, d, offset, P0 - o, &tc);
     px.horizon |= !(tc > 0.0f) || !isfinite(tc);
-    /* tc·(d + offset) − t·d, with tc − t = −tc·(n·offset)/(n·d) formed
-     * exactly: the difference of the two hits lost ε·|P − eye|, more than
-     * the width of a footprint seen nearly edge-on */
-    px.corner[k] = tc * (offset - d * (dot(n, offset) / nd));
 #endif
   }
 #endif

@@ -152,4 +152,14 @@ kernel void probe_uv_delta(global const ClsObjectSpace* object_space, global con
   }
 }
 
+/* plane_corner_change: in[4k … 4k+3] = n, d, offset, w (xyz);
+ * out[k] = (the change, tc). */
+kernel void probe_plane_corner(global const float4* in, global float4* out, uint count) {
+  const uint k = get_global_id(0);
+  if (k >= count) return;
+  float tc;
+  const float3 c = plane_corner_change(in[4 * k].xyz, in[4 * k + 1].xyz, in[4 * k + 2].xyz, in[4 * k + 3].xyz, &tc);
+  out[k] = (float4)(c, tc);
+}
+
 #endif

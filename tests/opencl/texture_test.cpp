@@ -425,6 +425,78 @@ TEST(TextureCoords, DerivativesAndLambdaMatchTheReference) {
 
 // --- bump --------------------------------------------------------------------------
 
+// The area filter's corner hits (texture_coords.h's plane_corner_change)
+// against the two rays' hits in long double on the same float inputs, at
+// grazing planes (|cos| down to 1e-4) and distances up to 1000, where the
+// footprint is thousands of times longer than wide. The error is stated
+// relative to |the change| in units of ε·κ, κ = |n||d + offset|/|n·(d +
+// offset)| + |n||w|/|n·w| (the two float dot products' own conditioning);
+// the plain difference of the two hits in float (what the kernels formed
+// before) is printed beside it, in the same units.
+TEST(TextureCoords, PixelCornersMatchTheReference) {
+  cl::Program prog = texture_probe_program(TexelFormat::Float);
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<double> u(-1, 1), lcos(-4, 0), ldist(0, 3);
+  using LD = long double;
+  auto unit = [&] { return glm::normalize(glm::dvec3(u(rng), u(rng), u(rng)) + glm::dvec3(1e-9)); };
+  std::vector<glm::vec4> in;
+  const int n = 20000;
+  for (int k = 0; k < n; ++k) {
+    const glm::dvec3 d = unit();
+    // a plane normal at angle acos(c) from the ray, c = 1e-4 … 1
+    const glm::dvec3 side = glm::normalize(glm::cross(d, unit()));
+    const double c = std::pow(10.0, lcos(rng)) * (u(rng) < 0 ? -1 : 1);
+    const glm::dvec3 nrm = c * d + std::sqrt(1 - c * c) * side;
+    const glm::dvec3 w = d * std::pow(10.0, ldist(rng)) + 0.1 * unit();  // P0 − o
+    const glm::dvec3 offset = 1e-3 * glm::dvec3(u(rng), u(rng), u(rng));  // half a pixel's ray_dx, ray_dy
+    for (const glm::dvec3& v : {nrm, d, offset, w}) in.push_back(glm::vec4(glm::vec3(v), 0));
+  }
+  cl::Buffer out = output_buffer<glm::vec4>(n);
+  KernelCall(prog, "probe_plane_corner").in(in).buffer(out).count(n).run(n);
+  const auto got = read_back<glm::vec4>(out, n);
+  Worst wc{"plane_corner_change vs long double, relative to |change|, in ε·κ", 16};
+  Worst wt{"plane_corner_change's tc vs long double, relative, in ε·κ", 8};
+  const double eps = std::ldexp(1.0, -24);
+  double old_worst = 0;
+  int behind = 0;
+  for (int k = 0; k < n; ++k) {
+    auto ld3 = [&](int i) {
+      const glm::vec4 v = in[size_t(4 * k + i)];
+      return std::array<LD, 3>{LD(v.x), LD(v.y), LD(v.z)};
+    };
+    const auto nr = ld3(0), d = ld3(1), off = ld3(2), w = ld3(3);
+    auto dot = [](const std::array<LD, 3>& a, const std::array<LD, 3>& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; };
+    const std::array<LD, 3> dc{d[0] + off[0], d[1] + off[1], d[2] + off[2]};
+    const LD t = dot(nr, w) / dot(nr, d), tc = dot(nr, w) / dot(nr, dc);
+    if (!(tc > 0 && t > 0)) {  // a ray behind: the horizon, the mean
+      ++behind;
+      continue;
+    }
+    const double cos_c = double(std::abs(dot(nr, dc)) / std::sqrt(dot(nr, nr) * dot(dc, dc)));
+    const double unit_err = eps * (1 / cos_c + double(std::sqrt(dot(nr, nr) * dot(w, w)) / std::abs(dot(nr, w))));
+    LD want[3], len = 0, err = 0;
+    for (int i = 0; i < 3; ++i) want[i] = tc * dc[size_t(i)] - t * d[size_t(i)], len = std::max(len, std::abs(want[i]));
+    const float* g = &got[size_t(k)].x;
+    for (int i = 0; i < 3; ++i) err = std::max(err, std::abs(LD(g[i]) - want[i]));
+    // the old way, in float
+    const glm::vec3 fn(in[size_t(4 * k)]), fd(in[size_t(4 * k + 1)]), fo(in[size_t(4 * k + 2)]), fw(in[size_t(4 * k + 3)]);
+    const float ft = glm::dot(fn, fw) / glm::dot(fn, fd), ftc = glm::dot(fn, fw) / glm::dot(fn, fd + fo);
+    const glm::vec3 o = ftc * (fd + fo) - ft * fd;
+    LD old_err = 0;
+    for (int i = 0; i < 3; ++i) old_err = std::max(old_err, std::abs(LD(o[i]) - want[i]));
+    char at[64];
+    std::snprintf(at, sizeof at, "case %d, |change| %.3g", k, double(len));
+    wc.add(double(err / len) / unit_err, at);
+    wt.add(double(std::abs(LD(got[size_t(k)].w) - tc) / tc) / unit_err, at);
+    old_worst = std::max(old_worst, double(old_err / len) / unit_err);
+  }
+  std::printf("[info] %d of %d corners behind the eye, left out; the difference of the hits (before): %.3g ε·κ\n",
+              behind, n, old_worst);
+  EXPECT_LT(behind, n / 4);  // about a fifth: grazing corners past the horizon
+  EXPECT_TRUE(wc.ok());
+  EXPECT_TRUE(wt.ok());
+}
+
 TEST(BumpKernel, PerturbedNormalMatchesTheReference) {
   cl::Program prog = texture_probe_program(TexelFormat::Float);
   std::mt19937 rng(31);

@@ -3,7 +3,9 @@
 // check`'s rule, for the two cases issue 9 left failing:
 //  - the area filter with a spherical mapping at 480×270, whose footprints
 //    include self-intersecting ones (AreaFilter::mean: both parts count
-//    positively; with winding numbers 12 of its pixels were off by up to 16);
+//    positively; with winding numbers 12 of its pixels were off by up to 16),
+//    and at 1920×1080, whose edge-on footprints need the corners formed
+//    without cancellation;
 //  - marble (f = 8, a = 6) at 1920×1080, where every pixel off by more than
 //    one 8-bit level is a surface seen within a few degrees of edge-on: the
 //    kernels' float ray/plane hit lies up to ~ε·|P − eye|/|cos θ| along the
@@ -56,24 +58,41 @@ void print(const char* what, const CheckResult& r) {
 
 }  // namespace
 
-TEST(TexturedArmadillo, AreaFilterPassesCheckAt480x270) {
-  // The bench's 2048² colour texture, made as tools/bench.sh makes it.
+// The bench's area-filtered armadillo: its 2048² colour texture, made as
+// tools/bench.sh makes it, through the spherical mapping.
+Scene area_armadillo(int width, int height) {
   const fs::path data = fs::path(CLSHADE_BINARY_DIR) / "data";
   if (!fs::exists(data / "bench_colour_2048.png")) {
     const std::string cmd = "python3 " CLSHADE_SOURCE_DIR "/tools/bench/make_bench_textures.py '" + data.string() + "' > /dev/null";
-    ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+    EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
   }
-  Scene scene = armadillo(480, 270);
+  Scene scene = armadillo(width, height);
   Texture t;
   t.file = (data / "bench_colour_2048.png").string();
   t.coordinates.mapping = UvMapping::Spherical;
   t.filter = TextureFilter::Area;
   scene.materials[0].textures.push_back(t);
-  const CheckResult r = check(scene);
+  return scene;
+}
+
+TEST(TexturedArmadillo, AreaFilterPassesCheckAt480x270) {
+  const CheckResult r = check(area_armadillo(480, 270));
   print("armadillo, area filter, 480x270", r);
   EXPECT_LE(r.worst_smooth_8bit, 1);
   EXPECT_EQ(r.comparison.all.count_8bit_off, 0u);  // was 17 values
   EXPECT_LT(r.comparison.smooth.max_abs, 0.01);     // was 0.065
+}
+
+// At 1920×1080 the footprints seen edge-on from the mapping's centre are up
+// to 70 000× longer than wide; with each corner formed as the difference of
+// two float mappings (ulp(v) ≈ 1.2e-4 texels at v ≈ 0.9, their width) 38
+// values were off, worst 16 levels. tex_corner_change now forms the change
+// itself (computed_uv_delta, texture_lanes_test).
+TEST(TexturedArmadillo, AreaFilterPassesCheckAt1920x1080) {
+  const CheckResult r = check(area_armadillo(1920, 1080));
+  print("armadillo, area filter, 1920x1080", r);
+  EXPECT_LE(r.worst_smooth_8bit, 1);  // was 16
+  EXPECT_EQ(r.comparison.all.count_8bit_off, 0u);  // was 38 values
 }
 
 TEST(TexturedArmadillo, MarbleDifferencesAreTheFloatHitPointAtGrazingAngles) {
