@@ -73,6 +73,7 @@ set(CLSHADE_KERNELS
   kernels/texture_sampling.h
   kernels/texture_coords.h
   kernels/bump.h
+  kernels/solid_lanes.h
   kernels/solid_noise.h
   kernels/texture_stage_x8.h
   kernels/surface_textures.h

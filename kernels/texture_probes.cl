@@ -162,4 +162,28 @@ kernel void probe_plane_corner(global const float4* in, global float4* out, uint
   out[k] = (float4)(c, tc);
 }
 
+/* solid_lanes.h at width 8 beside width 1: per work-item 8 points in[8g …
+ * 8g+7] (xyz) with solids[0]; out[k] = (noise, turbulence with in[k].w
+ * octaves, t, Od.x) at width 8, out2[k] the same at width 1. */
+kernel void probe_solid_lanes(global const ClsSolid* solids, global const float4* in, global float4* out,
+                              global float4* out2, uint count) {
+  const uint g = get_global_id(0), k0 = 8 * g;
+  if (k0 >= count) return;
+  float x[8], y[8], z[8];
+  for (int k = 0; k < 8; ++k) x[k] = in[k0 + k].x, y[k] = in[k0 + k].y, z[k] = in[k0 + k].z;
+  const vec3_w8 p = v3_w8(vload8(0, x), vload8(0, y), vload8(0, z));
+  const int octaves = (int)in[k0].w;
+  float n[8], tu[8], t[8], c[8];
+  vstore8(perlin_noise_w8(p), 0, n);
+  vstore8(perlin_turbulence_w8(p, octaves), 0, tu);
+  vstore8(solid_pattern_t_w8(solids, p), 0, t);
+  vstore8(solid_colour_w8(solids, p).x, 0, c);
+  for (int k = 0; k < 8; ++k) {
+    const float3 q = (float3)(x[k], y[k], z[k]);
+    out[k0 + k] = (float4)(n[k], tu[k], t[k], c[k]);
+    out2[k0 + k] = (float4)(perlin_noise(q), perlin_turbulence(q, octaves), solid_pattern_t(solids, q),
+                            solid_colour(solids, q).x);
+  }
+}
+
 #endif

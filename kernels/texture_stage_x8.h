@@ -9,11 +9,13 @@
  * the uv interpolation), the same expressions component by component.
  *
  * A bump map is applied at width 8 too (Phong lanes: four bilinear height
- * samples per lane, bump.h's N′ in float8).
+ * samples per lane, bump.h's N′ in float8), and a solid texture
+ * (solid_lanes.h's noise and patterns in float8; the permutation's lookups
+ * gathers).
  *
  * Groups it does not take (0 returned; the caller runs texture_surface per
- * lane): textured lanes on different objects, a solid texture, the area
- * filter, screen-space interpolation. The kt texture's value is returned
+ * lane): textured lanes on different objects, the area filter, screen-space
+ * interpolation. The kt texture's value is returned
  * in *kt (layers use it; shade ignores it).
  */
 #if HAS_TEXTURES
@@ -253,9 +255,6 @@ CLS_INLINE int texture_surface_w8(ClsMaterialInputs_w8* m, float8* kt, int8* bum
                                   vec3_w8 o, vec3_w8 d, constant ClsFrame* frame, global const ClsObject* objects,
                                   global const float4* normals, global const float4* poly_normals CLS_TEX_INPUTS) {
   global const ClsMaterialTextures* mt = material_textures + material;
-#if HAS_SOLID
-  if (mt->solid >= 0) return 0;
-#endif
 #if HAS_SCREEN_INTERP
   if (objects[object].flags & CLS_OBJ_SCREEN_INTERP) return 0;
 #else
@@ -267,6 +266,10 @@ CLS_INLINE int texture_surface_w8(ClsMaterialInputs_w8* m, float8* kt, int8* bum
 #endif
   global const ClsObjectSpace* os = object_space + object;
   const ClsTexPixel_w8 px = tex_pixel_w8(frame, os, uvs, v0, v1, v2, P0, P1, P2, P, b, o, d);
+#if HAS_SOLID
+  /* before the textures, as texture_surface: an Od texture overrides it */
+  if (mt->solid >= 0) m->Od = v3_select_w8(m->Od, solid_colour_w8(solids + mt->solid, px.p), textured);
+#endif
 #if HAS_TEXTURES
   for (int target = 0; target < CLS_TARGETS; ++target) {
     if (mt->texture[target] < 0) continue;

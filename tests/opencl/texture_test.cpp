@@ -593,5 +593,67 @@ TEST(SolidKernel, NoiseTurbulenceAndPatternsMatchTheReference) {
   }
 }
 
+// solid_lanes.h at width 8 (texture_stage_x8.h's solid texture) against
+// width 1 and against the reference: the same float expressions lane by
+// lane, so every value must agree bit for bit (marble's sin too: PoCL's
+// float8 sin gives float's bits here). Points: random in ±300, the lattice,
+// the bench marble's scale (armadillo coordinates ±100 at f = 8, a = 6) and
+// 1e4.
+TEST(SolidKernel, SolidLanesAreBitIdenticalToWidthOne) {
+  cl::Program prog = texture_probe_program(TexelFormat::Float);
+  std::mt19937 rng(43);
+  std::uniform_real_distribution<float> u(-300, 300), arm(-100, 100), far(9990, 10010);
+  std::uniform_int_distribution<int> lattice(-1000, 1000);
+  struct Params {
+    double f, a;
+    int octaves;
+  };
+  for (Params prm : {Params{0.7, 2.5, 6}, Params{8, 6, 6}, Params{1.3, 0.5, 1}}) {
+    std::vector<glm::vec4> in;
+    const float oct = float(prm.octaves);
+    for (int k = 0; k < 4000; ++k) in.push_back(glm::vec4(u(rng), u(rng), u(rng), oct));
+    for (int k = 0; k < 1600; ++k) in.push_back(glm::vec4(arm(rng), arm(rng), arm(rng), oct));
+    for (int k = 0; k < 800; ++k) in.push_back(glm::vec4(lattice(rng), lattice(rng), lattice(rng), oct));
+    for (int k = 0; k < 800; ++k) in.push_back(glm::vec4(far(rng), far(rng), far(rng), oct));
+    for (SolidPattern pattern : {SolidPattern::Marble, SolidPattern::Wood, SolidPattern::Noise, SolidPattern::Turbulence}) {
+      SolidTexture st;
+      st.pattern = pattern;
+      st.frequency = prm.f;
+      st.turbulence = prm.a;
+      st.octaves = prm.octaves;
+      st.colors[0] = glm::dvec3(0.9, 0.85, 0.8);
+      st.colors[1] = glm::dvec3(0.2, 0.25, 0.4);
+      const ClsSolid solid = make_solid(st);
+      const size_t n = in.size();
+      cl::Buffer out = output_buffer<glm::vec4>(n), out2 = output_buffer<glm::vec4>(n);
+      KernelCall(prog, "probe_solid_lanes").in(std::vector<ClsSolid>{solid}).in(in).buffer(out).buffer(out2).count(n).run(n / 8);
+      const auto w8 = read_back<glm::vec4>(out, n), w1 = read_back<glm::vec4>(out2, n);
+      static const char* pname[] = {"marble", "wood", "noise", "turbulence"};
+      char tag[96];
+      std::snprintf(tag, sizeof tag, "%s f=%g a=%g octaves=%d", pname[int(pattern)], prm.f, prm.a, prm.octaves);
+      Worst wn{std::string(tag) + ": noise, width 8 vs width 1", 0};
+      Worst wt{std::string(tag) + ": turbulence, width 8 vs width 1", 0};
+      Worst wp{std::string(tag) + ": t, width 8 vs width 1", 0};
+      Worst wc{std::string(tag) + ": Od, width 8 vs width 1", 0};
+      Worst wr{std::string(tag) + ": noise, width 8 vs reference (|p| ≤ 300 and ±100)", 5e-6};
+      size_t differ = 0;
+      for (size_t k = 0; k < n; ++k) {
+        const std::string at = "(" + std::to_string(in[k].x) + ", " + std::to_string(in[k].y) + ", " + std::to_string(in[k].z) + ")";
+        wn.add(std::abs(double(w8[k].x) - w1[k].x), at);
+        wt.add(std::abs(double(w8[k].y) - w1[k].y), at);
+        double e = std::abs(double(w8[k].z) - w1[k].z);
+        if (pattern == SolidPattern::Wood) e = std::min(e, 1 - e);
+        wp.add(e, at);
+        wc.add(std::abs(double(w8[k].w) - w1[k].w), at);
+        differ += w8[k] != w1[k];
+        if (k < 5600) wr.add(std::abs(w8[k].x - ref::perlin_noise(glm::dvec3(in[k]))), at);
+      }
+      std::printf("[info] %s: %zu of %zu lanes not bit-identical to width 1\n", tag, differ, n);
+      EXPECT_TRUE(wn.ok() && wt.ok() && wp.ok() && wc.ok() && wr.ok());
+      EXPECT_EQ(differ, 0u);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace clshade
