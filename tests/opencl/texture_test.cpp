@@ -465,7 +465,9 @@ TEST(TextureCoords, PixelCornersMatchTheReference) {
       return std::array<LD, 3>{LD(v.x), LD(v.y), LD(v.z)};
     };
     const auto nr = ld3(0), d = ld3(1), off = ld3(2), w = ld3(3);
-    auto dot = [](const std::array<LD, 3>& a, const std::array<LD, 3>& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; };
+    auto dot = [](const std::array<LD, 3>& a, const std::array<LD, 3>& b) {
+      return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+    };
     const std::array<LD, 3> dc{d[0] + off[0], d[1] + off[1], d[2] + off[2]};
     const LD t = dot(nr, w) / dot(nr, d), tc = dot(nr, w) / dot(nr, dc);
     if (!(tc > 0 && t > 0)) {  // a ray behind: the horizon, the mean
@@ -479,7 +481,8 @@ TEST(TextureCoords, PixelCornersMatchTheReference) {
     const float* g = &got[size_t(k)].x;
     for (int i = 0; i < 3; ++i) err = std::max(err, std::abs(LD(g[i]) - want[i]));
     // the old way, in float
-    const glm::vec3 fn(in[size_t(4 * k)]), fd(in[size_t(4 * k + 1)]), fo(in[size_t(4 * k + 2)]), fw(in[size_t(4 * k + 3)]);
+    const glm::vec3 fn(in[size_t(4 * k)]), fd(in[size_t(4 * k + 1)]);
+    const glm::vec3 fo(in[size_t(4 * k + 2)]), fw(in[size_t(4 * k + 3)]);
     const float ft = glm::dot(fn, fw) / glm::dot(fn, fd), ftc = glm::dot(fn, fw) / glm::dot(fn, fd + fo);
     const glm::vec3 o = ftc * (fd + fo) - ft * fd;
     LD old_err = 0;
@@ -615,7 +618,8 @@ TEST(SolidKernel, SolidLanesAreBitIdenticalToWidthOne) {
     for (int k = 0; k < 1600; ++k) in.push_back(glm::vec4(arm(rng), arm(rng), arm(rng), oct));
     for (int k = 0; k < 800; ++k) in.push_back(glm::vec4(lattice(rng), lattice(rng), lattice(rng), oct));
     for (int k = 0; k < 800; ++k) in.push_back(glm::vec4(far(rng), far(rng), far(rng), oct));
-    for (SolidPattern pattern : {SolidPattern::Marble, SolidPattern::Wood, SolidPattern::Noise, SolidPattern::Turbulence}) {
+    for (SolidPattern pattern :
+         {SolidPattern::Marble, SolidPattern::Wood, SolidPattern::Noise, SolidPattern::Turbulence}) {
       SolidTexture st;
       st.pattern = pattern;
       st.frequency = prm.f;
@@ -626,7 +630,8 @@ TEST(SolidKernel, SolidLanesAreBitIdenticalToWidthOne) {
       const ClsSolid solid = make_solid(st);
       const size_t n = in.size();
       cl::Buffer out = output_buffer<glm::vec4>(n), out2 = output_buffer<glm::vec4>(n);
-      KernelCall(prog, "probe_solid_lanes").in(std::vector<ClsSolid>{solid}).in(in).buffer(out).buffer(out2).count(n).run(n / 8);
+      KernelCall(prog, "probe_solid_lanes")
+          .in(std::vector<ClsSolid>{solid}).in(in).buffer(out).buffer(out2).count(n).run(n / 8);
       const auto w8 = read_back<glm::vec4>(out, n), w1 = read_back<glm::vec4>(out2, n);
       static const char* pname[] = {"marble", "wood", "noise", "turbulence"};
       char tag[96];
@@ -638,7 +643,8 @@ TEST(SolidKernel, SolidLanesAreBitIdenticalToWidthOne) {
       Worst wr{std::string(tag) + ": noise, width 8 vs reference (|p| ≤ 300 and ±100)", 5e-6};
       size_t differ = 0;
       for (size_t k = 0; k < n; ++k) {
-        const std::string at = "(" + std::to_string(in[k].x) + ", " + std::to_string(in[k].y) + ", " + std::to_string(in[k].z) + ")";
+        const std::string at =
+            "(" + std::to_string(in[k].x) + ", " + std::to_string(in[k].y) + ", " + std::to_string(in[k].z) + ")";
         wn.add(std::abs(double(w8[k].x) - w1[k].x), at);
         wt.add(std::abs(double(w8[k].y) - w1[k].y), at);
         double e = std::abs(double(w8[k].z) - w1[k].z);
