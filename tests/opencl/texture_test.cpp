@@ -425,6 +425,81 @@ TEST(TextureCoords, DerivativesAndLambdaMatchTheReference) {
 
 // --- bump --------------------------------------------------------------------------
 
+// The area filter's corner hits (texture_coords.h's plane_corner_change)
+// against the two rays' hits in long double on the same float inputs, at
+// grazing planes (|cos| down to 1e-4) and distances up to 1000, where the
+// footprint is thousands of times longer than wide. The error is stated
+// relative to |the change| in units of ε·κ, κ = |n||d + offset|/|n·(d +
+// offset)| + |n||w|/|n·w| (the two float dot products' own conditioning);
+// the plain difference of the two hits in float (what the kernels formed
+// before) is printed beside it, in the same units.
+TEST(TextureCoords, PixelCornersMatchTheReference) {
+  cl::Program prog = texture_probe_program(TexelFormat::Float);
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<double> u(-1, 1), lcos(-4, 0), ldist(0, 3);
+  using LD = long double;
+  auto unit = [&] { return glm::normalize(glm::dvec3(u(rng), u(rng), u(rng)) + glm::dvec3(1e-9)); };
+  std::vector<glm::vec4> in;
+  const int n = 20000;
+  for (int k = 0; k < n; ++k) {
+    const glm::dvec3 d = unit();
+    // a plane normal at angle acos(c) from the ray, c = 1e-4 … 1
+    const glm::dvec3 side = glm::normalize(glm::cross(d, unit()));
+    const double c = std::pow(10.0, lcos(rng)) * (u(rng) < 0 ? -1 : 1);
+    const glm::dvec3 nrm = c * d + std::sqrt(1 - c * c) * side;
+    const glm::dvec3 w = d * std::pow(10.0, ldist(rng)) + 0.1 * unit();  // P0 − o
+    const glm::dvec3 offset = 1e-3 * glm::dvec3(u(rng), u(rng), u(rng));  // half a pixel's ray_dx, ray_dy
+    for (const glm::dvec3& v : {nrm, d, offset, w}) in.push_back(glm::vec4(glm::vec3(v), 0));
+  }
+  cl::Buffer out = output_buffer<glm::vec4>(n);
+  KernelCall(prog, "probe_plane_corner").in(in).buffer(out).count(n).run(n);
+  const auto got = read_back<glm::vec4>(out, n);
+  Worst wc{"plane_corner_change vs long double, relative to |change|, in ε·κ", 16};
+  Worst wt{"plane_corner_change's tc vs long double, relative, in ε·κ", 8};
+  const double eps = std::ldexp(1.0, -24);
+  double old_worst = 0;
+  int behind = 0;
+  for (int k = 0; k < n; ++k) {
+    auto ld3 = [&](int i) {
+      const glm::vec4 v = in[size_t(4 * k + i)];
+      return std::array<LD, 3>{LD(v.x), LD(v.y), LD(v.z)};
+    };
+    const auto nr = ld3(0), d = ld3(1), off = ld3(2), w = ld3(3);
+    auto dot = [](const std::array<LD, 3>& a, const std::array<LD, 3>& b) {
+      return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+    };
+    const std::array<LD, 3> dc{d[0] + off[0], d[1] + off[1], d[2] + off[2]};
+    const LD t = dot(nr, w) / dot(nr, d), tc = dot(nr, w) / dot(nr, dc);
+    if (!(tc > 0 && t > 0)) {  // a ray behind: the horizon, the mean
+      ++behind;
+      continue;
+    }
+    const double cos_c = double(std::abs(dot(nr, dc)) / std::sqrt(dot(nr, nr) * dot(dc, dc)));
+    const double unit_err = eps * (1 / cos_c + double(std::sqrt(dot(nr, nr) * dot(w, w)) / std::abs(dot(nr, w))));
+    LD want[3], len = 0, err = 0;
+    for (int i = 0; i < 3; ++i) want[i] = tc * dc[size_t(i)] - t * d[size_t(i)], len = std::max(len, std::abs(want[i]));
+    const float* g = &got[size_t(k)].x;
+    for (int i = 0; i < 3; ++i) err = std::max(err, std::abs(LD(g[i]) - want[i]));
+    // the old way, in float
+    const glm::vec3 fn(in[size_t(4 * k)]), fd(in[size_t(4 * k + 1)]);
+    const glm::vec3 fo(in[size_t(4 * k + 2)]), fw(in[size_t(4 * k + 3)]);
+    const float ft = glm::dot(fn, fw) / glm::dot(fn, fd), ftc = glm::dot(fn, fw) / glm::dot(fn, fd + fo);
+    const glm::vec3 o = ftc * (fd + fo) - ft * fd;
+    LD old_err = 0;
+    for (int i = 0; i < 3; ++i) old_err = std::max(old_err, std::abs(LD(o[i]) - want[i]));
+    char at[64];
+    std::snprintf(at, sizeof at, "case %d, |change| %.3g", k, double(len));
+    wc.add(double(err / len) / unit_err, at);
+    wt.add(double(std::abs(LD(got[size_t(k)].w) - tc) / tc) / unit_err, at);
+    old_worst = std::max(old_worst, double(old_err / len) / unit_err);
+  }
+  std::printf("[info] %d of %d corners behind the eye, left out; the difference of the hits (before): %.3g ε·κ\n",
+              behind, n, old_worst);
+  EXPECT_LT(behind, n / 4);  // about a fifth: grazing corners past the horizon
+  EXPECT_TRUE(wc.ok());
+  EXPECT_TRUE(wt.ok());
+}
+
 TEST(BumpKernel, PerturbedNormalMatchesTheReference) {
   cl::Program prog = texture_probe_program(TexelFormat::Float);
   std::mt19937 rng(31);
@@ -518,6 +593,71 @@ TEST(SolidKernel, NoiseTurbulenceAndPatternsMatchTheReference) {
     EXPECT_TRUE(wn.ok() && wt.ok() && wp.ok() && wl.ok());
     // Perlin's reference value at (3.14, 42, 7): the float point 3.14f is 1e-7 off.
     EXPECT_NEAR(got.back().x, 0.13691995878400012, 2e-6);
+  }
+}
+
+// solid_lanes.h at width 8 (texture_stage_x8.h's solid texture) against
+// width 1 and against the reference: the same float expressions lane by
+// lane, so every value must agree bit for bit (marble's sin too: PoCL's
+// float8 sin gives float's bits here). Points: random in ±300, the lattice,
+// the bench marble's scale (armadillo coordinates ±100 at f = 8, a = 6) and
+// 1e4.
+TEST(SolidKernel, SolidLanesAreBitIdenticalToWidthOne) {
+  cl::Program prog = texture_probe_program(TexelFormat::Float);
+  std::mt19937 rng(43);
+  std::uniform_real_distribution<float> u(-300, 300), arm(-100, 100), far(9990, 10010);
+  std::uniform_int_distribution<int> lattice(-1000, 1000);
+  struct Params {
+    double f, a;
+    int octaves;
+  };
+  for (Params prm : {Params{0.7, 2.5, 6}, Params{8, 6, 6}, Params{1.3, 0.5, 1}}) {
+    std::vector<glm::vec4> in;
+    const float oct = float(prm.octaves);
+    for (int k = 0; k < 4000; ++k) in.push_back(glm::vec4(u(rng), u(rng), u(rng), oct));
+    for (int k = 0; k < 1600; ++k) in.push_back(glm::vec4(arm(rng), arm(rng), arm(rng), oct));
+    for (int k = 0; k < 800; ++k) in.push_back(glm::vec4(lattice(rng), lattice(rng), lattice(rng), oct));
+    for (int k = 0; k < 800; ++k) in.push_back(glm::vec4(far(rng), far(rng), far(rng), oct));
+    for (SolidPattern pattern :
+         {SolidPattern::Marble, SolidPattern::Wood, SolidPattern::Noise, SolidPattern::Turbulence}) {
+      SolidTexture st;
+      st.pattern = pattern;
+      st.frequency = prm.f;
+      st.turbulence = prm.a;
+      st.octaves = prm.octaves;
+      st.colors[0] = glm::dvec3(0.9, 0.85, 0.8);
+      st.colors[1] = glm::dvec3(0.2, 0.25, 0.4);
+      const ClsSolid solid = make_solid(st);
+      const size_t n = in.size();
+      cl::Buffer out = output_buffer<glm::vec4>(n), out2 = output_buffer<glm::vec4>(n);
+      KernelCall(prog, "probe_solid_lanes")
+          .in(std::vector<ClsSolid>{solid}).in(in).buffer(out).buffer(out2).count(n).run(n / 8);
+      const auto w8 = read_back<glm::vec4>(out, n), w1 = read_back<glm::vec4>(out2, n);
+      static const char* pname[] = {"marble", "wood", "noise", "turbulence"};
+      char tag[96];
+      std::snprintf(tag, sizeof tag, "%s f=%g a=%g octaves=%d", pname[int(pattern)], prm.f, prm.a, prm.octaves);
+      Worst wn{std::string(tag) + ": noise, width 8 vs width 1", 0};
+      Worst wt{std::string(tag) + ": turbulence, width 8 vs width 1", 0};
+      Worst wp{std::string(tag) + ": t, width 8 vs width 1", 0};
+      Worst wc{std::string(tag) + ": Od, width 8 vs width 1", 0};
+      Worst wr{std::string(tag) + ": noise, width 8 vs reference (|p| ≤ 300 and ±100)", 5e-6};
+      size_t differ = 0;
+      for (size_t k = 0; k < n; ++k) {
+        const std::string at =
+            "(" + std::to_string(in[k].x) + ", " + std::to_string(in[k].y) + ", " + std::to_string(in[k].z) + ")";
+        wn.add(std::abs(double(w8[k].x) - w1[k].x), at);
+        wt.add(std::abs(double(w8[k].y) - w1[k].y), at);
+        double e = std::abs(double(w8[k].z) - w1[k].z);
+        if (pattern == SolidPattern::Wood) e = std::min(e, 1 - e);
+        wp.add(e, at);
+        wc.add(std::abs(double(w8[k].w) - w1[k].w), at);
+        differ += w8[k] != w1[k];
+        if (k < 5600) wr.add(std::abs(w8[k].x - ref::perlin_noise(glm::dvec3(in[k]))), at);
+      }
+      std::printf("[info] %s: %zu of %zu lanes not bit-identical to width 1\n", tag, differ, n);
+      EXPECT_TRUE(wn.ok() && wt.ok() && wp.ok() && wc.ok() && wr.ok());
+      EXPECT_EQ(differ, 0u);
+    }
   }
 }
 
