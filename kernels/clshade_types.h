@@ -41,10 +41,17 @@ typedef int32_t cls_int;
  * geometry (there the test would only cost: host/opencl/specialisation.cpp). */
 #define CLS_LF_CULL 8u
 /* The light casts shadows (SPEC §7); its bit in the per-pixel shadow mask
- * (the index among the scene's shadowed lights, < 32) is flags >> 8. */
+ * (the index among the scene's shadowed lights, < 64) is flags >> 8. */
 #define CLS_LF_SHADOW 16u
 #define CLS_LF_SHADOW_SHIFT 8
 #define CLS_LIGHT_SHADOW_BIT(flags) ((flags) >> CLS_LF_SHADOW_SHIFT)
+/* More than 32 shadowed lights (SHADOW_WORDS 2): bits 32-63 of each pixel's
+ * (and each layer's) shadow word live in a second plane of the same buffer,
+ * CLS_SHADOW_PLANE(n) words after the first plane's n. Writers see that plane
+ * as a sub-buffer of its own (rounded to 1024 words so its origin is aligned)
+ * and write bit k - 32 there: OpenCL C takes a shift count modulo 32, so
+ * `1u << CLS_LIGHT_SHADOW_BIT(flags)` already lands in the plane's bit. */
+#define CLS_SHADOW_PLANE(n) ((((n) + 1023u) / 1024u) * 1024u)
 
 /* Shading models (SPEC §3) and object flags. */
 #define CLS_SHADE_FLAT 0

@@ -62,7 +62,10 @@ kernel void layer_composite(global const uint* pixels, uint pixel_count, global 
   float3 I = out[p].xyz; /* the opaque surface's colour, or the background */
   for (uint k = min(kept, (uint)CLS_MAX_LAYERS); k-- > 0;) {
     const uint t = tri[k];
-#if HAS_SHADOWS
+#if HAS_SHADOWS && SHADOW_WORDS > 1
+    const size_t slot = CLS_LAYER_SLOT(p, k, plane); /* bits 32-63 in the second plane (CLS_SHADOW_PLANE) */
+    const ulong shadow = upsample(layer_shadow[CLS_SHADOW_PLANE(capacity * plane) + slot], layer_shadow[slot]);
+#elif HAS_SHADOWS
     const uint shadow = layer_shadow[CLS_LAYER_SLOT(p, k, plane)]; /* layer_shadow_count, layer_shadow_raycast */
 #else
     const uint shadow = 0u;
@@ -137,14 +140,18 @@ kernel void layer_composite_x8(global const uint* pixels, uint pixel_count, glob
   const int8 lane_i = vload8(0, pi), lane_j = vload8(0, pj);
   uint layers = 0u;
   for (uint depth = deepest; depth-- > 0u;) {
-    uint tri[8], shadow[8];
+    uint tri[8];
+    cls_shadow_w1 shadow[8];
     int background[8], filtered[8];
     float kt[8], otx[8], oty[8], otz[8];
     for (uint k = 0; k < 8u; ++k) {
       const int has = depth < kept[k];
       background[k] = has ? 0 : -1;
       tri[k] = keys[depth][k];
-#if HAS_SHADOWS
+#if HAS_SHADOWS && SHADOW_WORDS > 1
+      const size_t slot = CLS_LAYER_SLOT(p[k], depth, plane); /* bits 32-63 in the second plane (CLS_SHADOW_PLANE) */
+      shadow[k] = has ? upsample(layer_shadow[CLS_SHADOW_PLANE(capacity * plane) + slot], layer_shadow[slot]) : 0ul;
+#elif HAS_SHADOWS
       shadow[k] = has ? layer_shadow[CLS_LAYER_SLOT(p[k], depth, plane)] : 0u; /* layer_shadow_count, _raycast */
 #else
       shadow[k] = 0u;

@@ -45,6 +45,24 @@
 #ifndef SHADOWED_LIGHTS
 #define SHADOWED_LIGHTS 0
 #endif
+/* SHADOW_WORDS 2 (33-64 shadowed lights): a point's shadow bits are a ulong
+ * (the two planes of CLS_SHADOW_PLANE joined); else the 32-bit word of
+ * before, so such scenes compile to the same code. */
+#ifndef SHADOW_WORDS
+#define SHADOW_WORDS 1
+#endif
+#if SHADOW_WORDS > 1
+#define cls_shadow_w1 ulong
+#define cls_shadow_w8 ulong8
+#define CLS_SHADOW_ALL (~0ul)
+/* lanes of an 8-wide shadow word whose bit k is clear, as an int8 mask */
+#define CLS_SHADOW_CLEAR_W8(word, k) (convert_int8(((word) >> (k)) & 1ul) == 0)
+#else
+#define cls_shadow_w1 uint
+#define cls_shadow_w8 uint8
+#define CLS_SHADOW_ALL 0xffffffffu
+#define CLS_SHADOW_CLEAR_W8(word, k) (as_int8(((word) >> (k)) & 1u) == 0)
+#endif
 /* Gouraud's and flat shading's stored terms (SPEC §3): the sum of the
  * unshadowed lights (with the ambient term) first, then each shadowed
  * light's own, which the pixel's S_L multiplies. Per vertex: D, Sp front;
@@ -89,7 +107,7 @@ CLS_INLINE ClsSurface_w1 surface_at_w1(constant ClsFrame* frame, float4 P, float
   s.V = view_vector_w1(frame, s.P);
   s.material = material_inputs_w1(m);
 #if HAS_SHADOWS
-  s.shadow = 0xffffffffu; /* the stored sums leave the shadowed lights out: each has its own terms */
+  s.shadow = CLS_SHADOW_ALL; /* the stored sums leave the shadowed lights out: each has its own terms */
 #endif
   return s;
 }

@@ -74,7 +74,7 @@ CLS_INLINE bool crosses_depth_range(float4 c) { return c.z < -c.w || c.z > c.w; 
 /* The colour of triangle t at pixel (i, j) with shadow bits `shadow`.
  * *kt: the layer's kt in, replaced where its material has a kt texture
  * (SPEC §5; layers.cl composites with it, shade ignores it). */
-CLS_INLINE float3 shade_visible(uint t, int i, int j, uint shadow, float* kt, CLS_SHADE_INPUTS) {
+CLS_INLINE float3 shade_visible(uint t, int i, int j, cls_shadow_w1 shadow, float* kt, CLS_SHADE_INPUTS) {
   ClsTriangle tri = triangles[t];
   ClsObject obj = objects[tri.object];
   const uint flags = setup[t].flags;
@@ -185,7 +185,9 @@ kernel void shade_pixels(CLS_SHADE_PARAMS) {
     I = frame->background.xyz;
   } else {
     int i = (int)(p % (uint)width), j = (int)(p / (uint)width);
-#if HAS_SHADOWS
+#if HAS_SHADOWS && SHADOW_WORDS > 1
+    const ulong shadow = upsample(shadow_mask[CLS_SHADOW_PLANE((uint)(width * frame->height)) + p], shadow_mask[p]);
+#elif HAS_SHADOWS
     uint shadow = shadow_mask[p];
 #else
     uint shadow = 0u;

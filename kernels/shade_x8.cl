@@ -64,7 +64,7 @@ CLS_INLINE ClsMaterialInputs_w8 material_inputs_w8(global const ClsMaterial* mat
  * texture (SPEC §5) — the layers' compositing needs it, shade ignores it.
  * shade_pixels_x8 calls it for 8 pixels of a row, layers.cl's
  * layer_composite_x8 for 8 listed pixels' layers. */
-CLS_INLINE vec3_w8 shade_lanes_x8(const uint* tri, const int* background, int8 pi, int8 pj, uint8 shadow, float8* kt,
+CLS_INLINE vec3_w8 shade_lanes_x8(const uint* tri, const int* background, int8 pi, int8 pj, cls_shadow_w8 shadow, float8* kt,
                                   CLS_SHADE_INPUTS) {
   /* per-lane pixel coordinates, for the per-lane paths (texturing, screen weights) */
   int ii[8], jj[8];
@@ -206,7 +206,7 @@ CLS_INLINE vec3_w8 shade_lanes_x8(const uint* tri, const int* background, int8 p
     vec3_w8 Sp = v3_blend_w8(gather3(vertex_lit, l0 + 1u), gather3(vertex_lit, l1 + 1u), gather3(vertex_lit, l2 + 1u), w);
 #if HAS_SHADOWS
     for (uint k = 0; k < SHADOWED_LIGHTS; ++k) { /* the lit shadowed lights' own D_L, Sp_L */
-      int8 lit = gouraud & (as_int8((shadow >> k) & 1u) == 0);
+      int8 lit = gouraud & CLS_SHADOW_CLEAR_W8(shadow, k);
       if (!any(lit)) continue;
       uint o = 4 * (1 + k);
       vec3_w8 Dk = v3_blend_w8(gather3(vertex_lit, l0 + o), gather3(vertex_lit, l1 + o), gather3(vertex_lit, l2 + o), w);
@@ -227,7 +227,7 @@ CLS_INLINE vec3_w8 shade_lanes_x8(const uint* tri, const int* background, int8 p
     vec3_w8 D = gather3(poly_colour, c), Sp = gather3(poly_colour, c + 1u);
 #if HAS_SHADOWS
     for (uint k = 0; k < SHADOWED_LIGHTS; ++k) { /* the lit shadowed lights' own D_L, Sp_L */
-      int8 lit = flat & (as_int8((shadow >> k) & 1u) == 0);
+      int8 lit = flat & CLS_SHADOW_CLEAR_W8(shadow, k);
       if (!any(lit)) continue;
       uint o = 2 * CLS_POLY_TERMS * (1 + k);
       D = v3_select_w8(D, v3_add_w8(D, gather3(poly_colour, c + o)), lit);
@@ -239,7 +239,7 @@ CLS_INLINE vec3_w8 shade_lanes_x8(const uint* tri, const int* background, int8 p
     vec3_w8 C = gather3(poly_colour, c);
 #if HAS_SHADOWS
     for (uint k = 0; k < SHADOWED_LIGHTS; ++k) { /* the lit shadowed lights' own colours */
-      int8 lit = flat & (as_int8((shadow >> k) & 1u) == 0);
+      int8 lit = flat & CLS_SHADOW_CLEAR_W8(shadow, k);
       if (any(lit)) C = v3_select_w8(C, v3_add_w8(C, gather3(poly_colour, c + 2u * (1 + k))), lit);
     }
 #endif
@@ -299,12 +299,30 @@ kernel void shade_pixels_x8(CLS_SHADE_PARAMS) {
     for (int k = 0; k < 8; ++k) lanes[k] = k < n ? shadow_mask[p0 + k] : 0u;
     shadow = vload8(0, lanes);
   }
+#if SHADOW_WORDS > 1
+  /* bits 32-63 from the second plane (CLS_SHADOW_PLANE) */
+  global const uint* hi = shadow_mask + CLS_SHADOW_PLANE((uint)(frame->width * frame->height));
+  uint8 shadow_hi;
+  if (n == 8) {
+    shadow_hi = vload8(0, hi + p0);
+  } else {
+    uint lanes[8];
+    for (int k = 0; k < 8; ++k) lanes[k] = k < n ? hi[p0 + k] : 0u;
+    shadow_hi = vload8(0, lanes);
+  }
+  const ulong8 shadow_word = upsample(shadow_hi, shadow);
+#define CLS_LANES_SHADOW shadow_word
+#endif
 #else
   uint8 shadow = (uint8)(0);
 #endif
   float8 kt = (float8)(0.0f); /* the kt textures' values: unused by an opaque pixel */
   const int8 lane = (int8)(0, 1, 2, 3, 4, 5, 6, 7);
-  vec3_w8 I = shade_lanes_x8(tri, background, (int8)(i0) + lane, (int8)(j), shadow, &kt, CLS_SHADE_INPUT_NAMES);
+#ifndef CLS_LANES_SHADOW
+#define CLS_LANES_SHADOW shadow
+#endif
+  vec3_w8 I = shade_lanes_x8(tri, background, (int8)(i0) + lane, (int8)(j), CLS_LANES_SHADOW, &kt, CLS_SHADE_INPUT_NAMES);
+#undef CLS_LANES_SHADOW
   I = v3_select_w8(I, v3_of_w8(bg), PER_LANE(int8, BG_LANE));
 #if SHADE_OUTPUT_LDR
   uint8 rgba = map_encode_w8(frame, I);

@@ -180,7 +180,7 @@ typedef struct {
   vec3_t V;                       /* unit vector toward the eye */
   W(ClsMaterialInputs) material;
 #if HAS_SHADOWS
-  uint_t shadow;                  /* bit k: in shadow for the k-th shadowed light (S_L = 0), SPEC §7 */
+  W(cls_shadow) shadow;           /* bit k: in shadow for the k-th shadowed light (S_L = 0), SPEC §7 */
 #endif
 } W(ClsSurface);
 
@@ -317,7 +317,11 @@ CLS_INLINE void W(accumulate_light)(W(LightAcc)* acc, global const ClsLight* lig
    * light whose shadow covers every lane is skipped at either width (the
    * lanes would add exactly +0) */
   if (flags & CLS_LF_SHADOW) {
+#if SHADOW_WORDS > 1
+    reaches = CONVERT_INT((s->shadow >> (uint)CLS_LIGHT_SHADOW_BIT(flags)) & 1ul) == 0;
+#else
     reaches = AS_INT((s->shadow >> (uint)CLS_LIGHT_SHADOW_BIT(flags)) & 1u) == 0;
+#endif
     if (!ANY(reaches)) return;
   }
 #endif
@@ -413,7 +417,7 @@ CLS_INLINE W(LightSum) W(illuminate)(global const ClsLight* lights, constant Cls
 CLS_INLINE W(LightSum) W(illuminate_shadowed)(global const ClsLight* lights, constant ClsFrame* frame,
                                               const W(ClsSurface)* in, uint bit) {
   W(ClsSurface) s = *in;
-  s.shadow = (uint_t)(0u);
+  s.shadow = (W(cls_shadow))(0u);
   W(LightAcc) acc;
   acc.D = W(acc_zero)();
   acc.S = W(acc_zero)();

@@ -70,7 +70,7 @@ class HostBackend : public Backend {
       const glm::dvec3 P = vertices.position(v), N = vertices.normal(v);
       glm::dvec3 I;
       if (shadows) {  // S_L per light from the vertex's mask bits
-        const uint32_t mask = vertices.shadow(v);
+        const uint64_t mask = vertices.shadow(v);
         for (size_t l = 0, bit = 0; l < scene.lights.size(); ++l)
           if (scene.lights[l].shadows) lit[l] = !((mask >> bit++) & 1u);
         ref::Surface s;

@@ -34,7 +34,7 @@ class VertexSource {
   virtual glm::dvec3 normal(size_t v) const = 0;  // unit
   // Bit k: the vertex is in shadow for the k-th shadowed light of the
   // setup's scene (S_L = 0, SPEC §7); found by the caller.
-  virtual uint32_t shadow(size_t) const { return 0; }
+  virtual uint64_t shadow(size_t) const { return 0; }
 };
 
 struct VertexShadingInfo {

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "opencl/passes/output.h"
+#include "opencl/shadow_planes.h"
 
 namespace clshade::cl_runtime {
 
@@ -13,7 +14,10 @@ FrameBuffers::FrameBuffers(cl::Context& ctx, const DeviceScene& s, const Feature
   poly_colour =
       cl::Buffer(ctx, CL_MEM_READ_WRITE, sizeof(cls_float4) * f.poly_colour_stride() * (f.lights_polygons() ? np : 1));
   vis = cl::Buffer(ctx, CL_MEM_READ_WRITE, sizeof(cl_ulong) * s.pixels());
-  shadow_mask = cl::Buffer(ctx, CL_MEM_READ_WRITE, sizeof(cl_uint) * (f.has_shadows() ? s.pixels() : 1));
+  const int words = f.shadow_words();
+  shadow_mask = cl::Buffer(ctx, CL_MEM_READ_WRITE,
+                           sizeof(cl_uint) * (f.has_shadows() ? shadow_buffer_words(s.pixels(), words) : 1));
+  if (words > 1) shadow_mask_hi = shadow_high_plane(shadow_mask, s.pixels());
   partial = cl::Buffer(ctx, CL_MEM_READ_WRITE | CL_MEM_ALLOC_HOST_PTR, sizeof(float) * kImageMaxGroups);
 }
 

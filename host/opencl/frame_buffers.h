@@ -24,8 +24,13 @@ struct FrameBuffers {
   cl::Buffer partial;      // float per work-group of image_max: image_max → image_max_host
   // uint per pixel, bit k: the visible point is in shadow for the k-th shadowed
   // light (CLS_LIGHT_SHADOW_BIT); 0 for background: the shadow passes → shade.
-  // One element when the scene has no shadowed light.
+  // One element when the scene has no shadowed light. With more than 32
+  // (Features::shadow_words() 2), bits 32-63 in a second plane after the
+  // first (shadow_planes.h), which shadow_mask_hi views.
   cl::Buffer shadow_mask;
+  cl::Buffer shadow_mask_hi;
+  // The plane of shadow bit `bit`: shadow_mask below 32, else shadow_mask_hi.
+  const cl::Buffer& shadow_plane(uint32_t bit) const { return bit < 32 ? shadow_mask : shadow_mask_hi; }
 
   // vertex_lit and poly_colour hold one element where Features leaves their
   // pass out (OpenCL refuses zero-sized buffers; shade still takes them).

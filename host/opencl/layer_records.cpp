@@ -40,7 +40,8 @@ ClsLayerMaterial make_layer_material(const Material& m) {
 
 size_t layer_buffer_bytes(const Scene& scene) {
   const size_t pixels = size_t(scene.image.width) * size_t(scene.image.height);
-  const size_t per_slot = shadowed_light_count(scene) > 0 ? 12 : 8;
+  const int shadowed = shadowed_light_count(scene);  // a 32-bit shadow word per 32 shadowed lights
+  const size_t per_slot = shadowed > 32 ? 16 : shadowed > 0 ? 12 : 8;
   return pixels * (per_slot * size_t(scene.image.max_layers) + 8);
 }
 
@@ -50,7 +51,7 @@ void check_layer_memory(const Scene& scene) {
   if (bytes > kLayerMemoryBudget)
     throw InputError(scene.path, "/image/max_layers",
                      fmt::format("{} layers per pixel at {}x{} need {} MiB of layer buffers, over the OpenCL "
-                                 "backend's budget of {} MiB (8 bytes per layer and pixel, 12 with shadows; SPEC §8); lower "
+                                 "backend's budget of {} MiB (8 bytes per layer and pixel, 12 with shadows, 16 with more than 32 shadowed lights; SPEC §8); lower "
                                  "max_layers or the image size",
                                  scene.image.max_layers, scene.image.width, scene.image.height,
                                  (bytes + (1 << 20) - 1) >> 20, kLayerMemoryBudget >> 20));

@@ -28,7 +28,8 @@ std::vector<ClsObject> layer_stream_objects(const Scene& scene, std::vector<ClsO
 ClsLayerMaterial make_layer_material(const Material& m);
 
 // The k-buffer's memory: 8 bytes per slot (image.max_layers per pixel), 4
-// more with shadowed lights (the layer's shadow word), and 8 per pixel (its
+// more with shadowed lights (the layer's shadow word; 8 with more than 32),
+// and 8 per pixel (its
 // count and its place in the list of layered pixels).
 size_t layer_buffer_bytes(const Scene& scene);
 // The most layer_buffer_bytes the backend allocates: 2 GiB (1920×1080 at

@@ -144,14 +144,19 @@ std::vector<uint64_t> OpenCLRenderer::visibility() {
   return v;
 }
 
-std::vector<uint32_t> OpenCLRenderer::shadow_masks() {
+std::vector<uint64_t> OpenCLRenderer::shadow_masks() {
   if (!impl_->features.has_shadows()) return {};
-  std::vector<uint32_t> v(impl_->scene.pixels());
+  const size_t n = impl_->scene.pixels();
+  std::vector<uint32_t> lo(n), hi(impl_->features.shadow_words() > 1 ? n : 0);
   try {
-    impl_->rt.queue.enqueueReadBuffer(impl_->buffers.shadow_mask, CL_TRUE, 0, sizeof(uint32_t) * v.size(), v.data());
+    impl_->rt.queue.enqueueReadBuffer(impl_->buffers.shadow_mask, CL_TRUE, 0, sizeof(uint32_t) * n, lo.data());
+    if (!hi.empty())
+      impl_->rt.queue.enqueueReadBuffer(impl_->buffers.shadow_mask_hi, CL_TRUE, 0, sizeof(uint32_t) * n, hi.data());
   } catch (const cl::Error& e) {
     throw RenderError("reading the shadow mask: " + describe(e));
   }
+  std::vector<uint64_t> v(n);
+  for (size_t p = 0; p < n; ++p) v[p] = lo[p] | (hi.empty() ? 0 : uint64_t(hi[p]) << 32);
   return v;
 }
 

@@ -41,9 +41,9 @@ class OpenCLRenderer {
   // Needs KernelOptions::keep_visibility (or coverage_count).
   std::vector<uint64_t> visibility();
   // The shadow mask of the last frame: per pixel, bit k set where the visible
-  // point is in shadow for the k-th shadowed light (FrameBuffers::shadow_mask);
+  // point is in shadow for the k-th shadowed light, k < 64 (FrameBuffers::shadow_mask, both planes);
   // empty when the scene has no shadowed light.
-  std::vector<uint32_t> shadow_masks();
+  std::vector<uint64_t> shadow_masks();
   size_t triangle_count() const;
 
  private:

@@ -186,6 +186,7 @@ std::string Features::defines() const {
   d += flag("DOUBLE_ACCUMULATION", o.double_accumulation);
   d += flag("HAS_SHADOWS", has_shadows());
   d += fmt::format("#define SHADOWED_LIGHTS {}\n", f.shadowed_lights);
+  if (shadow_words() > 1) d += fmt::format("#define SHADOW_WORDS {}\n", shadow_words());  // 32 or fewer: text unchanged
   d += flag("SHADOW_VOLUMES", counts_shadow_volumes());
   d += flag("SHADOW_RAYCAST", casts_shadow_rays());
   d += flag("HAS_DETAILS", f.details);

@@ -109,6 +109,9 @@ struct Features {
   // Follows the scene in the generic program too: the mask and the per-light
   // Gouraud/flat terms are data of the scene's shadowed lights.
   bool has_shadows() const { return uses.shadowed_lights > 0; }
+  // 32-bit shadow words per pixel and layer: 2 with more than 32 shadowed
+  // lights (SHADOW_WORDS 2: the second plane, CLS_SHADOW_PLANE), else 1.
+  int shadow_words() const { return uses.shadowed_lights > 32 ? 2 : 1; }
   // float4 per vertex in vertex_lit / per polygon in poly_colour: the
   // unshadowed sums, then each shadowed light's own (kernels/lighting.cl).
   size_t vertex_lit_stride() const { return 4 * (1 + size_t(uses.shadowed_lights)); }

@@ -152,7 +152,7 @@ struct VertexLighter {
       const cls_float4* v = lt + stride * i;
       cls_float4 D = v[0], Sp = v[1];
       // the lit shadowed lights' own D_L, Sp_L, added as shade.cl adds them
-      const uint32_t mask = stride > 4 ? vertices.shadow(first + i) : 0u;
+      const uint64_t mask = stride > 4 ? vertices.shadow(first + i) : 0u;
       for (size_t k = 0; 4 * (1 + k) < stride; ++k)
         if (!((mask >> k) & 1u)) {
           const cls_float4 &d = v[4 * (1 + k)], &s = v[4 * (1 + k) + 1];

@@ -138,7 +138,7 @@ class Shader {
   // shadow: the pixel's bits (ReferenceFrame::shadow), 0 without shadowed lights.
   // t: the global index of tri.
   Shaded shade(uint32_t t, const DrawTriangle& tri, const TriangleSetup& setup, const ref::Fragment& f,
-               uint32_t shadow) {
+               uint64_t shadow) {
     const Object& object = scene_.objects[tri.object];
     // A detail polygon shown here (SPEC §6) shades with its material, at the
     // base's points and with the base's texture coordinates.
@@ -176,7 +176,7 @@ class Shader {
                                   std::unordered_map<uint64_t, std::optional<T>>& details, size_t k, int detail) {
     return detail < 0 ? base[k] : details[(uint64_t(k) << 32) | uint32_t(detail)];
   }
-  static bool in_shadow(uint32_t shadow, size_t k) { return (shadow >> k) & 1u; }
+  static bool in_shadow(uint64_t shadow, size_t k) { return (shadow >> k) & 1u; }
 
   // A point's terms: the sum over every light without shadows (and the
   // ambient term), and each shadowed light's own share (empty without them).
@@ -202,7 +202,7 @@ class Shader {
     SplitTerms split;
   };
   Shaded flat(uint32_t t, const DrawTriangle& tri, double side, const Material& material, const ref::Fragment& f,
-              uint32_t shadow, const ref::SurfaceDetail* detail, int shown, int override) {
+              uint64_t shadow, const ref::SurfaceDetail* detail, int shown, int override) {
     std::optional<FlatTerms>& cached = Shader::cached(flat_, detail_flat_, side_index(tri.polygon, side), shown);
     if (!cached) {
       const DrawPolygon& poly = g_.polygons[tri.polygon];
@@ -235,7 +235,7 @@ class Shader {
   // pixel is Od ⊙ D + Sp with the pixel's Od (SPEC §3). Its result is
   // continuous: region 0.
   Shaded gouraud(uint32_t triangle, const DrawTriangle& tri, double side, const Material& material,
-                 const Object& object, const ref::Fragment& f, uint32_t shadow, const ref::SurfaceDetail* detail,
+                 const Object& object, const ref::Fragment& f, uint64_t shadow, const ref::SurfaceDetail* detail,
                  int shown, int override) {
     const bool screen = object.interpolation == Interpolation::Screen && !f.clipped;
     const glm::dvec3& w = screen ? f.screen_weights : f.perspective_weights;
@@ -280,7 +280,7 @@ class Shader {
   // Textures and solid textures supply the material inputs at the pixel; a
   // bump map replaces the interpolated normal with the chapter's N′.
   Shaded phong(uint32_t t, const DrawTriangle& tri, double side, const Material& material,
-               const ref::Fragment& f, uint32_t shadow, const ref::SurfaceDetail* detail, int override) {
+               const ref::Fragment& f, uint64_t shadow, const ref::SurfaceDetail* detail, int override) {
     ref::Surface s;
     glm::dvec3 N(0);
     for (int k = 0; k < 3; ++k) {
@@ -328,11 +328,11 @@ class ShadowTest {
     if (scanline)
       for (size_t k : lights_) methods_.push_back(std::make_unique<ref::ScanlineShadows>(casters, geometry, scene.lights[k]));
   }
-  uint32_t bits(uint32_t triangle, const glm::dvec3& P) {
-    uint32_t out = 0;
+  uint64_t bits(uint32_t triangle, const glm::dvec3& P) {
+    uint64_t out = 0;
     for (size_t k = 0; k < lights_.size(); ++k) {
       const bool dark = scanline_ ? methods_[k]->shadowed(triangle, P) : casters_.blocked(scene_.lights[lights_[k]], P);
-      if (dark) out |= 1u << k;
+      if (dark) out |= uint64_t(1) << k;
     }
     return out;
   }
@@ -378,7 +378,7 @@ struct KeyHash {
 
 // What the discontinuity mask compares of one surface: its object, its
 // polygon where the object is flat shaded, its shadow and region bits.
-void add_surface(KeyHash& key, const Scene& scene, const SceneGeometry& g, int32_t triangle, uint32_t shadow,
+void add_surface(KeyHash& key, const Scene& scene, const SceneGeometry& g, int32_t triangle, uint64_t shadow,
                  uint32_t region) {
   if (triangle < 0) {
     key.add(0xffffffffu);
@@ -387,7 +387,8 @@ void add_surface(KeyHash& key, const Scene& scene, const SceneGeometry& g, int32
   const DrawTriangle& tri = g.triangles[size_t(triangle)];
   key.add(tri.object);
   key.add(scene.objects[tri.object].shading == Shading::Flat ? tri.polygon : 0xffffffffu);
-  key.add(shadow);
+  key.add(uint32_t(shadow));
+  if (shadow >> 32) key.add(uint32_t(shadow >> 32));  // lights 33-64 (the hash of 32 or fewer unchanged)
   key.add(region);
 }
 
@@ -426,12 +427,13 @@ void composite_layers(const Scene& scene, const SceneGeometry& g, const std::vec
 
   // Shade each kept layer.
   std::vector<ref::Layer> layer(lists.slots());
-  std::vector<uint32_t> layer_shadow(lists.slots(), 0), layer_region(lists.slots(), 0);
+  std::vector<uint64_t> layer_shadow(lists.slots(), 0);
+  std::vector<uint32_t> layer_region(lists.slots(), 0);
   each_layer_fragment([&](size_t t, size_t p, const ref::Fragment& f) {
     const std::ptrdiff_t slot = lists.find(p, uint32_t(t));
     if (slot < 0) return;  // beyond max_layers
     const DrawTriangle& tri = g.triangles[t];
-    const uint32_t shadow = shadow_test ? shadow_test->bits(uint32_t(t), visible_point(g, tri, f)) : 0u;
+    const uint64_t shadow = shadow_test ? shadow_test->bits(uint32_t(t), visible_point(g, tri, f)) : 0u;
     Shaded s = shader.shade(uint32_t(t), tri, setups[t], f, shadow);
     if (scene.depth_cue) s.I = ref::apply_depth_cue(*scene.depth_cue, s.I, f.depth);
     const Material& material = scene.materials[size_t(scene.objects[tri.object].material)];
@@ -452,7 +454,7 @@ void composite_layers(const Scene& scene, const SceneGeometry& g, const std::vec
   Image& image = out.frame.linear;
   for (size_t p = 0; p < pixels; ++p) {
     const size_t n = lists.kept(p);
-    const uint32_t opaque_shadow = out.shadow.empty() ? 0u : out.shadow[p];
+    const uint64_t opaque_shadow = out.shadow.empty() ? 0u : out.shadow[p];
     KeyHash key;
     key.add(uint32_t(n));
     for (size_t k = 0; k < n; ++k) {

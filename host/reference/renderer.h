@@ -21,11 +21,11 @@ struct ReferenceFrame {
   // beyond the depth-cue front plane. Neighbours that differ mark a discontinuity.
   std::vector<uint32_t> region;
   // Per pixel, SPEC §7: bit k is set where the visible point is in shadow
-  // (S_L = 0) for the k-th light with "shadows" in scene order (at most 32,
+  // (S_L = 0) for the k-th light with "shadows" in scene order (at most 64,
   // kMaxShadowedLights), whether or not that light reaches the point at all.
   // Empty when the scene has no shadowed light. Neighbours that differ mark a
   // discontinuity, like `region`.
-  std::vector<uint32_t> shadow;
+  std::vector<uint64_t> shadow;
   // How S_L was decided: "scanline" (the chapter's scan-line shadows, up to
   // ref::kScanlineShadowLimit casting triangles), "raycast" (the exact ray
   // test above that), "" without shadowed lights. Its time is the pass

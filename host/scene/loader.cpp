@@ -567,10 +567,11 @@ Scene read_scene(const ojson& root, const std::string& name, const std::string& 
   if (auto v = top.get("lights"))
     for (const Field& l : v->elements(true)) {
       s.lights.push_back(read_light(l));
-      // The kernels keep one bit per shadowed light and pixel (a 32-bit mask).
+      // The kernels keep one bit per shadowed light and pixel (two 32-bit words).
       if (s.lights.back().shadows)
         l.check(shadowed_light_count(s) <= kMaxShadowedLights,
-                fmt::format("at most {} lights may cast shadows", kMaxShadowedLights));
+                fmt::format("at most {} lights may cast shadows (\"shadows\": true); this is shadowed light {}",
+                            kMaxShadowedLights, shadowed_light_count(s)));
     }
   if (auto v = top.get("materials"))
     for (const auto& [mname, m] : materials_in_key_order(*v)) s.materials.push_back(read_material(mname, m, s.base_dir));

@@ -230,8 +230,8 @@ struct Scene {
 };
 
 // Lights with "shadows": true, at most kMaxShadowedLights (the kernels keep
-// one bit per shadowed light and pixel).
-constexpr int kMaxShadowedLights = 32;
+// one bit per shadowed light and pixel: one 32-bit word up to 32, two up to 64).
+constexpr int kMaxShadowedLights = 64;
 int shadowed_light_count(const Scene& scene);
 
 // Sets cull and casts_shadows of every object that did not give them from

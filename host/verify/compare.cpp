@@ -26,7 +26,7 @@ struct PixelClass {
   int64_t object = -1;
   int64_t polygon = -1;
   uint32_t region = 0;
-  uint32_t shadow = 0;
+  uint64_t shadow = 0;
   uint32_t layers = 0, layer_key = 0;
   bool horizon = false;  // an area-filtered footprint reaches the horizon
   float seam_u = std::numeric_limits<float>::quiet_NaN();  // raw atan2 u, NaN where none

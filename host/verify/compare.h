@@ -42,7 +42,7 @@ struct DiscontinuityInputs {
   int width = 0, height = 0;
   const std::vector<int32_t>* triangle = nullptr;   // -1 background
   const std::vector<uint32_t>* region = nullptr;
-  const std::vector<uint32_t>* shadow = nullptr;    // ReferenceFrame::shadow; null or empty: no shadows
+  const std::vector<uint64_t>* shadow = nullptr;    // ReferenceFrame::shadow; null or empty: no shadows
   const std::vector<uint8_t>* layers = nullptr;     // ReferenceFrame::layers; null or empty: no transparency
   const std::vector<uint32_t>* layer_key = nullptr; // ReferenceFrame::layer_key; likewise
   const std::vector<float>* seam_u = nullptr;       // ReferenceFrame::seam_u; null or empty: no textures

@@ -978,9 +978,14 @@ TEST(SceneLoader, ShadowKeys) {
   j["lights"][0]["shadows"] = 1;
   expect_error(j, {"/lights/0/shadows", "true or false"});
   j["lights"] = json::array();
-  for (int i = 0; i < 33; ++i)
+  // 64 shadowed lights load (two 32-bit shadow words), the 65th is refused;
+  // lights without shadows do not count.
+  j["lights"].push_back({{"type", "point"}, {"position", {0, 1, 0}}});
+  for (int i = 0; i < 64; ++i)
     j["lights"].push_back({{"type", "point"}, {"position", {0, 1, 0}}, {"shadows", true}});
-  expect_error(j, {"/lights/32", "at most 32 lights may cast shadows"});
+  EXPECT_EQ(shadowed_light_count(parse(j)), 64);
+  j["lights"].push_back({{"type", "point"}, {"position", {0, 1, 0}}, {"shadows", true}});
+  expect_error(j, {"/lights/65", "at most 64 lights may cast shadows", "shadowed light 65"});
 }
 
 TEST(BadInput, MissingOrUnreadableSceneFile) {

@@ -36,12 +36,12 @@ class VertexMapper {
 
 std::vector<glm::vec3> shade_vertices(Backend& backend, const ShadingSetup& setup, const PolyMesh& mesh,
                                       const VertexLayout& layout, VertexShadingInfo* info,
-                                      const std::vector<uint32_t>& shadows) {
+                                      const std::vector<uint64_t>& shadows) {
   return backend.shade_vertices(setup, LayoutVertices(mesh, layout, &shadows), info);
 }
 
 std::vector<glm::vec3> shade_vertices_reference(const ShadingSetup& setup, const PolyMesh& mesh,
-                                                const VertexLayout& layout, const std::vector<uint32_t>& shadows) {
+                                                const VertexLayout& layout, const std::vector<uint64_t>& shadows) {
   return shade_vertices(*open_backend("host"), setup, mesh, layout, nullptr, shadows);
 }
 

@@ -19,7 +19,7 @@ namespace clshade {
 class LayoutVertices : public VertexSource {
  public:
   // shadows: per output vertex its shadow bits (app/meshtool/vertex_shadows.h), or empty.
-  LayoutVertices(const PolyMesh& mesh, const VertexLayout& layout, const std::vector<uint32_t>* shadows = nullptr)
+  LayoutVertices(const PolyMesh& mesh, const VertexLayout& layout, const std::vector<uint64_t>* shadows = nullptr)
       : mesh_(mesh), layout_(layout), shadows_(shadows) {}
   size_t size() const override { return layout_.size(); }
   glm::dvec3 position(size_t v) const override {
@@ -27,23 +27,23 @@ class LayoutVertices : public VertexSource {
     return {p[0], p[1], p[2]};
   }
   glm::dvec3 normal(size_t v) const override { return layout_.normals[v]; }
-  uint32_t shadow(size_t v) const override { return shadows_ && !shadows_->empty() ? (*shadows_)[v] : 0u; }
+  uint64_t shadow(size_t v) const override { return shadows_ && !shadows_->empty() ? (*shadows_)[v] : 0u; }
 
  private:
   const PolyMesh& mesh_;
   const VertexLayout& layout_;
-  const std::vector<uint32_t>* shadows_;
+  const std::vector<uint64_t>* shadows_;
 };
 
 // Unmapped linear colours, one per output vertex.
 // shadows: each vertex's shadow bits (vertex_shadows.h), empty without shadowed lights.
 std::vector<glm::vec3> shade_vertices(Backend& backend, const ShadingSetup& setup, const PolyMesh& mesh,
                                       const VertexLayout& layout, VertexShadingInfo* info = nullptr,
-                                      const std::vector<uint32_t>& shadows = {});
+                                      const std::vector<uint64_t>& shadows = {});
 // The same on the host reference backend.
 std::vector<glm::vec3> shade_vertices_reference(const ShadingSetup& setup, const PolyMesh& mesh,
                                                 const VertexLayout& layout,
-                                                const std::vector<uint32_t>& shadows = {});
+                                                const std::vector<uint64_t>& shadows = {});
 
 // SPEC §2's output mapping and 8-bit encoding with the vertices as the
 // pixels (scale_image divides by the largest channel over all vertices):

@@ -297,12 +297,12 @@ class MeshToolRun {
   }
 
   // S_L per vertex and shadowed light, by the exact ray test (vertex_shadows.h).
-  std::vector<uint32_t> find_shadows(const PolyMesh& mesh, const VertexLayout& layout) {
+  std::vector<uint64_t> find_shadows(const PolyMesh& mesh, const VertexLayout& layout) {
     const auto t0 = Clock::now();
-    std::vector<uint32_t> masks = vertex_shadow_masks(setup_.scene, mesh, layout);
+    std::vector<uint64_t> masks = vertex_shadow_masks(setup_.scene, mesh, layout);
     rep_.times.shadows_ms = ms_since(t0);
     rep_.shadowed_lights = size_t(shadowed_light_count(setup_.scene));
-    for (uint32_t m : masks) rep_.shadowed_vertices += m != 0;
+    for (uint64_t m : masks) rep_.shadowed_vertices += m != 0;
     return masks;
   }
 
@@ -387,7 +387,7 @@ class MeshToolRun {
   std::optional<SceneChoice> chosen_;
   ShadingSetup setup_;
   NormalOptions normals_;
-  std::vector<uint32_t> shadows_;     // per vertex, its shadow bits (empty without shadowed lights)
+  std::vector<uint64_t> shadows_;     // per vertex, its shadow bits (empty without shadowed lights)
   std::vector<glm::dvec3> od_;        // per vertex, a baked Od (empty without an Od texture or solid texture)
   std::future<std::unique_ptr<Backend>> opening_;  // the OpenCL backend, opened while the mesh loads
   std::unique_ptr<Backend> backend_;  // the one --check or the preview opened

@@ -8,7 +8,7 @@
 
 namespace clshade {
 
-std::vector<uint32_t> vertex_shadow_masks(const Scene& scene, const PolyMesh& mesh, const VertexLayout& layout) {
+std::vector<uint64_t> vertex_shadow_masks(const Scene& scene, const PolyMesh& mesh, const VertexLayout& layout) {
   if (shadowed_light_count(scene) == 0) return {};
   // The mesh as one casting object, in its own coordinates (the tool lights it there).
   SceneGeometry g;
@@ -30,14 +30,14 @@ std::vector<uint32_t> vertex_shadow_masks(const Scene& scene, const PolyMesh& me
   g.objects.push_back({0, uint32_t(g.vertices.size()), 0, uint32_t(g.triangles.size()), 0, 0});
   const ref::ShadowCasters casters(casting, g);
 
-  std::vector<uint32_t> masks(layout.size(), 0u);
+  std::vector<uint64_t> masks(layout.size(), 0u);
   for (size_t v = 0; v < layout.size(); ++v) {
     const PolyMesh::Point& p = mesh.point(OpenMesh::VertexHandle(int(layout.source(v))));
     const glm::dvec3 P(p[0], p[1], p[2]);
     uint32_t bit = 0;
     for (const Light& light : scene.lights) {
       if (!light.shadows) continue;
-      if (casters.blocked(light, P)) masks[v] |= 1u << bit;
+      if (casters.blocked(light, P)) masks[v] |= uint64_t(1) << bit;
       ++bit;
     }
   }

@@ -16,6 +16,6 @@ namespace clshade {
 // the k-th shadowed light of `scene` (its lights; objects are not used):
 // the mesh's faces, triangulated as SPEC §3 says (zero-area faces left out),
 // are the casting triangles. Empty when no light casts shadows.
-std::vector<uint32_t> vertex_shadow_masks(const Scene& scene, const PolyMesh& mesh, const VertexLayout& layout);
+std::vector<uint64_t> vertex_shadow_masks(const Scene& scene, const PolyMesh& mesh, const VertexLayout& layout);
 
 }  // namespace clshade

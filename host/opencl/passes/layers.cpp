@@ -7,6 +7,7 @@
 #include "opencl/layer_records.h"
 #include "opencl/passes/setup.h"
 #include "opencl/passes/tile_offsets.h"
+#include "opencl/shadow_planes.h"
 
 namespace clshade::cl_runtime {
 
@@ -36,8 +37,10 @@ DeviceLayers::DeviceLayers(cl::Context& ctx, const Scene& scene, const DeviceSce
   pixel_count = cl::Buffer(ctx, CL_MEM_READ_WRITE | CL_MEM_ALLOC_HOST_PTR, sizeof(cl_uint));
   counters.assign(CLS_LS_HISTOGRAM + capacity, 0);
   stats = cl::Buffer(ctx, CL_MEM_READ_WRITE, sizeof(cl_uint) * counters.size());
+  const int words = shadowed_light_count(scene) > 32 ? 2 : 1;
   shadow = cl::Buffer(ctx, CL_MEM_READ_WRITE,
-                      sizeof(cl_uint) * (shadowed_light_count(scene) > 0 ? capacity * pixels_n : 1));
+                      sizeof(cl_uint) * (shadowed_light_count(scene) > 0 ? shadow_buffer_words(capacity * pixels_n, words) : 1));
+  if (words > 1) shadow_hi = shadow_high_plane(shadow, capacity * pixels_n);
   // Empty once; from then on layer_composite resets what it used.
   cl::CommandQueue q(ctx);
   q.enqueueFillBuffer(slots, cl_ulong(CLS_BACKGROUND_KEY), 0, sizeof(cl_ulong) * capacity * pixels_n);
@@ -122,10 +125,12 @@ void LayerShadowRaycastPass::enqueue(FrameContext& frame) {
   const DeviceScene& s = scene_;
   const DeviceShadowRays& r = rays_;
   if (L.listed_pixels() == 0) return;
-  set_args(kernel_, L.pixels, L.listed, L.counts, L.slots, L.capacity, s.positions, s.triangles_buffer,
-           L.stream.setup(), s.lights, s.frame, r.nodes, r.node_count, r.casters, r.lights, r.light_count, r.bits,
-           r.epsilon, L.shadow);
-  frame.launch("layer_shadow_raycast", kernel_, L.listed);
+  for (const DeviceShadowRays::Plane& plane : r.planes) {
+    set_args(kernel_, L.pixels, L.listed, L.counts, L.slots, L.capacity, s.positions, s.triangles_buffer,
+             L.stream.setup(), s.lights, s.frame, r.nodes, r.node_count, r.casters, plane.lights, plane.light_count,
+             plane.replaced, r.epsilon, L.shadow_plane(32 * plane.word));
+    frame.launch("layer_shadow_raycast", kernel_, L.listed);
+  }
 }
 
 }  // namespace clshade::cl_runtime

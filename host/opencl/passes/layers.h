@@ -25,8 +25,10 @@ struct DeviceLayers {
   // uint per slot with shadowed lights (one element without): each kept
   // layer's shadow word, bit k as in FrameBuffers::shadow_mask; written by
   // the shadow passes (layer_shadow_count, layer_shadow_raycast), read by
-  // layer_composite.
-  cl::Buffer shadow;
+  // layer_composite. With more than 32 shadowed lights bits 32-63 are a
+  // second plane after the first (shadow_planes.h), which shadow_hi views.
+  cl::Buffer shadow, shadow_hi;
+  const cl::Buffer& shadow_plane(uint32_t bit) const { return bit < 32 ? shadow : shadow_hi; }
   RasterStream stream;  // the scene's triangles, the layer-making ones drawn, into the k-buffer
   // Filled by the passes: how many pixels capture listed (read back before
   // composite), and the counters of the last frame.

@@ -14,9 +14,20 @@ namespace clshade::cl_runtime {
 // when Features::casts_shadow_rays().
 struct DeviceShadowRays {
   ShadowBvh bvh;  // host copy: the tests check it, build_ms is its cost
-  cl::Buffer nodes, casters, lights;
-  uint32_t node_count = 0, light_count = 0;
-  uint32_t bits = 0;  // CLS_LIGHT_SHADOW_BIT of each raycast light
+  cl::Buffer nodes, casters;
+  uint32_t node_count = 0;
+  // One launch per 32-bit shadow plane that has raycast lights
+  // (shadow_planes.h): its lights (indices into the scene's), and the
+  // plane's bits the launch replaces — every one but the volume lights'
+  // (with 32 or fewer shadowed lights the same word as replacing only the
+  // raycast lights' bits, since no other bit is ever set).
+  struct Plane {
+    int word = 0;  // 0: bits 0-31, 1: bits 32-63
+    cl::Buffer lights;
+    uint32_t light_count = 0;
+    uint32_t replaced = 0;
+  };
+  std::vector<Plane> planes;
   std::vector<uint32_t> light_indices;  // the raycast lights, in the scene's lights
   float epsilon = 0;  // SPEC §7's 1e-6·D
 

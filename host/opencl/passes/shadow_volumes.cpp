@@ -16,7 +16,7 @@ ShadowVolumeScene::ShadowVolumeScene(cl::Context& ctx, const Scene& scene, const
     const Light& l = scene.lights[i];
     if (!l.shadows) continue;
     if (l.shadow_method == ShadowMethod::Raycast) {
-      raycast_bits |= 1u << CLS_LIGHT_SHADOW_BIT(f.uses.light_flags[i]);
+      raycast_bits |= uint64_t(1) << CLS_LIGHT_SHADOW_BIT(f.uses.light_flags[i]);
       continue;
     }
     lights.push_back({int(i), l, shadow_light_vector(l), CLS_LIGHT_SHADOW_BIT(f.uses.light_flags[i])});
@@ -109,7 +109,8 @@ void ShadowVolumesPass::enqueue(FrameContext& frame) {
   double auto_ms = 0, offsets_ms = 0;
   bool any_auto = false;
   stats_.clear();
-  uint32_t keep = volumes_.raycast_bits;  // the bits this light's count leaves as they are
+  // Per 32-bit shadow plane (shadow_planes.h), the bits a light's count leaves as they are.
+  uint32_t keep_plane[2] = {uint32_t(volumes_.raycast_bits), uint32_t(volumes_.raycast_bits >> 32)};
 
   set_args(tile_depth_, buffers_.vis, scene_.frame, depth_buf_, run_depth_buf_);
   if (layers_) {  // the ranges span the layers' depths too (HAS_LAYERS)
@@ -121,6 +122,9 @@ void ShadowVolumesPass::enqueue(FrameContext& frame) {
   const uint32_t layered = layers_ ? layers_->listed_pixels() : 0;
 
   for (const ShadowVolumeScene::VolumeLight& vl : volumes_.lights) {
+    // the light's plane and its bit there: the kernels write `bit` of the buffer they are given
+    uint32_t& keep = keep_plane[vl.bit / 32];
+    const cl_uint bit = cl_uint(vl.bit % 32);
     ShadowLightStats st;
     st.light = vl.index;
     st.bit = vl.bit;
@@ -206,24 +210,24 @@ void ShadowVolumesPass::enqueue(FrameContext& frame) {
     if (eight_wide_)  // the same arguments, with the lists' runs of 8 after the lists
       set_args(count_, buffers_.vis, scene_.positions, scene_.triangles_buffer, stream_.setup(), scene_.frame,
                polygon_buf_, tile_offset_, tile_list_, tile_groups_, tile_constant_, volumes_.triangle_caster,
-               volumes_.casters, facing_buf_, volumes_.positions, zfail, eps, cl_uint(vl.bit), cl_uint(keep),
-               buffers_.shadow_mask);
+               volumes_.casters, facing_buf_, volumes_.positions, zfail, eps, bit, cl_uint(keep),
+               buffers_.shadow_plane(vl.bit));
     else
       set_args(count_, buffers_.vis, scene_.positions, scene_.triangles_buffer, stream_.setup(), scene_.frame,
                polygon_buf_, tile_offset_, tile_list_, tile_constant_, volumes_.triangle_caster, volumes_.casters,
-               facing_buf_, volumes_.positions, zfail, eps, cl_uint(vl.bit), cl_uint(keep), buffers_.shadow_mask);
-    keep |= 1u << vl.bit;
+               facing_buf_, volumes_.positions, zfail, eps, bit, cl_uint(keep), buffers_.shadow_plane(vl.bit));
+    keep |= 1u << bit;
     launch(q, count_, size_t(tiles_) * tile_ * tile_ / (eight_wide_ ? 8 : 1), ev, "shadow_count");
     if (layered > 0) {
       const DeviceLayers& L = *layers_;
       if (eight_wide_)  // layer_shadow_count_x8 also skips what tile_groups rule out
         set_args(layer_count_, L.pixels, layered, L.counts, L.slots, L.capacity, scene_.positions,
                  scene_.triangles_buffer, L.stream.setup(), scene_.frame, polygon_buf_, tile_offset_, tile_list_,
-                 tile_groups_, tile_constant_, zfail, eps, cl_uint(vl.bit), cl_uint(keep & ~(1u << vl.bit)), L.shadow);
+                 tile_groups_, tile_constant_, zfail, eps, bit, cl_uint(keep & ~(1u << bit)), L.shadow_plane(vl.bit));
       else
         set_args(layer_count_, L.pixels, layered, L.counts, L.slots, L.capacity, scene_.positions,
                  scene_.triangles_buffer, L.stream.setup(), scene_.frame, polygon_buf_, tile_offset_, tile_list_,
-                 tile_constant_, zfail, eps, cl_uint(vl.bit), cl_uint(keep & ~(1u << vl.bit)), L.shadow);
+                 tile_constant_, zfail, eps, bit, cl_uint(keep & ~(1u << bit)), L.shadow_plane(vl.bit));
       launch(q, layer_count_, eight_wide_ ? (layered + 7) / 8 : layered, ev, "layer_shadow_count");
     }
     last_count_ = C > 0 ? polygons : 0;

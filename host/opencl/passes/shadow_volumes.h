@@ -22,7 +22,7 @@ struct ShadowVolumeScene {
   };
   ShadowTopology topology;
   std::vector<VolumeLight> lights;
-  uint32_t raycast_bits = 0;  // the mask bits of ray-cast lights: another pass writes them
+  uint64_t raycast_bits = 0;  // the mask bits of ray-cast lights (bit k of the 64): another pass writes them
   cl::Buffer casters, edges, incidence, positions;
   cl::Buffer triangle_caster;  // int per draw triangle: its caster, or -1
   ShadowVolumeScene(cl::Context& context, const Scene& scene, const SceneGeometry& geometry, const Features& features);
