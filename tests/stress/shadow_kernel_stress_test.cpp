@@ -8,6 +8,10 @@
 // triangle (a silhouette or a coplanar pair), or on a triangle whose plane
 // holds the light (N·L = 0: S_L is decided by rounding there and has no
 // effect); the counts are printed. The linear image must hold no NaN or Inf.
+// Where a test asks (check_image), the image is held to the reference too,
+// as `clshade check` holds it (1 level away from discontinuities): with a
+// transparent object that checks each layer's own shadow words, which the
+// mask comparison (the opaque points') skips.
 #include <gtest/gtest.h>
 
 #include <array>
@@ -24,6 +28,7 @@
 #include "opencl/renderer.h"
 #include "reference/renderer.h"
 #include "reference/shadow_rays.h"
+#include "verify/reference_comparison.h"
 #include "scene/loader.h"
 #include "support/kernel_harness.h"
 
@@ -35,16 +40,18 @@ constexpr int kWidth = 200, kHeight = 150;
 
 // A scene with the given camera, lights and objects (JSON fragments); two
 // materials, "floor" and "clay".
-std::string scene_text(const std::string& camera, const std::string& lights, const std::string& objects) {
+std::string scene_text(const std::string& camera, const std::string& lights, const std::string& objects,
+                       int max_layers = 16) {
   return fmt::format(R"({{ "format": "clshade-scene/1",
-    "image": {{ "width": {}, "height": {}, "background": [0.05, 0.05, 0.07] }},
+    "image": {{ "width": {}, "height": {}, "background": [0.05, 0.05, 0.07], "max_layers": {} }},
     "camera": {},
     "ambient": [0.2, 0.2, 0.2],
     "lights": [ {} ],
     "materials": {{ "floor": {{ "ka": 0.2, "kd": 0.7, "ks": 0.1, "n": 5, "Od": [0.6, 0.6, 0.6] }},
-                   "clay": {{ "ka": 0.2, "kd": 0.6, "ks": 0.4, "n": 30, "Od": [0.8, 0.5, 0.3] }} }},
+                   "clay": {{ "ka": 0.2, "kd": 0.6, "ks": 0.4, "n": 30, "Od": [0.8, 0.5, 0.3] }},
+                   "glass": {{ "ka": 0.2, "kd": 0.8, "ks": 0.4, "n": 20, "Od": [0.5, 0.7, 0.9], "kt": 0.3 }} }},
     "objects": [ {} ] }})",
-                     kWidth, kHeight, camera, lights, objects);
+                     kWidth, kHeight, max_layers, camera, lights, objects);
 }
 
 const char* kCamera = R"({ "eye": [0.5, 3, 5], "target": [0, 0.4, 0], "fovy": 45, "near": 0.1, "far": 100 })";
@@ -114,8 +121,8 @@ struct Counts {
 };
 
 // The reference's 3×3 neighbourhood of pixel (i, j) is not uniform.
-bool on_shadow_boundary(const std::vector<uint32_t>& mask, int i, int j) {
-  const uint32_t c = mask[size_t(j) * kWidth + i];
+bool on_shadow_boundary(const std::vector<uint64_t>& mask, int i, int j) {
+  const uint64_t c = mask[size_t(j) * kWidth + i];
   for (int dj = -1; dj <= 1; ++dj)
     for (int di = -1; di <= 1; ++di) {
       const int ni = i + di, nj = j + dj;
@@ -126,7 +133,7 @@ bool on_shadow_boundary(const std::vector<uint32_t>& mask, int i, int j) {
 
 struct Checked {
   ReferenceFrame reference;
-  std::vector<uint32_t> kernel_mask;  // of the last method
+  std::vector<uint64_t> kernel_mask;  // of the last method
   uint32_t first_object_triangles = 0;
 };
 
@@ -134,8 +141,10 @@ struct Checked {
 // each method of `methods`, compares, prints, asserts.
 // `zpass_must_fail`: z-pass is run too and must disagree off the boundaries
 // (the eye or the near plane is inside a volume: the case is what it says).
+// `check_image`: each method's linear image must also pass the reference
+// comparison; pixels with transparent layers are left out of the mask's.
 Checked check_scene(const std::string& name, const std::string& text, const std::vector<std::string>& methods,
-                    bool zpass_must_fail = false) {
+                    bool zpass_must_fail = false, bool check_image = false) {
   Checked out;
   Scene scene = parse_scene(text, name, ".");
   const SceneGeometry geometry = build_scene_geometry(scene);
@@ -150,7 +159,7 @@ Checked check_scene(const std::string& name, const std::string& text, const std:
   // the segment to the light runs inside the plane, along the triangle and its
   // coplanar neighbours, so "meets a triangle" is decided by rounding — and
   // S_L has no effect, max(N·L, 0) and spec_L being 0 (SPEC §2).
-  std::vector<uint32_t> holds_light(geometry.triangles.size(), 0);
+  std::vector<uint64_t> holds_light(geometry.triangles.size(), 0);
   for (size_t t = 0; t < geometry.triangles.size(); ++t) {
     const auto& v = geometry.triangles[t].v;
     const glm::dvec3 a = geometry.vertices[v[0]].position, b = geometry.vertices[v[1]].position,
@@ -160,7 +169,7 @@ Checked check_scene(const std::string& name, const std::string& text, const std:
     for (const Light& l : scene.lights) {
       if (!l.shadows) continue;
       const glm::dvec3 d = l.type == LightType::Directional ? l.direction : l.position - a;
-      if (std::fabs(glm::dot(n, d)) <= 1e-12 * glm::length(n) * glm::length(d)) holds_light[t] |= 1u << k;
+      if (std::fabs(glm::dot(n, d)) <= 1e-12 * glm::length(n) * glm::length(d)) holds_light[t] |= uint64_t(1) << k;
       ++k;
     }
   }
@@ -179,7 +188,7 @@ Checked check_scene(const std::string& name, const std::string& text, const std:
     OpenCLRenderer r(clshade::testing::runtime(), scene, geometry, o);
     const Frame f = r.render(FrameOutput::Linear);
     const double ms = ms_since(t0);
-    const std::vector<uint32_t> mask = r.shadow_masks();
+    const std::vector<uint64_t> mask = r.shadow_masks();
     const std::vector<uint64_t> vis = r.visibility();
     if (mask.size() != ref.shadow.size() || vis.size() != ref.shadow.size()) {
       ADD_FAILURE() << name << " " << method << ": mask of " << mask.size() << ", visibility of " << vis.size()
@@ -192,6 +201,7 @@ Checked check_scene(const std::string& name, const std::string& text, const std:
       for (int i = 0; i < kWidth; ++i) {
         const size_t p = size_t(j) * kWidth + i;
         const int64_t tri = vis[p] == CLS_BACKGROUND_KEY ? -1 : int64_t(vis[p] & 0xFFFFFFFFu);
+        if (!ref.layers.empty() && ref.layers[p] > 0) continue;  // the nearest layer's bits: the image checks them
         c.visible += ref.triangle[p] >= 0;
         c.shadowed += ref.shadow[p] != 0;
         if (mask[p] == ref.shadow[p]) continue;
@@ -203,8 +213,8 @@ Checked check_scene(const std::string& name, const std::string& text, const std:
         else if (tri >= 0 && ((mask[p] ^ ref.shadow[p]) & ~holds_light[size_t(tri)]) == 0)
           ++c.in_light_plane;
         else if (++c.off_boundary <= 3)  // the first few, to find them
-          std::printf("  off a boundary: pixel (%d, %d), triangle %lld, kernels 0x%x, reference 0x%x\n", i, j,
-                      (long long)tri, mask[p], ref.shadow[p]);
+          std::printf("  off a boundary: pixel (%d, %d), triangle %lld, kernels 0x%llx, reference 0x%llx\n", i, j,
+                      (long long)tri, (unsigned long long)mask[p], (unsigned long long)ref.shadow[p]);
       }
     std::printf("[%s %s] %zu triangles; %zu visible, %zu shadowed (reference); %zu differ: %zu on a boundary, "
                 "%zu another triangle, %zu in the light's plane, %zu off a boundary; %zu non-finite; kernels %.0f ms, reference %.0f ms\n",
@@ -217,6 +227,13 @@ Checked check_scene(const std::string& name, const std::string& text, const std:
       continue;
     }
     EXPECT_EQ(c.off_boundary, 0u) << name << " " << method;
+    if (check_image) {
+      const ReferenceComparison rc = compare_with_reference(scene, geometry, ref, f.linear);
+      std::printf("[%s %s] image: worst smooth 8-bit difference %d, %.4f%% of values off by >1\n", name.c_str(),
+                  method.c_str(), rc.worst_smooth_8bit, 100 * rc.comparison.all.share_8bit_off);
+      EXPECT_LE(rc.worst_smooth_8bit, 1) << name << " " << method;
+      EXPECT_LT(rc.comparison.all.share_8bit_off, 0.001) << name << " " << method;
+    }
     EXPECT_LE(c.differ - c.in_light_plane, size_t(kWidth + kHeight) * 2) << name << " " << method << ": a few per boundary row at most";
     out.kernel_mask = mask;
   }
@@ -226,9 +243,9 @@ Checked check_scene(const std::string& name, const std::string& text, const std:
 const std::vector<std::string> kAll = {"auto", "zpass", "zfail", "raycast"};
 const std::vector<std::string> kEyeInside = {"auto", "zfail", "raycast"};
 
-size_t count_set(const std::vector<uint32_t>& m) {
+size_t count_set(const std::vector<uint64_t>& m) {
   size_t n = 0;
-  for (uint32_t x : m) n += x != 0;
+  for (uint64_t x : m) n += x != 0;
   return n;
 }
 
@@ -356,9 +373,79 @@ TEST(ShadowKernelStress, ThirtyTwoShadowedLights) {
       scene_text(kCamera, lights,
                  std::string(kFloor) + "," + cube(0.8, 0.8, 0.4, 0) + "," + sphere(3, -0.7, 0.8, 0.3, 0.5)),
       kAll);
-  uint32_t bits = 0;
-  for (uint32_t m : c.reference.shadow) bits |= m;
+  uint64_t bits = 0;
+  for (uint64_t m : c.reference.shadow) bits |= m;
   EXPECT_EQ(bits, 0xFFFFFFFFu) << "every one of the 32 lights shadows some visible pixel";
+}
+
+// 64 shadowed lights (two 32-bit shadow words, SHADOW_WORDS 2) on a ring, a
+// transparent sphere under a small cube that shadows it from most of them
+// (its layers get their own 64 bits): masks per pixel and the image against
+// the reference, on every method. Lights 33-64 are the brighter, so that a
+// layer losing its second word's bits shows in the image. The opaque sphere
+// is Gouraud-shaded and the cube flat (each shadowed light's own terms, 64 of
+// them); the 8-wide and the one-pixel kernels must give the same bits.
+TEST(ShadowKernelStress, SixtyFourShadowedLights) {
+  std::string lights;
+  for (int k = 0; k < 64; ++k) {
+    const double a = 2 * M_PI * k / 64;
+    lights += (k ? "," : "") + point_light(3 * std::cos(a), 4 + 0.05 * k, 3 * std::sin(a), k < 32 ? 0.006 : 0.025);
+  }
+  const std::string glass = R"({ "mesh": { "primitive": "sphere", "subdivisions": 3 }, "material": "glass",
+                                 "transform": { "translate": [0.9, 0.6, 1.2], "scale": 0.45 } })";
+  const std::string flat_cube = R"({ "mesh": { "primitive": "cube", "size": 0.8 }, "material": "clay",
+                                     "shading": "flat", "transform": { "translate": [0.8, 0.4, 0] } })";
+  const std::string gouraud_sphere = R"({ "mesh": { "primitive": "sphere", "subdivisions": 3 }, "material": "clay",
+      "shading": "gouraud", "transform": { "translate": [-0.7, 0.8, 0.3], "scale": 0.5 } })";
+  const std::string text = scene_text(kCamera, lights,
+                                      std::string(kFloor) + "," + flat_cube + "," + gouraud_sphere + "," +
+                                          cube(0.4, 0.9, 1.7, 1.2) + "," + glass);
+  const auto c = check_scene("64_lights", text, kAll, false, /*check_image=*/true);
+  for (const ShadowMethod method : {ShadowMethod::Auto, ShadowMethod::Raycast}) {
+    Scene scene = parse_scene(text, "64_lights", ".");
+    for (Light& l : scene.lights) l.shadow_method = method;
+    const SceneGeometry geometry = build_scene_geometry(scene);
+    std::vector<float> image[2];
+    std::vector<uint64_t> mask[2];
+    for (int simd = 0; simd < 2; ++simd) {
+      cl_runtime::KernelOptions o;
+      o.simd = simd == 1;
+      OpenCLRenderer r(clshade::testing::runtime(), scene, geometry, o);
+      image[simd] = r.render(FrameOutput::Linear).linear.rgb;
+      mask[simd] = r.shadow_masks();
+    }
+    EXPECT_TRUE(image[0] == image[1]) << "8-wide and one-pixel kernels differ, method " << int(method);
+    EXPECT_TRUE(mask[0] == mask[1]) << "method " << int(method);
+  }
+  uint64_t bits = 0;
+  for (uint64_t m : c.reference.shadow) bits |= m;
+  EXPECT_EQ(bits, ~uint64_t(0)) << "every one of the 64 lights shadows some visible pixel";
+  size_t layered = 0;
+  for (uint8_t n : c.reference.layers) layered += n > 0;
+  EXPECT_GT(layered, size_t(kWidth) * kHeight / 100) << "the glass sphere shows";
+}
+
+// Light 40 alone casts: lights 1-39 have shadows but sit at the eye, where
+// nothing visible is in their shadow — so every set bit is bit 39, in the
+// second word, and the kernels must agree with the reference there.
+TEST(ShadowKernelStress, FortiethLightInTheSecondWord) {
+  std::string lights;
+  for (int k = 0; k < 39; ++k) lights += fmt::format(R"({{ "type": "point", "position": [0.5, 3, 5],
+      "intensity": [0.01, 0.01, 0.01], "shadows": true }},)");
+  lights += point_light(1.5, 5, 1, 0.6);
+  const auto c = check_scene(
+      "light_40",
+      scene_text(kCamera, lights,
+                 std::string(kFloor) + "," + cube(0.8, 0.8, 0.4, 0) + "," + sphere(3, -0.7, 0.8, 0.3, 0.5)),
+      kAll, false, /*check_image=*/true);
+  size_t fortieth = 0, others = 0;
+  for (uint64_t m : c.kernel_mask) {
+    fortieth += (m >> 39) & 1u;
+    others += (m & ((uint64_t(1) << 39) - 1)) != 0;
+  }
+  std::printf("[light_40] kernels: %zu pixels in light 40's shadow, %zu in another's\n", fortieth, others);
+  EXPECT_GT(fortieth, size_t(kWidth) * kHeight / 50);
+  EXPECT_LE(others, size_t(kWidth + kHeight)) << "lights at the eye shadow at most a silhouette's pixels";
 }
 
 TEST(ShadowKernelStress, LargeCaster) {
