@@ -250,7 +250,7 @@ TEST(MeshShading, ShadowedLightsAreBakedPerVertex) {
   s.scene.ambient = {1, 1, 1};
   s.material = Material{};
   s.material.ka = 0.1, s.material.kd = 0.8, s.material.ks = 0;
-  const std::vector<uint32_t> masks = vertex_shadow_masks(s.scene, m.mesh, layout);
+  const std::vector<uint64_t> masks = vertex_shadow_masks(s.scene, m.mesh, layout);
   ASSERT_EQ(masks.size(), layout.size());
   for (size_t v = 0; v < 9; ++v) EXPECT_EQ(masks[v], v == 4 ? 1u : 0u) << "floor vertex " << v;
   const auto ref = shade_vertices_reference(s, m.mesh, layout, masks);

@@ -124,7 +124,7 @@ Scene floor_scene(int w, int h) {
 
 struct DeviceResult {
   std::vector<uint64_t> vis;
-  std::vector<uint32_t> mask;
+  std::vector<uint64_t> mask;
   std::vector<std::string> passes;
 };
 
@@ -399,7 +399,7 @@ TEST(ShadowRaycast, ObjectsThatDoNotCastShadowsAreIgnored) {
   EXPECT_GT(visible, 1000u);
   s.objects[1].casts_shadows = true;  // the same sphere casting: shadows appear
   const DeviceResult casting = render(s, build_scene_geometry(s));
-  EXPECT_GT(std::count_if(casting.mask.begin(), casting.mask.end(), [](uint32_t w) { return w != 0; }), 1000);
+  EXPECT_GT(std::count_if(casting.mask.begin(), casting.mask.end(), [](uint64_t w) { return w != 0; }), 1000);
 }
 
 TEST(ShadowRaycast, CastersNearerThanEpsilonAreIgnored) {
@@ -474,23 +474,23 @@ TEST(ShadowRaycast, RunsAfterRasterBeforeShadeOnlyWhenALightCastsRays) {
 
 namespace {
 
-std::vector<uint32_t> soup_mask() {
+std::vector<uint64_t> soup_mask() {
   Scene s = floor_scene(160, 120);
   s.objects.push_back(mesh_file(write_soup("soup_determinism.off", 7, 250)));
   return render(s, build_scene_geometry(s)).mask;
 }
 
-std::string bytes_of(const std::vector<uint32_t>& v) {
-  return std::string(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(uint32_t));
+std::string bytes_of(const std::vector<uint64_t>& v) {
+  return std::string(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(uint64_t));
 }
 
 }  // namespace
 
 // Also the child of the next test: with CLSHADE_TEST_MASK_OUT set it writes the mask there.
 TEST(ShadowRaycast, SameMaskOnEveryRun) {
-  const std::vector<uint32_t> a = soup_mask(), b = soup_mask();
+  const std::vector<uint64_t> a = soup_mask(), b = soup_mask();
   ASSERT_EQ(a, b);
-  EXPECT_GT(std::count_if(a.begin(), a.end(), [](uint32_t w) { return w != 0; }), 1000);
+  EXPECT_GT(std::count_if(a.begin(), a.end(), [](uint64_t w) { return w != 0; }), 1000);
   if (const char* out = std::getenv("CLSHADE_TEST_MASK_OUT")) std::ofstream(out, std::ios::binary) << bytes_of(a);
 }
 

@@ -58,7 +58,7 @@ std::string scene_text(const char* shading, const char* method, bool roof, bool 
                      lights, objects);
 }
 
-Frame render(const std::string& text, bool simd, std::vector<uint32_t>* mask = nullptr) {
+Frame render(const std::string& text, bool simd, std::vector<uint64_t>* mask = nullptr) {
   Scene scene = parse_scene(text, "shadow_shading_test", ".");
   SceneGeometry geometry = build_scene_geometry(scene);
   cl_runtime::KernelOptions o;
@@ -81,7 +81,7 @@ class ShadowShading : public ::testing::TestWithParam<Case> {};
 
 TEST_P(ShadowShading, BlockedLightAddsNothing) {
   const Case c = GetParam();
-  std::vector<uint32_t> mask;
+  std::vector<uint64_t> mask;
   const Frame shadowed = render(scene_text(c.shading, c.method, true, true, true, true), c.simd, &mask);
   const Frame without = render(scene_text(c.shading, c.method, true, false, false, true), c.simd);
   ASSERT_EQ(mask.size(), size_t(160 * 120));
@@ -103,7 +103,7 @@ TEST_P(ShadowShading, BlockedLightAddsNothing) {
 
 TEST_P(ShadowShading, UnblockedLightIsTheUnshadowedLight) {
   const Case c = GetParam();
-  std::vector<uint32_t> mask;
+  std::vector<uint64_t> mask;
   // No caster at all: every S_L is 1.
   const Frame lit = render(scene_text(c.shading, c.method, false, true, true, false), c.simd, &mask);
   const Frame plain = render(scene_text(c.shading, c.method, false, true, false, false), c.simd);

@@ -663,7 +663,8 @@ TEST(ShadowVolume, RendererRunsThePasses) {
   for (const PassTime& p : f.passes) timed = timed || p.name == "shadow_count";
   EXPECT_TRUE(timed);
   Rig rig(t.scene, t.geometry);
-  EXPECT_EQ(r.shadow_masks(), rig.render());
+  const std::vector<uint32_t> rig_mask = rig.render();
+  EXPECT_EQ(r.shadow_masks(), std::vector<uint64_t>(rig_mask.begin(), rig_mask.end()));
   TestScene plain = sphere_scene(point_light({1.5, 4, 1}));
   plain.scene.lights[0].shadows = false;
   OpenCLRenderer u(runtime(), plain.scene, plain.geometry, keep);

@@ -860,7 +860,8 @@ TEST(ShadowFrame, GouraudSplitsShadowedLights) {
 TEST(ShadowFrame, MaskMarksShadowBoundaries) {
   const int W = 6, H = 1;
   std::vector<int32_t> tri(W * H, 0);
-  std::vector<uint32_t> region(W * H, 0), shadow = {0, 0, 0, 2, 2, 2};
+  std::vector<uint32_t> region(W * H, 0);
+  std::vector<uint64_t> shadow = {0, 0, 0, 2, 2, 2};
   DiscontinuityInputs in;
   in.width = W;
   in.height = H;
@@ -872,7 +873,7 @@ TEST(ShadowFrame, MaskMarksShadowBoundaries) {
   EXPECT_EQ(discontinuity_mask(in), (std::vector<uint8_t>(6, 0)));
   in.shadow = &shadow;
   EXPECT_EQ(discontinuity_mask(in), (std::vector<uint8_t>{0, 0, 1, 1, 0, 0}));
-  std::vector<uint32_t> none;
+  std::vector<uint64_t> none;
   in.shadow = &none;  // a frame without shadowed lights
   EXPECT_EQ(discontinuity_mask(in), (std::vector<uint8_t>(6, 0)));
 }
@@ -908,7 +909,7 @@ TEST(ShadowFrame, RayTestAboveOneHundredThousandCasters) {
     EXPECT_EQ(rays.shadow_method, "raycast");
     EXPECT_EQ(f.shadow, rays.shadow);
     size_t shadowed = 0;
-    for (uint32_t bits : f.shadow) shadowed += bits != 0;
+    for (uint64_t bits : f.shadow) shadowed += bits != 0;
     EXPECT_GT(shadowed, 100u);
   }
 }
