@@ -129,7 +129,7 @@ void LayerShadowRaycastPass::enqueue(FrameContext& frame) {
     set_args(kernel_, L.pixels, L.listed, L.counts, L.slots, L.capacity, s.positions, s.triangles_buffer,
              L.stream.setup(), s.lights, s.frame, r.nodes, r.node_count, r.casters, plane.lights, plane.light_count,
              plane.replaced, r.epsilon, L.shadow_plane(32 * plane.word));
-    frame.launch("layer_shadow_raycast", kernel_, L.listed);
+    frame.launch(plane.word ? "layer_shadow_raycast_hi" : "layer_shadow_raycast", kernel_, L.listed);
   }
 }
 

@@ -59,7 +59,8 @@ void ShadowRaycastPass::enqueue(FrameContext& frame) {
     set_args(kernel_, buffers_.vis, s.positions, s.triangles_buffer, stream_.setup(), s.lights, s.frame, r.nodes,
              r.node_count, r.casters, plane.lights, plane.light_count, plane.replaced, r.epsilon,
              buffers_.shadow_plane(32 * plane.word));
-    frame.launch("shadow_raycast", kernel_, size_t((s.width + n - 1) / n) * s.height);
+    // one report entry per launch (medians of one name would mix the planes)
+    frame.launch(plane.word ? "shadow_raycast_hi" : "shadow_raycast", kernel_, size_t((s.width + n - 1) / n) * s.height);
   }
   for (uint32_t light : r.light_indices) {  // for the render report
     ShadowStats st;
