@@ -140,8 +140,12 @@ kernel void layer_composite_x8(global const uint* pixels, uint pixel_count, glob
   const int8 lane_i = vload8(0, pi), lane_j = vload8(0, pj);
   uint layers = 0u;
   for (uint depth = deepest; depth-- > 0u;) {
+#if SHADOW_WORDS > 1
     uint tri[8];
-    cls_shadow_w1 shadow[8];
+    ulong shadow[8];
+#else
+    uint tri[8], shadow[8];
+#endif
     int background[8], filtered[8];
     float kt[8], otx[8], oty[8], otz[8];
     for (uint k = 0; k < 8u; ++k) {

@@ -56,12 +56,12 @@
 #define cls_shadow_w8 ulong8
 #define CLS_SHADOW_ALL (~0ul)
 /* lanes of an 8-wide shadow word whose bit k is clear, as an int8 mask */
-#define CLS_SHADOW_CLEAR_W8(word, k) (convert_int8(((word) >> (k)) & 1ul) == 0)
+#define CLS_SHADOW_CLEAR_W8(word, k) (convert_int8((word >> k) & 1ul) == 0)
 #else
 #define cls_shadow_w1 uint
 #define cls_shadow_w8 uint8
 #define CLS_SHADOW_ALL 0xffffffffu
-#define CLS_SHADOW_CLEAR_W8(word, k) (as_int8(((word) >> (k)) & 1u) == 0)
+#define CLS_SHADOW_CLEAR_W8(word, k) (as_int8((word >> k) & 1u) == 0) /* identifiers only: the text of before */
 #endif
 /* Gouraud's and flat shading's stored terms (SPEC §3): the sum of the
  * unshadowed lights (with the ambient term) first, then each shadowed
