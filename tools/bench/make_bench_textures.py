@@ -50,9 +50,12 @@ def main():
         path = os.path.join(out, name)
         if os.path.exists(path):
             continue
-        with open(path + ".tmp", "wb") as f:
+        # A temporary name of this process's own: tests running in parallel may
+        # make the same texture at once, and the last rename wins harmlessly.
+        tmp = "%s.%d.tmp" % (path, os.getpid())
+        with open(tmp, "wb") as f:
             f.write(png(2048, 2048, make(), channels))
-        os.replace(path + ".tmp", path)
+        os.replace(tmp, path)
         print("wrote", path)
 
 
