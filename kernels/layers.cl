@@ -384,20 +384,8 @@ kernel void layer_shadow_raycast(global const uint* pixels, uint pixel_count, gl
     float3 P = layer_point(positions, triangles, setup, frame, t, i, j, &o, &d);
     for (uint l = 0; l < ray_light_count && node_count > 0; ++l) {
       global const ClsLight* light = &lights[ray_lights[l]];
-      float3 dir;
-      float tmin, tmax;
-      if (light->kind == CLS_LIGHT_DIRECTIONAL) {
-        dir = -light->direction.xyz;
-        tmin = epsilon;
-        tmax = FLT_MAX;
-      } else {
-        dir = light->position.xyz - P;
-        float dist = length(dir);
-        tmin = epsilon / dist;
-        tmax = 1.0f - tmin;
-        if (!(tmin < tmax)) continue;
-      }
-      ClsShadowRay r = cls_shadow_ray(P, dir, tmin, tmax);
+      ClsShadowRay r;
+      if (!cls_light_ray(light, P, epsilon, &r)) continue;
       if (cls_occluded(nodes, casters, &r, t, false)) word |= 1u << CLS_LIGHT_SHADOW_BIT(light->flags);
     }
     layer_shadow[s] = word;

@@ -57,6 +57,17 @@ CLS_INLINE ClsMaterialInputs_w8 material_inputs_w8(global const ClsMaterial* mat
 #include "texture_stage_x8.h"
 #endif
 
+#if HAS_SHADOWS
+/* One shadow plane's words for the first n of 8 pixels from p0 (0 past the
+ * row's end). */
+CLS_INLINE uint8 shadow_lanes(global const uint* plane, size_t p0, int n) {
+  if (n == 8) return vload8(0, plane + p0);
+  uint lanes[8];
+  for (int k = 0; k < 8; ++k) lanes[k] = k < n ? plane[p0 + k] : 0u;
+  return vload8(0, lanes);
+}
+#endif
+
 #if SHADE_SIMD
 
 /* The shading of eight lanes, each its own visible point: lane k shows
@@ -306,25 +317,11 @@ kernel void shade_pixels_x8(CLS_SHADE_PARAMS) {
 #endif
 #if HAS_SHADOWS
   /* each lane's shadow bits (S_L, SPEC §7); background lanes are 0 */
-  uint8 shadow;
-  if (n == 8) {
-    shadow = vload8(0, shadow_mask + p0);
-  } else {
-    uint lanes[8];
-    for (int k = 0; k < 8; ++k) lanes[k] = k < n ? shadow_mask[p0 + k] : 0u;
-    shadow = vload8(0, lanes);
-  }
+  uint8 shadow = shadow_lanes(shadow_mask, p0, n);
 #if SHADOW_WORDS > 1
   /* bits 32-63 from the second plane (CLS_SHADOW_PLANE) */
   global const uint* hi = shadow_mask + CLS_SHADOW_PLANE((uint)(frame->width * frame->height));
-  uint8 shadow_hi;
-  if (n == 8) {
-    shadow_hi = vload8(0, hi + p0);
-  } else {
-    uint lanes[8];
-    for (int k = 0; k < 8; ++k) lanes[k] = k < n ? hi[p0 + k] : 0u;
-    shadow_hi = vload8(0, lanes);
-  }
+  uint8 shadow_hi = shadow_lanes(hi, p0, n);
   const ulong8 shadow_word = upsample(shadow_hi, shadow);
 #define CLS_LANES_SHADOW shadow_word
 #endif

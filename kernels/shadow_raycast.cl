@@ -30,6 +30,27 @@ CLS_INLINE bool cls_node_box(global const ClsBvhNode* nodes, uint n, const ClsSh
   return cls_ray_box(r, (float3)(b->lo_x, b->lo_y, b->lo_z), (float3)(b->hi_x, b->hi_y, b->hi_z), tnear);
 }
 
+/* The shadow ray from P toward one light, its ends ε in from P and from the
+ * light; false where P lies within 2ε of a point light (nothing can lie
+ * between). Shared by the opaque point's and the layers' ray casts. */
+CLS_INLINE bool cls_light_ray(global const ClsLight* light, float3 P, float epsilon, ClsShadowRay* r) {
+  float3 dir;
+  float tmin, tmax;
+  if (light->kind == CLS_LIGHT_DIRECTIONAL) {
+    dir = -light->direction.xyz;
+    tmin = epsilon;
+    tmax = FLT_MAX;
+  } else {
+    dir = light->position.xyz - P;
+    float dist = length(dir);
+    tmin = epsilon / dist;
+    tmax = 1.0f - tmin;
+    if (!(tmin < tmax)) return false;
+  }
+  *r = cls_shadow_ray(P, dir, tmin, tmax);
+  return true;
+}
+
 /* Any hit of the ray among the casters but `own`. Each inner level pushes at
  * most one child, so the stack holds the deepest path (CLS_BVH_MAX_DEPTH). */
 CLS_INLINE bool cls_occluded(global const ClsBvhNode* nodes, global const ClsShadowTriangle* casters,
@@ -98,20 +119,8 @@ CLS_INLINE void cls_shadow_raycast(CLS_SHADOW_RAYCAST_PARAMS, bool ordered) {
     float3 P = v3_blend_w1(P0, P1, P2, b);
     for (uint k = 0; k < ray_light_count; ++k) {
       global const ClsLight* light = &lights[ray_lights[k]];
-      float3 dir;
-      float tmin, tmax;
-      if (light->kind == CLS_LIGHT_DIRECTIONAL) {
-        dir = -light->direction.xyz;
-        tmin = epsilon;
-        tmax = FLT_MAX;
-      } else {
-        dir = light->position.xyz - P;
-        float dist = length(dir);
-        tmin = epsilon / dist;
-        tmax = 1.0f - tmin;
-        if (!(tmin < tmax)) continue; /* within 2ε of the light: nothing can lie between */
-      }
-      ClsShadowRay r = cls_shadow_ray(P, dir, tmin, tmax);
+      ClsShadowRay r;
+      if (!cls_light_ray(light, P, epsilon, &r)) continue;
       if (cls_occluded(nodes, casters, &r, t, ordered)) word |= 1u << CLS_LIGHT_SHADOW_BIT(light->flags);
     }
   }
