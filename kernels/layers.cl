@@ -4,8 +4,9 @@
  *
  * layer_capture: the layer stream's triangle-tile pairs (the transparent
  * triangles, through the same setup and tile_offsets as the opaque ones),
- * drawn by raster.cl's raster_pair into the k-buffer (layer_capture.h)
- * after the opaque visibility is known and before shade clears it.
+ * binned by tile (layer_bin_*) and drawn one tile per work-item by
+ * raster.cl's raster_pair into the k-buffer (layer_capture.h) after the
+ * opaque visibility is known and before shade clears it.
  *
  * layer_composite: one work-item per pixel that has a layer (the list
  * capture made, so its cost follows the layered area, not the image). Its
@@ -14,22 +15,85 @@
  * triangle, material, model, lights and depth cue at its own distance — and
  * composited from the back over the opaque colour shade wrote:
  * interpolated I = (1 − kt)·I1 + kt·I2, filtered I = I1 + kt·Ot⊙I2. Then
- * the pixel's count and slots are reset for the next frame (only the
- * layered pixels are ever touched), and the frame's counters get its
+ * the pixel's count is reset for the next frame (only the layered pixels
+ * are ever touched; a slot past the count is never read, so the slots
+ * need no reset), and the frame's counters get its
  * layers and overflow. Host twin: host/reference/compositing.cpp.
  */
 #if HAS_LAYERS
 #include "layer_types.h"
 #define CLS_MAX_LAYERS 64 /* kMaxLayers: image.max_layers is at most this */
 
+/* The screen tile raster_pair draws the stream's pair g into. */
+CLS_INLINE uint layer_pair_tile(uint g, global const ClsSetup* setup, global const uint* offsets,
+                                global const uint* pair_triangle, constant ClsFrame* frame) {
+  const uint t = pair_triangle[g], k = g - offsets[t];
+  global const ClsSetup* s = setup + t;
+  const int tx0 = s->bx0 / TILE, ty0 = s->by0 / TILE, tw = s->bx1 / TILE - tx0 + 1;
+  return (uint)(ty0 + (int)(k / (uint)tw)) * (uint)frame->tiles_x + (uint)(tx0 + (int)(k % (uint)tw));
+}
+
+/* Binning the layer stream's pairs by tile, so that one work-item draws a
+ * tile's pairs: a count per tile (tile_fill, zeroed by the host), its
+ * exclusive scan (tile_start; tile_fill becomes each tile's write cursor),
+ * each pair's index at its tile's cursor. The order within a tile is the
+ * order the scatter ran in, which capture's result does not depend on. */
+kernel void layer_bin_count(global const ClsSetup* setup, global const uint* offsets, global const uint* pair_triangle,
+                            uint num_pairs, constant ClsFrame* frame, global uint* tile_fill) {
+  const uint g = get_global_id(0);
+  if (g < num_pairs) atomic_inc(&tile_fill[layer_pair_tile(g, setup, offsets, pair_triangle, frame)]);
+}
+
+kernel void layer_bin_scan(global uint* tile_fill, global uint* tile_start, uint tiles) {
+  if (get_global_id(0) != 0) return; /* a few thousand additions: one work-item */
+  uint sum = 0u;
+  for (uint t = 0; t < tiles; ++t) {
+    const uint n = tile_fill[t];
+    tile_start[t] = sum;
+    tile_fill[t] = sum;
+    sum += n;
+  }
+  tile_start[tiles] = sum;
+}
+
+kernel void layer_bin_scatter(global const ClsSetup* setup, global const uint* offsets,
+                              global const uint* pair_triangle, uint num_pairs, constant ClsFrame* frame,
+                              global uint* tile_fill, global uint* tile_pairs) {
+  const uint g = get_global_id(0);
+  if (g < num_pairs) tile_pairs[atomic_inc(&tile_fill[layer_pair_tile(g, setup, offsets, pair_triangle, frame)])] = g;
+}
+
+/* One work-item per screen tile: its pairs drawn by raster.cl's raster_pair
+ * into the k-buffer (layer_insert: the work-item owns the tile's pixels),
+ * then the tile's layered pixels appended to the list row by row, with one
+ * atomic per tile — so 8 consecutive entries are mostly 8 neighbours of a
+ * row, which layer_composite_x8 and layer_shadow_count_x8 shade together. */
 kernel void layer_capture(global const ClsSetup* setup, global const uint* offsets, global const uint* pair_triangle,
-                          uint num_pairs, global const float4* clip, global const ClsTriangle* triangles,
-                          constant ClsFrame* frame, global const ulong* vis, global ulong* slots,
-                          global uint* counts, global uint* pixels, global uint* pixel_count, uint capacity) {
-  uint g = get_global_id(0);
-  if (g >= num_pairs) return;
-  ClsLayerTarget target = {vis, slots, counts, pixels, pixel_count, capacity, (uint)(frame->width * frame->height)};
-  raster_pair(g, setup, offsets, pair_triangle, clip, triangles, frame, 0, &target CLS_DOOR_ARG(0));
+                          global const uint* tile_start, global const uint* tile_pairs, global const float4* clip,
+                          global const ClsTriangle* triangles, constant ClsFrame* frame, global const ulong* vis,
+                          global ulong* slots, global uint* counts, global uint* pixels, global uint* pixel_count,
+                          uint capacity) {
+  const uint tile = get_global_id(0);
+  const uint tiles_x = (uint)frame->tiles_x;
+  if (tile >= tiles_x * (uint)frame->tiles_y) return;
+  const uint first = tile_start[tile], last = tile_start[tile + 1];
+  if (first == last) return;
+  const int width = frame->width;
+  ClsLayerTarget target = {vis, slots, counts, capacity, (uint)(width * frame->height)};
+  for (uint l = first; l < last; ++l)
+    raster_pair(tile_pairs[l], setup, offsets, pair_triangle, clip, triangles, frame, 0, &target CLS_DOOR_ARG(0));
+  const int x0 = (int)(tile % tiles_x) * TILE, y0 = (int)(tile / tiles_x) * TILE;
+  const int x1 = min(x0 + TILE, width), y1 = min(y0 + TILE, frame->height);
+  uint n = 0u;
+  for (int j = y0; j < y1; ++j)
+    for (int i = x0; i < x1; ++i) n += counts[(size_t)j * width + i] > 0u;
+  if (n == 0u) return;
+  uint at = atomic_add(pixel_count, n);
+  for (int j = y0; j < y1; ++j)
+    for (int i = x0; i < x1; ++i) {
+      const uint p = (uint)(j * width + i);
+      if (counts[p] > 0u) pixels[at++] = p;
+    }
 }
 
 /* I1 over I2 for one layer of material m. */
@@ -57,7 +121,6 @@ kernel void layer_composite(global const uint* pixels, uint pixel_count, global 
   for (uint k = 0; k < kept && k < CLS_MAX_LAYERS; ++k) {
     const size_t s = CLS_LAYER_SLOT(p, k, plane);
     tri[k] = (uint)slots[s];
-    slots[s] = CLS_BACKGROUND_KEY;
   }
   float3 I = out[p].xyz; /* the opaque surface's colour, or the background */
   for (uint k = min(kept, (uint)CLS_MAX_LAYERS); k-- > 0;) {
@@ -134,7 +197,6 @@ kernel void layer_composite_x8(global const uint* pixels, uint pixel_count, glob
     for (uint k = 0; k < 8u; ++k) {
       const size_t s = CLS_LAYER_SLOT(p[k], depth, plane);
       keys[depth][k] = depth < kept[k] ? (uint)slots[s] : 0u;
-      if (depth < kept[k]) slots[s] = CLS_BACKGROUND_KEY;
     }
   vec3_w8 I = v3_w8(vload8(0, bx), vload8(0, by), vload8(0, bz));
   const int8 lane_i = vload8(0, pi), lane_j = vload8(0, pj);

@@ -41,9 +41,12 @@ DeviceLayers::DeviceLayers(cl::Context& ctx, const Scene& scene, const DeviceSce
   shadow = cl::Buffer(ctx, CL_MEM_READ_WRITE,
                       sizeof(cl_uint) * (shadowed_light_count(scene) > 0 ? shadow_buffer_words(capacity * pixels_n, words) : 1));
   if (words > 1) shadow_hi = shadow_high_plane(shadow, capacity * pixels_n);
-  // Empty once; from then on layer_composite resets what it used.
+  tiles = uint32_t(std::max(1, ds.frame_host.tiles_x * ds.frame_host.tiles_y));
+  tile_fill = cl::Buffer(ctx, CL_MEM_READ_WRITE, sizeof(cl_uint) * tiles);
+  tile_start = cl::Buffer(ctx, CL_MEM_READ_WRITE, sizeof(cl_uint) * (tiles + 1));
+  // Counts zero once; from then on layer_composite resets what it used (a
+  // slot past its pixel's count is never read, so the slots need nothing).
   cl::CommandQueue q(ctx);
-  q.enqueueFillBuffer(slots, cl_ulong(CLS_BACKGROUND_KEY), 0, sizeof(cl_ulong) * capacity * pixels_n);
   q.enqueueFillBuffer(counts, cl_uint(0), 0, sizeof(cl_uint) * pixels_n);
   q.finish();
 }
@@ -62,7 +65,12 @@ LayerStats DeviceLayers::stats_of_last_frame(size_t image_pixels) const {
 }
 
 LayerCapturePass::LayerCapturePass(const cl::Program& program, DeviceLayers& layers, FrameBuffers& buffers)
-    : kernel_(program, "layer_capture"), layers_(layers), buffers_(buffers) {
+    : bin_count_(program, "layer_bin_count"),
+      bin_scan_(program, "layer_bin_scan"),
+      bin_scatter_(program, "layer_bin_scatter"),
+      kernel_(program, "layer_capture"),
+      layers_(layers),
+      buffers_(buffers) {
   stream_passes_.push_back(std::make_unique<SetupPass>(program, layers.stream));
   stream_passes_.push_back(std::make_unique<TileOffsetsPass>(layers.stream));
 }
@@ -73,9 +81,20 @@ void LayerCapturePass::enqueue(FrameContext& frame) {
   frame.queue.enqueueFillBuffer(L.pixel_count, cl_uint(0), 0, sizeof(cl_uint));
   for (auto& pass : stream_passes_) pass->enqueue(frame);
   if (s.pairs > 0) {
-    set_args(kernel_, s.setup_, s.offsets, s.pair_triangle, s.pairs, s.input.clip, s.input.triangles, s.input.frame,
-             buffers_.vis, L.slots, L.counts, L.pixels, L.pixel_count, L.capacity);
-    frame.launch("layer_capture", kernel_, s.pairs);
+    if (s.pairs > L.tile_pair_capacity) {
+      L.tile_pair_capacity = s.pair_capacity;  // tile_offsets grew its own with room to spare
+      L.tile_pairs = cl::Buffer(s.context, CL_MEM_READ_WRITE, sizeof(cl_uint) * L.tile_pair_capacity);
+    }
+    frame.queue.enqueueFillBuffer(L.tile_fill, cl_uint(0), 0, sizeof(cl_uint) * L.tiles);
+    set_args(bin_count_, s.setup_, s.offsets, s.pair_triangle, s.pairs, s.input.frame, L.tile_fill);
+    frame.launch("layer_bin_count", bin_count_, s.pairs);
+    set_args(bin_scan_, L.tile_fill, L.tile_start, L.tiles);
+    frame.launch("layer_bin_scan", bin_scan_, 1);
+    set_args(bin_scatter_, s.setup_, s.offsets, s.pair_triangle, s.pairs, s.input.frame, L.tile_fill, L.tile_pairs);
+    frame.launch("layer_bin_scatter", bin_scatter_, s.pairs);
+    set_args(kernel_, s.setup_, s.offsets, s.pair_triangle, L.tile_start, L.tile_pairs, s.input.clip,
+             s.input.triangles, s.input.frame, buffers_.vis, L.slots, L.counts, L.pixels, L.pixel_count, L.capacity);
+    frame.launch("layer_capture", kernel_, L.tiles);
   }
   // read while shade runs; composite waits for it
   frame.queue.enqueueReadBuffer(L.pixel_count, CL_FALSE, 0, sizeof(cl_uint), &L.listed, nullptr, &L.listed_read);

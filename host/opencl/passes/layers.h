@@ -22,6 +22,12 @@ struct DeviceLayers {
   uint32_t capacity = 0;  // image.max_layers
   cl::Buffer objects, materials;
   cl::Buffer slots, counts, pixels, pixel_count, stats;
+  // The layer stream's pairs binned by screen tile for layer_capture: a
+  // count (then write cursor) per tile, each tile's first entry (tiles + 1),
+  // the pairs' indices tile by tile (grown with the stream's pairs).
+  uint32_t tiles = 0;
+  cl::Buffer tile_fill, tile_start, tile_pairs;
+  size_t tile_pair_capacity = 0;
   // uint per slot with shadowed lights (one element without): each kept
   // layer's shadow word, bit k as in FrameBuffers::shadow_mask; written by
   // the shadow passes (layer_shadow_count, layer_shadow_raycast), read by
@@ -44,11 +50,12 @@ struct DeviceLayers {
   LayerStats stats_of_last_frame(size_t image_pixels) const;
 };
 
-// "layer_setup", "layer_tile_offsets", "layer_capture": the layer stream's
-// setup and tile scan, then layer_capture, the stream's pairs into the
-// k-buffer, in front of the opaque keys of vis. Runs after the opaque
-// raster, before shade (which clears vis), and starts reading how many
-// pixels it listed.
+// "layer_setup", "layer_tile_offsets", "layer_bin_{count,scan,scatter}",
+// "layer_capture": the layer stream's setup and tile scan, its pairs binned
+// by tile, then layer_capture, one tile's pairs per
+// work-item into the k-buffer, in front of the opaque keys of vis. Runs
+// after the opaque raster, before shade (which clears vis), and starts
+// reading how many pixels it listed.
 class LayerCapturePass : public Pass {
  public:
   LayerCapturePass(const cl::Program& program, DeviceLayers& layers, FrameBuffers& buffers);
@@ -56,7 +63,7 @@ class LayerCapturePass : public Pass {
 
  private:
   std::vector<std::unique_ptr<Pass>> stream_passes_;  // setup, tile_offsets
-  cl::Kernel kernel_;
+  cl::Kernel bin_count_, bin_scan_, bin_scatter_, kernel_;
   DeviceLayers& layers_;
   FrameBuffers& buffers_;
 };
