@@ -72,7 +72,7 @@ kernel void layer_capture(global const ClsSetup* setup, global const uint* offse
                           global const uint* tile_start, global const uint* tile_pairs, global const float4* clip,
                           global const ClsTriangle* triangles, constant ClsFrame* frame, global const ulong* vis,
                           global ulong* slots, global uint* counts, global uint* pixels, global uint* pixel_count,
-                          uint capacity) {
+                          uint capacity, global uint* stats) {
   const uint tile = get_global_id(0);
   const uint tiles_x = (uint)frame->tiles_x;
   if (tile >= tiles_x * (uint)frame->tiles_y) return;
@@ -84,10 +84,32 @@ kernel void layer_capture(global const ClsSetup* setup, global const uint* offse
     raster_pair(tile_pairs[l], setup, offsets, pair_triangle, clip, triangles, frame, 0, &target CLS_DOOR_ARG(0));
   const int x0 = (int)(tile % tiles_x) * TILE, y0 = (int)(tile / tiles_x) * TILE;
   const int x1 = min(x0 + TILE, width), y1 = min(y0 + TILE, frame->height);
-  uint n = 0u;
+  /* the frame's counters (CLS_LS_*): a run of pixels with the same number
+   * of kept layers adds to the histogram once, so a tile makes a few
+   * atomics, not one per pixel */
+  uint n = 0u, layers = 0u, over_pixels = 0u, over_fragments = 0u, run = 0u, run_kept = 0u;
   for (int j = y0; j < y1; ++j)
-    for (int i = x0; i < x1; ++i) n += counts[(size_t)j * width + i] > 0u;
+    for (int i = x0; i < x1; ++i) {
+      const uint fragments = counts[(size_t)j * width + i];
+      if (fragments == 0u) continue;
+      const uint kept = min(fragments, capacity);
+      ++n;
+      layers += kept;
+      if (fragments > capacity) ++over_pixels, over_fragments += fragments - capacity;
+      if (kept != run_kept) {
+        if (run) atomic_add(&stats[CLS_LS_HISTOGRAM + run_kept - 1u], run);
+        run = 0u, run_kept = kept;
+      }
+      ++run;
+    }
   if (n == 0u) return;
+  atomic_add(&stats[CLS_LS_HISTOGRAM + run_kept - 1u], run);
+  atomic_add(&stats[CLS_LS_LAYERED_PIXELS], n);
+  atomic_add(&stats[CLS_LS_LAYERS], layers);
+  if (over_pixels) {
+    atomic_add(&stats[CLS_LS_OVERFLOW_PIXELS], over_pixels);
+    atomic_add(&stats[CLS_LS_OVERFLOW_FRAGMENTS], over_fragments);
+  }
   uint at = atomic_add(pixel_count, n);
   for (int j = y0; j < y1; ++j)
     for (int i = x0; i < x1; ++i) {
@@ -105,7 +127,7 @@ CLS_INLINE float3 layer_over(ClsLayerMaterial m, float3 near, float3 behind) {
 
 #if !SHADE_SIMD
 kernel void layer_composite(global const uint* pixels, uint pixel_count, global uint* counts, global ulong* slots,
-                            uint capacity, global const ClsLayerMaterial* layer_materials, global uint* stats,
+                            uint capacity, global const ClsLayerMaterial* layer_materials,
                             global const uint* layer_shadow, CLS_SHADE_INPUTS, global float4* out) {
   uint g = get_global_id(0);
   if (g >= pixel_count) return;
@@ -141,13 +163,6 @@ kernel void layer_composite(global const uint* pixels, uint pixel_count, global 
   }
   counts[p] = 0u;
   out[p] = (float4)(I, 0.0f);
-  atomic_inc(&stats[CLS_LS_LAYERED_PIXELS]);
-  atomic_add(&stats[CLS_LS_LAYERS], kept);
-  atomic_inc(&stats[CLS_LS_HISTOGRAM + kept - 1u]);
-  if (fragments > capacity) {
-    atomic_inc(&stats[CLS_LS_OVERFLOW_PIXELS]);
-    atomic_add(&stats[CLS_LS_OVERFLOW_FRAGMENTS], fragments - capacity);
-  }
 }
 #endif /* !SHADE_SIMD */
 
@@ -162,7 +177,7 @@ kernel void layer_composite(global const uint* pixels, uint pixel_count, global 
  * material has a kt texture (SPEC §5) — and composites them over what lies
  * behind. The same formulas as layer_over, lane by lane. */
 kernel void layer_composite_x8(global const uint* pixels, uint pixel_count, global uint* counts, global ulong* slots,
-                               uint capacity, global const ClsLayerMaterial* layer_materials, global uint* stats,
+                               uint capacity, global const ClsLayerMaterial* layer_materials,
                                global const uint* layer_shadow, CLS_SHADE_INPUTS, global float4* out) {
   const uint first = (uint)get_global_id(0) * 8u;
   if (first >= pixel_count) return;
@@ -180,14 +195,7 @@ kernel void layer_composite_x8(global const uint* pixels, uint pixel_count, glob
     deepest = max(deepest, kept[k]);
     const float4 behind = out[p[k]]; /* the opaque surface's colour, or the background */
     bx[k] = behind.x, by[k] = behind.y, bz[k] = behind.z;
-    if (k < n) {
-      counts[p[k]] = 0u;
-      atomic_inc(&stats[CLS_LS_HISTOGRAM + kept[k] - 1u]);
-      if (fragments > capacity) {
-        atomic_inc(&stats[CLS_LS_OVERFLOW_PIXELS]);
-        atomic_add(&stats[CLS_LS_OVERFLOW_FRAGMENTS], fragments - capacity);
-      }
-    }
+    if (k < n) counts[p[k]] = 0u;
   }
   /* every key first, then the shading: the slots' cache misses overlap
    * instead of each step waiting for its own (they were a quarter of the
@@ -200,7 +208,6 @@ kernel void layer_composite_x8(global const uint* pixels, uint pixel_count, glob
     }
   vec3_w8 I = v3_w8(vload8(0, bx), vload8(0, by), vload8(0, bz));
   const int8 lane_i = vload8(0, pi), lane_j = vload8(0, pj);
-  uint layers = 0u;
   for (uint depth = deepest; depth-- > 0u;) {
 #if SHADOW_WORDS > 1
     uint tri[8];
@@ -225,7 +232,6 @@ kernel void layer_composite_x8(global const uint* pixels, uint pixel_count, glob
       const ClsLayerMaterial m = layer_materials[objects[triangles[tri[k]].object].material];
       kt[k] = m.Ot_kt.w, otx[k] = m.Ot_kt.x, oty[k] = m.Ot_kt.y, otz[k] = m.Ot_kt.z;
       filtered[k] = m.mode == CLS_LAYER_FILTERED ? -1 : 0;
-      layers += (uint)has;
     }
     float8 t = vload8(0, kt);
     const vec3_w8 near = shade_lanes_x8(tri, background, lane_i, lane_j, vload8(0, shadow), &t, CLS_SHADE_INPUT_NAMES);
@@ -241,8 +247,6 @@ kernel void layer_composite_x8(global const uint* pixels, uint pixel_count, glob
   vstore8(I.y, 0, iy);
   vstore8(I.z, 0, iz);
   for (uint k = 0; k < n; ++k) out[p[k]] = (float4)(ix[k], iy[k], iz[k], 0.0f);
-  atomic_add(&stats[CLS_LS_LAYERED_PIXELS], n);
-  atomic_add(&stats[CLS_LS_LAYERS], layers);
 }
 #endif /* SHADE_SIMD */
 

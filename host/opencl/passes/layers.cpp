@@ -79,6 +79,7 @@ void LayerCapturePass::enqueue(FrameContext& frame) {
   DeviceLayers& L = layers_;
   RasterStream& s = L.stream;
   frame.queue.enqueueFillBuffer(L.pixel_count, cl_uint(0), 0, sizeof(cl_uint));
+  frame.queue.enqueueFillBuffer(L.stats, cl_uint(0), 0, sizeof(cl_uint) * L.counters.size());
   for (auto& pass : stream_passes_) pass->enqueue(frame);
   if (s.pairs > 0) {
     if (s.pairs > L.tile_pair_capacity) {
@@ -93,7 +94,8 @@ void LayerCapturePass::enqueue(FrameContext& frame) {
     set_args(bin_scatter_, s.setup_, s.offsets, s.pair_triangle, s.pairs, s.input.frame, L.tile_fill, L.tile_pairs);
     frame.launch("layer_bin_scatter", bin_scatter_, s.pairs);
     set_args(kernel_, s.setup_, s.offsets, s.pair_triangle, L.tile_start, L.tile_pairs, s.input.clip,
-             s.input.triangles, s.input.frame, buffers_.vis, L.slots, L.counts, L.pixels, L.pixel_count, L.capacity);
+             s.input.triangles, s.input.frame, buffers_.vis, L.slots, L.counts, L.pixels, L.pixel_count, L.capacity,
+             L.stats);
     frame.launch("layer_capture", kernel_, L.tiles);
   }
   // read while shade runs; composite waits for it
@@ -113,19 +115,18 @@ void LayerCompositePass::enqueue(FrameContext& frame) {
   const DeviceScene& s = scene_;
   const FrameBuffers& b = buffers_;
   cl::CommandQueue& q = frame.queue;
-  std::fill(L.counters.begin(), L.counters.end(), 0u);
-  q.enqueueFillBuffer(L.stats, cl_uint(0), 0, sizeof(cl_uint) * L.counters.size());
+  std::fill(L.counters.begin(), L.counters.end(), 0u);  // capture zeroed and filled the device's
   if (L.listed_pixels() > 0) {
     // after the composite's own arguments, shade's inputs in shade's order (kernels/shade.cl)
     // (and, with HAS_TEXTURING, CLS_TEX_INPUTS: each layer's textures, kernels/surface_textures.h)
     if (textured_) {
       const DeviceTextures& t = textures_;
-      set_args(kernel_, L.pixels, L.listed, L.counts, L.slots, L.capacity, L.materials, L.stats, L.shadow,
+      set_args(kernel_, L.pixels, L.listed, L.counts, L.slots, L.capacity, L.materials, L.shadow,
                s.positions, s.normals, b.clip, s.triangles_buffer, s.objects, s.materials, s.lights, s.frame,
                b.poly_colour, s.poly_normals, b.vertex_lit, L.stream.setup(), b.shadow_mask, t.object_space,
                t.material_textures, t.textures, t.levels, t.texels, t.solids, t.bump_frames, t.uvs, b.hdr);
     } else {
-      set_args(kernel_, L.pixels, L.listed, L.counts, L.slots, L.capacity, L.materials, L.stats, L.shadow,
+      set_args(kernel_, L.pixels, L.listed, L.counts, L.slots, L.capacity, L.materials, L.shadow,
                s.positions, s.normals, b.clip, s.triangles_buffer, s.objects, s.materials, s.lights, s.frame,
                b.poly_colour, s.poly_normals, b.vertex_lit, L.stream.setup(), b.shadow_mask, b.hdr);
     }
