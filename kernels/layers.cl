@@ -64,32 +64,39 @@ kernel void layer_bin_scatter(global const ClsSetup* setup, global const uint* o
 }
 
 /* One work-item per screen tile: its pairs drawn by raster.cl's raster_pair
- * into the k-buffer (layer_insert: the work-item owns the tile's pixels),
- * then the tile's layered pixels appended to the list row by row, with one
- * atomic per tile — so 8 consecutive entries are mostly 8 neighbours of a
- * row, which layer_composite_x8 and layer_shadow_count_x8 shade together. */
+ * into the k-buffer (layer_insert: the work-item owns the tile's pixels,
+ * so no atomics, and its slots stay in its cache while it draws). */
 kernel void layer_capture(global const ClsSetup* setup, global const uint* offsets, global const uint* pair_triangle,
                           global const uint* tile_start, global const uint* tile_pairs, global const float4* clip,
                           global const ClsTriangle* triangles, constant ClsFrame* frame, global const ulong* vis,
-                          global ulong* slots, global uint* counts, global uint* pixels, global uint* pixel_count,
-                          uint capacity, global uint* stats) {
+                          global ulong* slots, global uint* counts, uint capacity) {
   const uint tile = get_global_id(0);
-  const uint tiles_x = (uint)frame->tiles_x;
-  if (tile >= tiles_x * (uint)frame->tiles_y) return;
+  if (tile >= (uint)(frame->tiles_x * frame->tiles_y)) return;
   const uint first = tile_start[tile], last = tile_start[tile + 1];
-  if (first == last) return;
-  const int width = frame->width;
-  ClsLayerTarget target = {vis, slots, counts, capacity, (uint)(width * frame->height)};
+  ClsLayerTarget target = {vis, slots, counts, capacity, (uint)(frame->width * frame->height)};
   for (uint l = first; l < last; ++l)
     raster_pair(tile_pairs[l], setup, offsets, pair_triangle, clip, triangles, frame, 0, &target CLS_DOOR_ARG(0));
-  const int x0 = (int)(tile % tiles_x) * TILE, y0 = (int)(tile / tiles_x) * TILE;
-  const int x1 = min(x0 + TILE, width), y1 = min(y0 + TILE, frame->height);
-  /* the frame's counters (CLS_LS_*): a run of pixels with the same number
-   * of kept layers adds to the histogram once, so a tile makes a few
-   * atomics, not one per pixel */
+}
+
+/* The list of layered pixels, in scan-line order: per image row, its
+ * layered pixels (only tiles some pair was drawn in are looked at), an
+ * exclusive scan over the rows, each row's pixels at its place. So 8
+ * consecutive entries are mostly 8 neighbours of a row, which
+ * layer_composite_x8 and layer_shadow_count_x8 shade together, and the
+ * list walks each slot's plane in address order, which the hardware
+ * prefetches (in tile order composite waited on every slot it read).
+ * layer_list_count also adds the frame's counters (CLS_LS_*): a run of
+ * pixels with the same number of kept layers adds to the histogram once. */
+kernel void layer_list_count(constant ClsFrame* frame, global const uint* tile_start, global const uint* counts,
+                             uint capacity, global uint* row_n, global uint* stats) {
+  const int j = (int)get_global_id(0);
+  const int width = frame->width, tiles_x = frame->tiles_x;
+  if (j >= frame->height) return;
+  const int t0 = (j / TILE) * tiles_x;
   uint n = 0u, layers = 0u, over_pixels = 0u, over_fragments = 0u, run = 0u, run_kept = 0u;
-  for (int j = y0; j < y1; ++j)
-    for (int i = x0; i < x1; ++i) {
+  for (int c = 0; c < tiles_x; ++c) {
+    if (tile_start[t0 + c] == tile_start[t0 + c + 1]) continue; /* nothing drawn in that tile */
+    for (int i = c * TILE; i < min(c * TILE + TILE, width); ++i) {
       const uint fragments = counts[(size_t)j * width + i];
       if (fragments == 0u) continue;
       const uint kept = min(fragments, capacity);
@@ -102,6 +109,8 @@ kernel void layer_capture(global const ClsSetup* setup, global const uint* offse
       }
       ++run;
     }
+  }
+  row_n[j] = n;
   if (n == 0u) return;
   atomic_add(&stats[CLS_LS_HISTOGRAM + run_kept - 1u], run);
   atomic_add(&stats[CLS_LS_LAYERED_PIXELS], n);
@@ -110,12 +119,32 @@ kernel void layer_capture(global const ClsSetup* setup, global const uint* offse
     atomic_add(&stats[CLS_LS_OVERFLOW_PIXELS], over_pixels);
     atomic_add(&stats[CLS_LS_OVERFLOW_FRAGMENTS], over_fragments);
   }
-  uint at = atomic_add(pixel_count, n);
-  for (int j = y0; j < y1; ++j)
-    for (int i = x0; i < x1; ++i) {
+}
+
+kernel void layer_list_scan(global const uint* row_n, global uint* row_start, uint rows, global uint* pixel_count) {
+  if (get_global_id(0) != 0) return; /* a thousand additions: one work-item */
+  uint sum = 0u;
+  for (uint j = 0; j < rows; ++j) {
+    row_start[j] = sum;
+    sum += row_n[j];
+  }
+  *pixel_count = sum;
+}
+
+kernel void layer_list_write(constant ClsFrame* frame, global const uint* tile_start, global const uint* counts,
+                             global const uint* row_start, global uint* pixels) {
+  const int j = (int)get_global_id(0);
+  const int width = frame->width, tiles_x = frame->tiles_x;
+  if (j >= frame->height) return;
+  const int t0 = (j / TILE) * tiles_x;
+  uint at = row_start[j];
+  for (int c = 0; c < tiles_x; ++c) {
+    if (tile_start[t0 + c] == tile_start[t0 + c + 1]) continue;
+    for (int i = c * TILE; i < min(c * TILE + TILE, width); ++i) {
       const uint p = (uint)(j * width + i);
       if (counts[p] > 0u) pixels[at++] = p;
     }
+  }
 }
 
 /* I1 over I2 for one layer of material m. */

@@ -44,6 +44,9 @@ DeviceLayers::DeviceLayers(cl::Context& ctx, const Scene& scene, const DeviceSce
   tiles = uint32_t(std::max(1, ds.frame_host.tiles_x * ds.frame_host.tiles_y));
   tile_fill = cl::Buffer(ctx, CL_MEM_READ_WRITE, sizeof(cl_uint) * tiles);
   tile_start = cl::Buffer(ctx, CL_MEM_READ_WRITE, sizeof(cl_uint) * (tiles + 1));
+  rows = uint32_t(std::max(1, ds.height));
+  row_n = cl::Buffer(ctx, CL_MEM_READ_WRITE, sizeof(cl_uint) * rows);
+  row_start = cl::Buffer(ctx, CL_MEM_READ_WRITE, sizeof(cl_uint) * rows);
   // Counts zero once; from then on layer_composite resets what it used (a
   // slot past its pixel's count is never read, so the slots need nothing).
   cl::CommandQueue q(ctx);
@@ -69,6 +72,9 @@ LayerCapturePass::LayerCapturePass(const cl::Program& program, DeviceLayers& lay
       bin_scan_(program, "layer_bin_scan"),
       bin_scatter_(program, "layer_bin_scatter"),
       kernel_(program, "layer_capture"),
+      list_count_(program, "layer_list_count"),
+      list_scan_(program, "layer_list_scan"),
+      list_write_(program, "layer_list_write"),
       layers_(layers),
       buffers_(buffers) {
   stream_passes_.push_back(std::make_unique<SetupPass>(program, layers.stream));
@@ -94,9 +100,14 @@ void LayerCapturePass::enqueue(FrameContext& frame) {
     set_args(bin_scatter_, s.setup_, s.offsets, s.pair_triangle, s.pairs, s.input.frame, L.tile_fill, L.tile_pairs);
     frame.launch("layer_bin_scatter", bin_scatter_, s.pairs);
     set_args(kernel_, s.setup_, s.offsets, s.pair_triangle, L.tile_start, L.tile_pairs, s.input.clip,
-             s.input.triangles, s.input.frame, buffers_.vis, L.slots, L.counts, L.pixels, L.pixel_count, L.capacity,
-             L.stats);
+             s.input.triangles, s.input.frame, buffers_.vis, L.slots, L.counts, L.capacity);
     frame.launch("layer_capture", kernel_, L.tiles);
+    set_args(list_count_, s.input.frame, L.tile_start, L.counts, L.capacity, L.row_n, L.stats);
+    frame.launch("layer_list_count", list_count_, L.rows);
+    set_args(list_scan_, L.row_n, L.row_start, L.rows, L.pixel_count);
+    frame.launch("layer_list_scan", list_scan_, 1);
+    set_args(list_write_, s.input.frame, L.tile_start, L.counts, L.row_start, L.pixels);
+    frame.launch("layer_list_write", list_write_, L.rows);
   }
   // read while shade runs; composite waits for it
   frame.queue.enqueueReadBuffer(L.pixel_count, CL_FALSE, 0, sizeof(cl_uint), &L.listed, nullptr, &L.listed_read);

@@ -28,6 +28,9 @@ struct DeviceLayers {
   uint32_t tiles = 0;
   cl::Buffer tile_fill, tile_start, tile_pairs;
   size_t tile_pair_capacity = 0;
+  // The list's rows: each image row's layered pixels, then their scan.
+  uint32_t rows = 0;
+  cl::Buffer row_n, row_start;
   // uint per slot with shadowed lights (one element without): each kept
   // layer's shadow word, bit k as in FrameBuffers::shadow_mask; written by
   // the shadow passes (layer_shadow_count, layer_shadow_raycast), read by
@@ -51,11 +54,12 @@ struct DeviceLayers {
 };
 
 // "layer_setup", "layer_tile_offsets", "layer_bin_{count,scan,scatter}",
-// "layer_capture": the layer stream's setup and tile scan, its pairs binned
-// by tile, then layer_capture, one tile's pairs per
-// work-item into the k-buffer, in front of the opaque keys of vis. Runs
-// after the opaque raster, before shade (which clears vis), and starts
-// reading how many pixels it listed.
+// "layer_capture", "layer_list_{count,scan,write}": the layer stream's
+// setup and tile scan, its pairs binned by tile, then layer_capture, one
+// tile's pairs per work-item into the k-buffer, in front of the opaque keys
+// of vis, and the list of layered pixels in scan-line order with the
+// frame's counters. Runs after the opaque raster, before shade (which
+// clears vis), and starts reading how many pixels it listed.
 class LayerCapturePass : public Pass {
  public:
   LayerCapturePass(const cl::Program& program, DeviceLayers& layers, FrameBuffers& buffers);
@@ -63,7 +67,7 @@ class LayerCapturePass : public Pass {
 
  private:
   std::vector<std::unique_ptr<Pass>> stream_passes_;  // setup, tile_offsets
-  cl::Kernel bin_count_, bin_scan_, bin_scatter_, kernel_;
+  cl::Kernel bin_count_, bin_scan_, bin_scatter_, kernel_, list_count_, list_scan_, list_write_;
   DeviceLayers& layers_;
   FrameBuffers& buffers_;
 };
