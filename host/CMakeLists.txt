@@ -24,7 +24,7 @@ target_compile_definitions(clshade_scene PUBLIC GLM_FORCE_XYZW_ONLY)
 # Meshes → draw geometry: loading, primitives, normals, triangulation (SPEC §3, §4).
 clshade_library(clshade_geometry geometry/mesh_loader.cpp geometry/mesh_importer.cpp geometry/off_reader.cpp
   geometry/prescan.cpp geometry/ply_reader.cpp geometry/primitives.cpp geometry/normals.cpp
-  geometry/triangulate.cpp geometry/float_weld.cpp geometry/uv_mapping.cpp geometry/displacement.cpp geometry/details.cpp geometry/scene_geometry.cpp)
+  geometry/triangulate.cpp geometry/ply_fast_path.cpp geometry/face_list_normals.cpp geometry/float_weld.cpp geometry/uv_mapping.cpp geometry/displacement.cpp geometry/details.cpp geometry/scene_geometry.cpp)
 # Displacement (SPEC §6) reads its height map through image/texture_file.h.
 target_link_libraries(clshade_geometry PUBLIC clshade_scene clshade_image OpenMeshCore OpenMeshTools)
 # OpenMesh's headers need M_PI and friends.

@@ -10,10 +10,14 @@
 
 #include "base/errors.h"
 #include "image/image_io.h"
+#include "geometry/face_list_normals.h"
 #include "geometry/mesh_loader.h"
+#include "geometry/ply_fast_path.h"
+#include "app/meshtool/face_list_views.h"
 #include "app/meshtool/writer.h"
 #include "backend/backend.h"
 #include "scene/loader.h"
+#include "app/meshtool/shading.h"
 #include "app/meshtool/vertex_layout.h"
 #include "app/meshtool/vertex_shadows.h"
 #include "app/meshtool/vertex_textures.h"
@@ -102,7 +106,13 @@ SceneChoice from_scene(const MeshToolOptions& o) {
   return c;
 }
 
-void apply_overrides(const MeshToolOptions& o, ShadingSetup& setup, NormalOptions& normals) {
+void apply_normal_overrides(const MeshToolOptions& o, NormalOptions& normals) {
+  if (o.weighting) normals.weighting = *o.weighting;
+  if (o.crease_angle) normals.crease_angle = *o.crease_angle;
+  if (o.normal_source) normals.source = *o.normal_source;
+}
+
+void apply_setup_overrides(const MeshToolOptions& o, ShadingSetup& setup) {
   Material& m = setup.material;
   if (o.ka) m.ka = *o.ka;
   if (o.kd) m.kd = *o.kd;
@@ -110,9 +120,6 @@ void apply_overrides(const MeshToolOptions& o, ShadingSetup& setup, NormalOption
   if (o.n) m.n = *o.n;
   if (o.Od) m.Od = *o.Od;
   if (o.specular) m.specular = *o.specular;
-  if (o.weighting) normals.weighting = *o.weighting;
-  if (o.crease_angle) normals.crease_angle = *o.crease_angle;
-  if (o.normal_source) normals.source = *o.normal_source;
   ImageSettings& img = setup.scene.image;
   if (o.mapping) img.mapping = *o.mapping;
   if (o.encoding) img.encoding = *o.encoding;
@@ -127,6 +134,17 @@ void bounding_box(const PolyMesh& mesh, glm::dvec3& lo, glm::dvec3& hi) {
     const glm::dvec3 q(p[0], p[1], p[2]);
     lo = glm::min(lo, q), hi = glm::max(hi, q);
   }
+}
+
+void bounding_box(const FaceList& mesh, glm::dvec3& lo, glm::dvec3& hi) {
+  lo = glm::dvec3(INFINITY), hi = glm::dvec3(-INFINITY);
+  for (const glm::dvec3& q : mesh.positions) lo = glm::min(lo, q), hi = glm::max(hi, q);
+}
+
+bool is_ply(const std::string& path) {
+  std::string ext = fs::path(path).extension().string();
+  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return ext == ".ply";
 }
 
 // The loader keeps what the file gives: per-corner or per-vertex normals
@@ -248,11 +266,14 @@ class MeshToolRun {
     // thread while the mesh is read; nothing of it depends on the mesh.
     if (o_.backend == "opencl" || o_.check)
       opening_ = std::async(std::launch::async, [device = o_.device] { return open_backend("opencl", device); });
-    {
+    normals_ = chosen_ ? chosen_->normals : NormalOptions{};
+    apply_normal_overrides(o_, normals_);
+    if (!fast_path()) {
       LoadedMesh mesh = load();
       const VertexLayout layout = lay_out(mesh);
       shadows_ = find_shadows(mesh.mesh, layout);
-      const std::vector<uint8_t> rgb = light(mesh, layout);
+      if (bakes_od(setup_.material)) od_ = baked_od(setup_.material, mesh, layout, o_.scene_path);
+      const std::vector<uint8_t> rgb = light(LayoutVertices(mesh.mesh, layout, &shadows_));
       if (rep_.check_passed) write(mesh.mesh, layout, rgb);
     }  // the mesh, layout and colours are freed before the preview
     if (rep_.check_passed && !o_.preview.empty()) preview();
@@ -262,6 +283,58 @@ class MeshToolRun {
   }
 
  private:
+  // The plain case, without OpenMesh's half-edge mesh (docs/meshtool.md,
+  // "Fast path"): a plain binary PLY (geometry/ply_fast_path.h) of a
+  // manifold mesh, smooth computed normals, no shadowed light and no baked
+  // Od. The same output bytes as the general path; false, having changed
+  // nothing but the time spent, where the file or the options leave it.
+  bool fast_path() {
+    if (!is_ply(o_.input) || normals_.source != NormalSource::Computed || normals_.crease_angle < 180) return false;
+    if (chosen_ && (shadowed_light_count(chosen_->setup.scene) > 0 || bakes_od(chosen_->setup.material))) return false;
+    const auto t0 = Clock::now();
+    std::optional<FaceList> mesh = read_plain_binary_ply(o_.input);
+    if (!mesh) return false;
+    std::optional<FaceListNormals> normals;
+    double normals_ms = 0;
+    {
+      VertexFaces around = vertex_faces(*mesh);
+      if (!is_manifold(*mesh, around)) return false;
+      rep_.times.load_ms = ms_since(t0);
+      const auto t1 = Clock::now();
+      normals = smooth_face_list_normals(*mesh, around, normals_.weighting);
+      normals_ms = ms_since(t1);
+    }
+    if (!normals) return false;
+    MeshLoadReport& r = rep_.load;
+    r.source = o_.input;
+    r.file_vertices = rep_.mesh_vertices = mesh->vertex_count();
+    r.file_faces = r.faces_kept = mesh->face_count();
+    for (char z : normals->zero_area) r.zero_area_faces += z;
+    normals->zero_area = {};
+    if (chosen_) {
+      setup_ = chosen_->setup;
+    } else {
+      glm::dvec3 lo, hi;
+      bounding_box(*mesh, lo, hi);
+      setup_ = default_setup(lo, hi);
+    }
+    apply_setup_overrides(o_, setup_);
+    rep_.times.layout_ms = normals_ms;
+    rep_.unlit_vertices = normals->unlit_vertices;
+    rep_.vertices_lit = mesh->vertex_count();
+    const std::vector<uint8_t> rgb = light(FaceListVertices(*mesh, normals->normals));
+    normals->normals = {};
+    if (rep_.check_passed) {
+      const auto t2 = Clock::now();
+      write_coloured_mesh(o_.output, FaceListOutput(*mesh, rgb), o_.binary);
+      rep_.times.write_ms = ms_since(t2);
+      rep_.vertices_written = mesh->vertex_count();
+      rep_.faces_written = mesh->face_count();
+      rep_.format = mesh_format_name(mesh_output_format(o_.output), o_.binary);
+    }
+    return true;
+  }
+
   LoadedMesh load() {
     const auto t0 = Clock::now();
     LoadedMesh mesh = load_mesh_file(o_.input);
@@ -270,13 +343,12 @@ class MeshToolRun {
     rep_.mesh_vertices = mesh.mesh.n_vertices();
     if (chosen_) {
       setup_ = chosen_->setup;
-      normals_ = chosen_->normals;
     } else {
       glm::dvec3 lo, hi;
       bounding_box(mesh.mesh, lo, hi);
       setup_ = default_setup(lo, hi);
     }
-    apply_overrides(o_, setup_, normals_);
+    apply_setup_overrides(o_, setup_);
     if (o_.Od && bakes_od(setup_.material))
       throw InputError(o_.scene_path, "/materials/" + setup_.material.name,
                        "--od conflicts with the material's texture or solid texture, which supplies Od");
@@ -308,16 +380,14 @@ class MeshToolRun {
 
   // The chosen backend's colours, mapped and encoded; with --check the other
   // backend's too, compared.
-  std::vector<uint8_t> light(const LoadedMesh& loaded, const VertexLayout& layout) {
-    const PolyMesh& mesh = loaded.mesh;
-    if (bakes_od(setup_.material)) od_ = baked_od(setup_.material, loaded, layout, o_.scene_path);
+  std::vector<uint8_t> light(const VertexSource& vertices) {
     const bool device_first = o_.backend == "opencl";
     std::vector<glm::vec3> device, reference;
     if (device_first || o_.check)
-      device = light_on_device(mesh, layout, device_first ? rep_.times.shade_ms : rep_.times.check_ms);
+      device = light_on_device(vertices, device_first ? rep_.times.shade_ms : rep_.times.check_ms);
     if (!device_first || o_.check) {
       const auto t0 = Clock::now();
-      reference = with_baked_od([&](const ShadingSetup& s) { return shade_vertices_reference(s, mesh, layout, shadows_); });
+      reference = with_baked_od([&](const ShadingSetup& s) { return open_backend("host")->shade_vertices(s, vertices, nullptr); });
       (device_first ? rep_.times.check_ms : rep_.times.shade_ms) = ms_since(t0);
       if (!device_first) rep_.device = "host reference (double precision, 1 thread)";
     }
@@ -331,7 +401,7 @@ class MeshToolRun {
     return rgb;
   }
 
-  std::vector<glm::vec3> light_on_device(const PolyMesh& mesh, const VertexLayout& layout, double& shade_ms) {
+  std::vector<glm::vec3> light_on_device(const VertexSource& vertices, double& shade_ms) {
     const auto t0 = Clock::now();
     backend_ = opening_.get();  // the time it still took after the mesh was ready
     rep_.times.device_ms = ms_since(t0);
@@ -339,7 +409,7 @@ class MeshToolRun {
     shade_ms = 0;
     std::vector<glm::vec3> lit = with_baked_od([&](const ShadingSetup& s) {
       VertexShadingInfo run;
-      std::vector<glm::vec3> out = shade_vertices(*backend_, s, mesh, layout, &run, shadows_);
+      std::vector<glm::vec3> out = backend_->shade_vertices(s, vertices, &run);
       if (info.variant.empty()) info = run;
       else info.kernel_ms += run.kernel_ms, info.shade_ms += run.shade_ms;
       return out;
