@@ -586,6 +586,52 @@ TEST(MeshCli, OutputsAreByteIdenticalAcrossRunsSecondsAndThreads) {
   EXPECT_EQ(compared, 7u);
 }
 
+// The fast path (plain binary PLY, no half-edge mesh) writes the bytes the
+// half-edge path writes: the same armadillo as a plain binary PLY and with an
+// extra vertex property, which the fast path leaves to the strict reader.
+TEST(MeshCli, FastPathWritesTheHalfEdgePathsBytes) {
+  ASSERT_FALSE(armadillo().empty()) << "needs libcgal-demo's data (tools/install_deps.sh)";
+  const PolyMesh mesh = load_mesh_file(armadillo()).mesh;
+  const fs::path dir = temp_dir() / "cli_fast_path";
+  fs::create_directories(dir);
+  const auto write_ply = [&](const std::string& name, bool extra) {
+    std::ofstream out(dir / name, std::ios::binary);
+    out << "ply\nformat binary_little_endian 1.0\nelement vertex " << mesh.n_vertices()
+        << "\nproperty double x\nproperty double y\nproperty double z\n"
+        << (extra ? "property uchar quality\n" : "") << "element face " << mesh.n_faces()
+        << "\nproperty list uchar int vertex_indices\nend_header\n";
+    for (auto v : mesh.vertices()) {
+      out.write(reinterpret_cast<const char*>(mesh.point(v).data()), 24);
+      if (extra) out.put(char(7));
+    }
+    for (auto f : mesh.faces()) {
+      out.put(char(mesh.valence(f)));
+      for (auto fv : mesh.fv_range(f)) {
+        const int32_t i = fv.idx();
+        out.write(reinterpret_cast<const char*>(&i), 4);
+      }
+    }
+  };
+  write_ply("plain.ply", false);
+  write_ply("extra.ply", true);
+  for (const std::string& options : std::vector<std::string>{" --binary", " --binary --weighting area", " --weighting uniform --backend host",
+                                    " --binary --check --scene " + src("scenes/lights_colored.json")})
+    for (const char* ext : {".ply", ".off"}) {
+      std::string out[2];
+      for (const char* in : {"plain", "extra"}) {
+        const fs::path o = dir / ("shaded_" + std::string(in) + ext);
+        std::string args = options;
+        if (std::string(ext) == ".off" && args.find(" --binary") == 0) args.erase(0, 9);  // OFF is text
+        const RunResult r = run("mesh " + (dir / (std::string(in) + ".ply")).string() + " -o " + o.string() + args);
+        ASSERT_EQ(r.code, 0) << r.output;
+        EXPECT_EQ(r.output.find("(fast path)") != std::string::npos, std::string(in) == "plain") << in << "\n" << r.output;
+        out[in[0] == 'e'] = read_bytes(o);
+      }
+      EXPECT_FALSE(out[0].empty());
+      EXPECT_TRUE(out[0] == out[1]) << options << " " << ext << ": the fast path's output differs";
+    }
+}
+
 TEST(MeshCli, SceneMaterialAndOverrides) {
   const fs::path dir = temp_dir() / "cli_scene";
   fs::create_directories(dir);
@@ -658,6 +704,9 @@ TEST(MeshCli, BadInputExitsTwoNamingTheProblemAndLeavesNothing) {
   const std::vector<Case> cases = {
       {"mesh " + src("tests/data/nan.off") + " -o " + out, "nan.off"},
       {"mesh " + src("tests/data/truncated.ply") + " -o " + out, "truncated.ply"},
+      // Binary: tried by the fast path first, which leaves them to the strict reader.
+      {"mesh " + src("tests/data/truncated_binary.ply") + " -o " + out, "truncated_binary.ply: face 3: "},
+      {"mesh " + src("tests/data/index_out_of_range.ply") + " -o " + out, "index_out_of_range.ply: face 3: "},
       {"mesh " + (dir / "missing.obj").string() + " -o " + out, "no such file"},
       {"mesh " + src("tests/data/unknown.xyz") + " -o " + out, "unknown mesh format"},
       {"mesh " + good + " -o " + (dir / "out.xyz").string(), "unknown output mesh format"},

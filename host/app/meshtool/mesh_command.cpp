@@ -126,9 +126,9 @@ void print_summary(const MeshToolOptions& o, const MeshToolReport& r) {
   else
     std::printf("  wrote    nothing: the check failed\n");
   const StageTimes& t = r.times;
-  std::printf("  time     load %.1f ms, normals %.1f ms, device %.1f ms, build %.1f ms (%s), light %.1f ms%s, "
+  std::printf("  time     load %.1f ms%s, normals %.1f ms, device %.1f ms, build %.1f ms (%s), light %.1f ms%s, "
               "%sencode %.1f ms, write %.1f ms%s; total %.1f ms\n",
-              t.load_ms, t.layout_ms, t.device_ms, t.build_ms, r.program_cache.empty() ? "none" : r.program_cache.c_str(),
+              t.load_ms, r.fast_path ? " (fast path)" : "", t.layout_ms, t.device_ms, t.build_ms, r.program_cache.empty() ? "none" : r.program_cache.c_str(),
               t.shade_ms, r.kernel_ms > 0 ? fmt::format(" (kernel {:.1f} ms)", r.kernel_ms).c_str() : "",
               r.check ? fmt::format("check {:.1f} ms, ", t.check_ms).c_str() : "", t.encode_ms, t.write_ms,
               r.wrote_preview ? fmt::format(", preview {:.1f} ms", t.preview_ms).c_str() : "", t.total_ms);

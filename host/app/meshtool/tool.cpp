@@ -322,6 +322,7 @@ class MeshToolRun {
     rep_.times.layout_ms = normals_ms;
     rep_.unlit_vertices = normals->unlit_vertices;
     rep_.vertices_lit = mesh->vertex_count();
+    rep_.fast_path = true;
     const std::vector<uint8_t> rgb = light(FaceListVertices(*mesh, normals->normals));
     normals->normals = {};
     if (rep_.check_passed) {

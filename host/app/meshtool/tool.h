@@ -68,6 +68,7 @@ struct MeshToolReport {
   std::optional<VertexComparison> check;
   bool check_passed = true;    // false: nothing was written
   bool wrote_preview = false;
+  bool fast_path = false;      // read and lit without the half-edge mesh (docs/meshtool.md, "Fast path")
   size_t peak_rss_bytes = 0;   // the process's peak resident memory
   double vertices_per_second() const;  // lit vertices per second of the light stage
 };
