@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <thread>
 #include "base/parallel_for.h"
 #include "geometry/polygon.h"
 
@@ -96,49 +97,63 @@ bool is_manifold(const FaceList& m, const VertexFaces& around) {
   return ok;
 }
 
-std::optional<FaceListNormals> smooth_face_list_normals(const FaceList& m, const VertexFaces& around,
-                                                        NormalWeighting weighting) {
+// Faces in order, each adding its term to the sums of its corners' vertices:
+// every sum gets its terms in increasing face order. Thread t of n owns the
+// vertices [t·V/n, (t+1)·V/n) and adds only to those (faces with corners in
+// two ranges are computed by both), so the sums are the same on any number
+// of threads, and the faces are read in order rather than gathered around
+// each vertex.
+std::optional<FaceListNormals> smooth_face_list_normals(const FaceList& m, NormalWeighting weighting) {
   FaceListNormals out;
   out.zero_area.assign(m.face_count(), 0);
-  parallel_for(m.face_count(), [&](size_t f) {
-    thread_local std::vector<glm::dvec3> ring;
-    face_ring(m, uint32_t(f), ring);
-    out.zero_area[f] = is_zero_area(ring, newell_vector(ring));
-  });
   out.normals.assign(m.vertex_count(), glm::dvec3(0.0));
-  std::vector<char> unlit(m.vertex_count(), 0);
-  std::atomic<bool> zero_sum{false};
-  parallel_for(m.vertex_count(), [&](size_t v) {  // each vertex writes its own entries
-    thread_local std::vector<glm::dvec3> ring;
-    glm::dvec3 sum(0.0);
-    bool on_a_face = false;
-    for (uint32_t j = around.start[v]; j < around.start[v + 1]; ++j) {
-      const uint32_t g = around.faces[j];
-      if (out.zero_area[g]) continue;
-      on_a_face = true;
-      face_ring(m, g, ring);
+  std::vector<char> lit(m.vertex_count(), 0);  // on a face of non-zero area
+  const size_t threads = m.vertex_count() < kParallelMinimum ? 1 : host_threads();
+  const size_t block = (m.vertex_count() + threads - 1) / threads;
+  const auto owned_range = [&](size_t t) {
+    const uint32_t lo = uint32_t(std::min(m.vertex_count(), t * block));
+    const uint32_t hi = uint32_t(std::min(m.vertex_count(), (t + 1) * block));
+    std::vector<glm::dvec3> ring;
+    for (uint32_t f = 0; f < m.face_count(); ++f) {
+      const uint32_t b = m.face_start[f], e = m.face_start[f + 1];
+      bool mine = false;
+      for (uint32_t i = b; i < e && !mine; ++i) mine = m.corners[i] >= lo && m.corners[i] < hi;
+      if (!mine) continue;
+      face_ring(m, f, ring);
       const glm::dvec3 n = newell_vector(ring);
+      const bool zero = is_zero_area(ring, n);
+      if (m.corners[b] >= lo && m.corners[b] < hi) out.zero_area[f] = zero;  // one writer per face
+      if (zero) continue;
       const glm::dvec3 unit = n * (1.0 / glm::length(n));
-      double w = 1.0;
-      if (weighting == NormalWeighting::Area) {
-        w = glm::length(n) / 2;
-      } else if (weighting == NormalWeighting::Angle) {
-        uint32_t prev, next;
-        neighbours(m, g, corner_of(m, g, uint32_t(v)), prev, next);
-        w = interior_angle(m.positions[prev], m.positions[v], m.positions[next], unit);
+      const double area = glm::length(n) / 2;
+      for (uint32_t i = b; i < e; ++i) {
+        const uint32_t v = m.corners[i];
+        if (v < lo || v >= hi) continue;
+        double w = 1.0;
+        if (weighting == NormalWeighting::Area) {
+          w = area;
+        } else if (weighting == NormalWeighting::Angle) {
+          const uint32_t k = i - b, count = e - b;
+          w = interior_angle(ring[(k + count - 1) % count], ring[k], ring[(k + 1) % count], unit);
+        }
+        out.normals[v] += w * unit;
+        lit[v] = 1;
       }
-      sum += w * unit;
     }
-    if (!on_a_face) {
-      unlit[v] = 1;
-      return;
-    }
-    const glm::dvec3 n = normalised_or(sum, glm::dvec3(0.0));
+  };
+  std::vector<std::thread> pool;
+  for (size_t t = 1; t < threads; ++t) pool.emplace_back(owned_range, t);
+  owned_range(0);
+  for (std::thread& th : pool) th.join();
+  std::atomic<bool> zero_sum{false};
+  parallel_for(m.vertex_count(), [&](size_t v) {
+    if (!lit[v]) return;
+    const glm::dvec3 n = normalised_or(out.normals[v], glm::dvec3(0.0));
     if (n == glm::dvec3(0.0)) zero_sum.store(true, std::memory_order_relaxed);
     out.normals[v] = n;
   });
   if (zero_sum) return std::nullopt;
-  for (char u : unlit) out.unlit_vertices += u;
+  for (char l : lit) out.unlit_vertices += !l;
   return out;
 }
 

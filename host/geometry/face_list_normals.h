@@ -1,7 +1,8 @@
 // SPEC §4's smooth vertex normals (crease angle 180, computed) on a
 // FaceList, without a half-edge mesh, for the mesh tool's fast path.
 //
-// Each vertex sums w(g, v)·n̂_g over its faces g in increasing face order,
+// Each vertex sums w(g, v)·n̂_g over its faces g in increasing face order
+// (the faces are walked in order, each adding to its corners' sums),
 // with the same face normals (Newell, from the face's first corner), the
 // same weights (geometry/normals.cpp's interior angle, area, 1) and the same
 // zero-area test as geometry/normals.h; only the order of the sum differs
@@ -40,7 +41,6 @@ struct FaceListNormals {
 // nullopt when some vertex on a face of non-zero area has a sum of exactly
 // zero (geometry/normals.h's fallback to face normals, which splits it:
 // the half-edge path handles that).
-std::optional<FaceListNormals> smooth_face_list_normals(const FaceList& mesh, const VertexFaces& around,
-                                                        NormalWeighting weighting);
+std::optional<FaceListNormals> smooth_face_list_normals(const FaceList& mesh, NormalWeighting weighting);
 
 }  // namespace clshade

@@ -311,7 +311,7 @@ TEST(FaceListNormals, MatchTheHalfEdgePathWithinRounding) {
     ASSERT_TRUE(is_manifold(f, around)) << path;
     for (const NormalWeighting w : {NormalWeighting::Angle, NormalWeighting::Area, NormalWeighting::Uniform}) {
       const std::vector<glm::dvec3> expected = half_edge_normals(loaded, w);
-      const std::optional<FaceListNormals> got = smooth_face_list_normals(f, around, w);
+      const std::optional<FaceListNormals> got = smooth_face_list_normals(f, w);
       ASSERT_TRUE(got) << path;
       ASSERT_EQ(got->normals.size(), expected.size());
       double worst = 0;
@@ -337,7 +337,7 @@ TEST(FaceListNormals, SameBytesOnOneAndTwoThreads) {
   for (const char* threads : {"1", "2"}) {
     ::setenv("CLSHADE_HOST_THREADS", threads, 1);
     ASSERT_TRUE(is_manifold(f, around));
-    runs.push_back(smooth_face_list_normals(f, around, NormalWeighting::Angle)->normals);
+    runs.push_back(smooth_face_list_normals(f, NormalWeighting::Angle)->normals);
   }
   ::unsetenv("CLSHADE_HOST_THREADS");
   EXPECT_EQ(runs[0], runs[1]);
@@ -349,7 +349,7 @@ TEST(FaceListNormals, ZeroAreaFacesAndLoneVerticesAndZeroSums) {
   m.positions.emplace_back(0, 0.5f, 0);  // on a face of zero area only: between vertices 0 and 1
   m.faces.push_back({0, int32_t(m.positions.size() - 1), 1});
   const FaceList f = face_list(m);
-  const std::optional<FaceListNormals> n = smooth_face_list_normals(f, vertex_faces(f), NormalWeighting::Angle);
+  const std::optional<FaceListNormals> n = smooth_face_list_normals(f, NormalWeighting::Angle);
   ASSERT_TRUE(n);
   EXPECT_EQ(n->unlit_vertices, 2u);
   EXPECT_EQ(n->normals[m.positions.size() - 1], glm::dvec3(0.0));
@@ -361,7 +361,7 @@ TEST(FaceListNormals, ZeroAreaFacesAndLoneVerticesAndZeroSums) {
   sheet.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
   sheet.faces = {{0, 1, 2}, {0, 2, 1}};
   const FaceList s = face_list(sheet);
-  EXPECT_FALSE(smooth_face_list_normals(s, vertex_faces(s), NormalWeighting::Uniform));
+  EXPECT_FALSE(smooth_face_list_normals(s, NormalWeighting::Uniform));
 }
 
 }  // namespace

@@ -294,16 +294,11 @@ class MeshToolRun {
     const auto t0 = Clock::now();
     std::optional<FaceList> mesh = read_plain_binary_ply(o_.input);
     if (!mesh) return false;
-    std::optional<FaceListNormals> normals;
-    double normals_ms = 0;
-    {
-      VertexFaces around = vertex_faces(*mesh);
-      if (!is_manifold(*mesh, around)) return false;
-      rep_.times.load_ms = ms_since(t0);
-      const auto t1 = Clock::now();
-      normals = smooth_face_list_normals(*mesh, around, normals_.weighting);
-      normals_ms = ms_since(t1);
-    }
+    if (!is_manifold(*mesh, vertex_faces(*mesh))) return false;
+    rep_.times.load_ms = ms_since(t0);
+    const auto t1 = Clock::now();
+    std::optional<FaceListNormals> normals = smooth_face_list_normals(*mesh, normals_.weighting);
+    const double normals_ms = ms_since(t1);
     if (!normals) return false;
     MeshLoadReport& r = rep_.load;
     r.source = o_.input;
