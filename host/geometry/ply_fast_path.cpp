@@ -145,6 +145,7 @@ bool read_positions(const char* p, FaceList& out) {
 bool read_faces(const MappedFile& file, size_t pos, size_t faces, uint32_t vertices, FaceList& out) {
   const char* data = file.data();
   const size_t size = file.size();
+  if (pos > size || faces > (size - pos) / 13) return false;  // each face takes 13 bytes at least: no huge reserve
   out.face_start.reserve(faces + 1);
   out.corners.reserve(3 * faces);
   out.face_start.push_back(0);

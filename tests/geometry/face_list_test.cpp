@@ -252,6 +252,51 @@ TEST(PlyFastPath, LeavesEverythingButThePlainCaseToTheStrictReader) {
     }
 }
 
+// Random damage to a plain file (bytes changed, header counts edited, cut):
+// whatever the fast path reads and finds manifold, the strict reader reads
+// too, to the same arrays, without splitting or dropping a face; whatever
+// the strict reader refuses, the fast path declines.
+TEST(PlyFastPath, DamagedFilesAreReadAlikeOrDeclined) {
+  const std::string good = ply_bytes(torus(5, 4, true));
+  const size_t body = good.find("end_header\n") + 11;
+  std::mt19937 rng(11);
+  size_t fast_read = 0, strict_read = 0;
+  for (int i = 0; i < 3000; ++i) {
+    std::string bytes = good;
+    const int damage = i % 4;
+    if (damage == 0) {
+      bytes[rng() % bytes.size()] = char(rng());
+    } else if (damage == 1) {
+      bytes[body + rng() % (bytes.size() - body)] = char(rng() % 8);  // small values: often valid indices and counts
+    } else if (damage == 2) {
+      const size_t at = bytes.find(rng() % 2 ? "vertex 20" : "face 40");
+      bytes.replace(bytes.find(' ', at) + 1, 2, std::to_string(rng() % 100));
+    } else {
+      bytes.resize(bytes.size() - 1 - rng() % 40);
+      bytes += std::string(rng() % 3, char(rng()));
+    }
+    const std::string path = write("damaged.ply", bytes);
+    const std::optional<FaceList> fast = read_plain_binary_ply(path);
+    std::optional<FaceList> strict;
+    try {
+      const LoadedMesh loaded = load_mesh_file(path);
+      if (loaded.report.faces_split == 0 && loaded.report.faces_dropped == 0) strict = from_half_edges(loaded.mesh);
+      ++strict_read;
+    } catch (const InputError&) {
+    }
+    if (!fast) continue;
+    if (!is_manifold(*fast, vertex_faces(*fast))) continue;  // the mesh tool then takes the half-edge path
+    ++fast_read;
+    ASSERT_TRUE(strict) << "case " << i << ": the fast path read a file the strict reader refuses or repairs";
+    EXPECT_EQ(fast->positions, strict->positions) << "case " << i;
+    EXPECT_EQ(fast->corners, strict->corners) << "case " << i;
+    EXPECT_EQ(fast->face_start, strict->face_start) << "case " << i;
+  }
+  std::printf("damaged files: %zu read by the fast path (and manifold), %zu by the strict reader, of 3000\n",
+              fast_read, strict_read);
+  EXPECT_GT(fast_read, 100u);  // the damage often leaves a valid file: the comparison above has work
+}
+
 FaceList face_list(const Polys& m) {
   FaceList out;
   for (const glm::vec3& p : m.positions) out.positions.emplace_back(p);
