@@ -14,7 +14,7 @@ namespace {
 // and Newell's sum follows).
 void face_ring(const FaceList& m, uint32_t f, std::vector<glm::dvec3>& ring) {
   ring.clear();
-  for (uint32_t i = m.face_start[f]; i < m.face_start[f + 1]; ++i) ring.push_back(m.positions[m.corners[i]]);
+  for (uint32_t i = m.face_start[f]; i < m.face_start[f + 1]; ++i) ring.push_back(m.position(m.corners[i]));
 }
 
 // Position of vertex v among face f's corners (v is on f exactly once).

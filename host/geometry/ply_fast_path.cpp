@@ -129,13 +129,11 @@ std::optional<PlainHeader> plain_header(const MappedFile& file) {
   }
 }
 
-template <class T>
-bool read_positions(const char* p, FaceList& out) {
-  for (glm::dvec3& q : out.positions) {
-    T c[3];
-    std::memcpy(c, p, sizeof c);
-    p += sizeof c;
-    q = glm::dvec3(c[0], c[1], c[2]);
+template <class Vec>
+bool read_positions(const char* p, std::vector<Vec>& out) {
+  for (Vec& q : out) {
+    std::memcpy(&q, p, sizeof q);
+    p += sizeof q;
     if (!std::isfinite(q.x) || !std::isfinite(q.y) || !std::isfinite(q.z)) return false;
   }
   return true;
@@ -178,9 +176,12 @@ std::optional<FaceList> read_plain_binary_ply(const std::string& path) {
   const size_t vertex_bytes = h->vertices * 3 * size_t(h->coordinate_size);
   if (file.size() - h->body < vertex_bytes) return std::nullopt;
   FaceList out;
-  out.positions.resize(h->vertices);
   const char* p = file.data() + h->body;
-  if (!(h->coordinate_size == 4 ? read_positions<float>(p, out) : read_positions<double>(p, out))) return std::nullopt;
+  static_assert(sizeof(glm::vec3) == 12 && sizeof(glm::dvec3) == 24, "positions are read in place");
+  if (h->coordinate_size == 4) out.float_positions.resize(h->vertices);
+  else out.double_positions.resize(h->vertices);
+  if (!(h->coordinate_size == 4 ? read_positions(p, out.float_positions) : read_positions(p, out.double_positions)))
+    return std::nullopt;
   if (!read_faces(file, h->body + vertex_bytes, h->faces, uint32_t(h->vertices), out)) return std::nullopt;
   return out;
 }

@@ -106,13 +106,19 @@ FaceList from_half_edges(const PolyMesh& mesh) {
   FaceList out;
   for (auto v : mesh.vertices()) {
     const auto& p = mesh.point(v);
-    out.positions.emplace_back(p[0], p[1], p[2]);
+    out.double_positions.emplace_back(p[0], p[1], p[2]);
   }
   out.face_start.push_back(0);
   for (auto f : mesh.faces()) {
     for (auto h : mesh.fh_range(f)) out.corners.push_back(uint32_t(mesh.to_vertex_handle(h).idx()));
     out.face_start.push_back(uint32_t(out.corners.size()));
   }
+  return out;
+}
+
+std::vector<glm::dvec3> positions(const FaceList& f) {
+  std::vector<glm::dvec3> out;
+  for (size_t v = 0; v < f.vertex_count(); ++v) out.push_back(f.position(v));
   return out;
 }
 
@@ -123,7 +129,8 @@ TEST(PlyFastPath, ReadsWhatTheStrictReaderReads) {
       const std::optional<FaceList> fast = read_plain_binary_ply(path);
       ASSERT_TRUE(fast) << "declined a plain file";
       const FaceList strict = from_half_edges(load_mesh_file(path).mesh);
-      EXPECT_EQ(fast->positions, strict.positions);
+      EXPECT_EQ(positions(*fast), strict.double_positions);
+      EXPECT_EQ(fast->float_positions.empty(), doubles);  // a float file stays float
       EXPECT_EQ(fast->face_start, strict.face_start);
       EXPECT_EQ(fast->corners, strict.corners);  // also: OpenMesh keeps each face's first corner first
       EXPECT_EQ(fast->vertex_count(), m.positions.size());
@@ -288,7 +295,7 @@ TEST(PlyFastPath, DamagedFilesAreReadAlikeOrDeclined) {
     if (!is_manifold(*fast, vertex_faces(*fast))) continue;  // the mesh tool then takes the half-edge path
     ++fast_read;
     ASSERT_TRUE(strict) << "case " << i << ": the fast path read a file the strict reader refuses or repairs";
-    EXPECT_EQ(fast->positions, strict->positions) << "case " << i;
+    EXPECT_EQ(positions(*fast), strict->double_positions) << "case " << i;
     EXPECT_EQ(fast->corners, strict->corners) << "case " << i;
     EXPECT_EQ(fast->face_start, strict->face_start) << "case " << i;
   }
@@ -299,7 +306,7 @@ TEST(PlyFastPath, DamagedFilesAreReadAlikeOrDeclined) {
 
 FaceList face_list(const Polys& m) {
   FaceList out;
-  for (const glm::vec3& p : m.positions) out.positions.emplace_back(p);
+  for (const glm::vec3& p : m.positions) out.double_positions.emplace_back(p);
   out.face_start.push_back(0);
   for (const auto& f : m.faces) {
     for (int32_t v : f) out.corners.push_back(uint32_t(v));

@@ -16,7 +16,7 @@ class FaceListVertices : public VertexSource {
  public:
   FaceListVertices(const FaceList& mesh, const std::vector<glm::dvec3>& normals) : mesh_(mesh), normals_(normals) {}
   size_t size() const override { return mesh_.vertex_count(); }
-  glm::dvec3 position(size_t v) const override { return mesh_.positions[v]; }
+  glm::dvec3 position(size_t v) const override { return mesh_.position(v); }
   glm::dvec3 normal(size_t v) const override { return normals_[v]; }
 
  private:
@@ -28,7 +28,7 @@ class FaceListOutput : public ColouredMesh {
  public:
   FaceListOutput(const FaceList& mesh, const std::vector<uint8_t>& rgb) : mesh_(mesh), rgb_(rgb) {}
   size_t vertex_count() const override { return mesh_.vertex_count(); }
-  glm::dvec3 position(size_t v) const override { return mesh_.positions[v]; }
+  glm::dvec3 position(size_t v) const override { return mesh_.position(v); }
   const uint8_t* colour(size_t v) const override { return &rgb_[3 * v]; }
   size_t face_count() const override { return mesh_.face_count(); }
   void face(size_t f, std::vector<uint32_t>& corners) const override {

@@ -138,7 +138,10 @@ void bounding_box(const PolyMesh& mesh, glm::dvec3& lo, glm::dvec3& hi) {
 
 void bounding_box(const FaceList& mesh, glm::dvec3& lo, glm::dvec3& hi) {
   lo = glm::dvec3(INFINITY), hi = glm::dvec3(-INFINITY);
-  for (const glm::dvec3& q : mesh.positions) lo = glm::min(lo, q), hi = glm::max(hi, q);
+  for (size_t v = 0; v < mesh.vertex_count(); ++v) {
+    const glm::dvec3 q = mesh.position(v);
+    lo = glm::min(lo, q), hi = glm::max(hi, q);
+  }
 }
 
 bool is_ply(const std::string& path) {
