@@ -132,7 +132,7 @@ clshade_library(clshade_verify verify/compare.cpp verify/reference_comparison.cp
 target_link_libraries(clshade_verify PUBLIC clshade_backend)
 
 # The commands: render and check (cli), batch, bench, mesh.
-clshade_library(clshade_app app/cli.cpp app/report.cpp)
+clshade_library(clshade_app app/cli.cpp app/kernel_helper.cpp app/report.cpp)
 target_link_libraries(clshade_app PUBLIC clshade_verify CLI11::CLI11)
 # clshade batch (docs/batch.md).
 target_sources(clshade_app PRIVATE app/batch/batch_command.cpp app/batch/manifest.cpp app/batch/plan.cpp

@@ -11,6 +11,7 @@
 
 #include "verify/check.h"
 #include "app/cli_command.h"
+#include "app/kernel_helper.h"
 #include "verify/compare.h"
 #include "base/errors.h"
 #include "geometry/scene_geometry.h"
@@ -99,11 +100,43 @@ std::future<std::unique_ptr<Backend>> open_backend_async(const std::string& back
   return std::async(std::launch::async, [backend, device] { return open_backend(backend, device); });
 }
 
+// Once the device is open and the scene read, the program the frame will
+// most likely need is built on that thread too, while the geometry (a mesh
+// file's load and normals) is built on this one: PoCL's cold build of the
+// armadillo's program is ~0.9 s of one core (docs/performance.md, "Cold
+// start"). The renderer then finds it in the in-memory program cache, or
+// waits for it to finish. `scene` must outlive the future.
+std::future<std::unique_ptr<Backend>> prebuild_async(std::future<std::unique_ptr<Backend>> opening,
+                                                     const Scene& scene, const KernelOptions& options,
+                                                     FrameOutput output) {
+  return std::async(std::launch::async, [opening = std::move(opening), &scene, options, output]() mutable {
+    std::unique_ptr<Backend> device = opening.get();
+    device->prebuild(scene, options, output);
+    return device;
+  });
+}
+
+// What `render` runs as: the render itself, or its cold start's helper
+// (app/kernel_helper.h), which compiles kernels ahead and writes nothing.
+struct RenderRole {
+  std::vector<std::string> arguments;  // the command line, for a helper
+  bool kernel_helper = false;
+};
+
 int cmd_render(const CommonOptions& o, const std::string& out_path, const std::string& backend,
-               const std::string& report_path, int repeat, bool quiet) {
+               const std::string& report_path, int repeat, bool quiet, const RenderRole& role) {
   auto t_load = Clock::now();
   std::future<std::unique_ptr<Backend>> opening = open_backend_async(backend, o.device);
-  Scene scene = load(o);
+  const Scene scene = load(o);
+  const bool float_out = is_float_format(out_path);  // also validates the extension
+  const FrameOutput kind = float_out ? FrameOutput::Linear : FrameOutput::Rgba8;
+  // On empty program caches a second process compiles the frame's last
+  // kernels while this one compiles its first (docs/performance.md, "Cold start").
+  std::unique_ptr<KernelHelper> helper;
+  if (!role.kernel_helper && KernelHelper::worth_starting() &&
+      !kernels_likely_compiled(backend, o.device, scene, kernel_options(o), kind))
+    helper = std::make_unique<KernelHelper>(role.arguments);
+  opening = prebuild_async(std::move(opening), scene, kernel_options(o), kind);
   SceneGeometry geometry = build_scene_geometry(scene);
   RenderReport rep;
   rep.load_ms = ms_since(t_load);
@@ -126,11 +159,13 @@ int cmd_render(const CommonOptions& o, const std::string& out_path, const std::s
     passes.push_back(f.passes);
     last = std::move(f);
   };
-  const bool float_out = is_float_format(out_path);  // also validates the extension
-  const FrameOutput kind = float_out ? FrameOutput::Linear : FrameOutput::Rgba8;
   auto t_setup = Clock::now();
   const std::unique_ptr<Backend> device = opening.get();
   const std::unique_ptr<SceneRenderer> renderer = device->load(scene, geometry, kernel_options(o));
+  if (role.kernel_helper) {
+    renderer->compile_ahead(kind);
+    return 0;
+  }
   renderer->prepare(kind);
   rep.setup_ms = ms_since(t_setup);
   rep.device = device->device();
@@ -145,6 +180,10 @@ int cmd_render(const CommonOptions& o, const std::string& out_path, const std::s
     keep(std::move(f));
   }
   rep.first_frame_ms = rep.setup_ms + rep.frame_times_ms.front();
+  rep.cpu_ms_to_first_frame = process_cpu_ms();
+  rep.kernel_helper = helper && helper->running();
+  helper.reset();  // done or no longer of use
+  note_kernels_compiled(backend, o.device, scene, kernel_options(o), kind);
   std::vector<double> warm(rep.frame_times_ms.begin() + (repeat > 1 ? 1 : 0), rep.frame_times_ms.end());
   rep.frame_ms = median(warm);
   rep.passes = median_passes(std::vector<std::vector<PassTime>>(passes.begin() + (repeat > 1 ? 1 : 0), passes.end()));
@@ -222,6 +261,10 @@ int run_cli(int argc, char** argv) {
   render->add_option("--repeat", repeat, "Render N times; the report gives the median of the warm ones")
       ->check(CLI::Range(1, 100000));
   render->add_flag("-q,--quiet", quiet, "Print nothing on success");
+  RenderRole role;
+  role.arguments.assign(argv + 1, argv + argc);
+  render->add_flag("--kernel-helper", role.kernel_helper, "Internal: a cold start's helper process (writes nothing)")
+      ->group("");  // not in --help
 
   int tolerance = 1;
   double max_share = 0.001;
@@ -245,7 +288,7 @@ int run_cli(int argc, char** argv) {
     return code == 0 ? 0 : 2;
   }
   try {
-    if (*render) return cmd_render(render_opts, out_path, backend, report_path, repeat, quiet);
+    if (*render) return cmd_render(render_opts, out_path, backend, report_path, repeat, quiet, role);
     if (*mesh.app) return mesh.run();
     if (*batch.app) return batch.run();
     if (*bench.app) return bench.run();

@@ -59,6 +59,8 @@ std::string report_json(const RenderReport& r) {
   j["build_ms"] = r.build_ms;
   j["program_cache"] = r.program_cache;
   j["first_frame_ms"] = r.first_frame_ms;
+  j["cpu_ms_to_first_frame"] = r.cpu_ms_to_first_frame;
+  j["kernel_helper"] = r.kernel_helper;
   j["frame_ms"] = r.frame_ms;
   j["repeats"] = r.repeats;
   j["frame_times_ms"] = r.frame_times_ms;

@@ -20,6 +20,8 @@ struct RenderReport {
   double build_ms = 0;        // program build alone
   std::string program_cache;  // "memory", "disk", "driver" or "built" (BuildInfo::source)
   double first_frame_ms = 0;  // the first frame, set-up included
+  double cpu_ms_to_first_frame = 0;  // this process's CPU time until then, load included (not a helper's)
+  bool kernel_helper = false;        // a cold start's helper process ran beside it (app/kernel_helper.h)
   double frame_ms = 0;        // median of the warm repeats (the first frame when there is one render)
   int repeats = 0;
   std::vector<double> frame_times_ms;

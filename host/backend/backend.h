@@ -29,6 +29,10 @@ class SceneRenderer {
   virtual ~SceneRenderer() = default;
   // Builds (or fetches) what frames of this output need, so frames time only frames.
   virtual void prepare(FrameOutput output) = 0;
+  // Compiles ahead what frames of this output will compile on first use,
+  // where that can run without a frame (a cold start's helper process); a
+  // backend that compiles nothing lazily does nothing.
+  virtual void compile_ahead(FrameOutput /*output*/) {}
   virtual ProgramInfo program_info() const = 0;
   // A backend that does not map on the device leaves Frame::rgba8 empty.
   virtual Frame render(FrameOutput output) = 0;
@@ -45,10 +49,25 @@ class Backend {
   virtual std::string device() const = 0;  // for reports
   virtual std::unique_ptr<SceneRenderer> load(const Scene& scene, const SceneGeometry& geometry,
                                               const KernelOptions& options = {}) = 0;
+  // Builds what load() and prepare(output) will most likely need from the
+  // scene alone, so a caller can overlap it with building the geometry (on
+  // another thread; safe beside load()). Never throws: prepare reports errors.
+  virtual void prebuild(const Scene& /*scene*/, const KernelOptions& /*options*/, FrameOutput /*output*/) {}
   // The linear colour of every vertex (backend/vertex_shading.h).
   virtual std::vector<glm::vec3> shade_vertices(const ShadingSetup& setup, const VertexSource& vertices,
                                                 VertexShadingInfo* info = nullptr) = 0;
 };
+
+// Whether a render of this scene on `kind` will most likely find its
+// kernels already compiled in the program caches: a render on this device
+// selector, with these caches (CLSHADE_CACHE_DIR's, POCL_CACHE_DIR), of the
+// same scene-level program (docs/performance.md, "Cold start") has noted
+// them so with note_kernels_compiled. Only a hint, for whether a helper
+// process is worth starting; false where it cannot be known.
+bool kernels_likely_compiled(const std::string& kind, const std::string& device, const Scene& scene,
+                             const KernelOptions& options, FrameOutput output);
+void note_kernels_compiled(const std::string& kind, const std::string& device, const Scene& scene,
+                           const KernelOptions& options, FrameOutput output);
 
 // kind: "opencl" (device: "platform substring[:device substring]", "" =
 // CLSHADE_DEVICE or PoCL) or "host". Throws RenderError when no device matches.

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fmt/format.h>
 #include <fstream>
+#include <future>
 #include <map>
 #include <mutex>
 #include <sstream>
@@ -19,6 +20,8 @@ namespace clshade::cl_runtime {
 
 namespace {
 
+}  // namespace
+
 // FNV-1a, twice with different bases, for a 128-bit digest. Collisions are
 // also guarded against by storing the full key text beside each binary.
 std::string digest(const std::string& s) {
@@ -30,10 +33,24 @@ std::string digest(const std::string& s) {
   return fmt::format("{:016x}{:016x}", a, b);
 }
 
+namespace {
+
+// A program built, or being built, in this process: a second caller of the
+// same key (the renderer after the CLI's early build, prebuild_program)
+// waits for the first build instead of starting its own, which PoCL would
+// only run after the first anyway (one compiler lock per process).
+struct MemoryEntry {
+  std::shared_future<cl::Program> program;
+  std::shared_ptr<const BuildInfo> info;  // how the first caller got it, once it has
+};
+
 std::mutex g_mutex;
-std::map<std::string, cl::Program>& memory_cache() {
-  static std::map<std::string, cl::Program> cache;
-  return cache;
+std::map<std::string, MemoryEntry>& memory_cache() {
+  // Never destroyed: releasing the programs at exit makes PoCL free their
+  // LLVM modules and its kernel library (~90 ms after a cold build) for a
+  // process that is ending anyway.
+  static auto* cache = new std::map<std::string, MemoryEntry>;
+  return *cache;
 }
 
 std::string build_log(const cl::Program& program, const cl::Device& device) {
@@ -90,6 +107,55 @@ bool driver_caches_programs(const Runtime& rt) {
   return !kernel_cache || std::string(kernel_cache) != "0";
 }
 
+namespace {
+
+// The disk cache, then a build from source; fills bi (not build_ms).
+cl::Program fetch_or_build(Runtime& rt, const std::string& source, const std::string& options,
+                           const std::string& key, const std::string& key_text, BuildInfo& bi) {
+  bi.driver_cache = driver_caches_programs(rt);
+  const std::string dir = bi.driver_cache ? std::string() : cache_directory();
+  const fs::path bin_path = dir.empty() ? fs::path() : fs::path(dir) / (key + ".bin");
+  const fs::path key_path = dir.empty() ? fs::path() : fs::path(dir) / (key + ".key");
+  if (!dir.empty()) {
+    std::string stored_key, binary;
+    if (read_file(key_path, &stored_key) && stored_key == key_text && read_file(bin_path, &binary) &&
+        !binary.empty()) {
+      try {
+        cl::Program::Binaries bins{std::vector<unsigned char>(binary.begin(), binary.end())};
+        cl::Program program(rt.context, {rt.device}, bins);
+        program.build({rt.device}, options.c_str());
+        bi.from_disk = true;
+        return program;
+      } catch (const cl::Error&) {
+        // stale or foreign binary: rebuild from source
+      }
+    }
+  }
+  cl::Program program(rt.context, source);
+  try {
+    program.build({rt.device}, options.c_str());
+  } catch (const cl::Error& e) {
+    throw RenderError(fmt::format("OpenCL program build failed ({}) with options \"{}\":\n{}", describe(e),
+                                  options, build_log(program, rt.device)));
+  }
+  if (!dir.empty()) {
+    try {
+      auto binaries = program.getInfo<CL_PROGRAM_BINARIES>();
+      if (!binaries.empty() && !binaries[0].empty()) {
+        std::error_code ec;
+        fs::create_directories(dir, ec);
+        write_file_atomic(bin_path, std::string(binaries[0].begin(), binaries[0].end()));
+        write_file_atomic(key_path, key_text);
+      }
+    } catch (const cl::Error&) {
+      // no binary to cache: only slower next time
+    }
+  }
+  return program;
+}
+
+}  // namespace
+
 cl::Program get_program(Runtime& rt, const std::string& source, const std::string& options, BuildInfo* info) {
   const auto t0 = Clock::now();
   const std::string key_text = rt.device_description() + "\n" + rt.platform.getInfo<CL_PLATFORM_VERSION>() +
@@ -99,68 +165,48 @@ cl::Program get_program(Runtime& rt, const std::string& source, const std::strin
   BuildInfo& bi = info ? *info : local;
   bi = BuildInfo{};
   bi.key = key;
-  auto finish = [&](cl::Program p) {
-    bi.build_ms = ms_since(t0);
-    return p;
-  };
   // A program belongs to its context: two runtimes in one process (a tool's
   // and a test's) each build their own. The cached program keeps its context
   // alive, so the handle cannot be reused by another while it is here.
   const std::string memory_key = fmt::format("{}@{}", key, static_cast<const void*>(rt.context()));
+  std::promise<cl::Program> promise;
   {
-    std::lock_guard<std::mutex> lock(g_mutex);
+    std::unique_lock<std::mutex> lock(g_mutex);
     auto it = memory_cache().find(memory_key);
     if (it != memory_cache().end()) {
-      bi.from_memory = true;
-      return finish(it->second);
+      MemoryEntry entry = it->second;
+      lock.unlock();
+      cl::Program program = entry.program.get();  // rethrows the first caller's build error
+      if (entry.info) {
+        bi.from_memory = true;
+      } else {  // still in flight when we came: report how that build went, timed by our wait
+        std::lock_guard<std::mutex> relock(g_mutex);
+        auto done = memory_cache().find(memory_key);
+        if (done != memory_cache().end() && done->second.info) bi = *done->second.info;
+      }
+      bi.build_ms = ms_since(t0);
+      return program;
     }
+    memory_cache()[memory_key] = MemoryEntry{promise.get_future().share(), nullptr};
   }
-  bi.driver_cache = driver_caches_programs(rt);
-  const std::string dir = bi.driver_cache ? std::string() : cache_directory();
-  const fs::path bin_path = dir.empty() ? fs::path() : fs::path(dir) / (key + ".bin");
-  const fs::path key_path = dir.empty() ? fs::path() : fs::path(dir) / (key + ".key");
   cl::Program program;
-  bool built = false;
-  if (!dir.empty()) {
-    std::string stored_key, binary;
-    if (read_file(key_path, &stored_key) && stored_key == key_text && read_file(bin_path, &binary) &&
-        !binary.empty()) {
-      try {
-        cl::Program::Binaries bins{std::vector<unsigned char>(binary.begin(), binary.end())};
-        program = cl::Program(rt.context, {rt.device}, bins);
-        program.build({rt.device}, options.c_str());
-        built = true;
-        bi.from_disk = true;
-      } catch (const cl::Error&) {
-        built = false;  // stale or foreign binary: rebuild from source
-      }
+  try {
+    program = fetch_or_build(rt, source, options, key, key_text, bi);
+  } catch (...) {
+    {
+      std::lock_guard<std::mutex> lock(g_mutex);
+      memory_cache().erase(memory_key);  // a later caller tries again
     }
+    promise.set_exception(std::current_exception());
+    throw;
   }
-  if (!built) {
-    program = cl::Program(rt.context, source);
-    try {
-      program.build({rt.device}, options.c_str());
-    } catch (const cl::Error& e) {
-      throw RenderError(fmt::format("OpenCL program build failed ({}) with options \"{}\":\n{}", describe(e),
-                                    options, build_log(program, rt.device)));
-    }
-    if (!dir.empty()) {
-      try {
-        auto binaries = program.getInfo<CL_PROGRAM_BINARIES>();
-        if (!binaries.empty() && !binaries[0].empty()) {
-          std::error_code ec;
-          fs::create_directories(dir, ec);
-          write_file_atomic(bin_path, std::string(binaries[0].begin(), binaries[0].end()));
-          write_file_atomic(key_path, key_text);
-        }
-      } catch (const cl::Error&) {
-        // no binary to cache: only slower next time
-      }
-    }
+  bi.build_ms = ms_since(t0);
+  {
+    std::lock_guard<std::mutex> lock(g_mutex);
+    memory_cache()[memory_key].info = std::make_shared<const BuildInfo>(bi);
   }
-  std::lock_guard<std::mutex> lock(g_mutex);
-  memory_cache()[memory_key] = program;
-  return finish(program);
+  promise.set_value(program);
+  return program;
 }
 
 }  // namespace clshade::cl_runtime

@@ -37,4 +37,7 @@ cl::Program get_program(Runtime& rt, const std::string& source, const std::strin
 
 std::string cache_directory();
 
+// The 128-bit hex digest the caches name entries by.
+std::string digest(const std::string& text);
+
 }  // namespace clshade::cl_runtime

@@ -62,7 +62,7 @@ struct OpenCLRenderer::Impl {
     if (p.ready) return p;
     Features f = features;
     f.output = output;
-    p.program = get_program(rt, assemble_program(f.defines(), render_program_files()), f.build_options(), info);
+    p.program = get_program(rt, render_program_source(f), f.build_options(), info);
     buffers.allocate_outputs(rt.context, scene, f);
     std::vector<std::unique_ptr<Pass>>& v = p.passes;
     v.clear();
@@ -101,6 +101,19 @@ struct OpenCLRenderer::Impl {
   }
 };
 
+std::string render_program_source(const Features& features) {
+  return assemble_program(features.defines(), render_program_files());
+}
+
+void prebuild_render_program(Runtime& rt, const Scene& scene, const KernelOptions& options, FrameOutput output) {
+  try {
+    const std::optional<Features> f = Features::of_scene(scene, options, output);
+    if (f) get_program(rt, render_program_source(*f), f->build_options());
+  } catch (const std::exception&) {
+    // the renderer builds again and reports it
+  }
+}
+
 OpenCLRenderer::OpenCLRenderer(Runtime& rt, const Scene& scene, const SceneGeometry& g, const KernelOptions& options) {
   try {
     require_double_accumulation(options, rt.device.getInfo<CL_DEVICE_EXTENSIONS>(), rt.device.getInfo<CL_DEVICE_NAME>());
@@ -122,6 +135,22 @@ void OpenCLRenderer::prepare(FrameOutput output) {
     impl_->plan_for(output, &build_info_);
   } catch (const cl::Error& e) {
     throw RenderError("preparing OpenCL kernels: " + describe(e));
+  }
+}
+
+void OpenCLRenderer::compile_ahead(FrameOutput output) {
+  Impl& m = *impl_;
+  try {
+    Impl::Plan& plan = m.plan_for(output, &build_info_);
+    m.rt.queue.enqueueFillBuffer(m.buffers.vis, cl_ulong(CLS_BACKGROUND_KEY), 0, sizeof(cl_ulong) * m.scene.pixels());
+    Frame frame;
+    PassTimes times;
+    FrameContext context{m.rt.queue, times, frame};
+    for (const auto& pass : plan.passes)
+      if (pass->runs_on_a_clear_frame()) pass->enqueue(context);
+    m.rt.queue.finish();
+  } catch (const cl::Error& e) {
+    throw RenderError("compiling OpenCL kernels ahead: " + describe(e));
   }
 }
 

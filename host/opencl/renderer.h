@@ -20,6 +20,18 @@
 
 namespace clshade {
 
+// The source of the render program for these features (defines and every
+// kernel file); what OpenCLRenderer builds.
+std::string render_program_source(const cl_runtime::Features& features);
+
+// Builds (into the program caches, returning once built) the program a
+// renderer of this scene will ask for, where the scene alone settles it
+// (Features::of_scene), so the build can run while the scene's geometry is
+// still being built on another thread; else does nothing. Errors are left
+// to the renderer, which reports them when it builds.
+void prebuild_render_program(cl_runtime::Runtime& rt, const Scene& scene, const cl_runtime::KernelOptions& options,
+                             FrameOutput output);
+
 class OpenCLRenderer {
  public:
   OpenCLRenderer(cl_runtime::Runtime& rt, const Scene& scene, const SceneGeometry& geometry,
@@ -33,6 +45,14 @@ class OpenCLRenderer {
 
   // Makes sure the program for this output kind is built (timed in build_info()).
   void prepare(FrameOutput output);
+  // Compiles the kernels of the passes that run on a clear frame
+  // (Pass::runs_on_a_clear_frame: shade and the output passes), by running
+  // them once on a visibility buffer filled with background. PoCL compiles
+  // a kernel at its first launch, for that launch's local size and grid
+  // class, into its disk cache: a helper process calling this while the
+  // renderer's own process compiles the frame's first kernels halves a cold
+  // first frame's serial compile (docs/performance.md, "Cold start").
+  void compile_ahead(FrameOutput output);
   const cl_runtime::BuildInfo& build_info() const { return build_info_; }
   std::string variant() const;
   // The visibility buffer of the last frame: per pixel (depth bits << 32 |

@@ -134,6 +134,14 @@ Features Features::of(const Scene& scene, const SceneGeometry& geometry, const K
   return f;
 }
 
+std::optional<Features> Features::of_scene(const Scene& scene, const KernelOptions& options, FrameOutput output) {
+  Features f{scene_features(scene), options, output};
+  for (unsigned flags : f.uses.light_flags)
+    if (flags & CLS_LF_CULL) return std::nullopt;  // cull_flags_for_geometry may clear it
+  if (f.uses.details) return std::nullopt;         // `of` keeps it only where some detail lies in a face
+  return f;
+}
+
 std::string float_literal(float x) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%af", double(x));

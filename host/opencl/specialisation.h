@@ -3,6 +3,7 @@
 // The generic variant compiles every feature and reads light kinds at run
 // time; it exists to measure what specialisation saves and as a fallback.
 #pragma once
+#include <optional>
 #include <string>
 #include <vector>
 #include "backend/frame.h"
@@ -72,6 +73,11 @@ struct Features {
 
   static Features of(const Scene& scene, const SceneGeometry& geometry, const KernelOptions& options,
                      FrameOutput output);
+  // The same from the scene alone, before its geometry is built: what `of`
+  // will give, where the scene settles it (no spot, whose CLS_LF_CULL
+  // follows the vertices; no detail polygons, which may lie in no face's
+  // extent). For building the program early.
+  static std::optional<Features> of_scene(const Scene& scene, const KernelOptions& options, FrameOutput output);
 
   // Gouraud objects (or the generic program): light_vertices runs and
   // vertex_lit holds its D and Sp per vertex; shade interpolates them.

@@ -17,6 +17,7 @@ class ImageMaxPass : public ScenePass {
   ImageMaxPass(const cl::Program& program, const DeviceScene& scene, FrameBuffers& buffers)
       : ScenePass(program, "image_max", scene, buffers) {}
   void enqueue(FrameContext& frame) override;
+  bool runs_on_a_clear_frame() const override { return true; }  // any hdr values do
 };
 
 // "image_max_host": partial → the frame's output_scale (1/peak when the
@@ -39,6 +40,7 @@ class MapEncodePass : public ScenePass {
   MapEncodePass(const cl::Program& program, const DeviceScene& scene, FrameBuffers& buffers)
       : ScenePass(program, "map_encode", scene, buffers) {}
   void enqueue(FrameContext& frame) override;
+  bool runs_on_a_clear_frame() const override { return true; }  // any hdr values do
 };
 
 }  // namespace clshade::cl_runtime

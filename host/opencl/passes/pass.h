@@ -49,6 +49,11 @@ class Pass {
   // Enqueues this frame's work (a pass may find nothing to do, e.g. clear
   // when shade left the visibility buffer clear) and records its time.
   virtual void enqueue(FrameContext& frame) = 0;
+  // Safe to enqueue on a frame whose visibility buffer holds only background
+  // and whose other buffers hold anything: it reads nothing else that an
+  // earlier pass writes where vis shows background. OpenCLRenderer::compile_ahead
+  // runs these (a cold start's helper process compiling the frame's last kernels).
+  virtual bool runs_on_a_clear_frame() const { return false; }
 };
 
 // A pass that runs one kernel over the scene's buffers and the frame's.

@@ -18,6 +18,7 @@ class ShadePass : public ScenePass {
   ShadePass(const cl::Program& program, const Features& features, const DeviceScene& scene, FrameBuffers& buffers,
             const RasterStream& stream, const DeviceTextures& textures);
   void enqueue(FrameContext& frame) override;
+  bool runs_on_a_clear_frame() const override { return true; }  // background pixels read only vis
 
  private:
   const bool eight_wide_, clears_visibility_, textured_;
