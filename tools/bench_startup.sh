@@ -69,7 +69,7 @@ EOF
 # POCL_CACHE_DIR and CLSHADE_CACHE_DIR per run), N runs per build, old and
 # new alternated: the issue's cold-start goal (first_frame_ms at most 1.5 s),
 # with the render's own CPU to its first frame and whether the helper process
-# ran (docs/performance.md, "Cold start"; it starts only at load average <= cores - 1).
+# ran (docs/performance.md, "Cold start"; it starts only where the CPU pressure is low).
 if [ -n "${COLD:-}" ]; then
   [ -f build/data/armadillo.off ] || { echo "build/data/armadillo.off missing: run tools/bench_armadillo.sh once" >&2; exit 1; }
   python3 - "$bin" "${BASELINE:-}" "$COLD" "$tmp" <<'EOF' | tee -a "$out/startup.md"

@@ -1,6 +1,7 @@
 #include "app/kernel_helper.h"
 
 #include <csignal>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <fcntl.h>
@@ -28,9 +29,20 @@ bool KernelHelper::worth_starting() {
   if (env && std::strcmp(env, "1") == 0) return cores >= 2;
   // A core to spare: on a busy machine the helper only takes time from this
   // process (measured: the armadillo's cold first frame 9.2 s instead of 6.9
-  // at load 10 on two cores).
+  // at load 10 on two cores). Busy means tasks waited for a CPU in more than
+  // a quarter of the last 10 s (Linux's pressure stall information: unlike
+  // the load average, it stays low while this process and its helper keep
+  // two cores busy, so a series of cold renders keeps its helpers), else a
+  // load average above cores - 1 where the kernel has no PSI.
+  if (cores < 2) return false;
+  if (std::FILE* f = std::fopen("/proc/pressure/cpu", "r")) {
+    double some_avg10 = 100;
+    const int got = std::fscanf(f, "some avg10=%lf", &some_avg10);
+    std::fclose(f);
+    if (got == 1) return some_avg10 < 25;
+  }
   double load = 0;
-  return cores >= 2 && getloadavg(&load, 1) == 1 && load <= cores - 1;
+  return getloadavg(&load, 1) == 1 && load <= cores - 1;
 }
 
 KernelHelper::KernelHelper(const std::vector<std::string>& arguments) {

@@ -28,8 +28,10 @@ class KernelHelper {
   KernelHelper(const KernelHelper&) = delete;
   KernelHelper& operator=(const KernelHelper&) = delete;
   bool running() const { return pid_ > 0; }
-  // Only with a core to spare: two or more, and the load average at most
-  // one less. CLSHADE_KERNEL_HELPER=0 never starts one, =1 whatever the load.
+  // Only with a core to spare: two or more, and tasks waiting for a CPU
+  // less than a quarter of the last 10 s (/proc/pressure/cpu; without it,
+  // the load average at most cores - 1). CLSHADE_KERNEL_HELPER=0 never
+  // starts one, =1 whatever the load.
   static bool worth_starting();
 
  private:

@@ -42,6 +42,7 @@ namespace {
 struct MemoryEntry {
   std::shared_future<cl::Program> program;
   std::shared_ptr<const BuildInfo> info;  // how the first caller got it, once it has
+  bool claimed = false;  // a caller other than an early build has had it (later ones: "memory")
 };
 
 std::mutex g_mutex;
@@ -156,7 +157,8 @@ cl::Program fetch_or_build(Runtime& rt, const std::string& source, const std::st
 
 }  // namespace
 
-cl::Program get_program(Runtime& rt, const std::string& source, const std::string& options, BuildInfo* info) {
+cl::Program get_program(Runtime& rt, const std::string& source, const std::string& options, BuildInfo* info,
+                        bool early) {
   const auto t0 = Clock::now();
   const std::string key_text = rt.device_description() + "\n" + rt.platform.getInfo<CL_PLATFORM_VERSION>() +
                                "\n" + options + "\n" + source;
@@ -174,20 +176,20 @@ cl::Program get_program(Runtime& rt, const std::string& source, const std::strin
     std::unique_lock<std::mutex> lock(g_mutex);
     auto it = memory_cache().find(memory_key);
     if (it != memory_cache().end()) {
-      MemoryEntry entry = it->second;
+      const std::shared_future<cl::Program> pending = it->second.program;
       lock.unlock();
-      cl::Program program = entry.program.get();  // rethrows the first caller's build error
-      if (entry.info) {
-        bi.from_memory = true;
-      } else {  // still in flight when we came: report how that build went, timed by our wait
-        std::lock_guard<std::mutex> relock(g_mutex);
-        auto done = memory_cache().find(memory_key);
-        if (done != memory_cache().end() && done->second.info) bi = *done->second.info;
-      }
+      cl::Program program = pending.get();  // rethrows the first caller's build error
+      // The first request after an early build, or while a build is in
+      // flight, reports how that build went, timed by its own wait.
+      std::lock_guard<std::mutex> relock(g_mutex);
+      MemoryEntry& entry = memory_cache()[memory_key];
+      if (!entry.claimed && entry.info) bi = *entry.info;
+      else bi.from_memory = true;
+      entry.claimed |= !early;
       bi.build_ms = ms_since(t0);
       return program;
     }
-    memory_cache()[memory_key] = MemoryEntry{promise.get_future().share(), nullptr};
+    memory_cache()[memory_key] = MemoryEntry{promise.get_future().share(), nullptr, !early};
   }
   cl::Program program;
   try {

@@ -31,9 +31,11 @@ struct BuildInfo {
 bool driver_caches_programs(const Runtime& rt);
 
 // Builds (or fetches) the program; on a build failure throws RenderError with
-// the build log.
+// the build log. A request while another thread builds the same program
+// waits for that build. early: a build ahead of need (prebuild_render_program),
+// whose BuildInfo the first later request reports as its own (not "memory").
 cl::Program get_program(Runtime& rt, const std::string& source, const std::string& options,
-                        BuildInfo* info = nullptr);
+                        BuildInfo* info = nullptr, bool early = false);
 
 std::string cache_directory();
 

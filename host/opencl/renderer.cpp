@@ -108,7 +108,7 @@ std::string render_program_source(const Features& features) {
 void prebuild_render_program(Runtime& rt, const Scene& scene, const KernelOptions& options, FrameOutput output) {
   try {
     const std::optional<Features> f = Features::of_scene(scene, options, output);
-    if (f) get_program(rt, render_program_source(*f), f->build_options());
+    if (f) get_program(rt, render_program_source(*f), f->build_options(), nullptr, /*early=*/true);
   } catch (const std::exception&) {
     // the renderer builds again and reports it
   }

@@ -274,7 +274,7 @@ TEST(Cli, WarmRunUsesTheProgramCache) {
   EXPECT_EQ(kinds[1], "disk");
 }
 
-// With PoCL's cache on, clshade leaves programs to it: nothing is written to
+// With PoCL's cache on, clshade leaves programs to it: no binary is written to
 // clshade's folder (asking PoCL for the binary would compile every kernel
 // once more), and PoCL's folder holds the program after the first run.
 TEST(Cli, PoclKeepsItsOwnProgramCache) {
@@ -290,7 +290,10 @@ TEST(Cli, PoclKeepsItsOwnProgramCache) {
   if (report["device"].get<std::string>().find("Portable Computing Language") == std::string::npos)
     GTEST_SKIP() << "not PoCL: " << report["device"];
   EXPECT_EQ(report["program_cache"], "driver");
-  EXPECT_FALSE(fs::exists(cache));
+  bool has_binary = false;  // (a cold start's marker, compiled/…, may be there)
+  if (fs::exists(cache))
+    for (const auto& e : fs::recursive_directory_iterator(cache)) has_binary |= e.path().extension() == ".bin";
+  EXPECT_FALSE(has_binary);
   bool has_program = false;
   for (const auto& e : fs::recursive_directory_iterator(pocl)) has_program |= e.path().filename() == "program.bc";
   EXPECT_TRUE(has_program);
