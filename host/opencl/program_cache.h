@@ -31,10 +31,15 @@ struct BuildInfo {
 bool driver_caches_programs(const Runtime& rt);
 
 // Builds (or fetches) the program; on a build failure throws RenderError with
-// the build log.
+// the build log. A request while another thread builds the same program
+// waits for that build. early: a build ahead of need (prebuild_render_program),
+// whose BuildInfo the first later request reports as its own (not "memory").
 cl::Program get_program(Runtime& rt, const std::string& source, const std::string& options,
-                        BuildInfo* info = nullptr);
+                        BuildInfo* info = nullptr, bool early = false);
 
 std::string cache_directory();
+
+// The 128-bit hex digest the caches name entries by.
+std::string digest(const std::string& text);
 
 }  // namespace clshade::cl_runtime
