@@ -38,8 +38,22 @@ CLS_INLINE vec3_w8 gather3(global const float4* base, uint8 index) {
 #define NE(k) mm[k]->n
 #define BLINN(k) (mm[k]->specular == CLS_SPEC_BLINN ? -1 : 0)
 
-/* The material inputs of eight lanes, lane k from materials[mat.sk]. */
+/* The material inputs of eight lanes, lane k from materials[mat.sk]: one
+ * record broadcast when all eight lanes share it (the common case), else
+ * gathered per lane. */
 CLS_INLINE ClsMaterialInputs_w8 material_inputs_w8(global const ClsMaterial* materials, uint8 mat) {
+  if (all(mat == (uint8)(mat.s0))) {
+    global const ClsMaterial* m1 = materials + mat.s0;
+    ClsMaterialInputs_w8 m;
+    m.ka = (float8)(m1->ka);
+    m.kd = (float8)(m1->kd);
+    m.ks = (float8)(m1->ks);
+    m.n = (float8)(m1->n);
+    m.blinn = (int8)(m1->specular == CLS_SPEC_BLINN ? -1 : 0);
+    m.Od = v3_of_w8(m1->Od);
+    m.Os = v3_of_w8(m1->Os);
+    return m;
+  }
   global const ClsMaterial* mm[8] = {materials + mat.s0, materials + mat.s1, materials + mat.s2, materials + mat.s3,
                                      materials + mat.s4, materials + mat.s5, materials + mat.s6, materials + mat.s7};
   ClsMaterialInputs_w8 m;
@@ -184,8 +198,10 @@ CLS_INLINE vec3_w8 shade_lanes_x8(const uint* tri, const int* background, int8 p
   vec3_w8 I = v3_of_w8((float4)(0.0f));
 #if HAS_PHONG
   if (any(phong)) { /* interpolated normal, the equation per pixel */
-    s.N = shading_normal_w8(gather3(normals, v0), gather3(normals, v1), gather3(normals, v2), b,
-                            gather3(poly_normals, polygon), back);
+    vec3_w8 N0 = gather3(normals, v0), N1 = gather3(normals, v1), N2 = gather3(normals, v2);
+    /* the face normals only where an interpolated normal is zero (rare) */
+    vec3_w8 face = any(normal_degenerate_w8(N0, N1, N2, b)) ? gather3(poly_normals, polygon) : N0;
+    s.N = shading_normal_w8(N0, N1, N2, b, face, back);
 #if HAS_BUMP
     s.N = v3_select_w8(s.N, v3_select_w8(bumped_N, v3_neg_w8(bumped_N), back), bumped);
 #endif

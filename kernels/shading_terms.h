@@ -230,10 +230,15 @@ CLS_INLINE real_t W(material_threshold_bound)(const W(ClsMaterialInputs)* m) {
 }
 #endif
 
-/* Phong: (R·V)^n with R = 2N(N·L) - L. */
-CLS_INLINE real_t W(phong_specular)(vec3_t N, vec3_t L, vec3_t V, real_t NoL, real_t n) {
+/* Phong: (R·V)^n with R = 2N(N·L) - L. `used`: the lanes whose value is
+ * added (the others add 0·spec, exactly +0). At width 8, when no used lane
+ * has R·V > 0 (x^n is 0 there, n ≠ 0) the power is skipped: the same sums
+ * bit for bit, fewer powers (docs/performance.md, "Shading throughput"). */
+CLS_INLINE real_t W(phong_specular)(vec3_t N, vec3_t L, vec3_t V, real_t NoL, real_t n, mask_t used) {
   vec3_t R = W(v3_sub)(W(v3_scale)(N, 2.0f * NoL), L);
-  return W(power)(fmax(W(v3_dot)(R, V), 0.0f), n);
+  real_t RoV = fmax(W(v3_dot)(R, V), 0.0f);
+  if (!CLS_SCALAR && !ANY(used & ((RoV > 0.0f) | (n == 0.0f)))) return (real_t)(0.0f);
+  return W(power)(RoV, n);
 }
 
 /* Blinn: (N·H)^n with H = (L+V)/|L+V|; 0 when L = -V. */
@@ -375,11 +380,11 @@ CLS_INLINE void W(accumulate_light)(W(LightAcc)* acc, global const ClsLight* lig
   real_t spec;
 #if HAS_PHONG_SPEC && HAS_BLINN_SPEC
   /* width 1 computes one of the two, width 8 both and selects per lane */
-  spec = m->blinn ? W(blinn_specular)(s->N, L, s->V, m->n) : W(phong_specular)(s->N, L, s->V, NoL, m->n);
+  spec = m->blinn ? W(blinn_specular)(s->N, L, s->V, m->n) : W(phong_specular)(s->N, L, s->V, NoL, m->n, reaches);
 #elif HAS_BLINN_SPEC
   spec = W(blinn_specular)(s->N, L, s->V, m->n);
 #else
-  spec = W(phong_specular)(s->N, L, s->V, NoL, m->n);
+  spec = W(phong_specular)(s->N, L, s->V, NoL, m->n, reaches);
 #endif
   acc->S = W(acc_mad)(acc->S, Ip, m->ks * spec);
 #endif
@@ -532,6 +537,14 @@ CLS_INLINE vec3_t W(ray_barycentrics)(vec3_t o, vec3_t d, vec3_t P0, vec3_t P1, 
   vec3_t bary = W(v3)(1.0f - b1 - b2, b1, b2);
   if (ANY(sliver)) bary = W(v3_select)(bary, W(edge_barycentrics)(o, d, P0, P1, P2), sliver);
   return bary;
+}
+
+/* Lanes whose interpolated normal is zero, where W(shading_normal) takes the
+ * face normal: a caller that gathers the face normals per lane (shade_x8.cl)
+ * does so only when one lane needs them. */
+CLS_INLINE mask_t W(normal_degenerate)(vec3_t N0, vec3_t N1, vec3_t N2, vec3_t b) {
+  vec3_t n = W(v3_blend)(N0, N1, N2, b);
+  return !(W(v3_dot)(n, n) > 0.0f);
 }
 
 /* Phong's normal: the vertex normals interpolated and normalised; a zero
