@@ -54,4 +54,17 @@ kernel void W(probe_barycentrics)(global const float4* data, global float4* out,
   W(probe_store3)(out, base, count, W(ray_barycentrics)(o, d, P0, P1, P2, W(is_sliver)(P0, P1, P2)));
 }
 
+/* Phong's normal as shade_x8.cl forms it: the face normal read only when
+ * normal_degenerate says some lane needs it. data per case: N0 N1 N2 b face,
+ * back (x ≠ 0: a back face). */
+kernel void W(probe_shading_normal)(global const float4* data, global float4* out, uint count) {
+  const uint base = CLS_WIDTH * get_global_id(0);
+  if (base >= count) return;
+  vec3_t N0 = W(probe_load3)(data, base, count, 6, 0), N1 = W(probe_load3)(data, base, count, 6, 1),
+         N2 = W(probe_load3)(data, base, count, 6, 2), b = W(probe_load3)(data, base, count, 6, 3);
+  vec3_t face = ANY(W(normal_degenerate)(N0, N1, N2, b)) ? W(probe_load3)(data, base, count, 6, 4) : N0;
+  mask_t back = W(probe_load3)(data, base, count, 6, 5).x != 0.0f;
+  W(probe_store3)(out, base, count, W(shading_normal)(N0, N1, N2, b, face, back));
+}
+
 #include "width_end.h"

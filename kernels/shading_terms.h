@@ -231,13 +231,14 @@ CLS_INLINE real_t W(material_threshold_bound)(const W(ClsMaterialInputs)* m) {
 #endif
 
 /* Phong: (R·V)^n with R = 2N(N·L) - L. `used`: the lanes whose value is
- * added (the others add 0·spec, exactly +0). At width 8, when no used lane
- * has R·V > 0 (x^n is 0 there, n ≠ 0) the power is skipped: the same sums
- * bit for bit, fewer powers (docs/performance.md, "Shading throughput"). */
+ * added (the others add 0·spec, exactly +0). With LIGHT_CULL at width 8,
+ * when no used lane has R·V > 0 (x^n is 0 there, n ≠ 0) the power is
+ * skipped: the same sums bit for bit (LightCullTwin), fewer powers
+ * (docs/performance.md, "Shading throughput"). */
 CLS_INLINE real_t W(phong_specular)(vec3_t N, vec3_t L, vec3_t V, real_t NoL, real_t n, mask_t used) {
   vec3_t R = W(v3_sub)(W(v3_scale)(N, 2.0f * NoL), L);
   real_t RoV = fmax(W(v3_dot)(R, V), 0.0f);
-  if (!CLS_SCALAR && !ANY(used & ((RoV > 0.0f) | (n == 0.0f)))) return (real_t)(0.0f);
+  if (LIGHT_CULL && !CLS_SCALAR && !ANY(used & ((RoV > 0.0f) | (n == 0.0f)))) return (real_t)(0.0f);
   return W(power)(RoV, n);
 }
 

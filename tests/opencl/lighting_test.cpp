@@ -676,6 +676,66 @@ TEST_P(BarycentricTwin, RayPlaneIntersection) {
 }
 
 
+// Phong's normal (shading_normal with normal_degenerate deciding whether the
+// face normal is read, as shade_x8.cl does) against a double computation:
+// random vertex normals and barycentrics, front and back faces, and every
+// 13th case an interpolated normal that is exactly zero (N1 = -N0 halfway),
+// where SPEC §4's face normal must come out unchanged. At width 8 such lanes
+// share groups with ordinary ones.
+class ShadingNormalTwin : public ::testing::TestWithParam<bool> {};
+
+TEST_P(ShadingNormalTwin, InterpolatedOrFaceNormal) {
+  const bool simd = GetParam();
+  cl::Program prog = probe_program(Scene{});
+  std::mt19937 rng(23);
+  const size_t n = 4001;  // no multiple of 8: the last group is partial
+  std::vector<cls_float4> data;
+  std::vector<glm::dvec3> expect;
+  std::vector<bool> degenerate;
+  for (size_t i = 0; i < n; ++i) {
+    glm::dvec3 N0 = to_float(random_unit(rng)), N1 = to_float(random_unit(rng)), N2 = to_float(random_unit(rng));
+    glm::dvec3 face = to_float(random_unit(rng));
+    double a = uniform(rng, 0, 1), b = uniform(rng, 0, 1 - a);
+    glm::dvec3 w = to_float(glm::dvec3(1 - a - b, a, b));
+    const bool zero = i % 13 == 5;
+    if (zero) {
+      N1 = -N0;
+      w = glm::dvec3(0.5, 0.5, 0);
+    }
+    const bool back = i % 3 == 0;
+    const glm::dvec3 sum = w.x * N0 + w.y * N1 + w.z * N2;
+    glm::dvec3 N = glm::dot(sum, sum) > 0 ? glm::normalize(sum) : face;
+    expect.push_back(back ? -N : N);
+    degenerate.push_back(zero);
+    for (auto& v : {N0, N1, N2, w, face}) data.push_back(f4(v));
+    data.push_back(f4(glm::dvec3(back ? 1 : 0, 0, 0)));
+  }
+  cl::Kernel k(prog, probe_name("probe_shading_normal", simd).c_str());
+  cl::Buffer bd = buffer_of(data), out = output_buffer<cls_float4>(n);
+  k.setArg(0, bd); k.setArg(1, out); k.setArg(2, uint32_t(n));
+  run_1d(k, work_items(n, simd));
+  auto got = read_back<cls_float4>(out, n);
+  double worst = 0;
+  size_t faces = 0;
+  for (size_t i = 0; i < n; ++i) {
+    const glm::dvec3 g(got[i].x, got[i].y, got[i].z);
+    const double err = glm::length(g - expect[i]);
+    if (degenerate[i]) {
+      ++faces;
+      EXPECT_EQ(err, 0.0) << "case " << i << ": the face normal, unchanged";
+    } else {
+      EXPECT_LE(err, 1e-6) << "case " << i;
+    }
+    worst = std::max(worst, err);
+  }
+  EXPECT_GT(faces, n / 20);
+  std::printf("[shading normal%s] %zu normals, %zu face fallbacks, largest error %.3g (tolerance 1e-6; fallbacks exact)\n",
+              simd ? " x8" : "", n, faces, worst);
+}
+
+INSTANTIATE_TEST_SUITE_P(Widths, ShadingNormalTwin, ::testing::Bool(),
+                         [](const auto& info) { return std::string(info.param ? "W8" : "W1"); });
+
 // Slivers (height/longest edge 1e-7 … 1e-4): float cannot resolve their
 // plane, so the kernels take the point on the longest edge nearest the ray
 // (kernels/shading_terms.h). The point the barycentrics give must lie within
