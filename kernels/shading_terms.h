@@ -34,6 +34,8 @@
 #include "width_begin.h"
 /* Exits that pay only at width 1 (LIGHT_CULL's cheap tests). */
 #define CLS_EXITS (LIGHT_CULL && CLS_SCALAR)
+/* Skips that pay only at width 8 (LIGHT_CULL: the specular power). */
+#define CLS_SKIPS_W8 (LIGHT_CULL && !CLS_SCALAR)
 
 /* --- three lanes of vectors ------------------------------------------- */
 
@@ -238,7 +240,7 @@ CLS_INLINE real_t W(material_threshold_bound)(const W(ClsMaterialInputs)* m) {
 CLS_INLINE real_t W(phong_specular)(vec3_t N, vec3_t L, vec3_t V, real_t NoL, real_t n, mask_t used) {
   vec3_t R = W(v3_sub)(W(v3_scale)(N, 2.0f * NoL), L);
   real_t RoV = fmax(W(v3_dot)(R, V), 0.0f);
-  if (LIGHT_CULL && !CLS_SCALAR && !ANY(used & ((RoV > 0.0f) | (n == 0.0f)))) return (real_t)(0.0f);
+  if (CLS_SKIPS_W8 && !ANY(used & ((RoV > 0.0f) | (n == 0.0f)))) return (real_t)(0.0f);
   return W(power)(RoV, n);
 }
 
@@ -607,4 +609,5 @@ CLS_INLINE uint_t W(map_encode)(constant ClsFrame* frame, vec3_t I) {
 }
 
 #undef CLS_EXITS
+#undef CLS_SKIPS_W8
 #include "width_end.h"
