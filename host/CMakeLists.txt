@@ -111,7 +111,7 @@ add_custom_command(
 # one file per pass (named after its kernel file) and the renderer.
 clshade_library(clshade_opencl opencl/runtime.cpp opencl/program_cache.cpp
   opencl/kernel_source.cpp opencl/specialisation.cpp opencl/device_records.cpp opencl/detail_copies.cpp opencl/device_scene.cpp
-  opencl/frame_buffers.cpp opencl/raster_stream.cpp opencl/shadow_bvh.cpp opencl/shadow_geometry.cpp
+  opencl/frame_buffers.cpp opencl/raster_stream.cpp opencl/tile_record.cpp opencl/shadow_bvh.cpp opencl/shadow_geometry.cpp
   opencl/layer_records.cpp opencl/passes/layers.cpp opencl/passes/screen_door.cpp
   opencl/passes/pass.cpp opencl/passes/vertex_stage.cpp opencl/passes/polygon_stage.cpp opencl/passes/setup.cpp
   opencl/passes/tile_offsets.cpp opencl/passes/raster.cpp opencl/passes/details.cpp opencl/passes/shade.cpp opencl/passes/output.cpp

@@ -97,6 +97,10 @@ typedef int32_t cls_int;
 #define CLS_SUBPIXEL_ONE 16384
 #define CLS_GUARD_PIXELS 8192
 #define CLS_BACKGROUND_KEY 0xFFFFFFFFFFFFFFFFul
+/* The tile record (raster.cl): one uint per screen tile of side `tile`, row
+ * by row; a tile is drawn this frame when it holds the frame's stamp. */
+#define CLS_TILES_X(width, tile) (((width) + (tile) - 1) / (tile))
+#define CLS_TILE_INDEX(width, tile, tx, ty) ((ty) * CLS_TILES_X(width, tile) + (tx))
 
 typedef struct CLS_ALIGN16 {
   cls_float4 position;    /* xyz: point and spot */

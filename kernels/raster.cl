@@ -130,6 +130,13 @@ CLS_INLINE void raster_rect(const ClsSetup* s, const ClsSetup* plane, int x0, in
   }
 }
 
+/* The screen tile of a triangle's k-th pair: setup counted its tiles row by
+ * row over its box. */
+CLS_INLINE int2 pair_tile(const ClsSetup* s, uint k) {
+  int tx0 = s->bx0 / TILE, ty0 = s->by0 / TILE, tw = s->bx1 / TILE - tx0 + 1;
+  return (int2)(tx0 + (int)(k % (uint)tw), ty0 + (int)(k / (uint)tw));
+}
+
 /* Pair g of the stream: its triangle's centres in its tile, into vis (or,
  * with a layer target, into that target's layers). */
 CLS_INLINE void raster_pair(uint g, global const ClsSetup* setup, global const uint* offsets,
@@ -139,8 +146,8 @@ CLS_INLINE void raster_pair(uint g, global const ClsSetup* setup, global const u
   /* the triangle whose range of pairs holds g (the host's scan wrote it) */
   uint t = pair_triangle[g], k = g - offsets[t];
   ClsSetup s = setup[t];
-  int tx0 = s.bx0 / TILE, ty0 = s.by0 / TILE, tw = s.bx1 / TILE - tx0 + 1;
-  int tx = tx0 + (int)(k % (uint)tw), ty = ty0 + (int)(k / (uint)tw);
+  int2 tile = pair_tile(&s, k);
+  int tx = tile.x, ty = tile.y;
   int rx0 = max(s.bx0, tx * TILE), ry0 = max(s.by0, ty * TILE);
   int rx1 = min(s.bx1, tx * TILE + TILE - 1), ry1 = min(s.by1, ty * TILE + TILE - 1);
   int width = frame->width;
@@ -163,19 +170,40 @@ CLS_INLINE void raster_pair(uint g, global const ClsSetup* setup, global const u
   }
 }
 
+/* The tile record (CLS_TILE_DRAWN): a tile some pair falls in gets this
+ * frame's stamp, so shade and the clear skip the others without reading
+ * their keys, and no one ever has to reset the record. Marked per pair, not
+ * per covered centre: a marked tile may still show only background (its keys
+ * say so), an unmarked one certainly does. Every writer stores the same
+ * value; the read first keeps the atomic off the common path. */
 kernel void raster_tiles(global const ClsSetup* setup, global const uint* offsets, global const uint* pair_triangle,
                          uint num_pairs, global const float4* clip, global const ClsTriangle* triangles,
-                         constant ClsFrame* frame, global ulong* vis) {
+                         constant ClsFrame* frame, global ulong* vis, global uint* tile_drawn, uint stamp) {
   uint g = get_global_id(0);
   if (g >= num_pairs) return;
+  uint t = pair_triangle[g];
+  ClsSetup s = setup[t];
+  int2 tile = pair_tile(&s, g - offsets[t]);
+  global uint* mark = tile_drawn + CLS_TILE_INDEX(frame->width, TILE, tile.x, tile.y);
+  if (*mark != stamp) atomic_xchg(mark, stamp);
   raster_pair(g, setup, offsets, pair_triangle, clip, triangles, frame, vis CLS_LAYER_TARGET_ARG(0) CLS_DOOR_ARG(0));
 }
 
-kernel void clear_visibility(global ulong* vis, uint count) {
+/* vis ← background (0 when counting coverage) in every tile the previous
+ * frame marked with `drawn` (the only ones raster, door_raster and details can
+ * have left keys in), or everywhere when `drawn` is 0 (the first frame). One
+ * work-item per pixel. */
+kernel void clear_visibility(global ulong* vis, uint count, global const uint* tile_drawn, uint drawn,
+                             constant ClsFrame* frame) {
   uint p = get_global_id(0);
+  if (p >= count) return;
+  if (drawn != 0u) {
+    uint w = (uint)frame->width;
+    if (tile_drawn[CLS_TILE_INDEX(w, (uint)TILE, (p % w) / TILE, (p / w) / TILE)] != drawn) return;
+  }
 #if RASTER_COVERAGE_COUNT
-  if (p < count) vis[p] = 0;
+  vis[p] = 0;
 #else
-  if (p < count) vis[p] = CLS_BACKGROUND_KEY;
+  vis[p] = CLS_BACKGROUND_KEY;
 #endif
 }

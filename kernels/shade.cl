@@ -170,11 +170,15 @@ CLS_INLINE float3 shade_visible(uint t, int i, int j, cls_shadow_w1 shadow, floa
   return (float3)(I.x, I.y, I.z);
 }
 
-kernel void shade_pixels(CLS_SHADE_PARAMS) {
+/* tile_drawn, drawn: raster's tile record and this frame's stamp; a pixel of
+ * a tile no pair fell in is background without reading its key. */
+kernel void shade_pixels(CLS_SHADE_PARAMS, global const uint* tile_drawn, uint drawn) {
   uint p = get_global_id(0);
   int width = frame->width;
   if (p >= (uint)(width * frame->height)) return;
-  ulong key = vis[p];
+  const uint w = (uint)width;
+  const bool drawn_tile = tile_drawn[CLS_TILE_INDEX(w, (uint)TILE, (p % w) / TILE, (p / w) / TILE)] == drawn;
+  const ulong key = drawn_tile ? vis[p] : CLS_BACKGROUND_KEY;
 #if SHADE_CLEARS_VISIBILITY
   /* ready for the next frame, no separate clear pass; background keys are
    * left alone, which spares most of the write traffic */

@@ -279,7 +279,23 @@ CLS_INLINE vec3_w8 shade_lanes_x8(const uint* tri, const int* background, int8 p
   return I;
 }
 
-kernel void shade_pixels_x8(CLS_SHADE_PARAMS) {
+/* n ≤ 8 background pixels from p0 on: the colour encoded once, one store of 8. */
+CLS_INLINE void store_background_x8(constant ClsFrame* frame, CLS_SHADE_OUTPUT, size_t p0, int n) {
+  float4 bg = frame->background;
+#if SHADE_OUTPUT_LDR
+  uint c = as_uint(map_encode_pixel(frame, bg.xyz));
+  if (n == 8) {
+    vstore8((uint8)(c), 0, (global uint*)(out + p0));
+    return;
+  }
+  for (int k = 0; k < n; ++k) ((global uint*)out)[p0 + k] = c;
+#else
+  for (int k = 0; k < n; ++k) out[p0 + k] = (float4)(bg.xyz, 0.0f);
+#endif
+}
+
+/* tile_drawn, drawn: raster's tile record and this frame's stamp. */
+kernel void shade_pixels_x8(CLS_SHADE_PARAMS, global const uint* tile_drawn, uint drawn) {
   const int W = frame->width, H = frame->height;
   const int per_row = (W + 7) / 8;
   const int g = (int)get_global_id(0);
@@ -287,6 +303,15 @@ kernel void shade_pixels_x8(CLS_SHADE_PARAMS) {
   if (j >= H) return;
   const int i0 = (g % per_row) * 8, n = min(8, W - i0);
   const size_t p0 = (size_t)j * W + i0;
+#if SKIP_BACKGROUND
+  /* no pair fell in the tile (or tiles) of these 8 pixels: background, and
+   * their keys, background too, are not even read (86 % of the dragon's) */
+  if (tile_drawn[CLS_TILE_INDEX(W, TILE, i0 / TILE, j / TILE)] != drawn &&
+      tile_drawn[CLS_TILE_INDEX(W, TILE, (i0 + n - 1) / TILE, j / TILE)] != drawn) {
+    store_background_x8(frame, out, p0, n);
+    return;
+  }
+#endif
   uint tri[8];
   int any_shown = 0, background[8];
   for (int k = 0; k < 8; ++k) {
@@ -302,14 +327,8 @@ kernel void shade_pixels_x8(CLS_SHADE_PARAMS) {
   }
   float4 bg = frame->background;
 #if SKIP_BACKGROUND
-  if (!any_shown) { /* all background: the common case at the image's edges */
-    for (int k = 0; k < n; ++k) {
-#if SHADE_OUTPUT_LDR
-      out[p0 + k] = map_encode_pixel(frame, bg.xyz);
-#else
-      out[p0 + k] = (float4)(bg.xyz, 0.0f);
-#endif
-    }
+  if (!any_shown) { /* all background: the common case in a drawn tile too */
+    store_background_x8(frame, out, p0, n);
     return;
   }
 #else

@@ -152,7 +152,7 @@ int cmd_render(const CommonOptions& o, const std::string& out_path, const std::s
   rep.shadows = last.shadows;
   rep.textures = last.textures;
   if (!last.rgba8.empty())
-    write_image_8bit(out_path, last.width, last.height, rgb_from_rgba(last.rgba8));
+    write_image_8bit(out_path, last.width, last.height, rgb_from_rgba(last.rgba8.data(), last.rgba8.size()));
   else
     write_image(out_path, last.linear, scene.image);
   if (!report_path.empty()) write_report(report_path, rep);

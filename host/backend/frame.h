@@ -4,6 +4,7 @@
 #include <optional>
 #include <string>
 #include <vector>
+#include "backend/pixel_bytes.h"
 #include "image/image.h"
 
 namespace clshade {
@@ -56,7 +57,7 @@ struct TextureReport {
 struct Frame {
   Image linear;                  // unmapped linear RGB (SPEC §2, before the output mapping)
   int width = 0, height = 0;
-  std::vector<uint8_t> rgba8;    // mapped and encoded RGBA8 (alpha 255), when a backend made it
+  PixelBytes rgba8;              // mapped and encoded RGBA8 (alpha 255), when a backend made it (maybe lent)
   std::vector<PassTime> passes;  // in execution order
   std::optional<LayerStats> layers;  // scenes with transparent layers, where the backend counts them
   std::vector<ShadowStats> shadows;  // per shadowed light, in the scene's order of lights

@@ -70,9 +70,11 @@ std::vector<uint8_t> encode_8bit(const Image& mapped, Encoding encoding) {
   return bytes;
 }
 
-std::vector<uint8_t> rgb_from_rgba(const std::vector<uint8_t>& rgba) {
-  std::vector<uint8_t> rgb(rgba.size() / 4 * 3);
-  for (size_t p = 0, n = rgba.size() / 4; p < n; ++p)
+std::vector<uint8_t> rgb_from_rgba(const std::vector<uint8_t>& rgba) { return rgb_from_rgba(rgba.data(), rgba.size()); }
+
+std::vector<uint8_t> rgb_from_rgba(const uint8_t* rgba, size_t bytes) {
+  std::vector<uint8_t> rgb(bytes / 4 * 3);
+  for (size_t p = 0, n = bytes / 4; p < n; ++p)
     for (int c = 0; c < 3; ++c) rgb[3 * p + c] = rgba[4 * p + c];
   return rgb;
 }

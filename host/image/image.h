@@ -29,5 +29,6 @@ std::vector<uint8_t> encode_8bit(const Image& mapped, Encoding encoding);
 double srgb_encode(double linear);
 // RGBA8 (a backend's frame) → RGB8 (what the image writers take): alpha dropped.
 std::vector<uint8_t> rgb_from_rgba(const std::vector<uint8_t>& rgba);
+std::vector<uint8_t> rgb_from_rgba(const uint8_t* rgba, size_t bytes);
 
 }  // namespace clshade

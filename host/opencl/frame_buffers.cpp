@@ -7,7 +7,8 @@
 
 namespace clshade::cl_runtime {
 
-FrameBuffers::FrameBuffers(cl::Context& ctx, const DeviceScene& s, const Features& f) {
+FrameBuffers::FrameBuffers(cl::Context& ctx, const DeviceScene& s, const Features& f)
+    : tiles(ctx, s.width, s.height, f.options.tile) {
   const size_t nv = std::max<uint32_t>(1, s.vertices), np = std::max<uint32_t>(1, s.polygons);
   clip = cl::Buffer(ctx, CL_MEM_READ_WRITE, sizeof(cls_float4) * nv);
   vertex_lit = cl::Buffer(ctx, CL_MEM_READ_WRITE, sizeof(cls_float4) * f.vertex_lit_stride() * (f.lights_vertices() ? nv : 1));

@@ -6,6 +6,7 @@
 
 #include "opencl/device_scene.h"
 #include "opencl/specialisation.h"
+#include "opencl/tile_record.h"
 
 namespace clshade::cl_runtime {
 
@@ -19,6 +20,7 @@ struct FrameBuffers {
   cl::Buffer poly_colour;
   cl::Buffer vis;          // ulong per pixel (depth bits << 32 | triangle): clear, raster → shade
   bool vis_clear = false;  // vis holds background everywhere (shade cleared it): clear can skip
+  TileRecord tiles;        // per screen tile, the last frame that drew in it: raster → shade, clear
   cl::Buffer hdr;          // float4 per pixel, linear: shade → image_max, map_encode, readback
   cl::Buffer ldr;          // uchar4 per pixel, RGBA8: shade or map_encode → readback
   cl::Buffer partial;      // float per work-group of image_max: image_max → image_max_host

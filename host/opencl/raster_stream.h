@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "opencl/passes/pass.h"
+#include "opencl/tile_record.h"
 
 namespace clshade::cl_runtime {
 
@@ -49,6 +50,7 @@ class RasterStream {
   cl::Buffer pair_triangle;   // uint per pair: tile_offsets → raster (grown on demand)
   size_t pair_capacity = 0;
   uint32_t pairs = 0;         // this frame's pairs (tile_offsets → raster)
+  TileRecord* tile_record = nullptr;  // the target's (raster marks it); the opaque stream's is FrameBuffers::tiles
   // What its setup and tile_offsets time under (a second stream's differ).
   const char* setup_name = "setup";
   const char* tile_offsets_name = "tile_offsets";

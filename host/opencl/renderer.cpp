@@ -52,6 +52,7 @@ struct OpenCLRenderer::Impl {
                RasterInput{buffers.clip, scene.positions, scene.triangles_buffer, scene.objects, scene.frame,
                            scene.triangles},
                buffers.vis) {
+    stream.tile_record = &buffers.tiles;
     if (ShadowVolumesPass::enabled(features)) volumes = std::make_unique<ShadowVolumeScene>(r.context, s, g, features);
     if (features.casts_shadow_rays()) shadow_rays = std::make_unique<DeviceShadowRays>(r.context, s, g, features);
     if (features.has_layers()) layers = std::make_unique<DeviceLayers>(r.context, s, scene, buffers.clip);

@@ -120,7 +120,7 @@ class Runner {
         write_image(job.output, renderer->render(FrameOutput::Linear).linear, job.scene.image);
       } else {
         const Frame f = renderer->render(FrameOutput::Rgba8);
-        write_image_8bit(job.output, f.width, f.height, rgb_from_rgba(f.rgba8));
+        write_image_8bit(job.output, f.width, f.height, rgb_from_rgba(f.rgba8.data(), f.rgba8.size()));
       }
     } catch (const std::bad_alloc&) {
       r.status = JobStatus::Failed;

@@ -19,10 +19,12 @@ void ShadePass::enqueue(FrameContext& frame) {
     const DeviceTextures& t = textures_;
     set_args(kernel_, b.vis, s.positions, s.normals, b.clip, s.triangles_buffer, s.objects, s.materials, s.lights,
              s.frame, b.poly_colour, s.poly_normals, b.vertex_lit, stream_.setup(), b.shadow_mask, t.object_space,
-             t.material_textures, t.textures, t.levels, t.texels, t.solids, t.bump_frames, t.uvs, out_);
+             t.material_textures, t.textures, t.levels, t.texels, t.solids, t.bump_frames, t.uvs, out_, b.tiles.buffer(),
+             b.tiles.stamp());
   } else {
     set_args(kernel_, b.vis, s.positions, s.normals, b.clip, s.triangles_buffer, s.objects, s.materials, s.lights,
-             s.frame, b.poly_colour, s.poly_normals, b.vertex_lit, stream_.setup(), b.shadow_mask, out_);
+             s.frame, b.poly_colour, s.poly_normals, b.vertex_lit, stream_.setup(), b.shadow_mask, out_,
+             b.tiles.buffer(), b.tiles.stamp());
   }
   if (eight_wide_)  // 8 pixels of a row per work-item
     frame.launch("shade", kernel_, size_t((s.width + 7) / 8) * s.height);
