@@ -95,6 +95,7 @@ set(CLSHADE_KERNELS
   kernels/screen_door.cl
   kernels/probes.cl
   kernels/texture_probes.cl
+  kernels/machine_probe.cl
 )
 set(EMBEDDED_KERNELS_CPP ${CMAKE_BINARY_DIR}/embedded_kernels.cpp)
 string(REPLACE ";" "|" CLSHADE_KERNELS_ARG "${CLSHADE_KERNELS}")
@@ -111,7 +112,7 @@ add_custom_command(
 # one file per pass (named after its kernel file) and the renderer.
 clshade_library(clshade_opencl opencl/runtime.cpp opencl/program_cache.cpp
   opencl/kernel_source.cpp opencl/specialisation.cpp opencl/device_records.cpp opencl/detail_copies.cpp opencl/device_scene.cpp
-  opencl/frame_buffers.cpp opencl/raster_stream.cpp opencl/tile_record.cpp opencl/shadow_bvh.cpp opencl/shadow_geometry.cpp
+  opencl/frame_buffers.cpp opencl/raster_stream.cpp opencl/tile_record.cpp opencl/machine_probe.cpp opencl/shadow_bvh.cpp opencl/shadow_geometry.cpp
   opencl/layer_records.cpp opencl/passes/layers.cpp opencl/passes/screen_door.cpp
   opencl/passes/pass.cpp opencl/passes/vertex_stage.cpp opencl/passes/polygon_stage.cpp opencl/passes/setup.cpp
   opencl/passes/tile_offsets.cpp opencl/passes/raster.cpp opencl/passes/details.cpp opencl/passes/shade.cpp opencl/passes/output.cpp
@@ -140,7 +141,7 @@ target_sources(clshade_app PRIVATE app/batch/batch_command.cpp app/batch/manifes
   app/batch/progress.cpp app/batch/summary.cpp app/batch/contact_sheet.cpp)
 # clshade bench (docs/performance.md).
 target_sources(clshade_app PRIVATE app/bench/bench_command.cpp app/bench/suite.cpp app/bench/runner.cpp
-  app/bench/results.cpp)
+  app/bench/results.cpp app/bench/floors.cpp)
 # clshade mesh (docs/meshtool.md).
 target_sources(clshade_app PRIVATE app/meshtool/mesh_command.cpp app/meshtool/tool.cpp app/meshtool/shading.cpp
   app/meshtool/vertex_layout.cpp app/meshtool/vertex_shadows.cpp app/meshtool/vertex_textures.cpp

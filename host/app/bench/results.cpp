@@ -84,6 +84,10 @@ std::string results_json(const BenchResults& r) {
   j["machine"] = r.machine;
   j["device"] = r.device;
   j["runs"] = r.runs;
+  if (r.ceiling.copy_gbs > 0)
+    j["machine_ceiling"] = {{"fma_w8_gflops", r.ceiling.fma_w8_gflops}, {"fma_w16_gflops", r.ceiling.fma_w16_gflops},
+                            {"copy_gbs", r.ceiling.copy_gbs}, {"fill_gbs", r.ceiling.fill_gbs},
+                            {"method", r.ceiling.method}};
   j["variants"] = ojson::array();
   for (const BenchVariant& v : r.variants)
     j["variants"].push_back({{"name", v.name}, {"description", v.description}, {"disables", v.disables}});
@@ -115,6 +119,10 @@ std::string results_json(const BenchResults& r) {
       x["setup_ms"] = row.setup_ms;
       x["passes"] = ojson::object();
       for (const auto& [n, ms] : row.passes) x["passes"][n] = ms;
+      if (!row.floors.empty()) {
+        x["floors"] = ojson::object();
+        for (const auto& [n, ms] : row.floors) x["floors"][n] = ms;
+      }
       if (row.has_error) {
         x["error"] = {{"all", error_stats_json(row.all)}, {"smooth", error_stats_json(row.smooth)},
                       {"worst_smooth_8bit", row.worst_smooth_8bit}};
@@ -165,6 +173,11 @@ std::string results_markdown(const BenchResults& r) {
                     r.runs);
   md += "- error: against the double-precision host reference, on mapped values in [0, 1] (`clshade check`'s "
         "metrics); \"smooth\" excludes pixels at or next to discontinuities\n";
+  if (r.ceiling.copy_gbs > 0)
+    md += fmt::format("- machine ceiling: FP32 FMA {:.1f} GFLOP/s on float8 (the 8-wide kernels' width), {:.1f} on "
+                      "float16; memory {:.1f} GB/s copying (read + written), {:.1f} GB/s filling ({})\n",
+                      r.ceiling.fma_w8_gflops, r.ceiling.fma_w16_gflops, r.ceiling.copy_gbs, r.ceiling.fill_gbs,
+                      md_escape(r.ceiling.method));
   for (const BenchRow& row : r.rows)
     if (row.renderer == "llvmpipe" && row.failure.empty()) {
       md += fmt::format("- peer: Mesa `{}` through OpenGL, `LP_NUM_THREADS=2`, same scene, same run\n",
@@ -244,8 +257,20 @@ std::string results_markdown(const BenchResults& r) {
       md += ran ? fmt::format(" {:.2f} |", pass_ms(*row, n)) : " – |";
     }
     md += "\n";
+    if (row->floors.empty()) continue;
+    double floor_sum = 0;
+    for (const auto& [fn, ms] : row->floors) floor_sum += ms;
+    md += fmt::format("| ↳ floor | {:.2f} |", floor_sum);
+    for (const auto& n : pass_names) {
+      const auto f = std::find_if(row->floors.begin(), row->floors.end(), [&](const auto& x) { return x.first == n; });
+      md += f != row->floors.end() ? fmt::format(" {:.2f} |", f->second) : " |";
+    }
+    md += "\n";
   }
-  md += "\n– : the pass does not run for this scene (its kernel is not even built).\n";
+  md += "\n– : the pass does not run for this scene (its kernel is not even built). ↳ floor: the least time the "
+        "pass's bytes take at the measured copy bandwidth (shade: or its FLOPs at the float8 FMA peak, whichever is "
+        "longer; docs/performance.md, \"Fixed costs per frame\", says what is counted); the frame column sums the "
+        "floors stated; blank: no floor stated for that pass.\n";
 
   // Skipping.
   md += "\n## What skipping saves\n\nHidden fragments: triangles rasterized at pixel centres against the pixels "

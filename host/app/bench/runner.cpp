@@ -17,6 +17,8 @@
 #include "verify/reference_comparison.h"
 #include "reference/renderer.h"
 #include "app/report.h"
+#include "app/bench/floors.h"
+#include "opencl/runtime.h"
 #include "base/subprocess.h"
 #include "base/timing.h"
 
@@ -93,6 +95,26 @@ void set_error(BenchRow& row, const ReferenceComparison& c) {
   row.worst_smooth_8bit = c.worst_smooth_8bit;
 }
 
+// What a frame of the case must do (floors.h): the shading cost per
+// covered pixel is the objects' models and the lights', weighted by triangles.
+FrameWork frame_work(const Scene& scene, const SceneGeometry& g, const BenchCaseInfo& info) {
+  FrameWork w;
+  w.vertices = double(g.vertices.size());
+  w.triangles = double(g.triangles.size());
+  w.polygons = double(g.polygons.size());
+  w.pixels = double(info.width) * info.height;
+  w.covered = info.covered_pixels;
+  double flops = 0, weight = 0;
+  for (size_t k = 0; k < g.objects.size() && k < scene.objects.size(); ++k) {
+    const Shading s = scene.objects[k].shading;
+    const char* model = s == Shading::Flat ? "flat" : s == Shading::Gouraud ? "gouraud" : "phong";
+    flops += g.objects[k].triangle_count * shade_flops_per_pixel(model, int(scene.lights.size()));
+    weight += g.objects[k].triangle_count;
+  }
+  w.shade_flops_per_pixel = weight > 0 ? flops / weight : 0;
+  return w;
+}
+
 class Runner {
  public:
   Runner(const BenchSuite& suite, const BenchOptions& o) : suite_(suite), o_(o) {
@@ -106,6 +128,13 @@ class Runner {
     results_.machine = machine_description();
     backend_ = open_backend("opencl", o_.device);
     results_.device = backend_->device();
+    if (o_.measure_ceiling) {
+      cl_runtime::Runtime rt = cl_runtime::open_runtime(o_.device);
+      results_.ceiling = cl_runtime::measure_machine_ceiling(rt);
+      const auto& m = results_.ceiling;
+      log(fmt::format("machine: FMA {:.1f} GFLOP/s on float8, {:.1f} on float16; copy {:.1f} GB/s, fill {:.1f} GB/s",
+                      m.fma_w8_gflops, m.fma_w16_gflops, m.copy_gbs, m.fill_gbs));
+    }
     for (const auto& v : suite_.variants)
       for (const BenchCase* c : cases)
         if (std::find(c->variants.begin(), c->variants.end(), v.name) != c->variants.end()) {
@@ -207,6 +236,9 @@ class Runner {
       row.frame_min_ms = *std::min_element(times.begin(), times.end());
       row.frame_max_ms = *std::max_element(times.begin(), times.end());
       row.passes = median_passes(frames);
+      std::vector<std::string> names;
+      for (const auto& pass : row.passes) names.push_back(pass.first);
+      row.floors = pass_floors(names, frame_work(scene, geometry, info), results_.ceiling);
       const Frame linear = renderer->render(FrameOutput::Linear);
       set_error(row, compare_with_reference(reference_scene(c), geometry, reference, linear.linear));
     } catch (const std::exception& e) {

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "app/bench/suite.h"
+#include "opencl/machine_probe.h"
 #include "verify/compare.h"
 
 namespace clshade {
@@ -22,6 +23,7 @@ struct BenchRow {
   int runs = 0;
   double frame_ms = 0, frame_min_ms = 0, frame_max_ms = 0;  // median, fastest, slowest warm frame
   std::vector<std::pair<std::string, double>> passes;      // per-pass medians
+  std::vector<std::pair<std::string, double>> floors;      // per pass with a stated floor (floors.h), ms
   double setup_ms = 0;         // build (or program cache) and upload
   bool has_error = false;
   ErrorStats all, smooth;
@@ -47,6 +49,7 @@ struct BenchResults {
   std::vector<BenchCaseInfo> cases;
   std::vector<BenchRow> rows;
   std::vector<BenchVariant> variants;           // those used, for the legend
+  cl_runtime::MachineCeiling ceiling;           // measured once per run (machine_probe.h); zeros: not measured
 };
 
 struct BenchOptions {
@@ -55,6 +58,7 @@ struct BenchOptions {
   std::string peer_threads = "2";  // LP_NUM_THREADS for the peer
   std::string work_dir;        // where effective scenes and peer reports go
   int runs = 0;                // 0: the suite's
+  bool measure_ceiling = true; // the machine's FMA peak and bandwidth first, for the passes' floors
   std::function<void(const std::string&)> log;  // one line per measurement
 };
 
