@@ -161,6 +161,19 @@ std::vector<uint64_t> OpenCLRenderer::shadow_masks() {
   return v;
 }
 
+std::vector<bool> OpenCLRenderer::drawn_tiles() {
+  const TileRecord& t = impl_->buffers.tiles;
+  std::vector<uint32_t> stamps(t.tiles());
+  try {
+    impl_->rt.queue.enqueueReadBuffer(t.buffer(), CL_TRUE, 0, sizeof(uint32_t) * stamps.size(), stamps.data());
+  } catch (const cl::Error& e) {
+    throw RenderError("reading the tile record: " + describe(e));
+  }
+  std::vector<bool> drawn(stamps.size());
+  for (size_t k = 0; k < stamps.size(); ++k) drawn[k] = t.stamp() != 0 && stamps[k] == t.stamp();
+  return drawn;
+}
+
 Frame OpenCLRenderer::render(FrameOutput output) {
   Impl& m = *impl_;
   Frame frame;

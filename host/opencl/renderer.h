@@ -44,6 +44,9 @@ class OpenCLRenderer {
   // point is in shadow for the k-th shadowed light, k < 64 (FrameBuffers::shadow_mask, both planes);
   // empty when the scene has no shadowed light.
   std::vector<uint64_t> shadow_masks();
+  // Tests: per screen tile (row by row, of the kernels' tile size), whether
+  // the last frame's raster marked it drawn (passes/raster.h's tile record).
+  std::vector<bool> drawn_tiles();
   size_t triangle_count() const;
 
  private:
