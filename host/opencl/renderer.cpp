@@ -52,6 +52,7 @@ struct OpenCLRenderer::Impl {
                RasterInput{buffers.clip, scene.positions, scene.triangles_buffer, scene.objects, scene.frame,
                            scene.triangles},
                buffers.vis) {
+    stream.tile_record = &buffers.tiles;
     if (ShadowVolumesPass::enabled(features)) volumes = std::make_unique<ShadowVolumeScene>(r.context, s, g, features);
     if (features.casts_shadow_rays()) shadow_rays = std::make_unique<DeviceShadowRays>(r.context, s, g, features);
     if (features.has_layers()) layers = std::make_unique<DeviceLayers>(r.context, s, scene, buffers.clip);
@@ -187,6 +188,19 @@ std::vector<uint64_t> OpenCLRenderer::shadow_masks() {
   std::vector<uint64_t> v(n);
   for (size_t p = 0; p < n; ++p) v[p] = lo[p] | (hi.empty() ? 0 : uint64_t(hi[p]) << 32);
   return v;
+}
+
+std::vector<bool> OpenCLRenderer::drawn_tiles() {
+  const TileRecord& t = impl_->buffers.tiles;
+  std::vector<uint32_t> stamps(t.tiles());
+  try {
+    impl_->rt.queue.enqueueReadBuffer(t.buffer(), CL_TRUE, 0, sizeof(uint32_t) * stamps.size(), stamps.data());
+  } catch (const cl::Error& e) {
+    throw RenderError("reading the tile record: " + describe(e));
+  }
+  std::vector<bool> drawn(stamps.size());
+  for (size_t k = 0; k < stamps.size(); ++k) drawn[k] = t.stamp() != 0 && stamps[k] == t.stamp();
+  return drawn;
 }
 
 Frame OpenCLRenderer::render(FrameOutput output) {
