@@ -109,15 +109,41 @@ std::vector<int> edge_multiplicity(const ShadowTopology& t, const std::vector<in
 }
 
 int volumes_containing(const ShadowTopology& t, const Light& light, const glm::dvec3& point) {
+  return count_volumes_at(t, light, point).volumes;
+}
+
+VolumeCount count_volumes_at(const ShadowTopology& t, const Light& light, const glm::dvec3& point) {
   const bool directional = light.type == LightType::Directional;
   const glm::dvec3 d = directional ? -light.direction : light.position - point;
-  int n = 0;
+  constexpr double kTie = 1e-6;  // far above double's rounding, far below anything a scene means
+  VolumeCount r;
   for (const ClsCaster& c : t.casters) {
-    const double s =
-        line_triangle(point, d, dvec(t.positions[c.a]), dvec(t.positions[c.b]), dvec(t.positions[c.c]));
-    if (s > 0 && (directional || s < 1)) ++n;
+    const glm::dvec3 a = dvec(t.positions[c.a]), b = dvec(t.positions[c.b]), cc = dvec(t.positions[c.c]);
+    const double s = line_triangle(point, d, a, b, cc);
+    if (s > 0 && (directional || s < 1)) ++r.volumes;
+    if (!r.clear) continue;
+    // the same test with the triangle grown and shrunk by the margin: a
+    // segment that meets one but not the other passes near its boundary
+    const glm::dvec3 e1 = b - a, e2 = cc - a, pv = glm::cross(d, e2);
+    const double det = glm::dot(e1, pv);
+    const double size = glm::length(e1) * glm::length(e2) * glm::length(d);
+    if (std::abs(det) <= kTie * size) {  // the segment (nearly) in the caster's plane
+      const glm::dvec3 n = glm::cross(e1, e2);
+      const double nn = glm::length(n);
+      const double far = directional ? 0 : std::abs(glm::dot(n, light.position - a));
+      if (nn > 0 && std::abs(glm::dot(n, point - a)) <= kTie * nn * glm::length(d) && far <= kTie * nn * glm::length(d))
+        r.clear = false;
+      continue;
+    }
+    const glm::dvec3 tv = point - a, qv = glm::cross(tv, e1);
+    const double u = glm::dot(tv, pv) / det, v = glm::dot(d, qv) / det, st = glm::dot(e2, qv) / det;
+    const bool inside_grown = u >= -kTie && v >= -kTie && u + v <= 1 + kTie;
+    const bool inside_shrunk = u > kTie && v > kTie && u + v < 1 - kTie;
+    const bool on_segment_grown = st > -kTie && (directional || st < 1 + kTie);
+    const bool on_segment_shrunk = st > kTie && (directional || st < 1 - kTie);
+    if (inside_grown && on_segment_grown && !(inside_shrunk && on_segment_shrunk)) r.clear = false;
   }
-  return n;
+  return r;
 }
 
 }  // namespace clshade::cl_runtime

@@ -46,4 +46,15 @@ std::vector<int> edge_multiplicity(const ShadowTopology& topology, const std::ve
 // contain the eye (docs/decisions.md).
 int volumes_containing(const ShadowTopology& topology, const Light& light, const glm::dvec3& point);
 
+// volumes_containing's count, and whether it is clear of ties: no caster's
+// boundary, plane or the light lies within a margin (1e-6 of the triangle's
+// barycentrics, of the segment's length) of the segment, so the count is the
+// exact one and the eye is not on a volume's boundary. z-fail counts over
+// the z-pass lists plus this count only when it is clear (docs/shadows.md).
+struct VolumeCount {
+  int volumes = 0;
+  bool clear = true;
+};
+VolumeCount count_volumes_at(const ShadowTopology& topology, const Light& light, const glm::dvec3& point);
+
 }  // namespace clshade::cl_runtime

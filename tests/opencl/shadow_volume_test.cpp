@@ -312,6 +312,12 @@ MaskDiff compare(const std::vector<uint32_t>& dev, const std::vector<uint32_t>& 
   return d;
 }
 
+// The kernels' z-fail as SPEC §7 words it: far caps, every polygon behind the points.
+ShadowVolumeOptions counted_zfail(ShadowVolumeOptions o = {}) {
+  o.zfail_from_eye = false;
+  return o;
+}
+
 const char* method_name(ShadowMethod m) {
   return m == ShadowMethod::ZPass ? "zpass" : m == ShadowMethod::ZFail ? "zfail" : "auto";
 }
@@ -323,6 +329,18 @@ std::vector<uint32_t> expect_exact(const char* what, Scene s, const SceneGeometr
   for (Light& l : s.lights) l.shadow_method = m;
   Rig rig(s, g);
   const std::vector<uint32_t> dev = rig.render();
+  if (m == ShadowMethod::ZFail) {
+    // z-fail counted from the eye (the z-pass lists plus the eye's volumes)
+    // is the kernels' count behind every point, bit for bit
+    Rig behind(s, g, counted_zfail());
+    EXPECT_EQ(behind.render(), dev) << what << ": z-fail from the eye against z-fail counted behind the points";
+    const ShadowTopology topo = build_shadow_topology(s, g);
+    for (const ShadowLightStats& st : rig.shadow->stats()) {
+      const bool clear = count_volumes_at(topo, s.lights[size_t(st.light)], s.camera.eye).clear;
+      EXPECT_EQ(st.from_eye, s.camera.projection == Projection::Perspective && clear) << what << ", light " << st.bit;
+    }
+    for (const ShadowLightStats& st : behind.shadow->stats()) EXPECT_FALSE(st.from_eye) << what;
+  }
   const std::vector<uint64_t> keys = rig.keys();
   const std::vector<uint32_t> host = exact_masks(s, g, keys);
   const int W = s.image.width, H = s.image.height;
@@ -478,6 +496,31 @@ TEST(ShadowVolume, EyeInsideAVolume) {
   EXPECT_GT(d.differ * 10, d.drawn) << "z-pass should be visibly wrong with the eye inside a volume";
 }
 
+// The segment from the eye to the light runs along the shared diagonal of a
+// roof's two triangles: the host's count of the eye's volumes is not clear
+// of ties (it meets both triangles), so z-fail counts behind the points.
+TEST(ShadowVolume, EyeOnATieCountsBehindThePoints) {
+  TestScene t;
+  t.scene = base_scene();
+  t.scene.camera.eye = {0, 1.2, 2.5};
+  t.scene.camera.target = {0, 0.3, -1};
+  t.scene.lights.push_back(point_light({0, 5, 1}));
+  add_mesh(t.scene, t.geometry, floor_quad(4, 0));
+  add_mesh(t.scene, t.geometry, soup(30, 0.3, 0.3, 1.2, 7));
+  const double z = 2.5 - 1.5 * (2 - 1.2) / 3.8;  // where the segment crosses y = 2
+  add_mesh(t.scene, t.geometry,
+           Mesh{{{-1, 2, z}, {0, 2, z + 1}, {1, 2, z}, {0, 2, z - 1}}, {{0, 1, 2}, {0, 2, 3}}, true});
+  const VolumeCount at = count_volumes_at(build_shadow_topology(t.scene, t.geometry), t.scene.lights[0],
+                                          t.scene.camera.eye);
+  EXPECT_FALSE(at.clear);
+  EXPECT_GT(at.volumes, 0);
+  expect_exact("eye on a tie, zfail", t.scene, t.geometry, ShadowMethod::ZFail);
+  VolumeCount off = count_volumes_at(build_shadow_topology(t.scene, t.geometry), t.scene.lights[0],
+                                     t.scene.camera.eye + glm::dvec3(0, 0, 0.3));  // through the upper triangle
+  EXPECT_TRUE(off.clear);
+  EXPECT_EQ(off.volumes, 1);
+}
+
 TEST(ShadowVolume, OrthographicCameraCountsZFail) {
   TestScene t = sphere_scene(point_light({1.5, 4, 1}));
   t.scene.camera.projection = Projection::Orthographic;
@@ -524,7 +567,7 @@ TEST(ShadowVolume, VolumesAreClosedAndSignsMatchTheHostTwin) {
   cases.push_back({"icosphere, directional", sphere_scene(directional_light({-0.4, -1, -0.3}))});
   cases.push_back({"soup, light inside", soup_scene(6, point_light({0.1, 1.0, 0.1}, ShadowMethod::ZFail))});
   for (Case& c : cases) {
-    Rig rig(c.t.scene, c.t.geometry);
+    Rig rig(c.t.scene, c.t.geometry, counted_zfail());  // with far caps: a closed surface
     rig.render();
     const std::vector<ClsShadowPolygon> polys = rig.shadow->last_polygons(runtime().queue);
     const ShadowTopology& topo = rig.volumes.topology;
@@ -578,9 +621,9 @@ TEST(ShadowVolume, DepthCullingChangesNoBit) {
   for (ShadowMethod m : {ShadowMethod::ZPass, ShadowMethod::ZFail}) {
     TestScene t = sphere_scene(point_light({1.5, 4, 1}, m));
     add_mesh(t.scene, t.geometry, soup(40, 0.3, 0.4, 1.8, 12));
-    ShadowVolumeOptions off;
+    ShadowVolumeOptions on = counted_zfail(), off = counted_zfail();  // z-fail: its own culling, before the points
     off.depth_cull = false;
-    Rig culled(t.scene, t.geometry), all(t.scene, t.geometry, off);
+    Rig culled(t.scene, t.geometry, on), all(t.scene, t.geometry, off);
     const std::vector<uint32_t> a = culled.render(), b = all.render();
     EXPECT_EQ(a, b) << method_name(m);
     const ShadowLightStats &sa = culled.shadow->stats()[0], &sb = all.shadow->stats()[0];
@@ -601,9 +644,9 @@ TEST(ShadowVolume, RowSpansHoldEveryTileMet) {
   for (ShadowMethod m : {ShadowMethod::ZPass, ShadowMethod::ZFail}) {
     TestScene t = sphere_scene(point_light({1.5, 4, 1}, m));
     add_mesh(t.scene, t.geometry, soup(60, 0.2, 0.4, 1.8, 21));
-    ShadowVolumeOptions box;
+    ShadowVolumeOptions box = counted_zfail();
     box.row_spans = false;
-    Rig spans(t.scene, t.geometry), whole(t.scene, t.geometry, box);
+    Rig spans(t.scene, t.geometry, counted_zfail()), whole(t.scene, t.geometry, box);
     const std::vector<uint32_t> a = spans.render(), b = whole.render();
     EXPECT_EQ(a, b) << method_name(m);
     const ShadowLightStats &sa = spans.shadow->stats()[0], &sb = whole.shadow->stats()[0];
@@ -627,9 +670,9 @@ TEST(ShadowVolume, EightWideCountsTheSame) {
   cases.push_back({"orthographic", ortho});
   for (auto& [what, t] : cases)
     for (int tile : {16, 8}) {  // row_groups' run bits: 16 rows of 2 runs, 8 rows of 1
-      ShadowVolumeOptions scalar;
+      ShadowVolumeOptions scalar = counted_zfail();
       scalar.eight_wide = false;
-      Rig a(t.scene, t.geometry, {}, tile), b(t.scene, t.geometry, scalar, tile);
+      Rig a(t.scene, t.geometry, counted_zfail(), tile), b(t.scene, t.geometry, scalar, tile);
       const std::vector<uint32_t> ma = a.render(), mb = b.render();
       size_t shadowed = 0;
       for (uint32_t m : ma) shadowed += m != 0;

@@ -106,8 +106,9 @@ void ShadowVolumesPass::enqueue(FrameContext& frame) {
   const ClsFrame& fr = scene_.frame_host;
   const float eps = float(t.epsilon);
   NamedEvents ev;
-  double auto_ms = 0, offsets_ms = 0;
-  bool any_auto = false;
+  double auto_ms = 0, eye_ms = 0, offsets_ms = 0;
+  bool any_auto = false, any_eye = false;
+  const glm::dvec3 eye(fr.eye.x, fr.eye.y, fr.eye.z);
   stats_.clear();
   // Per 32-bit shadow plane (shadow_planes.h), the bits a light's count leaves as they are.
   uint32_t keep_plane[2] = {uint32_t(volumes_.raycast_bits), uint32_t(volumes_.raycast_bits >> 32)};
@@ -128,19 +129,36 @@ void ShadowVolumesPass::enqueue(FrameContext& frame) {
     ShadowLightStats st;
     st.light = vl.index;
     st.bit = vl.bit;
+    // z-fail's count behind a point is the z-pass count in front of it plus
+    // the volumes that hold the eye (every ray starts there, and W = 0 at
+    // infinity): in perspective, where that number is clear of ties, the
+    // lists are z-pass's and the number starts every tile's count
+    VolumeCount at_eye;
+    const bool eye_counts = !orthographic_ && options_.zfail_from_eye;
     switch (vl.light.shadow_method) {
-      case ShadowMethod::ZFail: st.zfail = true; break;
+      case ShadowMethod::ZFail:
+        st.zfail = true;
+        if (eye_counts) {
+          any_eye = true;
+          const auto t0 = Clock::now();
+          at_eye = count_volumes_at(t, vl.light, eye);
+          eye_ms += ms_since(t0);
+        }
+        break;
       case ShadowMethod::ZPass: st.zfail = false; break;
       default: {  // auto: z-fail where the eye lies inside a volume (docs/decisions.md)
         any_auto = true;
         const auto t0 = Clock::now();
-        st.zfail = orthographic_ ||
-                   volumes_containing(t, vl.light, glm::dvec3(fr.eye.x, fr.eye.y, fr.eye.z)) > 0;
+        if (!orthographic_) at_eye = count_volumes_at(t, vl.light, eye);
+        st.zfail = orthographic_ || at_eye.volumes > 0;
         auto_ms += ms_since(t0);
       }
     }
+    st.from_eye = st.zfail && eye_counts && at_eye.clear;
+    st.eye_volumes = st.from_eye ? at_eye.volumes : 0;
+    const bool counts_behind = st.zfail && !st.from_eye;  // the kernels' z-fail: far caps, polygons behind P
     const cl_float4 light{{vl.vector.x, vl.vector.y, vl.vector.z, vl.vector.w}};
-    const cl_uint polygons = C + E + (st.zfail && vl.light.type != LightType::Directional ? C : 0);
+    const cl_uint polygons = C + E + (counts_behind && vl.light.type != LightType::Directional ? C : 0);
     if (C > 0) {
       set_args(facing_, volumes_.casters, volumes_.positions, light, C, facing_buf_);
       launch(q, facing_, C, ev, "shadow_geometry");
@@ -153,17 +171,20 @@ void ShadowVolumesPass::enqueue(FrameContext& frame) {
       launch(q, polygons_, polygons, ev, "shadow_geometry");
     }
     // binning: the pairs and counts, the scan (host), the lists
-    const cl_uint zfail = st.zfail, cull = options_.depth_cull, spans = options_.row_spans;
+    const cl_uint zfail = counts_behind, cull = options_.depth_cull, spans = options_.row_spans;
     const cl_uint bin_items = C > 0 ? polygons : 0;
     double host_ms = 0;
     uint32_t slots = 0;
     for (;;) {  // once, or twice when the pair buffer had to grow
       cl::Event e;
       const cl_uint zero = 0;
-      for (cl::Buffer* b : {&tile_count_, &tile_constant_, &tile_fill_}) {
+      for (cl::Buffer* b : {&tile_count_, &tile_fill_}) {
         q.enqueueFillBuffer(*b, zero, 0, sizeof(cl_uint) * tiles_, nullptr, &e);
         ev.add("shadow_bin", e);
       }
+      const cl_int start = st.eye_volumes;  // every tile's count starts from the eye's
+      q.enqueueFillBuffer(tile_constant_, start, 0, sizeof(cl_int) * tiles_, nullptr, &e);
+      ev.add("shadow_bin", e);
       q.enqueueFillBuffer(stats_buf_, zero, 0, sizeof(cl_uint) * CLS_SVS_COUNT, nullptr, &e);
       ev.add("shadow_bin", e);
       set_args(bin_, polygon_buf_, bin_items, depth_buf_, run_depth_buf_, scene_.frame, zfail, cull, spans, eps, tile_count_, tile_constant_,
@@ -235,6 +256,7 @@ void ShadowVolumesPass::enqueue(FrameContext& frame) {
   }
   q.finish();
   if (any_auto) frame.times.host("shadow_auto", auto_ms);
+  if (any_eye) frame.times.host("shadow_eye", eye_ms);
   for (const char* name : ev.order) {
     double ms = 0;
     for (const cl::Event& e : ev.events[name]) ms += event_ms(e);

@@ -32,6 +32,10 @@ struct ShadowVolumeOptions {
   bool depth_cull = true;  // skip polygon-tile pairs by the tiles' depth bounds (tests and measurements turn it off)
   bool row_spans = true;   // bin a polygon only into its tile rows' column spans, not its whole box (tests turn it off)
   bool eight_wide = true;  // shadow_count_x8 where the tile is a multiple of 8 and the kernels run 8-wide
+  // z-fail in perspective as the z-pass lists plus the number of volumes that
+  // hold the eye (the same count, docs/shadows.md), where that number is clear
+  // of ties; off: the far caps and every polygon behind the points (tests)
+  bool zfail_from_eye = true;
 };
 
 // What one light's volumes cost in the last frame.
@@ -39,6 +43,8 @@ struct ShadowLightStats {
   int light = 0;           // index in the scene's lights
   uint32_t bit = 0;
   bool zfail = false;      // the method counted (auto decides per frame)
+  bool from_eye = false;   // z-fail counted as z-pass plus eye_volumes on every pixel (zfail_from_eye)
+  int eye_volumes = 0;     // then: the volumes that hold the eye
   uint32_t polygons = 0;   // near caps, sides left after cancellation, far caps (z-fail)
   uint64_t pairs = 0;      // polygon-tile pairs over tiles that show something, in each row's span of columns
   uint64_t met = 0;        // of those, the pairs where some pixel ray of the tile meets the polygon
@@ -48,6 +54,7 @@ struct ShadowLightStats {
 
 // The shadow-volume passes, timed under one name each however many lights:
 //   shadow_auto (host)    auto lights: whether the eye lies in a volume (z-fail then);
+//   shadow_eye (host)     z-fail lights: the volumes that hold the eye (counted over the z-pass lists);
 //   shadow_geometry       shadow_facing, shadow_edges, shadow_edge_planes, shadow_polygons;
 //   shadow_tile_depth     each tile's visible depth range, once per frame;
 //   shadow_bin            shadow_bin (the pairs and counts), shadow_scatter (the tiles' lists);
