@@ -68,7 +68,7 @@ typedef struct {
 /* Counters of one light's binning, for the report. */
 #define CLS_SVS_PAIRS 0    /* polygon-tile pairs over non-empty tiles (in each tile row's span) */
 #define CLS_SVS_KEPT 1     /* of those, the pairs counted: some ray of the tile meets the polygon, not depth-culled */
-#define CLS_SVS_POLYGONS 2 /* polygons with a non-zero weight (sides left after cancellation, caps) */
+#define CLS_SVS_POLYGONS 2 /* unused: shadow_polygons counts the polygons with a weight (its emitted[1]) */
 #define CLS_SVS_MET 3      /* pairs where some ray of the tile meets the polygon (before depth culling) */
 #define CLS_SVS_CONSTANT 4 /* kept pairs that change every pixel of the tile alike (no per-pixel work) */
 #define CLS_SVS_SLOTS 5    /* per-pixel pairs written to the pair buffer (shadow_bin → shadow_scatter) */

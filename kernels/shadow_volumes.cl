@@ -196,11 +196,6 @@ CLS_INLINE void polygon_tiles(constant ClsFrame* frame, const float3* p, int np,
   out->tx1 = min(out->tx1, last_tx); out->ty1 = min(out->ty1, last_ty);
 }
 
-CLS_INLINE void no_polygon(global ClsShadowPolygon* out) {
-  out->weight = 0;
-  out->tx0 = 1; out->tx1 = 0; out->ty0 = 1; out->ty1 = 0;
-}
-
 /* The oriented cap's vertices x[3] (welded ids) and, per edge x_k → x_k+1,
  * its edge index and whether it runs the canonical u→v. */
 CLS_INLINE void oriented_cap(ClsCaster c, int f, uint* x, uint* e, bool* runs_uv) {
@@ -213,17 +208,15 @@ CLS_INLINE void oriented_cap(ClsCaster c, int f, uint* x, uint* e, bool* runs_uv
   }
 }
 
-/* Slot s: near cap s < C; side of edge s − C < E; far cap s − C − E < C
- * (launched for z-fail only). */
-kernel void shadow_polygons(global const ClsCaster* casters, global const int* facing,
-                            global const ClsShadowEdge* edges, global const int* multiplicity,
-                            global const float4* welded, global const float4* planes, float4 light,
-                            constant ClsFrame* frame, uint num_casters, uint num_edges, uint num_vertices,
-                            uint count, global const uint* tile_count, global const ClsSetup* setup,
-                            global ClsShadowPolygon* polygons) {
-  uint s = get_global_id(0);
-  if (s >= count) return;
-  global ClsShadowPolygon* out = polygons + s;
+/* Item s: near cap s < C; side of edge s − C < E; far cap s − C − E < C
+ * (counted z-fail only). Fills *out and returns true where there is a
+ * polygon (a weight), false where there is none. */
+CLS_INLINE bool build_polygon(global const ClsCaster* casters, global const int* facing,
+                              global const ClsShadowEdge* edges, global const int* multiplicity,
+                              global const float4* welded, global const float4* planes, float4 light,
+                              constant ClsFrame* frame, uint num_casters, uint num_edges, uint num_vertices,
+                              global const uint* tile_count, global const ClsSetup* setup, uint s,
+                              ClsShadowPolygon* out) {
   ClsShadowPolygon q;
   float3 p[3], dirs[3];
   const bool directional = light.w == 0.0f;
@@ -232,7 +225,7 @@ kernel void shadow_polygons(global const ClsCaster* casters, global const int* f
     const uint i = far ? s - num_casters - num_edges : s;
     ClsCaster c = casters[i];
     int f = facing[i];
-    if (f == 0) { no_polygon(out); return; }
+    if (f == 0) return false;
     uint x[3], e[3];
     bool runs[3];
     oriented_cap(c, f, x, e, runs);
@@ -259,7 +252,7 @@ kernel void shadow_polygons(global const ClsCaster* casters, global const int* f
       /* [d0, d2, d1] = [d0, p2 − p0, p1 − p0] for a point light (no cancellation
        * when it is far); a directional light's far cap is a point (det 0). */
       float det = directional ? 0.0f : dot(dirs[0], cross(p[2] - p[0], p[1] - p[0]));
-      if (det == 0.0f) { no_polygon(out); return; }
+      if (det == 0.0f) return false;
       uint flips = 0;
       for (int k = 0; k < 3; ++k) {
         q.edge[k] = planes[num_edges + e[2 - k]];
@@ -276,7 +269,7 @@ kernel void shadow_polygons(global const ClsCaster* casters, global const int* f
   } else { /* the side of edge u < v, wound (v, u, u∞, v∞): it cancels u→v in the caps */
     const uint e = s - num_casters;
     int m = multiplicity[e];
-    if (m == 0) { no_polygon(out); return; }
+    if (m == 0) return false;
     ClsShadowEdge ed = edges[e];
     float3 U = welded[ed.u].xyz, V = welded[ed.v].xyz;
     float3 dU = away_from_light(light, U), dV = away_from_light(light, V);
@@ -302,6 +295,42 @@ kernel void shadow_polygons(global const ClsCaster* casters, global const int* f
     polygon_tiles(frame, p, 2, dirs, directional ? 1 : 2, &q);
   }
   *out = q;
+  return true;
+}
+
+/* The frame's polygons, written densely: each work-group reserves one run of
+ * slots for its polygons (so their order varies from run to run; the counts
+ * do not). emitted[0]: the slots written; emitted[1]: the polygons with a
+ * weight, those left out included (the report's). skip_drawn (z-pass): a
+ * near cap drawn whole is left out, since shadow_count takes it from the
+ * point's triangle (own_cap_count) and no visible point lies behind it. */
+kernel void shadow_polygons(global const ClsCaster* casters, global const int* facing,
+                            global const ClsShadowEdge* edges, global const int* multiplicity,
+                            global const float4* welded, global const float4* planes, float4 light,
+                            constant ClsFrame* frame, uint num_casters, uint num_edges, uint num_vertices,
+                            uint count, global const uint* tile_count, global const ClsSetup* setup,
+                            uint skip_drawn, global uint* emitted, global ClsShadowPolygon* polygons) {
+  local uint group_slots, group_live, group_base;
+  const uint s = get_global_id(0), lid = get_local_id(0);
+  if (lid == 0) {
+    group_slots = 0;
+    group_live = 0;
+  }
+  barrier(CLK_LOCAL_MEM_FENCE);
+  ClsShadowPolygon q;
+  const bool live = s < count && build_polygon(casters, facing, edges, multiplicity, welded, planes, light, frame,
+                                               num_casters, num_edges, num_vertices, tile_count, setup, s, &q);
+  const bool emit = live && !(skip_drawn && (q.flags & CLS_SVP_DRAWN));
+  uint at = 0;
+  if (live) atomic_inc(&group_live);
+  if (emit) at = atomic_inc(&group_slots);
+  barrier(CLK_LOCAL_MEM_FENCE);
+  if (lid == 0) {
+    group_base = group_slots ? atomic_add(&emitted[0], group_slots) : 0u;
+    if (group_live) atomic_add(&emitted[1], group_live);
+  }
+  barrier(CLK_LOCAL_MEM_FENCE);
+  if (emit) polygons[group_base + at] = q;
 }
 
 /* --- per frame: the tiles' depth ranges -------------------------------- */
@@ -594,9 +623,7 @@ kernel void shadow_bin(global const ClsShadowPolygon* polygons, uint count, glob
   uint s = get_global_id(0);
   if (s >= count) return;
   global const ClsShadowPolygon* q = polygons + s;
-  if (q->weight == 0) return;
-  atomic_inc(&stats[CLS_SVS_POLYGONS]);
-  if (!zfail && (q->flags & CLS_SVP_DRAWN)) return;
+  if (!zfail && (q->flags & CLS_SVP_DRAWN)) return; /* shadow_polygons left it out already */
   const int tx0 = q->tx0, tx1 = q->tx1, ty0 = q->ty0, ty1 = q->ty1;
   const int tiles_x = frame->tiles_x;
   /* The edges as affine functions of the pixel (i, j), to find in each row

@@ -10,6 +10,7 @@
 // culling changes no bit, masks are the same on 1 and 2 threads.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <cstdlib>
@@ -564,7 +565,8 @@ TEST(ShadowVolume, VolumesAreClosedAndSignsMatchTheHostTwin) {
   std::vector<Case> cases;
   cases.push_back({"soup, point", soup_scene(5, point_light({1.5, 4, 1}, ShadowMethod::ZFail))});
   cases.push_back({"icosphere, spot", sphere_scene(spot_light({-1, 3.5, 1.5}, {0.3, -1, -0.4}, ShadowMethod::ZFail))});
-  cases.push_back({"icosphere, directional", sphere_scene(directional_light({-0.4, -1, -0.3}))});
+  cases.push_back({"icosphere, directional",  // z-fail: z-pass leaves out the drawn caps
+                   sphere_scene(directional_light({-0.4, -1, -0.3}, ShadowMethod::ZFail))});
   cases.push_back({"soup, light inside", soup_scene(6, point_light({0.1, 1.0, 0.1}, ShadowMethod::ZFail))});
   for (Case& c : cases) {
     Rig rig(c.t.scene, c.t.geometry, counted_zfail());  // with far caps: a closed surface
@@ -576,13 +578,23 @@ TEST(ShadowVolume, VolumesAreClosedAndSignsMatchTheHostTwin) {
     // the device's facing (caps' flipped bits) and multiplicities (sides' weights) against the host twin's
     const std::vector<int> facing = caster_facing(topo, light), m = edge_multiplicity(topo, facing);
     const size_t C = topo.casters.size();
-    int facing_differ = 0, m_differ = 0;
-    for (size_t i = 0; i < C; ++i) {
-      const ClsShadowPolygon& q = polys[i];
-      const int dev = q.weight == 0 ? 0 : (q.flags & CLS_SVP_FLIPPED) ? -1 : 1;
-      facing_differ += dev != facing[i];
+    // the polygons come densely, in no fixed order: each names its caster or edge
+    std::vector<int> dev_facing(C, 0), dev_m(topo.edges.size(), 0), near_caps(C, 0), sides(topo.edges.size(), 0);
+    for (const ClsShadowPolygon& q : polys) {
+      ASSERT_NE(q.weight, 0) << c.what << ": only polygons with a weight are written";
+      if (CLS_SVP_KIND(q.flags) == CLS_SVP_NEAR) {
+        dev_facing[q.source] = (q.flags & CLS_SVP_FLIPPED) ? -1 : 1;
+        ++near_caps[q.source];
+      } else if (CLS_SVP_KIND(q.flags) == CLS_SVP_SIDE) {
+        dev_m[q.source] = q.weight;
+        ++sides[q.source];
+      }
     }
-    for (size_t e = 0; e < topo.edges.size(); ++e) m_differ += polys[C + e].weight != m[e];
+    EXPECT_EQ(*std::max_element(near_caps.begin(), near_caps.end()), 1) << c.what;
+    EXPECT_LE(*std::max_element(sides.begin(), sides.end()), 1) << c.what;
+    int facing_differ = 0, m_differ = 0;
+    for (size_t i = 0; i < C; ++i) facing_differ += dev_facing[i] != facing[i];
+    for (size_t e = 0; e < topo.edges.size(); ++e) m_differ += dev_m[e] != m[e];
     std::printf("[%s] %zu casters, %zu edges: facing differs for %d, multiplicity for %d\n", c.what, C,
                 topo.edges.size(), facing_differ, m_differ);
     EXPECT_EQ(facing_differ, 0) << c.what;

@@ -92,6 +92,7 @@ ShadowVolumesPass::ShadowVolumesPass(const cl::Program& program, const Features&
   tile_fill_ = buffer(sizeof(cl_uint) * tiles_);
   tile_constant_ = buffer(sizeof(cl_int) * tiles_);
   stats_buf_ = buffer(sizeof(cl_uint) * CLS_SVS_COUNT, CL_MEM_ALLOC_HOST_PTR);
+  emitted_buf_ = buffer(sizeof(cl_uint) * 2, CL_MEM_ALLOC_HOST_PTR);
   list_capacity_ = 1;
   tile_list_ = buffer(sizeof(cl_uint));
   tile_groups_ = buffer(sizeof(cl_uint));
@@ -158,6 +159,7 @@ void ShadowVolumesPass::enqueue(FrameContext& frame) {
     st.eye_volumes = st.from_eye ? at_eye.volumes : 0;
     const bool counts_behind = st.zfail && !st.from_eye;  // the kernels' z-fail: far caps, polygons behind P
     const cl_float4 light{{vl.vector.x, vl.vector.y, vl.vector.z, vl.vector.w}};
+    cl_uint written = 0;  // the polygons shadow_polygons wrote (densely)
     const cl_uint polygons = C + E + (counts_behind && vl.light.type != LightType::Directional ? C : 0);
     if (C > 0) {
       set_args(facing_, volumes_.casters, volumes_.positions, light, C, facing_buf_);
@@ -166,13 +168,23 @@ void ShadowVolumesPass::enqueue(FrameContext& frame) {
       launch(q, edges_, E, ev, "shadow_geometry");
       set_args(planes_, volumes_.edges, volumes_.positions, light, scene_.frame, E, V, plane_buf_);
       launch(q, planes_, size_t(E) + V, ev, "shadow_geometry");
+      const cl_uint zero = 0;
+      cl::Event e;
+      q.enqueueFillBuffer(emitted_buf_, zero, 0, 2 * sizeof(cl_uint), nullptr, &e);
+      ev.add("shadow_geometry", e);
+      const cl_uint skip_drawn = !counts_behind;  // z-pass: a drawn cap is the point's own (own_cap_count)
       set_args(polygons_, volumes_.casters, facing_buf_, volumes_.edges, multiplicity_, volumes_.positions,
-               plane_buf_, light, scene_.frame, C, E, V, polygons, stream_.tile_count, stream_.setup(), polygon_buf_);
+               plane_buf_, light, scene_.frame, C, E, V, polygons, stream_.tile_count, stream_.setup(), skip_drawn,
+               emitted_buf_, polygon_buf_);
       launch(q, polygons_, polygons, ev, "shadow_geometry");
+      cl_uint emitted[2];
+      q.enqueueReadBuffer(emitted_buf_, CL_TRUE, 0, sizeof(emitted), emitted);
+      written = emitted[0];
+      st.polygons = emitted[1];
     }
     // binning: the pairs and counts, the scan (host), the lists
     const cl_uint zfail = counts_behind, cull = options_.depth_cull, spans = options_.row_spans;
-    const cl_uint bin_items = C > 0 ? polygons : 0;
+    const cl_uint bin_items = written;
     double host_ms = 0;
     uint32_t slots = 0;
     for (;;) {  // once, or twice when the pair buffer had to grow
@@ -196,7 +208,6 @@ void ShadowVolumesPass::enqueue(FrameContext& frame) {
       q.enqueueReadBuffer(stats_buf_, CL_TRUE, 0, sizeof(sv), sv);
       st.pairs = sv[CLS_SVS_PAIRS];
       st.kept = sv[CLS_SVS_KEPT];
-      st.polygons = sv[CLS_SVS_POLYGONS];
       st.met = sv[CLS_SVS_MET];
       st.constant = sv[CLS_SVS_CONSTANT];
       slots = sv[CLS_SVS_SLOTS];
@@ -251,7 +262,7 @@ void ShadowVolumesPass::enqueue(FrameContext& frame) {
                  tile_constant_, zfail, eps, bit, cl_uint(keep & ~(1u << bit)), L.shadow_plane(vl.bit));
       launch(q, layer_count_, eight_wide_ ? (layered + 7) / 8 : layered, ev, "layer_shadow_count");
     }
-    last_count_ = C > 0 ? polygons : 0;
+    last_count_ = written;
     stats_.push_back(st);
   }
   q.finish();

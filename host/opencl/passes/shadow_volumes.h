@@ -70,7 +70,9 @@ class ShadowVolumesPass : public Pass {
                     FrameBuffers& buffers, const RasterStream& stream, ShadowVolumeOptions options = {});
   void enqueue(FrameContext& frame) override;
   const std::vector<ShadowLightStats>& stats() const { return stats_; }
-  // The last light's polygons of the last frame (tests: the closed-surface invariant).
+  // The last light's polygons of the last frame as shadow_polygons wrote them
+  // (densely, in no fixed order; z-pass leaves out drawn caps): tests, the
+  // closed-surface invariant.
   std::vector<ClsShadowPolygon> last_polygons(cl::CommandQueue& queue) const;
   // SPEC §8: also each kept transparent layer's bits (layer_shadow_count per
   // light, over the same lists; the tiles' depth ranges span the layers).
@@ -88,7 +90,7 @@ class ShadowVolumesPass : public Pass {
   const bool eight_wide_;
   cl::Kernel facing_, edges_, planes_, polygons_, tile_depth_, bin_, scatter_, count_;
   cl::Buffer facing_buf_, multiplicity_, plane_buf_, polygon_buf_, depth_buf_, run_depth_buf_, tile_count_, tile_constant_,
-      tile_offset_, tile_fill_, tile_list_, tile_groups_, stats_buf_, pair_buf_;
+      tile_offset_, tile_fill_, tile_list_, tile_groups_, stats_buf_, pair_buf_, emitted_buf_;
   size_t list_capacity_ = 0, pair_capacity_ = 0;
   uint32_t tiles_ = 0, last_count_ = 0;
   std::vector<ShadowLightStats> stats_;
