@@ -150,17 +150,23 @@ kernel void shadow_edge_planes(global const ClsShadowEdge* edges, global const f
 /* --- per frame and light: the polygons --------------------------------- */
 
 /* The tiles whose pixel centres the polygon's projection may cover, from its
- * finite vertices p[0, np) and its directions to infinity q[0, nq):
+ * finite vertices p[0, np) and its directions to infinity q[0, nq), and the
+ * range [wlo, whi] of their clip w (perspective: the distance along the view
+ * axis, whose inverse is the raster key):
  * every tile when a vertex is not in front of the eye (a central projection
  * then wraps), else the tiles of its bounding box with a pixel's margin. */
 CLS_INLINE void polygon_tiles(constant ClsFrame* frame, const float3* p, int np, const float3* q, int nq,
-                              ClsShadowPolygon* out) {
+                              ClsShadowPolygon* out, float* wlo, float* whi) {
   const float W = (float)frame->width, H = (float)frame->height;
   float x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
   bool all = false;
+  *wlo = INFINITY;
+  *whi = -INFINITY;
   for (int k = 0; k < np + nq; ++k) {
     float4 X = k < np ? (float4)(p[k], 1.0f) : (float4)(q[k - np], 0.0f);
     float cx = dot(frame->vp_row0, X), cy = dot(frame->vp_row1, X), cw = dot(frame->vp_row3, X);
+    *wlo = fmin(*wlo, cw);
+    *whi = fmax(*whi, cw);
 #if ORTHOGRAPHIC
     if (k >= np) { /* a direction: the projection runs off the screen its way */
       float sx = cx * W, sy = -cy * H;
@@ -184,10 +190,17 @@ CLS_INLINE void polygon_tiles(constant ClsFrame* frame, const float3* p, int np,
     out->tx0 = 0; out->ty0 = 0; out->tx1 = last_tx; out->ty1 = last_ty;
     return;
   }
-  /* centres i + 0.5 in [x0, x1], a pixel of margin for rounding */
+  /* centres i + 0.5 in [x0, x1], a pixel of margin for rounding; a near cap
+   * (three finite vertices in front of the eye) an eighth of a pixel, far
+   * above the projection's rounding (about 1e-4 pixel), so a cap whose box
+   * holds no pixel centre, which no pixel ray meets, meets no tile */
   float i0 = floor(x0 - 0.5f) - 1.0f, i1 = ceil(x1 - 0.5f) + 1.0f;
   float j0 = floor(y0 - 0.5f) - 1.0f, j1 = ceil(y1 - 0.5f) + 1.0f;
-  if (!(i0 <= W - 1.0f && i1 >= 0.0f && j0 <= H - 1.0f && j1 >= 0.0f)) { /* off screen (or NaN) */
+  if (np == 3 && nq == 0) {
+    i0 = ceil(x0 - 0.5f - 0.125f); i1 = floor(x1 - 0.5f + 0.125f);
+    j0 = ceil(y0 - 0.5f - 0.125f); j1 = floor(y1 - 0.5f + 0.125f);
+  }
+  if (!(i0 <= i1 && j0 <= j1 && i0 <= W - 1.0f && i1 >= 0.0f && j0 <= H - 1.0f && j1 >= 0.0f)) { /* off screen (or NaN) */
     out->tx0 = 1; out->tx1 = 0; out->ty0 = 1; out->ty1 = 0;
     return;
   }
@@ -195,6 +208,10 @@ CLS_INLINE void polygon_tiles(constant ClsFrame* frame, const float3* p, int np,
   out->ty0 = (int)fmax(j0, 0.0f) / TILE; out->ty1 = (int)fmin(j1, H - 1.0f) / TILE;
   out->tx1 = min(out->tx1, last_tx); out->ty1 = min(out->ty1, last_ty);
 }
+
+/* A near cap's edge[3] (it has 3 edges): (lo, hi, 0, 0), the keys its points
+ * may have (perspective), or none known. */
+#define CLS_CAP_NO_RANGE ((float4)(-INFINITY, INFINITY, 0.0f, 0.0f))
 
 /* The oriented cap's vertices x[3] (welded ids) and, per edge x_k → x_k+1,
  * its edge index and whether it runs the canonical u→v. */
@@ -209,14 +226,18 @@ CLS_INLINE void oriented_cap(ClsCaster c, int f, uint* x, uint* e, bool* runs_uv
 }
 
 /* Item s: near cap s < C; side of edge s − C < E; far cap s − C − E < C
- * (counted z-fail only). Fills *out and returns true where there is a
- * polygon (a weight), false where there is none. */
-CLS_INLINE bool build_polygon(global const ClsCaster* casters, global const int* facing,
+ * (counted z-fail only). Returns CLS_BUILT_NONE where there is no polygon
+ * (no weight), CLS_BUILT_LEFT_OUT for a drawn near cap with skip_drawn, and
+ * CLS_BUILT_WRITE with *out filled. */
+#define CLS_BUILT_NONE 0
+#define CLS_BUILT_LEFT_OUT 1
+#define CLS_BUILT_WRITE 2
+CLS_INLINE int build_polygon(global const ClsCaster* casters, global const int* facing,
                               global const ClsShadowEdge* edges, global const int* multiplicity,
                               global const float4* welded, global const float4* planes, float4 light,
                               constant ClsFrame* frame, uint num_casters, uint num_edges, uint num_vertices,
                               global const uint* tile_count, global const ClsSetup* setup, uint s,
-                              ClsShadowPolygon* out) {
+                              uint skip_drawn, ClsShadowPolygon* out) {
   ClsShadowPolygon q;
   float3 p[3], dirs[3];
   const bool directional = light.w == 0.0f;
@@ -225,7 +246,9 @@ CLS_INLINE bool build_polygon(global const ClsCaster* casters, global const int*
     const uint i = far ? s - num_casters - num_edges : s;
     ClsCaster c = casters[i];
     int f = facing[i];
-    if (f == 0) return false;
+    if (f == 0) return CLS_BUILT_NONE;
+    const bool drawn = !far && tile_count[c.triangle] > 0 && !(setup[c.triangle].flags & CLS_CAP_LISTED_FLAGS);
+    if (drawn && skip_drawn) return CLS_BUILT_LEFT_OUT;
     uint x[3], e[3];
     bool runs[3];
     oriented_cap(c, f, x, e, runs);
@@ -239,20 +262,26 @@ CLS_INLINE bool build_polygon(global const ClsCaster* casters, global const int*
         q.edge[k] = planes[e[k]];
         flips |= (runs[k] ? 0u : 1u) << (8 + k);
       }
-      q.edge[3] = (float4)(0.0f);
       float3 n = cross(p[1] - p[0], p[2] - p[0]);
       q.normal = (float4)(n, length(n));
       q.anchor = (float4)(p[0], 1.0f);
-      const bool drawn = tile_count[c.triangle] > 0 && !(setup[c.triangle].flags & CLS_CAP_LISTED_FLAGS);
       q.flags = CLS_SVP_NEAR | (3u << 2) | flips | (f < 0 ? CLS_SVP_FLIPPED : 0u) | (drawn ? CLS_SVP_DRAWN : 0u);
-      polygon_tiles(frame, p, 3, dirs, 0, &q);
+      float wlo, whi;
+      polygon_tiles(frame, p, 3, dirs, 0, &q, &wlo, &whi);
+      q.edge[3] = CLS_CAP_NO_RANGE;
+#if !ORTHOGRAPHIC
+      /* its points' keys (1/distance along the view axis, affine in the point
+       * before the inverse) lie between its vertices': depth bounds for the
+       * cap itself, not only its plane over a tile */
+      if (wlo > 0.0f) q.edge[3] = (float4)(1.0f / whi, 1.0f / wlo, 0.0f, 0.0f);
+#endif
     } else {
       /* (x0∞, x2∞, x1∞): its edges reverse the cap's edges 2, 1, 0, at infinity */
       for (int k = 0; k < 3; ++k) dirs[k] = away_from_light(light, p[k]);
       /* [d0, d2, d1] = [d0, p2 − p0, p1 − p0] for a point light (no cancellation
        * when it is far); a directional light's far cap is a point (det 0). */
       float det = directional ? 0.0f : dot(dirs[0], cross(p[2] - p[0], p[1] - p[0]));
-      if (det == 0.0f) return false;
+      if (det == 0.0f) return CLS_BUILT_NONE;
       uint flips = 0;
       for (int k = 0; k < 3; ++k) {
         q.edge[k] = planes[num_edges + e[2 - k]];
@@ -264,12 +293,13 @@ CLS_INLINE bool build_polygon(global const ClsCaster* casters, global const int*
       q.flags = CLS_SVP_FAR | (3u << 2) | flips | (det > 0.0f ? CLS_SVP_FAR_POSITIVE : 0u) |
                 (f < 0 ? CLS_SVP_FLIPPED : 0u);
       float3 d3[3] = {dirs[0], dirs[2], dirs[1]};
-      polygon_tiles(frame, p, 0, d3, 3, &q);
+      float wlo, whi;
+      polygon_tiles(frame, p, 0, d3, 3, &q, &wlo, &whi);
     }
   } else { /* the side of edge u < v, wound (v, u, u∞, v∞): it cancels u→v in the caps */
     const uint e = s - num_casters;
     int m = multiplicity[e];
-    if (m == 0) return false;
+    if (m == 0) return CLS_BUILT_NONE;
     ClsShadowEdge ed = edges[e];
     float3 U = welded[ed.u].xyz, V = welded[ed.v].xyz;
     float3 dU = away_from_light(light, U), dV = away_from_light(light, V);
@@ -292,10 +322,11 @@ CLS_INLINE bool build_polygon(global const ClsCaster* casters, global const int*
     q.source = e;
     p[0] = U; p[1] = V;
     dirs[0] = dU; dirs[1] = dV;
-    polygon_tiles(frame, p, 2, dirs, directional ? 1 : 2, &q);
+    float wlo, whi;
+    polygon_tiles(frame, p, 2, dirs, directional ? 1 : 2, &q, &wlo, &whi);
   }
   *out = q;
-  return true;
+  return CLS_BUILT_WRITE;
 }
 
 /* The frame's polygons, written densely: each work-group reserves one run of
@@ -318,9 +349,11 @@ kernel void shadow_polygons(global const ClsCaster* casters, global const int* f
   }
   barrier(CLK_LOCAL_MEM_FENCE);
   ClsShadowPolygon q;
-  const bool live = s < count && build_polygon(casters, facing, edges, multiplicity, welded, planes, light, frame,
-                                               num_casters, num_edges, num_vertices, tile_count, setup, s, &q);
-  const bool emit = live && !(skip_drawn && (q.flags & CLS_SVP_DRAWN));
+  const int built = s < count ? build_polygon(casters, facing, edges, multiplicity, welded, planes, light, frame,
+                                              num_casters, num_edges, num_vertices, tile_count, setup, s, skip_drawn,
+                                              &q)
+                              : CLS_BUILT_NONE;
+  const bool live = built != CLS_BUILT_NONE, emit = built == CLS_BUILT_WRITE;
   uint at = 0;
   if (live) atomic_inc(&group_live);
   if (emit) at = atomic_inc(&group_slots);
@@ -426,6 +459,7 @@ typedef struct {
   float ea[4], eb[4], ec[4], em[4]; /* edges (flipped as the polygon runs them) and a generous rounding margin */
   float za, zb, zc;                 /* the plane's depth in key units (perspective) or along the ray (orthographic) */
   float g;                          /* perspective: n·(A − eye), the side of the eye */
+  float zcap_lo, zcap_hi;           /* near caps: the keys of its own points (CLS_CAP_NO_RANGE: all) */
   bool depth_known;
 } ClsPolygonScreen;
 
@@ -449,6 +483,9 @@ CLS_INLINE void polygon_screen(constant ClsFrame* frame, global const ClsShadowP
 #endif
     ps->em[e] = 1e-5f * size;
   }
+  const float4 cap = CLS_SVP_KIND(flags) == CLS_SVP_NEAR ? q->edge[3] : CLS_CAP_NO_RANGE;
+  ps->zcap_lo = cap.x;
+  ps->zcap_hi = cap.y;
   const float3 n = q->normal.xyz, A = q->anchor.xyz;
 #if ORTHOGRAPHIC
   const float nf = dot(n, frame->ray_dir.xyz);
@@ -517,11 +554,12 @@ CLS_INLINE int classify_tile(constant ClsFrame* frame, global const ClsShadowPol
     return CLS_TILE_CONSTANT;
   }
   if (!ps->depth_known) return CLS_TILE_PIXELS;
-  const float zhi = ps->za + fmax(ps->zb * i0, ps->zb * i1) + fmax(ps->zc * j0, ps->zc * j1);
-  const float zlo = ps->za + fmin(ps->zb * i0, ps->zb * i1) + fmin(ps->zc * j0, ps->zc * j1);
+  const float zhi = fmin(ps->za + fmax(ps->zb * i0, ps->zb * i1) + fmax(ps->zc * j0, ps->zc * j1), ps->zcap_hi);
+  const float zlo_plane = ps->za + fmin(ps->zb * i0, ps->zb * i1) + fmin(ps->zc * j0, ps->zc * j1);
+  const float zlo = fmax(zlo_plane, ps->zcap_lo);
   bool beyond_all, before_all;
   CLS_DEPTH_SIDES(zlo, zhi, td.lo, td.hi, eps, beyond_all, before_all);
-  const bool in_front_of_origin = zlo > 0.0f;
+  const bool in_front_of_origin = zlo_plane > 0.0f;
   if (cull && (zfail ? before_all : beyond_all)) return CLS_TILE_CULLED;
   if (!full) return CLS_TILE_PIXELS;
   /* every ray meets it: at t > 0 where s agrees with the side of the origin */
@@ -597,7 +635,8 @@ CLS_INLINE uint row_groups(const ClsPolygonScreen* ps, uint edges, int tx, int t
     ROWS_I ok = (can_pos | can_neg) & (lo <= hi); /* a run of background only: no lane counts */
     if (cull && ps->depth_known) {
       const ROWS_F za = ps->za + ps->zc * J;
-      const ROWS_F zhi = za + fmax(ps->zb * i0, ps->zb * i1), zlo = za + fmin(ps->zb * i0, ps->zb * i1);
+      const ROWS_F zhi = fmin(za + fmax(ps->zb * i0, ps->zb * i1), ps->zcap_hi);
+      const ROWS_F zlo = fmax(za + fmin(ps->zb * i0, ps->zb * i1), ps->zcap_lo);
       ROWS_I beyond_all, before_all;
       CLS_DEPTH_SIDES(zlo, zhi, lo, hi, eps, beyond_all, before_all);
       ok &= ~(zfail ? before_all : beyond_all);
@@ -625,6 +664,7 @@ kernel void shadow_bin(global const ClsShadowPolygon* polygons, uint count, glob
   global const ClsShadowPolygon* q = polygons + s;
   if (!zfail && (q->flags & CLS_SVP_DRAWN)) return; /* shadow_polygons left it out already */
   const int tx0 = q->tx0, tx1 = q->tx1, ty0 = q->ty0, ty1 = q->ty1;
+  if (tx0 > tx1 || ty0 > ty1) return; /* no tile (off screen, or a cap between pixel centres) */
   const int tiles_x = frame->tiles_x;
   /* The edges as affine functions of the pixel (i, j), to find in each row
    * of tiles the columns some ray of which may meet the polygon (a long

@@ -98,6 +98,7 @@ ShadowVolumesPass::ShadowVolumesPass(const cl::Program& program, const Features&
   tile_groups_ = buffer(sizeof(cl_uint));
   pair_capacity_ = std::max<size_t>(1024, 4 * (C + E));  // grown when a frame needs more
   pair_buf_ = buffer(sizeof(cl_uint4) * pair_capacity_);
+  eye_at_.resize(volumes.lights.size());
 }
 
 void ShadowVolumesPass::enqueue(FrameContext& frame) {
@@ -134,26 +135,24 @@ void ShadowVolumesPass::enqueue(FrameContext& frame) {
     // the volumes that hold the eye (every ray starts there, and W = 0 at
     // infinity): in perspective, where that number is clear of ties, the
     // lists are z-pass's and the number starts every tile's count
-    VolumeCount at_eye;
+    // Neither the eye nor a light moves within a renderer: the count is
+    // taken once, on the first frame, and kept.
+    const size_t li = size_t(&vl - volumes_.lights.data());
     const bool eye_counts = !orthographic_ && options_.zfail_from_eye;
+    const bool wants_count = !orthographic_ && (vl.light.shadow_method == ShadowMethod::Auto ||
+                                                (vl.light.shadow_method == ShadowMethod::ZFail && eye_counts));
+    if (wants_count && !eye_at_[li]) {
+      const auto t0 = Clock::now();
+      eye_at_[li] = count_volumes_at(t, vl.light, eye);
+      (vl.light.shadow_method == ShadowMethod::Auto ? auto_ms : eye_ms) += ms_since(t0);
+      (vl.light.shadow_method == ShadowMethod::Auto ? any_auto : any_eye) = true;
+    }
+    const VolumeCount at_eye = eye_at_[li].value_or(VolumeCount{});
     switch (vl.light.shadow_method) {
-      case ShadowMethod::ZFail:
-        st.zfail = true;
-        if (eye_counts) {
-          any_eye = true;
-          const auto t0 = Clock::now();
-          at_eye = count_volumes_at(t, vl.light, eye);
-          eye_ms += ms_since(t0);
-        }
-        break;
+      case ShadowMethod::ZFail: st.zfail = true; break;
       case ShadowMethod::ZPass: st.zfail = false; break;
-      default: {  // auto: z-fail where the eye lies inside a volume (docs/decisions.md)
-        any_auto = true;
-        const auto t0 = Clock::now();
-        if (!orthographic_) at_eye = count_volumes_at(t, vl.light, eye);
+      default:  // auto: z-fail where the eye lies inside a volume (docs/decisions.md)
         st.zfail = orthographic_ || at_eye.volumes > 0;
-        auto_ms += ms_since(t0);
-      }
     }
     st.from_eye = st.zfail && eye_counts && at_eye.clear;
     st.eye_volumes = st.from_eye ? at_eye.volumes : 0;

@@ -2,6 +2,7 @@
 // light, between the raster stream and shade.
 #pragma once
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "opencl/passes/layers.h"
@@ -55,6 +56,7 @@ struct ShadowLightStats {
 // The shadow-volume passes, timed under one name each however many lights:
 //   shadow_auto (host)    auto lights: whether the eye lies in a volume (z-fail then);
 //   shadow_eye (host)     z-fail lights: the volumes that hold the eye (counted over the z-pass lists);
+//                         both on the first frame only (the eye and the lights stay where they are);
 //   shadow_geometry       shadow_facing, shadow_edges, shadow_edge_planes, shadow_polygons;
 //   shadow_tile_depth     each tile's visible depth range, once per frame;
 //   shadow_bin            shadow_bin (the pairs and counts), shadow_scatter (the tiles' lists);
@@ -94,6 +96,7 @@ class ShadowVolumesPass : public Pass {
   size_t list_capacity_ = 0, pair_capacity_ = 0;
   uint32_t tiles_ = 0, last_count_ = 0;
   std::vector<ShadowLightStats> stats_;
+  std::vector<std::optional<VolumeCount>> eye_at_;  // per volume light: the volumes that hold the eye, once counted
   DeviceLayers* layers_ = nullptr;
   cl::Kernel layer_count_;
 };
