@@ -80,18 +80,31 @@ kernel void shadow_facing(global const ClsCaster* casters, global const float4* 
   facing[i] = toward > 0.0f ? 1 : (toward < 0.0f ? -1 : 0);
 }
 
+/* Also lists the edges whose multiplicity is not 0 (the sides) densely in
+ * live[0, *live_count), a run of slots per work-group (in no fixed order),
+ * so that shadow_polygons runs over those alone: a fine mesh's edges
+ * nearly all cancel. */
 kernel void shadow_edges(global const ClsShadowEdge* edges, global const int* incidence, global const int* facing,
-                         uint count, global int* multiplicity) {
-  uint e = get_global_id(0);
-  if (e >= count) return;
-  ClsShadowEdge ed = edges[e];
+                         uint count, global int* multiplicity, global uint* live, global uint* live_count) {
+  local uint group_live, group_base;
+  const uint e = get_global_id(0), lid = get_local_id(0);
+  if (lid == 0) group_live = 0;
+  barrier(CLK_LOCAL_MEM_FENCE);
   int m = 0;
-  for (uint k = 0; k < ed.count; ++k) {
-    int x = incidence[ed.first + k];
-    int f = facing[abs(x) - 1];
-    m += x > 0 ? f : -f;
+  if (e < count) {
+    ClsShadowEdge ed = edges[e];
+    for (uint k = 0; k < ed.count; ++k) {
+      int x = incidence[ed.first + k];
+      int f = facing[abs(x) - 1];
+      m += x > 0 ? f : -f;
+    }
+    multiplicity[e] = m;
   }
-  multiplicity[e] = m;
+  const uint at = m != 0 ? atomic_inc(&group_live) : 0u;
+  barrier(CLK_LOCAL_MEM_FENCE);
+  if (lid == 0) group_base = group_live ? atomic_add(live_count, group_live) : 0u;
+  barrier(CLK_LOCAL_MEM_FENCE);
+  if (m != 0) live[group_base + at] = e;
 }
 
 /* --- per frame and light: the edge planes ----------------------------- */
@@ -225,8 +238,8 @@ CLS_INLINE void oriented_cap(ClsCaster c, int f, uint* x, uint* e, bool* runs_uv
   }
 }
 
-/* Item s: near cap s < C; side of edge s − C < E; far cap s − C − E < C
- * (counted z-fail only). Returns CLS_BUILT_NONE where there is no polygon
+/* Item s: near cap s < C; the side of edge live[s − C], s − C < S (the
+ * edges shadow_edges listed); far cap s − C − S < C (counted z-fail only). Returns CLS_BUILT_NONE where there is no polygon
  * (no weight), CLS_BUILT_LEFT_OUT for a drawn near cap with skip_drawn, and
  * CLS_BUILT_WRITE with *out filled. */
 #define CLS_BUILT_NONE 0
@@ -236,14 +249,14 @@ CLS_INLINE int build_polygon(global const ClsCaster* casters, global const int* 
                               global const ClsShadowEdge* edges, global const int* multiplicity,
                               global const float4* welded, global const float4* planes, float4 light,
                               constant ClsFrame* frame, uint num_casters, uint num_edges, uint num_vertices,
-                              global const uint* tile_count, global const ClsSetup* setup, uint s,
-                              uint skip_drawn, ClsShadowPolygon* out) {
+                              global const uint* live, uint num_sides, global const uint* tile_count,
+                              global const ClsSetup* setup, uint s, uint skip_drawn, ClsShadowPolygon* out) {
   ClsShadowPolygon q;
   float3 p[3], dirs[3];
   const bool directional = light.w == 0.0f;
-  if (s < num_casters || s >= num_casters + num_edges) { /* a cap */
+  if (s < num_casters || s >= num_casters + num_sides) { /* a cap */
     const bool far = s >= num_casters;
-    const uint i = far ? s - num_casters - num_edges : s;
+    const uint i = far ? s - num_casters - num_sides : s;
     ClsCaster c = casters[i];
     int f = facing[i];
     if (f == 0) return CLS_BUILT_NONE;
@@ -297,7 +310,7 @@ CLS_INLINE int build_polygon(global const ClsCaster* casters, global const int* 
       polygon_tiles(frame, p, 0, d3, 3, &q, &wlo, &whi);
     }
   } else { /* the side of edge u < v, wound (v, u, u∞, v∞): it cancels u→v in the caps */
-    const uint e = s - num_casters;
+    const uint e = live[s - num_casters];
     int m = multiplicity[e];
     if (m == 0) return CLS_BUILT_NONE;
     ClsShadowEdge ed = edges[e];
@@ -331,16 +344,18 @@ CLS_INLINE int build_polygon(global const ClsCaster* casters, global const int* 
 
 /* The frame's polygons, written densely: each work-group reserves one run of
  * slots for its polygons (so their order varies from run to run; the counts
- * do not). emitted[0]: the slots written; emitted[1]: the polygons with a
- * weight, those left out included (the report's). skip_drawn (z-pass): a
+ * do not). emitted[1]: the slots written; emitted[2]: the polygons with a
+ * weight, those left out included (the report's); emitted[0] is
+ * shadow_edges' count of sides. skip_drawn (z-pass): a
  * near cap drawn whole is left out, since shadow_count takes it from the
  * point's triangle (own_cap_count) and no visible point lies behind it. */
 kernel void shadow_polygons(global const ClsCaster* casters, global const int* facing,
                             global const ClsShadowEdge* edges, global const int* multiplicity,
                             global const float4* welded, global const float4* planes, float4 light,
                             constant ClsFrame* frame, uint num_casters, uint num_edges, uint num_vertices,
-                            uint count, global const uint* tile_count, global const ClsSetup* setup,
-                            uint skip_drawn, global uint* emitted, global ClsShadowPolygon* polygons) {
+                            global const uint* live, uint num_sides, uint count, global const uint* tile_count,
+                            global const ClsSetup* setup, uint skip_drawn, global uint* emitted,
+                            global ClsShadowPolygon* polygons) {
   local uint group_slots, group_live, group_base;
   const uint s = get_global_id(0), lid = get_local_id(0);
   if (lid == 0) {
@@ -350,17 +365,17 @@ kernel void shadow_polygons(global const ClsCaster* casters, global const int* f
   barrier(CLK_LOCAL_MEM_FENCE);
   ClsShadowPolygon q;
   const int built = s < count ? build_polygon(casters, facing, edges, multiplicity, welded, planes, light, frame,
-                                              num_casters, num_edges, num_vertices, tile_count, setup, s, skip_drawn,
-                                              &q)
+                                              num_casters, num_edges, num_vertices, live, num_sides, tile_count,
+                                              setup, s, skip_drawn, &q)
                               : CLS_BUILT_NONE;
-  const bool live = built != CLS_BUILT_NONE, emit = built == CLS_BUILT_WRITE;
+  const bool weighted = built != CLS_BUILT_NONE, emit = built == CLS_BUILT_WRITE;
   uint at = 0;
-  if (live) atomic_inc(&group_live);
+  if (weighted) atomic_inc(&group_live);
   if (emit) at = atomic_inc(&group_slots);
   barrier(CLK_LOCAL_MEM_FENCE);
   if (lid == 0) {
-    group_base = group_slots ? atomic_add(&emitted[0], group_slots) : 0u;
-    if (group_live) atomic_add(&emitted[1], group_live);
+    group_base = group_slots ? atomic_add(&emitted[1], group_slots) : 0u;
+    if (group_live) atomic_add(&emitted[2], group_live);
   }
   barrier(CLK_LOCAL_MEM_FENCE);
   if (emit) polygons[group_base + at] = q;

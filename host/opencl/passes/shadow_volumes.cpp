@@ -92,7 +92,9 @@ ShadowVolumesPass::ShadowVolumesPass(const cl::Program& program, const Features&
   tile_fill_ = buffer(sizeof(cl_uint) * tiles_);
   tile_constant_ = buffer(sizeof(cl_int) * tiles_);
   stats_buf_ = buffer(sizeof(cl_uint) * CLS_SVS_COUNT, CL_MEM_ALLOC_HOST_PTR);
-  emitted_buf_ = buffer(sizeof(cl_uint) * 2, CL_MEM_ALLOC_HOST_PTR);
+  // [0]: the sides shadow_edges listed; [1], [2]: shadow_polygons' slots written and polygons with a weight
+  emitted_buf_ = buffer(sizeof(cl_uint) * 4, CL_MEM_ALLOC_HOST_PTR);
+  live_edges_ = buffer(sizeof(cl_uint) * E);
   list_capacity_ = 1;
   tile_list_ = buffer(sizeof(cl_uint));
   tile_groups_ = buffer(sizeof(cl_uint));
@@ -159,27 +161,30 @@ void ShadowVolumesPass::enqueue(FrameContext& frame) {
     const bool counts_behind = st.zfail && !st.from_eye;  // the kernels' z-fail: far caps, polygons behind P
     const cl_float4 light{{vl.vector.x, vl.vector.y, vl.vector.z, vl.vector.w}};
     cl_uint written = 0;  // the polygons shadow_polygons wrote (densely)
-    const cl_uint polygons = C + E + (counts_behind && vl.light.type != LightType::Directional ? C : 0);
+    cl_uint polygons = 0;  // its work-items: every caster, the sides, far caps where counted behind
+    cl_uint sides = 0;    // the edges whose multiplicity is not 0 (shadow_edges lists them)
     if (C > 0) {
       set_args(facing_, volumes_.casters, volumes_.positions, light, C, facing_buf_);
       launch(q, facing_, C, ev, "shadow_geometry");
-      set_args(edges_, volumes_.edges, volumes_.incidence, facing_buf_, E, multiplicity_);
+      const cl_uint zero = 0;
+      cl::Event e;
+      q.enqueueFillBuffer(emitted_buf_, zero, 0, 3 * sizeof(cl_uint), nullptr, &e);
+      ev.add("shadow_geometry", e);
+      set_args(edges_, volumes_.edges, volumes_.incidence, facing_buf_, E, multiplicity_, live_edges_, emitted_buf_);
       launch(q, edges_, E, ev, "shadow_geometry");
       set_args(planes_, volumes_.edges, volumes_.positions, light, scene_.frame, E, V, plane_buf_);
       launch(q, planes_, size_t(E) + V, ev, "shadow_geometry");
-      const cl_uint zero = 0;
-      cl::Event e;
-      q.enqueueFillBuffer(emitted_buf_, zero, 0, 2 * sizeof(cl_uint), nullptr, &e);
-      ev.add("shadow_geometry", e);
+      q.enqueueReadBuffer(emitted_buf_, CL_TRUE, 0, sizeof(cl_uint), &sides);
+      polygons = C + sides + (counts_behind && vl.light.type != LightType::Directional ? C : 0);
       const cl_uint skip_drawn = !counts_behind;  // z-pass: a drawn cap is the point's own (own_cap_count)
       set_args(polygons_, volumes_.casters, facing_buf_, volumes_.edges, multiplicity_, volumes_.positions,
-               plane_buf_, light, scene_.frame, C, E, V, polygons, stream_.tile_count, stream_.setup(), skip_drawn,
-               emitted_buf_, polygon_buf_);
+               plane_buf_, light, scene_.frame, C, E, V, live_edges_, sides, polygons, stream_.tile_count,
+               stream_.setup(), skip_drawn, emitted_buf_, polygon_buf_);
       launch(q, polygons_, polygons, ev, "shadow_geometry");
-      cl_uint emitted[2];
+      cl_uint emitted[3];
       q.enqueueReadBuffer(emitted_buf_, CL_TRUE, 0, sizeof(emitted), emitted);
-      written = emitted[0];
-      st.polygons = emitted[1];
+      written = emitted[1];
+      st.polygons = emitted[2];
     }
     // binning: the pairs and counts, the scan (host), the lists
     const cl_uint zfail = counts_behind, cull = options_.depth_cull, spans = options_.row_spans;

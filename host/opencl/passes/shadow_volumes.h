@@ -92,7 +92,8 @@ class ShadowVolumesPass : public Pass {
   const bool eight_wide_;
   cl::Kernel facing_, edges_, planes_, polygons_, tile_depth_, bin_, scatter_, count_;
   cl::Buffer facing_buf_, multiplicity_, plane_buf_, polygon_buf_, depth_buf_, run_depth_buf_, tile_count_, tile_constant_,
-      tile_offset_, tile_fill_, tile_list_, tile_groups_, stats_buf_, pair_buf_, emitted_buf_;
+      tile_offset_, tile_fill_, tile_list_, tile_groups_, stats_buf_, pair_buf_, emitted_buf_,
+      live_edges_;
   size_t list_capacity_ = 0, pair_capacity_ = 0;
   uint32_t tiles_ = 0, last_count_ = 0;
   std::vector<ShadowLightStats> stats_;
