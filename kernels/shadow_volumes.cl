@@ -203,17 +203,12 @@ CLS_INLINE void polygon_tiles(constant ClsFrame* frame, const float3* p, int np,
     out->tx0 = 0; out->ty0 = 0; out->tx1 = last_tx; out->ty1 = last_ty;
     return;
   }
-  /* centres i + 0.5 in [x0, x1], a pixel of margin for rounding; a near cap
-   * (three finite vertices in front of the eye) an eighth of a pixel, far
-   * above the projection's rounding (about 1e-4 pixel), so a cap whose box
-   * holds no pixel centre, which no pixel ray meets, meets no tile */
+  /* centres i + 0.5 in [x0, x1], a pixel of margin for rounding (an eighth
+   * of a pixel for caps moved 3 pixels of the 3.3 M-triangle armadillo:
+   * kept at a pixel) */
   float i0 = floor(x0 - 0.5f) - 1.0f, i1 = ceil(x1 - 0.5f) + 1.0f;
   float j0 = floor(y0 - 0.5f) - 1.0f, j1 = ceil(y1 - 0.5f) + 1.0f;
-  if (np == 3 && nq == 0) {
-    i0 = ceil(x0 - 0.5f - 0.125f); i1 = floor(x1 - 0.5f + 0.125f);
-    j0 = ceil(y0 - 0.5f - 0.125f); j1 = floor(y1 - 0.5f + 0.125f);
-  }
-  if (!(i0 <= i1 && j0 <= j1 && i0 <= W - 1.0f && i1 >= 0.0f && j0 <= H - 1.0f && j1 >= 0.0f)) { /* off screen (or NaN) */
+  if (!(i0 <= W - 1.0f && i1 >= 0.0f && j0 <= H - 1.0f && j1 >= 0.0f)) { /* off screen (or NaN) */
     out->tx0 = 1; out->tx1 = 0; out->ty0 = 1; out->ty1 = 0;
     return;
   }
