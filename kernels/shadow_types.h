@@ -49,7 +49,8 @@ typedef struct CLS_ALIGN16 {
  * negated where the polygon runs it the other way, so a ray on a shared edge
  * gets exactly opposite values in the two polygons. */
 typedef struct CLS_ALIGN16 {
-  cls_float4 edge[4];  /* (n, c): value n·r − c·w, r = d, w = 0 (perspective) or r = o, w = 1 (orthographic) */
+  cls_float4 edge[4];  /* (n, c): value n·r − c·w, r = d, w = 0 (perspective) or r = o, w = 1 (orthographic);
+                        * a near cap's edge[3] (it has 3): (lo, hi, 0, 0), its points' raster keys (CLS_CAP_NO_RANGE) */
   cls_float4 normal;   /* xyz: the outward (winding) normal; w: its length */
   cls_float4 anchor;   /* xyz: a point of its plane */
   cls_int weight;      /* the multiplicity; 0: no polygon */

@@ -6,12 +6,15 @@
  *                      its winding faces the light, −1 (flipped), 0 (its plane
  *                      holds the light: skipped, with its edges);
  *   shadow_edges       each welded edge's multiplicity: the sum of its
- *                      orientations in the oriented triangles (0: dropped);
+ *                      orientations in the oriented triangles (0: dropped),
+ *                      and the list of the edges left;
  *   shadow_edge_planes each canonical edge's plane through the eye, once per
  *                      edge (finite u→v, at infinity u∞→v∞, and u→u∞ per vertex);
- *   shadow_polygons    the volume: near caps, side quads (a triangle for a
+ *   shadow_polygons    the volume, written densely: near caps (z-pass: not
+ *                      the drawn ones), side quads (a triangle for a
  *                      directional light) with their multiplicity, far caps
- *                      (z-fail), each with its edge planes and screen tiles;
+ *                      (z-fail counted behind the points), each with its edge
+ *                      planes and screen tiles;
  *   shadow_tile_depth  (once per frame) each tile's visible depth range;
  *   shadow_bin         each polygon into the tiles it may change (counted,
  *                      then, after the host's scan, shadow_scatter fills the
