@@ -805,6 +805,11 @@ TEST(ShadowVolume, ArmadilloAgainstTheExactTest) {
     Rig rig(s, g);
     const std::vector<uint32_t> dev = rig.render();
     const std::vector<uint64_t> keys = rig.keys();
+    if (m == ShadowMethod::ZFail) {  // from the eye, and counted behind the points: the same bits
+      ASSERT_TRUE(rig.shadow->stats()[0].from_eye);
+      Rig behind(s, g, counted_zfail());
+      EXPECT_EQ(behind.render(), dev) << "z-fail from the eye against z-fail counted behind the points";
+    }
     const ExactShadows exact(s, g);
     const int W = s.image.width, H = s.image.height;
     int sampled = 0, shadowed = 0, differ = 0, off_boundary = 0;
