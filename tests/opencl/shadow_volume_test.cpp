@@ -10,6 +10,7 @@
 // culling changes no bit, masks are the same on 1 and 2 threads.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <cstdlib>
@@ -312,6 +313,12 @@ MaskDiff compare(const std::vector<uint32_t>& dev, const std::vector<uint32_t>& 
   return d;
 }
 
+// The kernels' z-fail as SPEC §7 words it: far caps, every polygon behind the points.
+ShadowVolumeOptions counted_zfail(ShadowVolumeOptions o = {}) {
+  o.zfail_from_eye = false;
+  return o;
+}
+
 const char* method_name(ShadowMethod m) {
   return m == ShadowMethod::ZPass ? "zpass" : m == ShadowMethod::ZFail ? "zfail" : "auto";
 }
@@ -323,6 +330,18 @@ std::vector<uint32_t> expect_exact(const char* what, Scene s, const SceneGeometr
   for (Light& l : s.lights) l.shadow_method = m;
   Rig rig(s, g);
   const std::vector<uint32_t> dev = rig.render();
+  if (m == ShadowMethod::ZFail) {
+    // z-fail counted from the eye (the z-pass lists plus the eye's volumes)
+    // is the kernels' count behind every point, bit for bit
+    Rig behind(s, g, counted_zfail());
+    EXPECT_EQ(behind.render(), dev) << what << ": z-fail from the eye against z-fail counted behind the points";
+    const ShadowTopology topo = build_shadow_topology(s, g);
+    for (const ShadowLightStats& st : rig.shadow->stats()) {
+      const bool clear = count_volumes_at(topo, s.lights[size_t(st.light)], s.camera.eye).clear;
+      EXPECT_EQ(st.from_eye, s.camera.projection == Projection::Perspective && clear) << what << ", light " << st.bit;
+    }
+    for (const ShadowLightStats& st : behind.shadow->stats()) EXPECT_FALSE(st.from_eye) << what;
+  }
   const std::vector<uint64_t> keys = rig.keys();
   const std::vector<uint32_t> host = exact_masks(s, g, keys);
   const int W = s.image.width, H = s.image.height;
@@ -478,6 +497,31 @@ TEST(ShadowVolume, EyeInsideAVolume) {
   EXPECT_GT(d.differ * 10, d.drawn) << "z-pass should be visibly wrong with the eye inside a volume";
 }
 
+// The segment from the eye to the light runs along the shared diagonal of a
+// roof's two triangles: the host's count of the eye's volumes is not clear
+// of ties (it meets both triangles), so z-fail counts behind the points.
+TEST(ShadowVolume, EyeOnATieCountsBehindThePoints) {
+  TestScene t;
+  t.scene = base_scene();
+  t.scene.camera.eye = {0, 1.2, 2.5};
+  t.scene.camera.target = {0, 0.3, -1};
+  t.scene.lights.push_back(point_light({0, 5, 1}));
+  add_mesh(t.scene, t.geometry, floor_quad(4, 0));
+  add_mesh(t.scene, t.geometry, soup(30, 0.3, 0.3, 1.2, 7));
+  const double z = 2.5 - 1.5 * (2 - 1.2) / 3.8;  // where the segment crosses y = 2
+  add_mesh(t.scene, t.geometry,
+           Mesh{{{-1, 2, z}, {0, 2, z + 1}, {1, 2, z}, {0, 2, z - 1}}, {{0, 1, 2}, {0, 2, 3}}, true});
+  const VolumeCount at = count_volumes_at(build_shadow_topology(t.scene, t.geometry), t.scene.lights[0],
+                                          t.scene.camera.eye);
+  EXPECT_FALSE(at.clear);
+  EXPECT_GT(at.volumes, 0);
+  expect_exact("eye on a tie, zfail", t.scene, t.geometry, ShadowMethod::ZFail);
+  VolumeCount off = count_volumes_at(build_shadow_topology(t.scene, t.geometry), t.scene.lights[0],
+                                     t.scene.camera.eye + glm::dvec3(0, 0, 0.3));  // through the upper triangle
+  EXPECT_TRUE(off.clear);
+  EXPECT_EQ(off.volumes, 1);
+}
+
 TEST(ShadowVolume, OrthographicCameraCountsZFail) {
   TestScene t = sphere_scene(point_light({1.5, 4, 1}));
   t.scene.camera.projection = Projection::Orthographic;
@@ -521,10 +565,11 @@ TEST(ShadowVolume, VolumesAreClosedAndSignsMatchTheHostTwin) {
   std::vector<Case> cases;
   cases.push_back({"soup, point", soup_scene(5, point_light({1.5, 4, 1}, ShadowMethod::ZFail))});
   cases.push_back({"icosphere, spot", sphere_scene(spot_light({-1, 3.5, 1.5}, {0.3, -1, -0.4}, ShadowMethod::ZFail))});
-  cases.push_back({"icosphere, directional", sphere_scene(directional_light({-0.4, -1, -0.3}))});
+  cases.push_back({"icosphere, directional",  // z-fail: z-pass leaves out the drawn caps
+                   sphere_scene(directional_light({-0.4, -1, -0.3}, ShadowMethod::ZFail))});
   cases.push_back({"soup, light inside", soup_scene(6, point_light({0.1, 1.0, 0.1}, ShadowMethod::ZFail))});
   for (Case& c : cases) {
-    Rig rig(c.t.scene, c.t.geometry);
+    Rig rig(c.t.scene, c.t.geometry, counted_zfail());  // with far caps: a closed surface
     rig.render();
     const std::vector<ClsShadowPolygon> polys = rig.shadow->last_polygons(runtime().queue);
     const ShadowTopology& topo = rig.volumes.topology;
@@ -533,13 +578,23 @@ TEST(ShadowVolume, VolumesAreClosedAndSignsMatchTheHostTwin) {
     // the device's facing (caps' flipped bits) and multiplicities (sides' weights) against the host twin's
     const std::vector<int> facing = caster_facing(topo, light), m = edge_multiplicity(topo, facing);
     const size_t C = topo.casters.size();
-    int facing_differ = 0, m_differ = 0;
-    for (size_t i = 0; i < C; ++i) {
-      const ClsShadowPolygon& q = polys[i];
-      const int dev = q.weight == 0 ? 0 : (q.flags & CLS_SVP_FLIPPED) ? -1 : 1;
-      facing_differ += dev != facing[i];
+    // the polygons come densely, in no fixed order: each names its caster or edge
+    std::vector<int> dev_facing(C, 0), dev_m(topo.edges.size(), 0), near_caps(C, 0), sides(topo.edges.size(), 0);
+    for (const ClsShadowPolygon& q : polys) {
+      ASSERT_NE(q.weight, 0) << c.what << ": only polygons with a weight are written";
+      if (CLS_SVP_KIND(q.flags) == CLS_SVP_NEAR) {
+        dev_facing[q.source] = (q.flags & CLS_SVP_FLIPPED) ? -1 : 1;
+        ++near_caps[q.source];
+      } else if (CLS_SVP_KIND(q.flags) == CLS_SVP_SIDE) {
+        dev_m[q.source] = q.weight;
+        ++sides[q.source];
+      }
     }
-    for (size_t e = 0; e < topo.edges.size(); ++e) m_differ += polys[C + e].weight != m[e];
+    EXPECT_EQ(*std::max_element(near_caps.begin(), near_caps.end()), 1) << c.what;
+    EXPECT_LE(*std::max_element(sides.begin(), sides.end()), 1) << c.what;
+    int facing_differ = 0, m_differ = 0;
+    for (size_t i = 0; i < C; ++i) facing_differ += dev_facing[i] != facing[i];
+    for (size_t e = 0; e < topo.edges.size(); ++e) m_differ += dev_m[e] != m[e];
     std::printf("[%s] %zu casters, %zu edges: facing differs for %d, multiplicity for %d\n", c.what, C,
                 topo.edges.size(), facing_differ, m_differ);
     EXPECT_EQ(facing_differ, 0) << c.what;
@@ -578,9 +633,9 @@ TEST(ShadowVolume, DepthCullingChangesNoBit) {
   for (ShadowMethod m : {ShadowMethod::ZPass, ShadowMethod::ZFail}) {
     TestScene t = sphere_scene(point_light({1.5, 4, 1}, m));
     add_mesh(t.scene, t.geometry, soup(40, 0.3, 0.4, 1.8, 12));
-    ShadowVolumeOptions off;
+    ShadowVolumeOptions on = counted_zfail(), off = counted_zfail();  // z-fail: its own culling, before the points
     off.depth_cull = false;
-    Rig culled(t.scene, t.geometry), all(t.scene, t.geometry, off);
+    Rig culled(t.scene, t.geometry, on), all(t.scene, t.geometry, off);
     const std::vector<uint32_t> a = culled.render(), b = all.render();
     EXPECT_EQ(a, b) << method_name(m);
     const ShadowLightStats &sa = culled.shadow->stats()[0], &sb = all.shadow->stats()[0];
@@ -601,9 +656,9 @@ TEST(ShadowVolume, RowSpansHoldEveryTileMet) {
   for (ShadowMethod m : {ShadowMethod::ZPass, ShadowMethod::ZFail}) {
     TestScene t = sphere_scene(point_light({1.5, 4, 1}, m));
     add_mesh(t.scene, t.geometry, soup(60, 0.2, 0.4, 1.8, 21));
-    ShadowVolumeOptions box;
+    ShadowVolumeOptions box = counted_zfail();
     box.row_spans = false;
-    Rig spans(t.scene, t.geometry), whole(t.scene, t.geometry, box);
+    Rig spans(t.scene, t.geometry, counted_zfail()), whole(t.scene, t.geometry, box);
     const std::vector<uint32_t> a = spans.render(), b = whole.render();
     EXPECT_EQ(a, b) << method_name(m);
     const ShadowLightStats &sa = spans.shadow->stats()[0], &sb = whole.shadow->stats()[0];
@@ -627,9 +682,9 @@ TEST(ShadowVolume, EightWideCountsTheSame) {
   cases.push_back({"orthographic", ortho});
   for (auto& [what, t] : cases)
     for (int tile : {16, 8}) {  // row_groups' run bits: 16 rows of 2 runs, 8 rows of 1
-      ShadowVolumeOptions scalar;
+      ShadowVolumeOptions scalar = counted_zfail();
       scalar.eight_wide = false;
-      Rig a(t.scene, t.geometry, {}, tile), b(t.scene, t.geometry, scalar, tile);
+      Rig a(t.scene, t.geometry, counted_zfail(), tile), b(t.scene, t.geometry, scalar, tile);
       const std::vector<uint32_t> ma = a.render(), mb = b.render();
       size_t shadowed = 0;
       for (uint32_t m : ma) shadowed += m != 0;
@@ -750,6 +805,11 @@ TEST(ShadowVolume, ArmadilloAgainstTheExactTest) {
     Rig rig(s, g);
     const std::vector<uint32_t> dev = rig.render();
     const std::vector<uint64_t> keys = rig.keys();
+    if (m == ShadowMethod::ZFail) {  // from the eye, and counted behind the points: the same bits
+      ASSERT_TRUE(rig.shadow->stats()[0].from_eye);
+      Rig behind(s, g, counted_zfail());
+      EXPECT_EQ(behind.render(), dev) << "z-fail from the eye against z-fail counted behind the points";
+    }
     const ExactShadows exact(s, g);
     const int W = s.image.width, H = s.image.height;
     int sampled = 0, shadowed = 0, differ = 0, off_boundary = 0;

@@ -92,11 +92,15 @@ ShadowVolumesPass::ShadowVolumesPass(const cl::Program& program, const Features&
   tile_fill_ = buffer(sizeof(cl_uint) * tiles_);
   tile_constant_ = buffer(sizeof(cl_int) * tiles_);
   stats_buf_ = buffer(sizeof(cl_uint) * CLS_SVS_COUNT, CL_MEM_ALLOC_HOST_PTR);
+  // [0]: the sides shadow_edges listed; [1], [2]: shadow_polygons' slots written and polygons with a weight
+  emitted_buf_ = buffer(sizeof(cl_uint) * 4, CL_MEM_ALLOC_HOST_PTR);
+  live_edges_ = buffer(sizeof(cl_uint) * E);
   list_capacity_ = 1;
   tile_list_ = buffer(sizeof(cl_uint));
   tile_groups_ = buffer(sizeof(cl_uint));
   pair_capacity_ = std::max<size_t>(1024, 4 * (C + E));  // grown when a frame needs more
   pair_buf_ = buffer(sizeof(cl_uint4) * pair_capacity_);
+  eye_at_.resize(volumes.lights.size());
 }
 
 void ShadowVolumesPass::enqueue(FrameContext& frame) {
@@ -106,8 +110,9 @@ void ShadowVolumesPass::enqueue(FrameContext& frame) {
   const ClsFrame& fr = scene_.frame_host;
   const float eps = float(t.epsilon);
   NamedEvents ev;
-  double auto_ms = 0, offsets_ms = 0;
-  bool any_auto = false;
+  double auto_ms = 0, eye_ms = 0, offsets_ms = 0;
+  bool any_auto = false, any_eye = false;
+  const glm::dvec3 eye(fr.eye.x, fr.eye.y, fr.eye.z);
   stats_.clear();
   // Per 32-bit shadow plane (shadow_planes.h), the bits a light's count leaves as they are.
   uint32_t keep_plane[2] = {uint32_t(volumes_.raycast_bits), uint32_t(volumes_.raycast_bits >> 32)};
@@ -128,42 +133,74 @@ void ShadowVolumesPass::enqueue(FrameContext& frame) {
     ShadowLightStats st;
     st.light = vl.index;
     st.bit = vl.bit;
+    // z-fail's count behind a point is the z-pass count in front of it plus
+    // the volumes that hold the eye (every ray starts there, and W = 0 at
+    // infinity): in perspective, where that number is clear of ties, the
+    // lists are z-pass's and the number starts every tile's count
+    // Neither the eye nor a light moves within a renderer: the count is
+    // taken once, on the first frame, and kept.
+    const size_t li = size_t(&vl - volumes_.lights.data());
+    const bool eye_counts = !orthographic_ && options_.zfail_from_eye;
+    const bool wants_count = !orthographic_ && (vl.light.shadow_method == ShadowMethod::Auto ||
+                                                (vl.light.shadow_method == ShadowMethod::ZFail && eye_counts));
+    if (wants_count && !eye_at_[li]) {
+      const auto t0 = Clock::now();
+      eye_at_[li] = count_volumes_at(t, vl.light, eye);
+      (vl.light.shadow_method == ShadowMethod::Auto ? auto_ms : eye_ms) += ms_since(t0);
+      (vl.light.shadow_method == ShadowMethod::Auto ? any_auto : any_eye) = true;
+    }
+    const VolumeCount at_eye = eye_at_[li].value_or(VolumeCount{});
     switch (vl.light.shadow_method) {
       case ShadowMethod::ZFail: st.zfail = true; break;
       case ShadowMethod::ZPass: st.zfail = false; break;
-      default: {  // auto: z-fail where the eye lies inside a volume (docs/decisions.md)
-        any_auto = true;
-        const auto t0 = Clock::now();
-        st.zfail = orthographic_ ||
-                   volumes_containing(t, vl.light, glm::dvec3(fr.eye.x, fr.eye.y, fr.eye.z)) > 0;
-        auto_ms += ms_since(t0);
-      }
+      default:  // auto: z-fail where the eye lies inside a volume (docs/decisions.md)
+        st.zfail = orthographic_ || at_eye.volumes > 0;
     }
+    st.from_eye = st.zfail && eye_counts && at_eye.clear;
+    st.eye_volumes = st.from_eye ? at_eye.volumes : 0;
+    const bool counts_behind = st.zfail && !st.from_eye;  // the kernels' z-fail: far caps, polygons behind P
     const cl_float4 light{{vl.vector.x, vl.vector.y, vl.vector.z, vl.vector.w}};
-    const cl_uint polygons = C + E + (st.zfail && vl.light.type != LightType::Directional ? C : 0);
+    cl_uint written = 0;  // the polygons shadow_polygons wrote (densely)
+    cl_uint polygons = 0;  // its work-items: every caster, the sides, far caps where counted behind
+    cl_uint sides = 0;    // the edges whose multiplicity is not 0 (shadow_edges lists them)
     if (C > 0) {
       set_args(facing_, volumes_.casters, volumes_.positions, light, C, facing_buf_);
       launch(q, facing_, C, ev, "shadow_geometry");
-      set_args(edges_, volumes_.edges, volumes_.incidence, facing_buf_, E, multiplicity_);
+      const cl_uint zero = 0;
+      cl::Event e;
+      q.enqueueFillBuffer(emitted_buf_, zero, 0, 3 * sizeof(cl_uint), nullptr, &e);
+      ev.add("shadow_geometry", e);
+      set_args(edges_, volumes_.edges, volumes_.incidence, facing_buf_, E, multiplicity_, live_edges_, emitted_buf_);
       launch(q, edges_, E, ev, "shadow_geometry");
       set_args(planes_, volumes_.edges, volumes_.positions, light, scene_.frame, E, V, plane_buf_);
       launch(q, planes_, size_t(E) + V, ev, "shadow_geometry");
+      q.enqueueReadBuffer(emitted_buf_, CL_TRUE, 0, sizeof(cl_uint), &sides);
+      polygons = C + sides + (counts_behind && vl.light.type != LightType::Directional ? C : 0);
+      const cl_uint skip_drawn = !counts_behind;  // z-pass: a drawn cap is the point's own (own_cap_count)
       set_args(polygons_, volumes_.casters, facing_buf_, volumes_.edges, multiplicity_, volumes_.positions,
-               plane_buf_, light, scene_.frame, C, E, V, polygons, stream_.tile_count, stream_.setup(), polygon_buf_);
+               plane_buf_, light, scene_.frame, C, E, V, live_edges_, sides, polygons, stream_.tile_count,
+               stream_.setup(), skip_drawn, emitted_buf_, polygon_buf_);
       launch(q, polygons_, polygons, ev, "shadow_geometry");
+      cl_uint emitted[3];
+      q.enqueueReadBuffer(emitted_buf_, CL_TRUE, 0, sizeof(emitted), emitted);
+      written = emitted[1];
+      st.polygons = emitted[2];
     }
     // binning: the pairs and counts, the scan (host), the lists
-    const cl_uint zfail = st.zfail, cull = options_.depth_cull, spans = options_.row_spans;
-    const cl_uint bin_items = C > 0 ? polygons : 0;
+    const cl_uint zfail = counts_behind, cull = options_.depth_cull, spans = options_.row_spans;
+    const cl_uint bin_items = written;
     double host_ms = 0;
     uint32_t slots = 0;
     for (;;) {  // once, or twice when the pair buffer had to grow
       cl::Event e;
       const cl_uint zero = 0;
-      for (cl::Buffer* b : {&tile_count_, &tile_constant_, &tile_fill_}) {
+      for (cl::Buffer* b : {&tile_count_, &tile_fill_}) {
         q.enqueueFillBuffer(*b, zero, 0, sizeof(cl_uint) * tiles_, nullptr, &e);
         ev.add("shadow_bin", e);
       }
+      const cl_int start = st.eye_volumes;  // every tile's count starts from the eye's
+      q.enqueueFillBuffer(tile_constant_, start, 0, sizeof(cl_int) * tiles_, nullptr, &e);
+      ev.add("shadow_bin", e);
       q.enqueueFillBuffer(stats_buf_, zero, 0, sizeof(cl_uint) * CLS_SVS_COUNT, nullptr, &e);
       ev.add("shadow_bin", e);
       set_args(bin_, polygon_buf_, bin_items, depth_buf_, run_depth_buf_, scene_.frame, zfail, cull, spans, eps, tile_count_, tile_constant_,
@@ -175,7 +212,6 @@ void ShadowVolumesPass::enqueue(FrameContext& frame) {
       q.enqueueReadBuffer(stats_buf_, CL_TRUE, 0, sizeof(sv), sv);
       st.pairs = sv[CLS_SVS_PAIRS];
       st.kept = sv[CLS_SVS_KEPT];
-      st.polygons = sv[CLS_SVS_POLYGONS];
       st.met = sv[CLS_SVS_MET];
       st.constant = sv[CLS_SVS_CONSTANT];
       slots = sv[CLS_SVS_SLOTS];
@@ -230,11 +266,12 @@ void ShadowVolumesPass::enqueue(FrameContext& frame) {
                  tile_constant_, zfail, eps, bit, cl_uint(keep & ~(1u << bit)), L.shadow_plane(vl.bit));
       launch(q, layer_count_, eight_wide_ ? (layered + 7) / 8 : layered, ev, "layer_shadow_count");
     }
-    last_count_ = C > 0 ? polygons : 0;
+    last_count_ = written;
     stats_.push_back(st);
   }
   q.finish();
   if (any_auto) frame.times.host("shadow_auto", auto_ms);
+  if (any_eye) frame.times.host("shadow_eye", eye_ms);
   for (const char* name : ev.order) {
     double ms = 0;
     for (const cl::Event& e : ev.events[name]) ms += event_ms(e);

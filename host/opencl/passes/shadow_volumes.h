@@ -2,6 +2,7 @@
 // light, between the raster stream and shade.
 #pragma once
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "opencl/passes/layers.h"
@@ -32,6 +33,10 @@ struct ShadowVolumeOptions {
   bool depth_cull = true;  // skip polygon-tile pairs by the tiles' depth bounds (tests and measurements turn it off)
   bool row_spans = true;   // bin a polygon only into its tile rows' column spans, not its whole box (tests turn it off)
   bool eight_wide = true;  // shadow_count_x8 where the tile is a multiple of 8 and the kernels run 8-wide
+  // z-fail in perspective as the z-pass lists plus the number of volumes that
+  // hold the eye (the same count, docs/shadows.md), where that number is clear
+  // of ties; off: the far caps and every polygon behind the points (tests)
+  bool zfail_from_eye = true;
 };
 
 // What one light's volumes cost in the last frame.
@@ -39,6 +44,8 @@ struct ShadowLightStats {
   int light = 0;           // index in the scene's lights
   uint32_t bit = 0;
   bool zfail = false;      // the method counted (auto decides per frame)
+  bool from_eye = false;   // z-fail counted as z-pass plus eye_volumes on every pixel (zfail_from_eye)
+  int eye_volumes = 0;     // then: the volumes that hold the eye
   uint32_t polygons = 0;   // near caps, sides left after cancellation, far caps (z-fail)
   uint64_t pairs = 0;      // polygon-tile pairs over tiles that show something, in each row's span of columns
   uint64_t met = 0;        // of those, the pairs where some pixel ray of the tile meets the polygon
@@ -48,6 +55,8 @@ struct ShadowLightStats {
 
 // The shadow-volume passes, timed under one name each however many lights:
 //   shadow_auto (host)    auto lights: whether the eye lies in a volume (z-fail then);
+//   shadow_eye (host)     z-fail lights: the volumes that hold the eye (counted over the z-pass lists);
+//                         both on the first frame only (the eye and the lights stay where they are);
 //   shadow_geometry       shadow_facing, shadow_edges, shadow_edge_planes, shadow_polygons;
 //   shadow_tile_depth     each tile's visible depth range, once per frame;
 //   shadow_bin            shadow_bin (the pairs and counts), shadow_scatter (the tiles' lists);
@@ -63,7 +72,9 @@ class ShadowVolumesPass : public Pass {
                     FrameBuffers& buffers, const RasterStream& stream, ShadowVolumeOptions options = {});
   void enqueue(FrameContext& frame) override;
   const std::vector<ShadowLightStats>& stats() const { return stats_; }
-  // The last light's polygons of the last frame (tests: the closed-surface invariant).
+  // The last light's polygons of the last frame as shadow_polygons wrote them
+  // (densely, in no fixed order; z-pass leaves out drawn caps): tests, the
+  // closed-surface invariant.
   std::vector<ClsShadowPolygon> last_polygons(cl::CommandQueue& queue) const;
   // SPEC §8: also each kept transparent layer's bits (layer_shadow_count per
   // light, over the same lists; the tiles' depth ranges span the layers).
@@ -81,10 +92,12 @@ class ShadowVolumesPass : public Pass {
   const bool eight_wide_;
   cl::Kernel facing_, edges_, planes_, polygons_, tile_depth_, bin_, scatter_, count_;
   cl::Buffer facing_buf_, multiplicity_, plane_buf_, polygon_buf_, depth_buf_, run_depth_buf_, tile_count_, tile_constant_,
-      tile_offset_, tile_fill_, tile_list_, tile_groups_, stats_buf_, pair_buf_;
+      tile_offset_, tile_fill_, tile_list_, tile_groups_, stats_buf_, pair_buf_, emitted_buf_,
+      live_edges_;
   size_t list_capacity_ = 0, pair_capacity_ = 0;
   uint32_t tiles_ = 0, last_count_ = 0;
   std::vector<ShadowLightStats> stats_;
+  std::vector<std::optional<VolumeCount>> eye_at_;  // per volume light: the volumes that hold the eye, once counted
   DeviceLayers* layers_ = nullptr;
   cl::Kernel layer_count_;
 };
