@@ -75,6 +75,7 @@ set(CLSHADE_KERNELS
   kernels/bump.h
   kernels/solid_lanes.h
   kernels/solid_noise.h
+  kernels/solid_point.h
   kernels/texture_stage_x8.h
   kernels/surface_textures.h
   kernels/shade.cl

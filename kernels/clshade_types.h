@@ -153,6 +153,9 @@ typedef struct CLS_ALIGN16 {
   cls_uint num_lights;
   float output_scale; /* scale_image: 1/max, else 1 */
   cls_uint pad0, pad1;
+  /* What rounding ray_origin … ray_dy to float dropped (exact − float, as a
+   * float): the solid textures' point takes the exact ray (solid_point.h). */
+  cls_float4 ray_origin_lo, ray_dir_lo, ray_dx_lo, ray_dy_lo;
 } ClsFrame;
 
 /* What setup leaves for the rasterizer, per input triangle. */
@@ -244,6 +247,7 @@ typedef struct CLS_ALIGN16 {
   cls_float4 normal_to_object[3]; /* rows of Mᵀ (3×3): a world normal's object-space direction */
   cls_float4 normal_to_world[3];  /* rows of inverse(M)ᵀ (3×3) */
   cls_float4 box_lo, box_hi;      /* box_lo.w: the auto planar axis (CLS_AXIS_*) */
+  cls_float4 to_object_lo[3];     /* what rounding to_object to float dropped (solid_point.h) */
 } ClsObjectSpace;
 
 #endif /* CLSHADE_TYPES_H */

@@ -132,7 +132,8 @@ CLS_INLINE vec3_w8 shade_lanes_x8(const uint* tri, const int* background, int8 p
 #define TEXTURED(k) textured[k]
     if (any_textured && one_object &&
         texture_surface_w8(&s.material, kt, &bumped, &bumped_N, PER_LANE(int8, TEXTURED), phong, object,
-                           objects[object].material, tri, v0, v1, v2, polygon, P0, P1, P2, s.P, b, o, d, frame,
+                           objects[object].material, tri, v0, v1, v2, polygon, P0, P1, P2, s.P, b, o, d,
+                           convert_float8(pi), convert_float8(pj), frame,
                            objects, normals, poly_normals CLS_TEX_INPUT_NAMES))
       any_textured = 0; /* done at width 8 */
 #undef TEXTURED

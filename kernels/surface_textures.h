@@ -16,6 +16,10 @@
 #include "texture_coords.h"
 #include "bump.h"
 #include "solid_noise.h"
+#define CLS_WIDTH 1
+#include "solid_point.h"
+#define CLS_WIDTH 8
+#include "solid_point.h"
 
 #define CLS_TEX_INPUTS                                                                                          \
   , global const ClsObjectSpace *object_space, global const ClsMaterialTextures *material_textures,             \
@@ -82,7 +86,8 @@ CLS_INLINE int texture_surface(ClsMaterialInputs_w1* m, float* kt, float3* N, in
   const ClsTexPixel px = tex_pixel(frame, os, P0, P1, P2, P, b, i, j, screen, bs, screen_d);
   const float2 uv0 = uvs[tri.v0], uv1 = uvs[tri.v1], uv2 = uvs[tri.v2];
 #if HAS_SOLID
-  if (mt->solid >= 0) m->Od = solid_colour(solids + mt->solid, px.p);
+  if (mt->solid >= 0)
+    m->Od = solid_colour(solids + mt->solid, solid_point_w1(frame, os, P0, P1, P2, (float)i, (float)j, px.p));
 #endif
 #if HAS_TEXTURES
 #define CLS_TEXTURE_TARGET(k, apply)                                                             \

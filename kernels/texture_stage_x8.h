@@ -245,14 +245,14 @@ CLS_INLINE vec3_w8 bump_normal_w8(const ClsTexture* tx, ClsTexLevel lv, global c
 /* The stage for the lanes `textured`, all showing `object` (material
  * `material`), at the visible points P (perspective barycentrics b on the
  * triangles tri[k]: vertices v0 v1 v2, corners P0 P1 P2, polygons
- * `polygon`) seen along the rays o + t·d. Changes m's Od, Os, kd, ks in
+ * `polygon`) seen along the rays o + t·d of the pixels (fi, fj). Changes m's Od, Os, kd, ks in
  * those lanes, sets *kt where there is a kt texture, and with a bump map
  * sets *bumped in the lanes `phong` and *N there to the perturbed world
  * normal (front side); 0 (nothing changed) for a group it does not take. */
 CLS_INLINE int texture_surface_w8(ClsMaterialInputs_w8* m, float8* kt, int8* bumped, vec3_w8* N, int8 textured,
                                   int8 phong, uint object, uint material, const uint* tri, uint8 v0, uint8 v1,
                                   uint8 v2, uint8 polygon, vec3_w8 P0, vec3_w8 P1, vec3_w8 P2, vec3_w8 P, vec3_w8 b,
-                                  vec3_w8 o, vec3_w8 d, constant ClsFrame* frame, global const ClsObject* objects,
+                                  vec3_w8 o, vec3_w8 d, float8 fi, float8 fj, constant ClsFrame* frame, global const ClsObject* objects,
                                   global const float4* normals, global const float4* poly_normals CLS_TEX_INPUTS) {
   global const ClsMaterialTextures* mt = material_textures + material;
 #if HAS_SCREEN_INTERP
@@ -268,7 +268,9 @@ CLS_INLINE int texture_surface_w8(ClsMaterialInputs_w8* m, float8* kt, int8* bum
   const ClsTexPixel_w8 px = tex_pixel_w8(frame, os, uvs, v0, v1, v2, P0, P1, P2, P, b, o, d);
 #if HAS_SOLID
   /* before the textures, as texture_surface: an Od texture overrides it */
-  if (mt->solid >= 0) m->Od = v3_select_w8(m->Od, solid_colour_w8(solids + mt->solid, px.p), textured);
+  if (mt->solid >= 0)
+    m->Od = v3_select_w8(
+        m->Od, solid_colour_w8(solids + mt->solid, solid_point_w8(frame, os, P0, P1, P2, fi, fj, px.p)), textured);
 #endif
 #if HAS_TEXTURES
   for (int target = 0; target < CLS_TARGETS; ++target) {

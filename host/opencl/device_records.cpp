@@ -18,6 +18,13 @@ cls_float4 f4(const glm::dvec3& v, double w) {
 }
 cls_float4 f4(const glm::dvec4& v) { return cls_float4{float(v.x), float(v.y), float(v.z), float(v.w)}; }
 
+glm::dvec4 to_double(const cls_float4& v) { return glm::dvec4(v.x, v.y, v.z, v.w); }
+
+void set_exact(cls_float4& hi, cls_float4& lo, const glm::dvec3& v) {
+  hi = f4(v);
+  lo = f4(v - glm::dvec3(to_double(hi)));
+}
+
 ClsLight make_light(const Light& l, unsigned flags) {
   ClsLight c{};
   c.position = f4(l.position);
@@ -86,20 +93,20 @@ ClsFrame make_frame(const Scene& scene, int tile) {
   const glm::dvec2 n00 = pixel_ndc(0, 0, W, H), n10 = pixel_ndc(1, 0, W, H), n01 = pixel_ndc(0, 1, W, H);
   if (cm.orthographic) {
     const glm::dvec3 o00 = unproject(n00, -1), o10 = unproject(n10, -1), o01 = unproject(n01, -1);
-    f.ray_origin = f4(o00);
-    f.ray_dir = f4(glm::normalize(scene.camera.target - scene.camera.eye));
-    f.ray_dx = f4(o10 - o00);
-    f.ray_dy = f4(o01 - o00);
+    set_exact(f.ray_origin, f.ray_origin_lo, o00);
+    set_exact(f.ray_dir, f.ray_dir_lo, glm::normalize(scene.camera.target - scene.camera.eye));
+    set_exact(f.ray_dx, f.ray_dx_lo, o10 - o00);
+    set_exact(f.ray_dy, f.ray_dy_lo, o01 - o00);
   } else {
     // Points on the far plane are affine in NDC; scaled by 1/far to stay near unit length.
     const double s = 1.0 / scene.camera.far;
     const glm::dvec3 e = scene.camera.eye;
     const glm::dvec3 d00 = (unproject(n00, 1) - e) * s, d10 = (unproject(n10, 1) - e) * s,
                      d01 = (unproject(n01, 1) - e) * s;
-    f.ray_origin = f4(e);
-    f.ray_dir = f4(d00);
-    f.ray_dx = f4(d10 - d00);
-    f.ray_dy = f4(d01 - d00);
+    set_exact(f.ray_origin, f.ray_origin_lo, e);
+    set_exact(f.ray_dir, f.ray_dir_lo, d00);
+    set_exact(f.ray_dx, f.ray_dx_lo, d10 - d00);
+    set_exact(f.ray_dy, f.ray_dy_lo, d01 - d00);
   }
   f.ambient = f4(scene.ambient);
   f.background = f4(scene.image.background);

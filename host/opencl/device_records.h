@@ -11,6 +11,10 @@ namespace clshade::cl_runtime {
 
 cls_float4 f4(const glm::dvec3& v, double w = 0);
 cls_float4 f4(const glm::dvec4& v);
+glm::dvec4 to_double(const cls_float4& v);
+// hi = v in float; lo = what that dropped (v − hi, in float): hi + lo holds v to ~2^-48
+// (ClsFrame's *_lo, for the solid textures' exact ray).
+void set_exact(cls_float4& hi, cls_float4& lo, const glm::dvec3& v);
 // flags: CLS_LF_* (Features::uses.light_flags, with the geometry's culling).
 ClsLight make_light(const Light& l, unsigned flags);
 ClsLight make_light(const Light& l);  // with light_flags(l)
