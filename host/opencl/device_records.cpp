@@ -18,11 +18,21 @@ cls_float4 f4(const glm::dvec3& v, double w) {
 }
 cls_float4 f4(const glm::dvec4& v) { return cls_float4{float(v.x), float(v.y), float(v.z), float(v.w)}; }
 
-glm::dvec4 to_double(const cls_float4& v) { return glm::dvec4(v.x, v.y, v.z, v.w); }
+// x − float(x), rounded to float. The float goes through a volatile: GCC 12's
+// SLP vectoriser at -O3 folded the pairwise double → float → double round
+// trip of x, y to x itself, and so their errors to 0.
+float rounding_error(double x) {
+  volatile float hi = float(x);
+  return float(x - double(hi));
+}
+
+cls_float4 f4_error(const glm::dvec4& v) {
+  return cls_float4{rounding_error(v.x), rounding_error(v.y), rounding_error(v.z), rounding_error(v.w)};
+}
 
 void set_exact(cls_float4& hi, cls_float4& lo, const glm::dvec3& v) {
   hi = f4(v);
-  lo = f4(v - glm::dvec3(to_double(hi)));
+  lo = f4_error(glm::dvec4(v, 0.0));
 }
 
 ClsLight make_light(const Light& l, unsigned flags) {

@@ -11,7 +11,8 @@ namespace clshade::cl_runtime {
 
 cls_float4 f4(const glm::dvec3& v, double w = 0);
 cls_float4 f4(const glm::dvec4& v);
-glm::dvec4 to_double(const cls_float4& v);
+// What rounding to float drops, in float: v − f4(v), component by component.
+cls_float4 f4_error(const glm::dvec4& v);
 // hi = v in float; lo = what that dropped (v − hi, in float): hi + lo holds v to ~2^-48
 // (ClsFrame's *_lo, for the solid textures' exact ray).
 void set_exact(cls_float4& hi, cls_float4& lo, const glm::dvec3& v);

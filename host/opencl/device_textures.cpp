@@ -155,7 +155,7 @@ ClsObjectSpace make_object_space(const Object& object, const ObjectRange& range)
   ClsObjectSpace s{};
   for (int r = 0; r < 3; ++r) {
     s.to_object[r] = f4(glm::row(inv, r));
-    s.to_object_lo[r] = f4(glm::row(inv, r) - glm::dvec4(to_double(s.to_object[r])));
+    s.to_object_lo[r] = f4_error(glm::row(inv, r));
     s.normal_to_object[r] = f4(glm::dvec3(glm::column(M, r)));   // rows of Mᵀ: M's columns
     s.normal_to_world[r] = f4(glm::dvec3(glm::column(inv, r)));  // rows of inverse(M)ᵀ
   }

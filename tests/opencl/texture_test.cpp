@@ -661,5 +661,94 @@ TEST(SolidKernel, SolidLanesAreBitIdenticalToWidthOne) {
   }
 }
 
+
+// The solid textures' point (kernels/solid_point.h) against the exact one:
+// the double pixel ray (camera_ray, as the reference's scan-line weights
+// give it) on the plane of the same float corners, through inverse(M) in
+// double. Cases like the bench's marble armadillo (eye 3.7 away, the
+// object scaled by 0.0148, so p is up to ±100): planes at |cos θ| 1e-3 … 1
+// to the ray, triangles 0.005 … 0.03 across. Error per coordinate in ulps
+// of the point's largest coordinate: only p's final rounding should be left
+// (½, and double's own error: tolerance 0.6), where the float point it replaced is off by ~½ε·|P − eye|/|cos θ|.
+TEST(SolidKernel, SolidPointIsTheExactHitPoint) {
+  cl::Program prog = texture_probe_program(TexelFormat::Float);
+  std::mt19937 rng(47);
+  std::uniform_real_distribution<double> u(-1, 1), lcos(-3, 0), dist(2.5, 5), radius(0.005, 0.03), turn(0, 6.2831853);
+  std::uniform_int_distribution<int> px(0, 1919), py(0, 1079);
+  Scene scene;
+  scene.image.width = 1920;
+  scene.image.height = 1080;
+  scene.camera.eye = glm::dvec3(0, 0.3, 3.7);
+  scene.camera.target = glm::dvec3(0, 0.05, 0);
+  scene.camera.fovy = 40;
+  scene.camera.near = 0.1;
+  scene.camera.far = 100;
+  const CameraMatrices cm = camera_matrices(scene.camera, 1920, 1080);
+  const ClsFrame frame = make_frame(scene, 16);
+  Object object;
+  object.transform.translate = glm::dvec3(0, -0.318, 0);
+  object.transform.rotate_axis = glm::dvec3(0, 1, 0);
+  object.transform.rotate_degrees = 180;
+  object.transform.scale = glm::dvec3(0.0148);
+  ObjectRange range;
+  range.box_lo = glm::dvec3(-100);
+  range.box_hi = glm::dvec3(100);
+  const ClsObjectSpace os = make_object_space(object, range);
+  const glm::dmat4 inv = glm::inverse(object.transform.matrix());
+  auto unit = [&] { return glm::normalize(glm::dvec3(u(rng), u(rng), u(rng)) + glm::dvec3(1e-9)); };
+  const int n = 4000;
+  std::vector<glm::vec4> tri;
+  std::vector<glm::ivec2> pix;
+  std::vector<glm::dvec3> exact;
+  std::vector<double> cosines;
+  for (int k = 0; k < n; ++k) {
+    const glm::ivec2 p(px(rng), py(rng));
+    const Ray ray = camera_ray(cm, pixel_ndc(p.x, p.y, 1920, 1080));
+    const glm::dvec3 dir = glm::normalize(ray.direction), X = ray.origin + dir * dist(rng);
+    const glm::dvec3 side = glm::normalize(glm::cross(dir, unit()));
+    const double c = std::pow(10.0, lcos(rng)) * (u(rng) < 0 ? -1 : 1);
+    const glm::dvec3 nrm = c * dir + std::sqrt(1 - c * c) * side;
+    const glm::dvec3 t1 = glm::normalize(glm::cross(nrm, unit())), t2 = glm::cross(nrm, t1);
+    const double r = radius(rng), phi = turn(rng);
+    std::array<glm::dvec3, 3> P;
+    for (int v = 0; v < 3; ++v) {
+      const double a = phi + 2.0943951 * v;
+      P[size_t(v)] = glm::dvec3(glm::vec3(X + r * (std::cos(a) * t1 + std::sin(a) * t2)));  // float corners
+      tri.push_back(glm::vec4(glm::vec3(P[size_t(v)]), 0));
+    }
+    const glm::dvec3 m = glm::cross(P[1] - P[0], P[2] - P[0]);
+    const double t = glm::dot(m, P[0] - ray.origin) / glm::dot(m, ray.direction);
+    exact.push_back(glm::dvec3(inv * glm::dvec4(ray.origin + t * ray.direction, 1)));
+    cosines.push_back(std::abs(glm::dot(glm::normalize(m), dir)));
+    pix.push_back(p);
+  }
+  cl::Buffer out = output_buffer<glm::vec4>(3 * n);
+  KernelCall(prog, "probe_solid_point")
+      .in(std::vector<ClsFrame>{frame}).in(std::vector<ClsObjectSpace>{os}).in(tri).in(pix).buffer(out).count(n).run(n);
+  const auto got = read_back<glm::vec4>(out, 3 * n);
+  Worst w1{"solid point, width 1 vs the exact hit, ulps of max |p|", 0.6};
+  Worst w8{"solid point, width 8 vs the exact hit, ulps of max |p|", 0.6};
+  double old_worst = 0, old_grazing = 0;
+  size_t differ = 0;
+  for (int k = 0; k < n; ++k) {
+    const glm::dvec3 e = exact[size_t(k)];
+    const double big = std::max({std::abs(e.x), std::abs(e.y), std::abs(e.z)});
+    const double ulp = std::ldexp(1.0, std::ilogb(big) - 23);
+    char at[96];
+    std::snprintf(at, sizeof at, "case %d, |cos θ| %.3g", k, cosines[size_t(k)]);
+    w1.add(max_abs(glm::dvec3(glm::vec3(got[size_t(3 * k)])), e) / ulp, at);
+    w8.add(max_abs(glm::dvec3(glm::vec3(got[size_t(3 * k + 1)])), e) / ulp, at);
+    const double old = max_abs(glm::dvec3(glm::vec3(got[size_t(3 * k + 2)])), e) / ulp;
+    old_worst = std::max(old_worst, old);
+    if (cosines[size_t(k)] < 0.01) old_grazing = std::max(old_grazing, old);
+    differ += got[size_t(3 * k)] != got[size_t(3 * k + 1)];
+  }
+  std::printf("[info] the float point to_object · P it replaced: %.3g ulps worst, %.3g within |cos θ| < 0.01; "
+              "%zu of %d points differ between the widths\n", old_worst, old_grazing, differ, n);
+  EXPECT_TRUE(w1.ok());
+  EXPECT_TRUE(w8.ok());
+  EXPECT_EQ(differ, 0u);
+}
+
 }  // namespace
 }  // namespace clshade

@@ -1,17 +1,15 @@
 // The bench's textured armadillo (tools/bench/armadillo.json with the
 // overrides of tools/bench/suite.json's textured cases) under `clshade
-// check`'s rule, for the two cases issue 9 left failing:
+// check`'s rule, for the three cases issue 9 left failing:
 //  - the area filter with a spherical mapping at 480×270, whose footprints
 //    include self-intersecting ones (AreaFilter::mean: both parts count
 //    positively; with winding numbers 12 of its pixels were off by up to 16),
 //    and at 1920×1080, whose edge-on footprints need the corners formed
 //    without cancellation;
-//  - marble (f = 8, a = 6) at 1920×1080, where every pixel off by more than
-//    one 8-bit level is a surface seen within a few degrees of edge-on: the
-//    kernels' float ray/plane hit lies up to ~ε·|P − eye|/|cos θ| along the
-//    ray from the exact point, and the marble there changes faster than that
-//    (docs/accuracy.md, "Solid textures at 1080p"). The test checks that
-//    explanation pixel by pixel against the reference's own pattern.
+//  - marble (f = 8, a = 6) at 1920×1080, whose pixels seen within a few
+//    degrees of edge-on need the solid texture's point from the exact ray
+//    (kernels/solid_point.h; docs/accuracy.md, "The bench's textured
+//    armadillo under clshade check").
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -20,10 +18,6 @@
 #include <filesystem>
 #include <string>
 
-#include "image/image.h"
-#include "reference/solid_noise.h"
-#include "reference/texture_lod.h"
-#include "scene/camera.h"
 #include "scene/loader.h"
 #include "support/backend_harness.h"
 #include "support/cgal_data.h"
@@ -95,7 +89,13 @@ TEST(TexturedArmadillo, AreaFilterPassesCheckAt1920x1080) {
   EXPECT_EQ(r.comparison.all.count_8bit_off, 0u);  // was 38 values
 }
 
-TEST(TexturedArmadillo, MarbleDifferencesAreTheFloatHitPointAtGrazingAngles) {
+// Marble at f = 8 changes by up to 90 per object unit where the surface is
+// seen edge-on, and the float ray/plane point lies ~½ε·|P − eye|/|cos θ|
+// from the exact one along the ray: with p = to_object · P, 5 values (3
+// pixels within 2° of edge-on) were 2 levels off, max 0.0083 away from
+// discontinuities, RMSE 4.1e-5. kernels/solid_point.h finds p from the exact
+// ray in double (texture_test's SolidPointIsTheExactHitPoint).
+TEST(TexturedArmadillo, MarblePassesCheckAt1920x1080) {
   Scene scene = armadillo(1920, 1080);
   SolidTexture m;
   m.pattern = SolidPattern::Marble;
@@ -104,56 +104,9 @@ TEST(TexturedArmadillo, MarbleDifferencesAreTheFloatHitPointAtGrazingAngles) {
   m.frequency = 8;
   m.turbulence = 6;
   scene.materials[0].solid = m;
-  const SceneGeometry geometry = build_scene_geometry(scene);
-  const CheckResult r = check_scene(clshade::testing::opencl_backend(), scene, geometry, KernelOptions{});
+  const CheckResult r = check(scene);
   print("armadillo, marble, 1920x1080", r);
-  EXPECT_LT(r.comparison.all.share_8bit_off, 1e-5);
-
-  const int W = scene.image.width, H = scene.image.height;
-  const CameraMatrices cm = camera_matrices(scene.camera, W, H);
-  const glm::dmat4 to_object = glm::inverse(scene.objects[0].transform.matrix());
-  const glm::dvec3 eye = scene.camera.eye;
-  const double eps = std::ldexp(1.0, -24);
-  const auto k8 = encode_8bit(apply_mapping(r.kernel.linear, scene.image.mapping), scene.image.encoding);
-  const auto r8 = encode_8bit(apply_mapping(r.reference.frame.linear, scene.image.mapping), scene.image.encoding);
-  int explained = 0, off = 0;
-  double worst_cos = 0;
-  for (int j = 0; j < H; ++j)
-    for (int i = 0; i < W; ++i) {
-      const size_t p = size_t(j) * W + i;
-      const int32_t tri = r.reference.triangle[p];
-      if (r.mask[p] || tri < 0) continue;
-      int diff = 0;
-      for (size_t c = 3 * p; c < 3 * p + 3; ++c) diff = std::max(diff, std::abs(int(k8[c]) - int(r8[c])));
-      if (diff <= 1) continue;  // check's rule holds here
-      ++off;
-      const DrawTriangle& t = geometry.triangles[size_t(tri)];
-      const std::array<glm::dvec3, 3> P{geometry.vertices[t.v[0]].position, geometry.vertices[t.v[1]].position,
-                                        geometry.vertices[t.v[2]].position};
-      const auto ab = ref::plane_weights_at(cm, P, glm::dvec2(i + 0.5, j + 0.5), W, H);
-      ASSERT_TRUE(ab);
-      const glm::dvec3 X = P[0] + ab->x * (P[1] - P[0]) + ab->y * (P[2] - P[0]);
-      const glm::dvec3 dir = glm::normalize(X - eye), n = glm::normalize(glm::cross(P[1] - P[0], P[2] - P[0]));
-      const double cos_theta = std::abs(glm::dot(n, dir));
-      worst_cos = std::max(worst_cos, cos_theta);
-      // The float hit point's error along the ray (measured: 0.4–0.6 of ε·|X − eye|/|cos θ|), doubled.
-      const double reach = 2 * eps * glm::length(X - eye) / cos_theta;
-      auto t_at = [&](double s) { return ref::solid_blend(m, glm::dvec3(to_object * glm::dvec4(X + s * dir, 1))); };
-      const double t0 = t_at(0);
-      double spread = 0;
-      for (int k = -32; k <= 32; ++k) spread = std::max(spread, std::abs(t_at(reach * k / 32.0) - t0));
-      // Pixel = Od·D + S with S ≥ 0, so D ≤ pixel/Od: a change of t moves the pixel by at most spread·|c1 − c0|·D.
-      bool ok = true;
-      for (int c = 0; c < 3; ++c) {
-        const double od = m.colors[0][c] + t0 * (m.colors[1][c] - m.colors[0][c]);
-        const double gain = r.reference.frame.linear.rgb[3 * p + c] / od;
-        const double bound = spread * std::abs(m.colors[1][c] - m.colors[0][c]) * gain + 1e-3;
-        ok &= std::abs(double(r.kernel.linear.rgb[3 * p + c]) - r.reference.frame.linear.rgb[3 * p + c]) <= bound;
-      }
-      explained += ok;
-      EXPECT_TRUE(ok) << "pixel (" << i << ", " << j << "): |cos θ| " << cos_theta << ", t spread " << spread;
-    }
-  std::printf("[marble 1080p] %d smooth pixels off by more than one 8-bit level, %d within the float hit point's reach along "
-              "the ray; largest |cos θ| among them %.3f\n", off, explained, worst_cos);
-  EXPECT_LT(worst_cos, 0.1);  // all within 6° of edge-on
+  EXPECT_LE(r.worst_smooth_8bit, 1);               // was 2
+  EXPECT_EQ(r.comparison.all.count_8bit_off, 0u);  // was 15 values (5 away from discontinuities)
+  EXPECT_LT(r.comparison.smooth.max_abs, 0.003);   // was 0.0083
 }
