@@ -13,8 +13,12 @@
  * is found in double, and world → object uses inverse(M) the same way
  * (ClsObjectSpace::to_object_lo): what is left is the corners' own rounding
  * (ulp/2 of the world coordinates, ÷ |cos θ| along the ray) and p's final
- * rounding to float. Slivers (W(is_sliver)) and planes holding the ray keep
- * the float point (`fallback`), as the visible point does.
+ * rounding to float. It costs the bench's marble frame about 8 ms of CPU
+ * time in 48 (docs/performance.md); taking it only where |cos θ| < ¼ saved
+ * 1.5 of those 8 (within the noise) and left the float point's ~10/|cos θ|
+ * ulps elsewhere, so it runs at every solid-textured pixel. Slivers
+ * (W(is_sliver)) and planes holding the ray keep the float point, as the
+ * visible point does.
  *
  * Both widths compute the same double expressions lane by lane, so they
  * give the same bits (texture_test's SolidPointIsTheExactHitPoint checks
@@ -22,6 +26,7 @@
  * cl_khr_fp64 the float point is used.
  */
 #include "width_begin.h"
+
 
 #ifdef cl_khr_fp64
 /* A double 3-vector at this width. */
@@ -55,11 +60,16 @@ CLS_INLINE acc_real_t W(dv3_row)(global const ClsObjectSpace* os, int k, W(dvec3
 }
 #endif
 
-/* p at pixel (fi, fj) (column, row) on the plane of P0 P1 P2; `fallback`
- * (the float to_object · P) where the triangle is a sliver, the plane holds
- * the ray, or the device has no double. */
+/* p at pixel (fi, fj) (column, row) on the plane of P0 P1 P2, whose float
+ * visible point is P; the float to_object · P where the triangle is a
+ * sliver, the plane holds the ray, or the device has no double. */
 CLS_INLINE vec3_t W(solid_point)(constant ClsFrame* frame, global const ClsObjectSpace* os, vec3_t P0, vec3_t P1,
-                                 vec3_t P2, real_t fi, real_t fj, vec3_t fallback) {
+                                 vec3_t P2, vec3_t P, real_t fi, real_t fj) {
+  /* to_object · P, by the same expression at both widths (os_point's dot()
+   * at width 1 may round differently from width 8's multiply-adds) */
+  const float4 r0 = os->to_object[0], r1 = os->to_object[1], r2 = os->to_object[2];
+  const vec3_t fallback = W(v3)(r0.x * P.x + r0.y * P.y + r0.z * P.z + r0.w, r1.x * P.x + r1.y * P.y + r1.z * P.z + r1.w,
+                                r2.x * P.x + r2.y * P.y + r2.z * P.z + r2.w);
 #ifdef cl_khr_fp64
   const acc_real_t di = CONVERT_ACC(fi), dj = CONVERT_ACC(fj);
   const W(dvec3) dx = W(dv3_exact)(frame->ray_dx, frame->ray_dx_lo), dy = W(dv3_exact)(frame->ray_dy, frame->ray_dy_lo);
@@ -80,7 +90,7 @@ CLS_INLINE vec3_t W(solid_point)(constant ClsFrame* frame, global const ClsObjec
                     !W(is_sliver)(P0, P1, P2);
   return W(v3_select)(fallback, p, ok);
 #else
-  (void)frame, (void)os, (void)P0, (void)P1, (void)P2, (void)fi, (void)fj;
+  (void)frame, (void)P0, (void)P1, (void)P2, (void)fi, (void)fj;
   return fallback;
 #endif
 }

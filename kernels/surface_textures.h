@@ -87,7 +87,7 @@ CLS_INLINE int texture_surface(ClsMaterialInputs_w1* m, float* kt, float3* N, in
   const float2 uv0 = uvs[tri.v0], uv1 = uvs[tri.v1], uv2 = uvs[tri.v2];
 #if HAS_SOLID
   if (mt->solid >= 0)
-    m->Od = solid_colour(solids + mt->solid, solid_point_w1(frame, os, P0, P1, P2, (float)i, (float)j, px.p));
+    m->Od = solid_colour(solids + mt->solid, solid_point_w1(frame, os, P0, P1, P2, P, (float)i, (float)j));
 #endif
 #if HAS_TEXTURES
 #define CLS_TEXTURE_TARGET(k, apply)                                                             \

@@ -82,7 +82,8 @@ kernel void probe_solid(global const ClsSolid* solids, global const float4* in, 
 /* The solid textures' point (solid_point.h) at pixel pix[k] on the plane of
  * the triangle tri[3k … 3k+2], object object_space[0]: out[3k] at width 1,
  * out[3k+1] at width 8 (work-item 8g takes cases 8g … 8g+7; count a
- * multiple of 8), out[3k+2] the float point to_object · P it replaced. */
+ * multiple of 8), out[3k+2] the float point to_object · P (os_point) it
+ * replaced. */
 kernel void probe_solid_point(constant ClsFrame* frame, global const ClsObjectSpace* object_space,
                               global const float4* tri, global const int2* pix, global float4* out, uint count) {
   uint k = get_global_id(0);
@@ -92,7 +93,7 @@ kernel void probe_solid_point(constant ClsFrame* frame, global const ClsObjectSp
   pixel_ray_w1(frame, (float)pix[k].x, (float)pix[k].y, &o, &d);
   const float3 P = v3_blend_w1(P0, P1, P2, ray_barycentrics_w1(o, d, P0, P1, P2, is_sliver_w1(P0, P1, P2)));
   const float3 old = os_point(object_space, P);
-  out[3 * k] = (float4)(solid_point_w1(frame, object_space, P0, P1, P2, (float)pix[k].x, (float)pix[k].y, old), 0.0f);
+  out[3 * k] = (float4)(solid_point_w1(frame, object_space, P0, P1, P2, P, (float)pix[k].x, (float)pix[k].y), 0.0f);
   out[3 * k + 2] = (float4)(old, 0.0f);
   if (k % 8 != 0) return;
   float ax[8], ay[8], az[8], bx[8], by[8], bz[8], cx[8], cy[8], cz[8], fi[8], fj[8], qx[8], qy[8], qz[8];
@@ -102,12 +103,16 @@ kernel void probe_solid_point(constant ClsFrame* frame, global const ClsObjectSp
     bx[l] = tri[3 * c + 1].x, by[l] = tri[3 * c + 1].y, bz[l] = tri[3 * c + 1].z;
     cx[l] = tri[3 * c + 2].x, cy[l] = tri[3 * c + 2].y, cz[l] = tri[3 * c + 2].z;
     fi[l] = (float)pix[c].x, fj[l] = (float)pix[c].y;
-    qx[l] = qy[l] = qz[l] = NAN; /* a fallback the check would see */
+    const float3 A = tri[3 * c].xyz, B = tri[3 * c + 1].xyz, C = tri[3 * c + 2].xyz;
+    vec3_w1 lo, ld;
+    pixel_ray_w1(frame, fi[l], fj[l], &lo, &ld);
+    const float3 q = v3_blend_w1(A, B, C, ray_barycentrics_w1(lo, ld, A, B, C, is_sliver_w1(A, B, C)));
+    qx[l] = q.x, qy[l] = q.y, qz[l] = q.z;
   }
   const vec3_w8 p = solid_point_w8(frame, object_space, v3_w8(vload8(0, ax), vload8(0, ay), vload8(0, az)),
                                    v3_w8(vload8(0, bx), vload8(0, by), vload8(0, bz)),
-                                   v3_w8(vload8(0, cx), vload8(0, cy), vload8(0, cz)), vload8(0, fi), vload8(0, fj),
-                                   v3_w8(vload8(0, qx), vload8(0, qy), vload8(0, qz)));
+                                   v3_w8(vload8(0, cx), vload8(0, cy), vload8(0, cz)),
+                                   v3_w8(vload8(0, qx), vload8(0, qy), vload8(0, qz)), vload8(0, fi), vload8(0, fj));
   float px[8], py[8], pz[8];
   vstore8(p.x, 0, px), vstore8(p.y, 0, py), vstore8(p.z, 0, pz);
   for (int l = 0; l < 8; ++l) out[3 * (k + l) + 1] = (float4)(px[l], py[l], pz[l], 0.0f);

@@ -270,7 +270,7 @@ CLS_INLINE int texture_surface_w8(ClsMaterialInputs_w8* m, float8* kt, int8* bum
   /* before the textures, as texture_surface: an Od texture overrides it */
   if (mt->solid >= 0)
     m->Od = v3_select_w8(
-        m->Od, solid_colour_w8(solids + mt->solid, solid_point_w8(frame, os, P0, P1, P2, fi, fj, px.p)), textured);
+        m->Od, solid_colour_w8(solids + mt->solid, solid_point_w8(frame, os, P0, P1, P2, P, fi, fj)), textured);
 #endif
 #if HAS_TEXTURES
   for (int target = 0; target < CLS_TARGETS; ++target) {

@@ -669,7 +669,8 @@ TEST(SolidKernel, SolidLanesAreBitIdenticalToWidthOne) {
 // object scaled by 0.0148, so p is up to ±100): planes at |cos θ| 1e-3 … 1
 // to the ray, triangles 0.005 … 0.03 across. Error per coordinate in ulps
 // of the point's largest coordinate: only p's final rounding should be left
-// (½, and double's own error: tolerance 0.6), where the float point it replaced is off by ~½ε·|P − eye|/|cos θ|.
+// (½, and double's own error: tolerance 0.6), where the float point it
+// replaced is ~½ε·|P − eye|/|cos θ| off (about 10/|cos θ| ulps here).
 TEST(SolidKernel, SolidPointIsTheExactHitPoint) {
   cl::Program prog = texture_probe_program(TexelFormat::Float);
   std::mt19937 rng(47);
@@ -736,8 +737,10 @@ TEST(SolidKernel, SolidPointIsTheExactHitPoint) {
     const double ulp = std::ldexp(1.0, std::ilogb(big) - 23);
     char at[96];
     std::snprintf(at, sizeof at, "case %d, |cos θ| %.3g", k, cosines[size_t(k)]);
-    w1.add(max_abs(glm::dvec3(glm::vec3(got[size_t(3 * k)])), e) / ulp, at);
-    w8.add(max_abs(glm::dvec3(glm::vec3(got[size_t(3 * k + 1)])), e) / ulp, at);
+    const double e1 = max_abs(glm::dvec3(glm::vec3(got[size_t(3 * k)])), e) / ulp;
+    const double e8 = max_abs(glm::dvec3(glm::vec3(got[size_t(3 * k + 1)])), e) / ulp;
+    w1.add(e1, at);
+    w8.add(e8, at);
     const double old = max_abs(glm::dvec3(glm::vec3(got[size_t(3 * k + 2)])), e) / ulp;
     old_worst = std::max(old_worst, old);
     if (cosines[size_t(k)] < 0.01) old_grazing = std::max(old_grazing, old);
