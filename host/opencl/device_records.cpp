@@ -21,7 +21,7 @@ cls_float4 f4(const glm::dvec4& v) { return cls_float4{float(v.x), float(v.y), f
 // x − float(x), rounded to float. The float goes through a volatile: GCC 12's
 // SLP vectoriser at -O3 folded the pairwise double → float → double round
 // trip of x, y to x itself, and so their errors to 0.
-float rounding_error(double x) {
+static float rounding_error(double x) {
   volatile float hi = float(x);
   return float(x - double(hi));
 }
