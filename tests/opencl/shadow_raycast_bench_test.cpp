@@ -90,6 +90,7 @@ struct Raster {
                RasterInput{buffers.clip, scene.positions, scene.triangles_buffer, scene.objects, scene.frame,
                            scene.triangles},
                buffers.vis) {
+    stream.tile_record = &buffers.tiles;  // raster marks the tiles it draws in (as the renderer wires it)
     passes.push_back(std::make_unique<TransformPass>(program, scene, buffers));
     passes.push_back(std::make_unique<ClearPass>(program, scene, buffers));
     stream.append_passes(program, passes);
