@@ -17,6 +17,7 @@
 #include "geometry/triangulate.h"
 #include "geometry/normals.h"
 #include "geometry/prescan.h"
+#include "scene/loader.h"
 #include "base/parallel_for.h"
 #include <fmt/format.h>
 
@@ -1064,6 +1065,52 @@ TEST(Geometry, SortedByObjectThenPolygonWithRanges) {
   EXPECT_EQ(g.objects.back().first_triangle + g.objects.back().triangle_count, g.triangles.size());
   EXPECT_EQ(g.reports[2].source, src("meshes/quad_cube.obj"));
   EXPECT_EQ(g.reports[1].source, "plane(size=1)");
+}
+
+// The device upload (opencl/device_scene.cpp) sends these vertices as they
+// are: numbered by first use in triangle order, every object's one after the
+// other, which is the renumbering issue 12 asked for (docs/performance.md,
+// "Vertex order"). Checked on files, primitives, sharp and smooth corners and
+// a displaced object, by the rule itself: each triangle's corners name no
+// vertex past the next one unused so far.
+TEST(Geometry, VerticesNumberedByFirstUseInTriangleOrder) {
+  auto expect_first_use = [](const SceneGeometry& g, const std::string& what) {
+    uint32_t next = 0;  // the lowest vertex no triangle has used yet
+    for (size_t t = 0; t < g.triangles.size(); ++t)
+      for (uint32_t v : g.triangles[t].v) {
+        ASSERT_LE(v, next) << what << ": triangle " << t << " uses vertex " << v << " before " << next;
+        if (v == next) ++next;
+      }
+    EXPECT_EQ(next, g.vertices.size()) << what << ": vertices no triangle uses";
+  };
+  Scene scene;
+  scene.objects.push_back(object_of(MeshFile{src("meshes/star_prism.off")}));
+  scene.objects.push_back(object_of(primitive("sphere")));
+  Object sharp = object_of(primitive("cube"));
+  sharp.normals.crease_angle = 45;
+  scene.objects.push_back(sharp);
+  scene.objects.push_back(object_of(MeshFile{src("meshes/quad_cube.obj")}));
+  const SceneGeometry g = build_scene_geometry(scene);
+  ASSERT_GT(g.triangles.size(), 100u);
+  expect_first_use(g, "four objects");
+  // A mesh whose own vertex order is not first use: reversed ids.
+  const std::string path = std::string(CLSHADE_BINARY_DIR) + "/tests/first_use_reversed.off";
+  {
+    std::ofstream f(path);
+    f << "OFF\n5 2 0\n0 0 0\n1 1 0\n0 1 0\n1 0 0\n9 9 9\n3 3 2 1\n3 3 1 0\n";
+  }
+  Scene reversed;
+  reversed.objects.push_back(object_of(MeshFile{path}));
+  const SceneGeometry r = build_scene_geometry(reversed);
+  ASSERT_EQ(r.vertices.size(), 4u);  // the unused fifth vertex is not drawn
+  expect_first_use(r, "reversed");
+  // the first triangle is the file's vertices 3, 2, 1: draw vertices 0, 1, 2
+  std::set<std::tuple<double, double, double>> first;
+  for (uint32_t v = 0; v < 3; ++v) first.insert({r.vertices[v].position.x, r.vertices[v].position.y, r.vertices[v].position.z});
+  EXPECT_EQ(first, (std::set<std::tuple<double, double, double>>{{1, 0, 0}, {0, 1, 0}, {1, 1, 0}}));
+  const SceneGeometry d = build_scene_geometry(load_scene_file(src("scenes/displacement.json")));
+  ASSERT_TRUE(d.reports[1].displacement.has_value());
+  expect_first_use(d, "displacement.json");
 }
 
 TEST(Geometry, IdenticalCornersShareVertices) {
