@@ -118,7 +118,7 @@ clshade_library(clshade_opencl opencl/runtime.cpp opencl/program_cache.cpp
   opencl/passes/pass.cpp opencl/passes/vertex_stage.cpp opencl/passes/polygon_stage.cpp opencl/passes/setup.cpp
   opencl/passes/tile_offsets.cpp opencl/passes/raster.cpp opencl/passes/details.cpp opencl/passes/shade.cpp opencl/passes/output.cpp
   opencl/passes/readback.cpp opencl/passes/shadow_volumes.cpp opencl/passes/shadow_raycast.cpp
-  opencl/renderer.cpp opencl/vertex_shader.cpp opencl/device_textures.cpp
+  opencl/renderer.cpp opencl/vertex_shader.cpp opencl/device_textures.cpp opencl/texel_store.cpp
   ${EMBEDDED_KERNELS_CPP})
 target_link_libraries(clshade_opencl PUBLIC clshade_geometry clshade_image OpenCL::OpenCL)
 target_compile_definitions(clshade_opencl PUBLIC

@@ -53,6 +53,9 @@ class Backend {
   // scene alone, so a caller can overlap it with building the geometry (on
   // another thread; safe beside load()). Never throws: prepare reports errors.
   virtual void prebuild(const Scene& /*scene*/, const KernelOptions& /*options*/, FrameOutput /*output*/) {}
+  // What the device textures shared between this backend's renderers did
+  // (a batch's summary); zeros where nothing is shared.
+  virtual TextureSharing texture_sharing() const { return {}; }
   // The linear colour of every vertex (backend/vertex_shading.h).
   virtual std::vector<glm::vec3> shade_vertices(const ShadingSetup& setup, const VertexSource& vertices,
                                                 VertexShadingInfo* info = nullptr) = 0;

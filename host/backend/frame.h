@@ -54,6 +54,13 @@ struct TextureReport {
   size_t bytes = 0;           // device bytes of its levels
 };
 
+// What a backend's shared device textures did over the renderers it loaded
+// (opencl/texel_store.h): texel stores built and uploaded, and reused.
+struct TextureSharing {
+  size_t builds = 0, reuses = 0;
+  size_t bytes_built = 0, bytes_reused = 0;  // device bytes uploaded; not uploaded again
+};
+
 struct Frame {
   Image linear;                  // unmapped linear RGB (SPEC §2, before the output mapping)
   int width = 0, height = 0;

@@ -1,5 +1,6 @@
 // The OpenCL kernels behind the backend interface: one runtime (device,
-// context, queue) for every scene and the mesh tool's vertices.
+// context, queue) for every scene and the mesh tool's vertices, and one
+// cache of texel stores for the renderers it loads.
 #include "backend/backends.h"
 
 #include <cstdlib>
@@ -19,8 +20,8 @@ namespace {
 class OpenCLSceneRenderer : public SceneRenderer {
  public:
   OpenCLSceneRenderer(cl_runtime::Runtime& rt, const Scene& scene, const SceneGeometry& geometry,
-                      const KernelOptions& options)
-      : renderer_(rt, scene, geometry, options) {}
+                      const KernelOptions& options, cl_runtime::TexelStoreCache& textures)
+      : renderer_(rt, scene, geometry, options, &textures) {}
   void prepare(FrameOutput output) override { renderer_.prepare(output); }
   void compile_ahead(FrameOutput output) override { renderer_.compile_ahead(output); }
   ProgramInfo program_info() const override {
@@ -42,8 +43,9 @@ class OpenCLBackend : public Backend {
   std::string device() const override { return rt_.device_description(); }
   std::unique_ptr<SceneRenderer> load(const Scene& scene, const SceneGeometry& geometry,
                                       const KernelOptions& options) override {
-    return std::make_unique<OpenCLSceneRenderer>(rt_, scene, geometry, options);
+    return std::make_unique<OpenCLSceneRenderer>(rt_, scene, geometry, options, textures_);
   }
+  TextureSharing texture_sharing() const override { return textures_.counts(); }
   void prebuild(const Scene& scene, const KernelOptions& options, FrameOutput output) override {
     prebuild_render_program(rt_, scene, options, output);
   }
@@ -54,6 +56,8 @@ class OpenCLBackend : public Backend {
 
  private:
   cl_runtime::Runtime rt_;
+  // Every renderer of this context shares the pyramids of the same images (a batch's jobs).
+  cl_runtime::TexelStoreCache textures_;
 };
 
 // The marker of a scene-level program whose kernels a render has compiled:

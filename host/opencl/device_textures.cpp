@@ -13,6 +13,7 @@
 #include "opencl/device_records.h"
 #include "opencl/device_scene.h"
 #include "opencl/runtime.h"
+#include "opencl/texel_store.h"
 
 namespace clshade::cl_runtime {
 
@@ -130,15 +131,6 @@ void append_levels(const std::vector<MipLevel>& pyramid, TexelFormat f, std::vec
   }
 }
 
-// A height map's level 0: its first channel as stored, one float per texel.
-static void append_height_level(const TextureImage& image, std::vector<uint8_t>& bytes,
-                                std::vector<ClsTexLevel>& levels) {
-  align16(bytes);
-  if (bytes.size() > 0xFFFFFFFFull) throw RenderError("the textures need more than 4 GiB of device memory");
-  levels.push_back(ClsTexLevel{image.width, image.height, uint32_t(bytes.size()), 0});
-  for (const glm::vec3& t : image.texels) append_raw(bytes, t.x);
-}
-
 // --- records ----------------------------------------------------------------
 
 static cls_int cls_axis(PlanarAxis a) {
@@ -251,11 +243,54 @@ bool scene_has_texturing(const Scene& scene) {
 
 // --- upload -----------------------------------------------------------------
 
+namespace {
+
+// Each image once per use, in the order the materials first use it: the
+// store's entries, and per material texture and bump map its entry.
+struct ImageUses {
+  std::vector<TexelImageUse> uses;
+  std::vector<int> colour_entry, height_entry;  // per SceneGeometry::images index, -1 until used
+
+  explicit ImageUses(const SceneGeometry& g) : colour_entry(g.images.size(), -1), height_entry(g.images.size(), -1) {}
+  int entry(const SceneGeometry& g, int image, TexelUse use) {
+    int& e = (use == TexelUse::Colour ? colour_entry : height_entry)[size_t(image)];
+    if (e < 0) {
+      e = int(uses.size());
+      uses.push_back(TexelImageUse{g.images[size_t(image)], use});
+    }
+    return e;
+  }
+};
+
+const MaterialImages* images_of(const SceneGeometry& g, size_t material) {
+  return material < g.material_images.size() ? &g.material_images[material] : nullptr;
+}
+
+// The entries of every texture and bump map the materials name, checking that the loader read them.
+ImageUses image_uses(const Scene& scene, const SceneGeometry& g) {
+  ImageUses u(g);
+  for (size_t mi = 0; mi < scene.materials.size(); ++mi) {
+    const Material& m = scene.materials[mi];
+    const MaterialImages* images = images_of(g, mi);
+    for (size_t k = 0; k < m.textures.size(); ++k) {
+      if (!images || k >= images->textures.size() || images->textures[k] < 0)
+        throw RenderError("texture " + m.textures[k].file + " of material " + m.name + " was not read by the loader");
+      u.entry(g, images->textures[k], TexelUse::Colour);
+    }
+    if (m.bump) {
+      if (!images || images->bump < 0)
+        throw RenderError("bump map " + m.bump->file + " of material " + m.name + " was not read by the loader");
+      u.entry(g, images->bump, TexelUse::Height);
+    }
+  }
+  return u;
+}
+
+}  // namespace
+
 DeviceTextures::DeviceTextures(cl::Context& ctx, const Scene& scene, const SceneGeometry& g, const DeviceScene& ds,
-                               TexelFormat format) {
+                               TexelFormat format, TexelStoreCache* cache) {
   any = scene_has_texturing(scene);
-  std::vector<uint8_t> bytes;
-  std::vector<ClsTexLevel> levels;
   std::vector<ClsTexture> records;
   std::vector<ClsMaterialTextures> per_material;
   std::vector<ClsSolid> solids_host;
@@ -263,56 +298,29 @@ DeviceTextures::DeviceTextures(cl::Context& ctx, const Scene& scene, const Scene
   std::vector<cls_float4> frames;
   std::vector<float> uv_host;
   if (any) {
-    const std::vector<float> table = srgb8_decode_table();  // bytes [0, 1024): srgb8's decode
-    bytes.resize(table.size() * sizeof(float));
-    std::memcpy(bytes.data(), table.data(), bytes.size());
-    // each image once per use: colour (the pyramid) or height (level 0, float)
-    std::vector<int> colour_first(g.images.size(), -1), colour_count(g.images.size(), 0);
-    std::vector<int> height_first(g.images.size(), -1);
-    auto colour_levels = [&](int image) {
-      if (colour_first[size_t(image)] < 0) {
-        const size_t before = bytes.size();
-        colour_first[size_t(image)] = int(levels.size());
-        const TextureImage& im = *g.images[size_t(image)];
-        append_levels(build_mip_pyramid(im), format, bytes, levels);
-        colour_count[size_t(image)] = int(levels.size()) - colour_first[size_t(image)];
-        reports.push_back(TextureReport{im.path, im.width, im.height, colour_count[size_t(image)],
-                                        texel_format_name(format), bytes.size() - before});
-      }
-      return colour_first[size_t(image)];
-    };
-    auto height_level = [&](int image) {
-      if (height_first[size_t(image)] < 0) {
-        const size_t before = bytes.size();
-        height_first[size_t(image)] = int(levels.size());
-        const TextureImage& im = *g.images[size_t(image)];
-        append_height_level(im, bytes, levels);
-        reports.push_back(TextureReport{im.path, im.width, im.height, 1, "float1", bytes.size() - before});
-      }
-      return height_first[size_t(image)];
-    };
+    ImageUses u = image_uses(scene, g);
+    store = cache ? cache->get(ctx, u.uses, format) : build_texel_store(ctx, u.uses, format);
+    reports = store->reports;
     for (size_t mi = 0; mi < scene.materials.size(); ++mi) {
       const Material& m = scene.materials[mi];
       ClsMaterialTextures mt{};
       for (int& k : mt.texture) k = -1;
       mt.bump = mt.solid = -1;
-      const MaterialImages* images = mi < g.material_images.size() ? &g.material_images[mi] : nullptr;
+      const MaterialImages* images = images_of(g, mi);
       for (size_t k = 0; k < m.textures.size(); ++k) {
         const Texture& tex = m.textures[k];
-        if (!images || k >= images->textures.size() || images->textures[k] < 0)
-          throw RenderError("texture " + tex.file + " of material " + m.name + " was not read by the loader");
+        const int e = u.entry(g, images->textures[k], TexelUse::Colour);
         ClsTexture rec = make_texture_record(tex.coordinates, tex.wrap, tex.filter, tex.target);
-        rec.first_level = uint32_t(colour_levels(images->textures[k]));
-        rec.levels = uint32_t(colour_count[size_t(images->textures[k])]);
+        rec.first_level = uint32_t(store->first_level[size_t(e)]);
+        rec.levels = uint32_t(store->level_count[size_t(e)]);
         mt.texture[int(tex.target)] = int(records.size());
         records.push_back(rec);
       }
       if (m.bump) {
-        if (!images || images->bump < 0)
-          throw RenderError("bump map " + m.bump->file + " of material " + m.name + " was not read by the loader");
+        const int e = u.entry(g, images->bump, TexelUse::Height);
         ClsTexture rec = make_texture_record(m.bump->coordinates, m.bump->wrap, TextureFilter::Bilinear,
                                              TextureTarget::Od);
-        rec.first_level = uint32_t(height_level(images->bump));
+        rec.first_level = uint32_t(store->first_level[size_t(e)]);
         rec.levels = 1;
         rec.bump_scale = float(m.bump->scale);
         mt.bump = int(records.size());
@@ -351,8 +359,13 @@ DeviceTextures::DeviceTextures(cl::Context& ctx, const Scene& scene, const Scene
     object_space = upload(ctx, spaces);
     material_textures = upload(ctx, per_material);
     textures = upload(ctx, records);
-    this->levels = upload(ctx, levels);
-    texels = upload(ctx, bytes);
+    if (store) {
+      levels = store->levels;
+      texels = store->texels;
+    } else {  // nothing textured: one element each, which shade never reads
+      levels = upload(ctx, std::vector<ClsTexLevel>{});
+      texels = upload(ctx, std::vector<uint8_t>{});
+    }
     solids = upload(ctx, solids_host);
     bump_frames = upload(ctx, frames);
     uvs = upload(ctx, uv_host);

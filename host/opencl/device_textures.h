@@ -6,7 +6,9 @@
 //
 // Uploaded once per renderer, one pyramid per distinct image of
 // SceneGeometry::images (every material and object naming a file shares
-// it, and so does every frame).
+// it, and so does every frame); the pyramids' texel buffer is a TexelStore
+// (opencl/texel_store.h), which renderers of one context share through a
+// TexelStoreCache (a batch's jobs build each pyramid once).
 #pragma once
 #include <CL/opencl.hpp>
 #include <cstdint>
@@ -17,6 +19,7 @@
 #include "backend/frame.h"
 #include "backend/options.h"
 #include "opencl/device_scene.h"
+#include "opencl/texel_store.h"
 #include "geometry/scene_geometry.h"
 #include "image/texture_image.h"
 #include "kernels/clshade_types.h"
@@ -72,12 +75,15 @@ struct DeviceTextures {
   // Nothing textured: every buffer holds one element and shade takes none of them.
   bool any = false;
   cl::Buffer object_space, material_textures, textures, levels, texels, solids, bump_frames, uvs;
-  std::vector<TextureReport> reports;  // per image, in SceneGeometry::images order
+  // levels and texels are the store's (held here: a cache may drop it)
+  std::shared_ptr<const TexelStore> store;  // null when nothing is textured
+  std::vector<TextureReport> reports;  // per image and use, in the order the materials first use them
 
   // `scene_buffers`: the uploaded scene, whose detail copies (detail_copies.h)
   // the per-vertex, per-object and per-triangle records extend to.
+  // `cache`: where the texel store is looked up (null: built for this renderer alone).
   DeviceTextures(cl::Context& context, const Scene& scene, const SceneGeometry& geometry,
-                 const DeviceScene& scene_buffers, TexelFormat format);
+                 const DeviceScene& scene_buffers, TexelFormat format, TexelStoreCache* cache = nullptr);
 };
 
 // The scene's materials have some texture, bump map or solid texture that an object uses.

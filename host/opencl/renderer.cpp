@@ -42,11 +42,11 @@ struct OpenCLRenderer::Impl {
   };
   Plan plans[2];
 
-  Impl(Runtime& r, const Scene& s, const SceneGeometry& g, const KernelOptions& options)
+  Impl(Runtime& r, const Scene& s, const SceneGeometry& g, const KernelOptions& options, TexelStoreCache* cache)
       : rt(r),
         features(Features::of(s, g, options, FrameOutput::Rgba8)),
         scene(r.context, s, g, features),
-        textures(r.context, s, g, scene, options.texels),
+        textures(r.context, s, g, scene, options.texels, cache),
         buffers(r.context, scene, features),
         stream(r.context,
                RasterInput{buffers.clip, scene.positions, scene.triangles_buffer, scene.objects, scene.frame,
@@ -115,7 +115,8 @@ void prebuild_render_program(Runtime& rt, const Scene& scene, const KernelOption
   }
 }
 
-OpenCLRenderer::OpenCLRenderer(Runtime& rt, const Scene& scene, const SceneGeometry& g, const KernelOptions& options) {
+OpenCLRenderer::OpenCLRenderer(Runtime& rt, const Scene& scene, const SceneGeometry& g, const KernelOptions& options,
+                               TexelStoreCache* textures) {
   try {
     require_double_accumulation(options, rt.device.getInfo<CL_DEVICE_EXTENSIONS>(), rt.device.getInfo<CL_DEVICE_NAME>());
   } catch (const cl::Error& e) {
@@ -123,7 +124,7 @@ OpenCLRenderer::OpenCLRenderer(Runtime& rt, const Scene& scene, const SceneGeome
   }
   check_layer_memory(scene);  // before anything is allocated
   try {
-    impl_ = std::make_unique<Impl>(rt, scene, g, options);
+    impl_ = std::make_unique<Impl>(rt, scene, g, options, textures);
   } catch (const cl::Error& e) {
     throw RenderError("uploading the scene to the OpenCL device: " + describe(e));
   }

@@ -16,6 +16,7 @@
 #include "opencl/program_cache.h"
 #include "opencl/runtime.h"
 #include "opencl/specialisation.h"
+#include "opencl/texel_store.h"
 #include "scene/scene.h"
 
 namespace clshade {
@@ -34,8 +35,10 @@ void prebuild_render_program(cl_runtime::Runtime& rt, const Scene& scene, const 
 
 class OpenCLRenderer {
  public:
+  // `textures`: the texel stores shared with other renderers of rt's context
+  // (opencl/texel_store.h); null: this renderer builds its own.
   OpenCLRenderer(cl_runtime::Runtime& rt, const Scene& scene, const SceneGeometry& geometry,
-                 const cl_runtime::KernelOptions& options = {});
+                 const cl_runtime::KernelOptions& options = {}, cl_runtime::TexelStoreCache* textures = nullptr);
   ~OpenCLRenderer();
   OpenCLRenderer(const OpenCLRenderer&) = delete;
   OpenCLRenderer& operator=(const OpenCLRenderer&) = delete;

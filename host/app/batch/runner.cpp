@@ -80,6 +80,7 @@ class Runner {
       result_.sheets.push_back(std::move(r));
     }
     result_.geometry_builds = geometry_.builds();
+    if (backend_) result_.textures = backend_->texture_sharing();
     result_.wall_s = ms_since(t0) / 1000;
     return std::move(result_);
   }

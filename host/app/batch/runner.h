@@ -2,7 +2,8 @@
 // is already complete (app/batch/outputs.h), else rendered with the kernels and
 // written atomically. One OpenCL context (opened only when something needs
 // rendering) and one program cache serve every render; draw geometry is
-// shared through a GeometryCache. A failing render is recorded with its
+// shared through a GeometryCache, and the device textures (MIP pyramids in the
+// texel format, opencl/texel_store.h) through the backend. A failing render is recorded with its
 // message and the batch goes on. Contact sheets follow, in unsharded runs.
 #pragma once
 #include <cstddef>
@@ -11,6 +12,7 @@
 
 #include "app/batch/plan.h"
 #include "app/batch/shard.h"
+#include "backend/frame.h"
 #include "backend/options.h"
 
 namespace clshade {
@@ -48,6 +50,7 @@ struct BatchResult {
   double wall_s = 0;            // the whole run
   double render_s = 0;          // the render loop alone (renders per second = rendered / render_s)
   std::size_t geometry_builds = 0, temporaries_removed = 0;
+  TextureSharing textures;      // the device pyramids built once and reused across renders
   std::size_t count(JobStatus s) const;
   bool ok() const;              // no render and no sheet failed
 };

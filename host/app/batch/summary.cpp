@@ -25,6 +25,10 @@ ojson summary_json(const Manifest& manifest, const BatchPlan& plan, const BatchO
   j["render_s"] = result.render_s;
   j["renders_per_second"] = result.render_s > 0 ? rendered / result.render_s : 0.0;
   j["geometry_builds"] = result.geometry_builds;
+  j["texture_stores"] = {{"builds", result.textures.builds},
+                         {"reuses", result.textures.reuses},
+                         {"bytes_uploaded", result.textures.bytes_built},
+                         {"bytes_reused", result.textures.bytes_reused}};
   j["temporaries_removed"] = result.temporaries_removed;
   ojson renders = ojson::array();
   for (const JobResult& r : result.jobs) {
