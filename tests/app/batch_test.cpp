@@ -705,3 +705,52 @@ TEST(BatchCli, ShippedChapterGridAndOrbit) {
   EXPECT_NE(r.output.find("21\torbit/frame_21.png"), std::string::npos) << r.output;
   EXPECT_EQ(r.output.find("20\torbit/frame_20.png"), std::string::npos) << r.output;
 }
+
+// Issue 9: a batch builds each device pyramid once (the summary's
+// texture_stores counts them), and sharing changes no pixel: every image
+// equals the one a shard of its own renders (one job per process, nothing
+// shared), and the jobs of two textures are not confused (their images
+// differ, each equal to its own process's).
+TEST(BatchCli, TexturedSweepBuildsEachPyramidOnce) {
+  const ScopedDir scoped;
+  const fs::path dir = scoped.path, whole = dir / "whole", alone = dir / "alone";
+  const std::string textures = kSource + "/scenes/textures/";
+  write_file(dir / "scene.json", fmt::format(R"({{
+    "format": "clshade-scene/1",
+    "image": {{"width": 64, "height": 48}},
+    "camera": {{"eye": [0, 0, 4], "target": [0, 0, 0]}},
+    "ambient": [0.2, 0.2, 0.2],
+    "lights": [{{"type": "point", "position": [3, 3, 4]}}],
+    "materials": {{"m": {{"ka": 0.3, "kd": 0.7, "ks": 0.3, "n": 20,
+                         "texture": {{"file": "{}checker.png", "filter": "trilinear", "scale_uv": [4, 2]}}}}}},
+    "objects": [{{"mesh": {{"primitive": "uv_sphere", "segments": 32, "rings": 16}}, "material": "m"}}]
+  }})", textures));
+  const fs::path m = write_file(dir / "m.json", manifest_with(fmt::format(R"(
+      {{"name": "checker", "scene": "scene.json", "output": "{{name}}_{{x}}.png",
+       "sweep": [{{"name": "x", "set": "/lights/0/position/0", "values": [-3, -1, 1, 3]}}]}},
+      {{"name": "world", "scene": "scene.json", "output": "{{name}}_{{x}}.png",
+       "set": {{"/materials/m/texture/file": "{}world.png"}},
+       "sweep": [{{"name": "x", "set": "/lights/0/position/0", "values": [-3, 3]}}]}})", textures)));
+  RunResult r = run("batch " + m.string() + " -o " + whole.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto s = read_json(whole / "batch_summary.json");
+  EXPECT_EQ(s["texture_stores"]["builds"], 2) << s["texture_stores"];  // checker once, world once
+  EXPECT_EQ(s["texture_stores"]["reuses"], 4) << s["texture_stores"];
+  // the checker's store: its 256×256 pyramid in half (8 bytes a texel), its level records and srgb8's table
+  const std::size_t uploaded = s["texture_stores"]["bytes_uploaded"], reused = s["texture_stores"]["bytes_reused"];
+  EXPECT_GT(uploaded, 256 * 256 * 8u + 256 * 128 * 8u);
+  EXPECT_GT(reused, 3 * 256 * 256 * 8u + 256 * 128 * 8u);
+  // One process per job: nothing shared.
+  for (int k = 0; k < 6; ++k) {
+    r = run("batch " + m.string() + " -o " + alone.string() + " --shard " + std::to_string(k) + "/6");
+    ASSERT_EQ(r.code, 0) << r.output;
+    const auto one = read_json(alone / ("batch_summary.shard-" + std::to_string(k) + "-of-6.json"));
+    EXPECT_EQ(one["texture_stores"]["builds"], 1);
+    EXPECT_EQ(one["texture_stores"]["reuses"], 0);
+  }
+  const auto images = visible_files(whole);
+  EXPECT_EQ(images.size(), 6u);
+  EXPECT_EQ(visible_files(alone), images);
+  EXPECT_NE(images.at("checker_-3.png"), images.at("world_-3.png"));
+  EXPECT_NE(images.at("checker_-3.png"), images.at("checker_3.png"));
+}
