@@ -662,18 +662,20 @@ CLS_INLINE uint row_groups(const ClsPolygonScreen* ps, uint edges, int tx, int t
 #endif
 }
 
-/* Counts each tile's per-pixel polygons (tile_count) and writes each such
- * (tile, polygon) pair to `pairs` (while there is room: the host grows it and
- * runs this again when stats[CLS_SVS_SLOTS] exceeds `capacity`), sums the
- * polygons that change every pixel of a tile alike into tile_constant, and
- * counts the light's pairs (stats: CLS_SVS_*). In z-pass a drawn near cap is
- * left out (CLS_SVP_DRAWN). */
-kernel void shadow_bin(global const ClsShadowPolygon* polygons, uint count, global const ClsTileDepth* tile_depth,
-                       global const float* run_depth, constant ClsFrame* frame, uint zfail, uint cull,
-                       uint spans_on, float eps, global uint* tile_count,
-                       global int* tile_constant, global uint4* pairs_out, uint capacity, global uint* stats) {
-  uint s = get_global_id(0);
-  if (s >= count) return;
+/* A work-group's per-pixel pairs are staged in local memory and written
+ * as one run of slots (one global atomic per group instead of one per
+ * pair: on a 2-core CPU the shared counter's cache line bounced between
+ * the cores, about a fifth of shadow_bin at 3.3 M casters); a group that
+ * stages more writes the rest one slot at a time. */
+#define CLS_BIN_STAGE 256
+
+/* One polygon's tiles (shadow_bin's body). `sums`: the light's pair counts
+ * (CLS_SVS_PAIRS, _KEPT, _MET, _CONSTANT) summed over the work-group. */
+CLS_INLINE void bin_polygon(global const ClsShadowPolygon* polygons, uint s, global const ClsTileDepth* tile_depth,
+                            global const float* run_depth, constant ClsFrame* frame, uint zfail, uint cull,
+                            uint spans_on, float eps, global uint* tile_count, global int* tile_constant,
+                            global uint4* pairs_out, uint capacity, global uint* stats, local uint* staged,
+                            local uint4* stage, local uint* sums) {
   global const ClsShadowPolygon* q = polygons + s;
   if (!zfail && (q->flags & CLS_SVP_DRAWN)) return; /* shadow_polygons left it out already */
   const int tx0 = q->tx0, tx1 = q->tx1, ty0 = q->ty0, ty1 = q->ty1;
@@ -699,7 +701,12 @@ kernel void shadow_bin(global const ClsShadowPolygon* polygons, uint count, glob
   for (int ty = ty0; ty <= ty1; ++ty) {
     const float j0 = (float)(ty * TILE), j1 = j0 + T - 1.0f;
     float plo = (float)tx0, phi = (float)tx1, nlo = (float)tx0, nhi = (float)tx1; /* s = +1, s = −1 */
-    for (uint e = 0; e < edges; ++e) {
+    /* A box one or two tiles wide: the spans' divisions cost more than
+     * classify_tile on a tile they would leave out (it says NONE there:
+     * the spans hold every tile it admits), so the box's columns are taken
+     * as they are (only the CLS_SVS_PAIRS statistic sees the difference). */
+    const uint span_edges = spans_on && tx1 - tx0 >= 2 ? edges : 0u;
+    for (uint e = 0; e < span_edges; ++e) {
       const float a = ps.ea[e], b = ps.eb[e], M = 2.0f * ps.em[e];
       const float rmax = a + fmax(ps.ec[e] * j0, ps.ec[e] * j1), rmin = a + fmin(ps.ec[e] * j0, ps.ec[e] * j1);
       /* max over the tile ≥ −M: b > 0: rmax + b·(T·tx + T − 1) ≥ −M; b < 0: rmax + b·T·tx ≥ −M */
@@ -740,17 +747,60 @@ kernel void shadow_bin(global const ClsShadowPolygon* polygons, uint count, glob
           atomic_add(&tile_constant[t], constant_count);
         } else {
           atomic_inc(&tile_count[t]);
-          uint slot = atomic_inc(&stats[CLS_SVS_SLOTS]);
-          if (slot < capacity) pairs_out[slot] = (uint4)(t, s, row_groups(&ps, edges, tx, ty, run_depth + (size_t)t * (2 * CLS_TILE_RUNS), zfail, cull, eps), 0u);
+          const uint4 pair = (uint4)(t, s, row_groups(&ps, edges, tx, ty, run_depth + (size_t)t * (2 * CLS_TILE_RUNS), zfail, cull, eps), 0u);
+          const uint at = atomic_inc(staged);
+          if (at < CLS_BIN_STAGE) {
+            stage[at] = pair;
+          } else {
+            uint slot = atomic_inc(&stats[CLS_SVS_SLOTS]);
+            if (slot < capacity) pairs_out[slot] = pair;
+          }
         }
       }
   }
   if (pairs) {
-    atomic_add(&stats[CLS_SVS_PAIRS], pairs);
-    atomic_add(&stats[CLS_SVS_KEPT], kept);
-    atomic_add(&stats[CLS_SVS_MET], met);
-    atomic_add(&stats[CLS_SVS_CONSTANT], whole);
+    atomic_add(&sums[0], pairs);
+    atomic_add(&sums[1], kept);
+    atomic_add(&sums[2], met);
+    atomic_add(&sums[3], whole);
   }
+}
+
+/* Counts each tile's per-pixel polygons (tile_count) and writes each such
+ * (tile, polygon) pair to `pairs` (while there is room: the host grows it and
+ * runs this again when stats[CLS_SVS_SLOTS] exceeds `capacity`), sums the
+ * polygons that change every pixel of a tile alike into tile_constant, and
+ * counts the light's pairs (stats: CLS_SVS_*). In z-pass a drawn near cap is
+ * left out (CLS_SVP_DRAWN). */
+kernel void shadow_bin(global const ClsShadowPolygon* polygons, uint count, global const ClsTileDepth* tile_depth,
+                       global const float* run_depth, constant ClsFrame* frame, uint zfail, uint cull,
+                       uint spans_on, float eps, global uint* tile_count,
+                       global int* tile_constant, global uint4* pairs_out, uint capacity, global uint* stats) {
+  local uint staged, group_base, sums[4];
+  local uint4 stage[CLS_BIN_STAGE];
+  const uint s = get_global_id(0), lid = get_local_id(0), size = get_local_size(0);
+  if (lid == 0) {
+    staged = 0;
+    sums[0] = sums[1] = sums[2] = sums[3] = 0;
+  }
+  barrier(CLK_LOCAL_MEM_FENCE);
+  if (s < count)
+    bin_polygon(polygons, s, tile_depth, run_depth, frame, zfail, cull, spans_on, eps, tile_count, tile_constant,
+                pairs_out, capacity, stats, &staged, stage, sums);
+  barrier(CLK_LOCAL_MEM_FENCE);
+  const uint n = min(staged, (uint)CLS_BIN_STAGE);
+  if (lid == 0) {
+    group_base = n ? atomic_add(&stats[CLS_SVS_SLOTS], n) : 0u;
+    if (sums[0]) {
+      atomic_add(&stats[CLS_SVS_PAIRS], sums[0]);
+      atomic_add(&stats[CLS_SVS_KEPT], sums[1]);
+      atomic_add(&stats[CLS_SVS_MET], sums[2]);
+      atomic_add(&stats[CLS_SVS_CONSTANT], sums[3]);
+    }
+  }
+  barrier(CLK_LOCAL_MEM_FENCE);
+  for (uint k = lid; k < n; k += size)
+    if (group_base + k < capacity) pairs_out[group_base + k] = stage[k];
 }
 
 /* Each (tile, polygon) pair into its tile's list at tile_offset[tile] + a
