@@ -668,18 +668,23 @@ CLS_INLINE uint row_groups(const ClsPolygonScreen* ps, uint edges, int tx, int t
  * the cores, about a fifth of shadow_bin at 3.3 M casters); a group that
  * stages more writes the rest one slot at a time. */
 #define CLS_BIN_STAGE 256
+/* Its work-items' pair counts are summed by the first item from a local
+ * array, not by local atomics (each a locked instruction, a tenth of the
+ * kernel): items past the array (a work-group larger than the host's 64)
+ * add theirs atomically. */
+#define CLS_BIN_GROUP 64
 
-/* One polygon's tiles (shadow_bin's body). `sums`: the light's pair counts
- * (CLS_SVS_PAIRS, _KEPT, _MET, _CONSTANT) summed over the work-group. */
-CLS_INLINE void bin_polygon(global const ClsShadowPolygon* polygons, uint s, global const ClsTileDepth* tile_depth,
+/* One polygon's tiles (shadow_bin's body); returns its pair counts
+ * (CLS_SVS_PAIRS, _KEPT, _MET, _CONSTANT). */
+CLS_INLINE uint4 bin_polygon(global const ClsShadowPolygon* polygons, uint s, global const ClsTileDepth* tile_depth,
                             global const float* run_depth, constant ClsFrame* frame, uint zfail, uint cull,
                             uint spans_on, float eps, global uint* tile_count, global int* tile_constant,
                             global uint4* pairs_out, uint capacity, global uint* stats, local uint* staged,
-                            local uint4* stage, local uint* sums) {
+                            local uint4* stage) {
   global const ClsShadowPolygon* q = polygons + s;
-  if (!zfail && (q->flags & CLS_SVP_DRAWN)) return; /* shadow_polygons left it out already */
+  if (!zfail && (q->flags & CLS_SVP_DRAWN)) return (uint4)(0u); /* shadow_polygons left it out already */
   const int tx0 = q->tx0, tx1 = q->tx1, ty0 = q->ty0, ty1 = q->ty1;
-  if (tx0 > tx1 || ty0 > ty1) return; /* no tile (off screen, or a cap between pixel centres) */
+  if (tx0 > tx1 || ty0 > ty1) return (uint4)(0u); /* no tile (off screen, or a cap between pixel centres) */
   const int tiles_x = frame->tiles_x;
   /* The edges as affine functions of the pixel (i, j), to find in each row
    * of tiles the columns some ray of which may meet the polygon (a long
@@ -758,12 +763,7 @@ CLS_INLINE void bin_polygon(global const ClsShadowPolygon* polygons, uint s, glo
         }
       }
   }
-  if (pairs) {
-    atomic_add(&sums[0], pairs);
-    atomic_add(&sums[1], kept);
-    atomic_add(&sums[2], met);
-    atomic_add(&sums[3], whole);
-  }
+  return (uint4)(pairs, kept, met, whole);
 }
 
 /* Counts each tile's per-pixel polygons (tile_count) and writes each such
@@ -777,25 +777,35 @@ kernel void shadow_bin(global const ClsShadowPolygon* polygons, uint count, glob
                        uint spans_on, float eps, global uint* tile_count,
                        global int* tile_constant, global uint4* pairs_out, uint capacity, global uint* stats) {
   local uint staged, group_base, sums[4];
-  local uint4 stage[CLS_BIN_STAGE];
+  local uint4 stage[CLS_BIN_STAGE], part[CLS_BIN_GROUP];
   const uint s = get_global_id(0), lid = get_local_id(0), size = get_local_size(0);
   if (lid == 0) {
     staged = 0;
     sums[0] = sums[1] = sums[2] = sums[3] = 0;
   }
   barrier(CLK_LOCAL_MEM_FENCE);
-  if (s < count)
-    bin_polygon(polygons, s, tile_depth, run_depth, frame, zfail, cull, spans_on, eps, tile_count, tile_constant,
-                pairs_out, capacity, stats, &staged, stage, sums);
+  const uint4 mine = s < count ? bin_polygon(polygons, s, tile_depth, run_depth, frame, zfail, cull, spans_on, eps,
+                                             tile_count, tile_constant, pairs_out, capacity, stats, &staged, stage)
+                                 : (uint4)(0u);
+  if (lid < CLS_BIN_GROUP) {
+    part[lid] = mine;
+  } else if (mine.x) {
+    atomic_add(&sums[0], mine.x);
+    atomic_add(&sums[1], mine.y);
+    atomic_add(&sums[2], mine.z);
+    atomic_add(&sums[3], mine.w);
+  }
   barrier(CLK_LOCAL_MEM_FENCE);
   const uint n = min(staged, (uint)CLS_BIN_STAGE);
   if (lid == 0) {
     group_base = n ? atomic_add(&stats[CLS_SVS_SLOTS], n) : 0u;
-    if (sums[0]) {
-      atomic_add(&stats[CLS_SVS_PAIRS], sums[0]);
-      atomic_add(&stats[CLS_SVS_KEPT], sums[1]);
-      atomic_add(&stats[CLS_SVS_MET], sums[2]);
-      atomic_add(&stats[CLS_SVS_CONSTANT], sums[3]);
+    uint4 sum = (uint4)(sums[0], sums[1], sums[2], sums[3]);
+    for (uint k = 0; k < min(size, (uint)CLS_BIN_GROUP); ++k) sum += part[k];
+    if (sum.x) {
+      atomic_add(&stats[CLS_SVS_PAIRS], sum.x);
+      atomic_add(&stats[CLS_SVS_KEPT], sum.y);
+      atomic_add(&stats[CLS_SVS_MET], sum.z);
+      atomic_add(&stats[CLS_SVS_CONSTANT], sum.w);
     }
   }
   barrier(CLK_LOCAL_MEM_FENCE);
