@@ -174,6 +174,7 @@ struct Rig {
                            scene.triangles},
                buffers.vis),
         volumes(runtime().context, s, g, features) {
+    stream.tile_record = &buffers.tiles;  // as the renderer sets it: raster marks the tiles it draws in
     program = get_program(runtime(), assemble_program(features.defines(), render_program_files()),
                           features.build_options());
     passes.push_back(std::make_unique<TransformPass>(program, scene, buffers));
