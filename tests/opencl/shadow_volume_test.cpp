@@ -177,7 +177,6 @@ struct Rig {
     stream.tile_record = &buffers.tiles;  // as the renderer sets it: raster marks the tiles it draws in
     program = get_program(runtime(), assemble_program(features.defines(), render_program_files()),
                           features.build_options());
-    stream.tile_record = &buffers.tiles;  // raster marks the tiles it draws in (as the renderer wires it)
     passes.push_back(std::make_unique<TransformPass>(program, scene, buffers));
     passes.push_back(std::make_unique<ClearPass>(program, scene, buffers));
     stream.append_passes(program, passes);
