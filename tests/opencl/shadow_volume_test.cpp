@@ -471,15 +471,22 @@ TEST(ShadowVolume, OpenMeshAndNonManifoldFan) {
   expect_all_methods("open plane and fan", t.scene, t.geometry);
 }
 
-// z-pass counts w(P) − w(eye): wrong where the eye lies in a volume (the
-// chapter's warning); z-fail and auto (which then picks z-fail) are right.
-TEST(ShadowVolume, EyeInsideAVolume) {
+// The eye below where each test puts a roof at y = 2, over a floor, with a
+// point light above: the two eye-inside-a-volume cases below.
+TestScene eye_below_a_roof() {
   TestScene t;
   t.scene = base_scene();
   t.scene.camera.eye = {0, 1.2, 2.5};
   t.scene.camera.target = {0, 0.3, -1};
   t.scene.lights.push_back(point_light({0, 5, 1}));
   add_mesh(t.scene, t.geometry, floor_quad(4, 0));
+  return t;
+}
+
+// z-pass counts w(P) − w(eye): wrong where the eye lies in a volume (the
+// chapter's warning); z-fail and auto (which then picks z-fail) are right.
+TEST(ShadowVolume, EyeInsideAVolume) {
+  TestScene t = eye_below_a_roof();
   // a roof over the eye (seen from below: culled, yet it casts), with holes' worth of soup under it
   add_mesh(t.scene, t.geometry,
            Mesh{{{-1.5, 2, 0.5}, {1.5, 2, 0.5}, {1.5, 2, 3.5}, {-1.5, 2, 3.5}}, {{0, 2, 1}, {0, 3, 2}}, true});
@@ -502,12 +509,7 @@ TEST(ShadowVolume, EyeInsideAVolume) {
 // roof's two triangles: the host's count of the eye's volumes is not clear
 // of ties (it meets both triangles), so z-fail counts behind the points.
 TEST(ShadowVolume, EyeOnATieCountsBehindThePoints) {
-  TestScene t;
-  t.scene = base_scene();
-  t.scene.camera.eye = {0, 1.2, 2.5};
-  t.scene.camera.target = {0, 0.3, -1};
-  t.scene.lights.push_back(point_light({0, 5, 1}));
-  add_mesh(t.scene, t.geometry, floor_quad(4, 0));
+  TestScene t = eye_below_a_roof();
   add_mesh(t.scene, t.geometry, soup(30, 0.3, 0.3, 1.2, 7));
   const double z = 2.5 - 1.5 * (2 - 1.2) / 3.8;  // where the segment crosses y = 2
   add_mesh(t.scene, t.geometry,
