@@ -329,13 +329,8 @@ kernel void layer_shadow_count(global const uint* pixels, uint pixel_count, glob
     P[k] = layer_point(positions, triangles, setup, frame, own[k], i, j, &o, &d);
     count[k] = tile_constant[tile];
   }
-#if ORTHOGRAPHIC
-  const float3 r = o;
-  const float w = 1.0f;
-#else
-  const float3 r = d;
-  const float w = 0.0f;
-#endif
+  const float3 r = CLS_CROSSING_RAY(o, d);
+  const float w = CLS_CROSSING_W;
   for (uint l = first; l < last; ++l) { /* shadow_volume_count's loop, for every layer at once */
     global const ClsShadowPolygon* q = polygons + tile_list[l];
     const uint flags = q->flags;
@@ -397,17 +392,10 @@ kernel void layer_shadow_count_x8(global const uint* pixels, uint pixel_count, g
       P[l][k] = layer_point(positions, triangles, setup, frame, own[l][k], i, j, &o[l], &d);
       count[l][k] = constant_count;
     }
-#if ORTHOGRAPHIC
-    rx[l] = o[l].x, ry[l] = o[l].y, rz[l] = o[l].z;
-#else
-    rx[l] = d.x, ry[l] = d.y, rz[l] = d.z;
-#endif
+    const float3 r = CLS_CROSSING_RAY(o[l], d);
+    rx[l] = r.x, ry[l] = r.y, rz[l] = r.z;
   }
-#if ORTHOGRAPHIC
-  const float w = 1.0f;
-#else
-  const float w = 0.0f;
-#endif
+  const float w = CLS_CROSSING_W;
   const float8 RX = vload8(0, rx), RY = vload8(0, ry), RZ = vload8(0, rz);
   while (pending) { /* one turn per distinct tile among the lanes */
     const uint t = tile[31u - clz(pending & (0u - pending))];

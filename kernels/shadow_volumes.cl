@@ -869,6 +869,18 @@ CLS_INLINE int crossing_count(global const ClsShadowPolygon* q, int s, float3 o,
   return front != (zfail != 0) ? (zfail ? -c : c) : 0;
 }
 
+/* The crossing tests' ray as a homogeneous direction (r, w): a pixel ray's
+ * origin with w = 1 under an orthographic camera (parallel rays, their
+ * origins differ), its direction with w = 0 in perspective (one origin). Used
+ * here and by the layers' counts (layers.cl). */
+#if ORTHOGRAPHIC
+#define CLS_CROSSING_W 1.0f
+#define CLS_CROSSING_RAY(o, d) (o)
+#else
+#define CLS_CROSSING_W 0.0f
+#define CLS_CROSSING_RAY(o, d) (d)
+#endif
+
 /* SPEC §7's count along the ray o + t·d for the query point P on draw
  * triangle `own`, over the polygons list[first, last): z-pass (zfail = 0)
  * sums the crossings in front of P, z-fail minus those behind it. P in
@@ -878,13 +890,8 @@ CLS_INLINE int crossing_count(global const ClsShadowPolygon* q, int s, float3 o,
  * triangle over the same lists. */
 CLS_INLINE int shadow_volume_count(float3 o, float3 d, float3 P, uint own, global const ClsShadowPolygon* polygons,
                                    global const uint* list, uint first, uint last, uint zfail, float eps) {
-#if ORTHOGRAPHIC
-  const float3 r = o;
-  const float w = 1.0f;
-#else
-  const float3 r = d;
-  const float w = 0.0f;
-#endif
+  const float3 r = CLS_CROSSING_RAY(o, d);
+  const float w = CLS_CROSSING_W;
   int count = 0;
   for (uint k = first; k < last; ++k) {
     global const ClsShadowPolygon* q = polygons + list[k];
@@ -1045,17 +1052,10 @@ kernel void shadow_count_x8(global const ulong* vis, global const float4* positi
     count[l] = constant_count;
     if (!zfail && !(setup[t].flags & CLS_CAP_LISTED_FLAGS))
       count[l] += own_cap_count(frame, casters, facing, welded, triangle_caster[t], o);
-#if ORTHOGRAPHIC
-    rx[l] = o.x; ry[l] = o.y; rz[l] = o.z;
-#else
-    rx[l] = d.x; ry[l] = d.y; rz[l] = d.z;
-#endif
+    const float3 r = CLS_CROSSING_RAY(o, d);
+    rx[l] = r.x; ry[l] = r.y; rz[l] = r.z;
   }
-#if ORTHOGRAPHIC
-  const float w = 1.0f;
-#else
-  const float w = 0.0f;
-#endif
+  const float w = CLS_CROSSING_W;
   const float8 RX = vload8(0, rx), RY = vload8(0, ry), RZ = vload8(0, rz);
   const float8 OX = vload8(0, ox), OY = vload8(0, oy), OZ = vload8(0, oz);
   const float8 PX = vload8(0, px), PY = vload8(0, py), PZ = vload8(0, pz);
